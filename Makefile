@@ -1,0 +1,81 @@
+# worldmodel: the book and its checks. `make book` and `make test` work on a fresh machine.
+SHELL := /bin/bash
+.DEFAULT_GOAL := help
+
+PYTHON  ?= python3
+VENV    := .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+# one thread per BLAS: builds and tests are deterministic and do not oversubscribe 2 cores
+export OMP_NUM_THREADS := 1
+export OPENBLAS_NUM_THREADS := 1
+export MKL_NUM_THREADS := 1
+export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# NB: never export MPLBACKEND here - the kernels inherit it and figures vanish.
+
+JB_FLAGS := -W -n --keep-going
+# CI executes every chapter afresh; locally jupyter-cache skips unchanged chapters.
+ifeq ($(CI),true)
+JB_CONFIG := --config _build/_config.ci.yml
+endif
+
+.PHONY: help install book test unit nbval site lab figures vendor clean coverage
+
+help:
+	@echo "make book     build the HTML book into _build/html (creates .venv, installs)"
+	@echo "make test     unit/property tests, nbval over every chapter, book build, site test"
+	@echo "make lab      JupyterLab on the chapters"
+	@echo "make figures  regenerate figures/ from the package"
+	@echo "make clean    remove _build"
+
+$(STAMP): requirements.txt pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(BIN)/python -m pip install --quiet --no-deps -e .
+	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (worldmodel)" > /dev/null
+	touch $(STAMP)
+
+install: $(STAMP)
+
+vendor: $(STAMP)
+	bash tools/vendor_web.sh _build/vendor
+
+book: $(STAMP) vendor
+	@mkdir -p _build
+ifeq ($(CI),true)
+	sed 's/^  execute_notebooks: cache/  execute_notebooks: force/' _config.yml > _build/_config.ci.yml
+endif
+	$(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
+	@echo
+	@echo "The book is at: file://$(CURDIR)/_build/html/index.html"
+
+unit: $(STAMP)
+	$(BIN)/python -m pytest tests/unit -q
+
+nbval: $(STAMP)
+	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book -q
+
+site: $(STAMP)
+	bash tools/ensure_chromium.sh
+	$(BIN)/python -m pytest tests/site -q
+
+test: $(STAMP)
+	$(BIN)/python -m pytest tests/unit -q
+	$(BIN)/python -m pytest --nbval -p no:cacheprovider book -q
+	$(MAKE) book
+	bash tools/ensure_chromium.sh
+	$(BIN)/python -m pytest tests/site -q
+	../shared/tools/thesis-coverage . || true
+
+lab: $(STAMP)
+	$(BIN)/jupyter lab --notebook-dir=book
+
+figures: $(STAMP)
+	$(BIN)/python tools/make_figures.py figures
+
+coverage:
+	../shared/tools/thesis-coverage --missing .
+
+clean:
+	rm -rf _build

@@ -1,0 +1,99 @@
+# Jupyter Book 1.x configuration. The book is built from the repository root: `make book`.
+title: "Another Model of the World"
+author: "The worldmodel authors, after H. Mellmann (2011)"
+copyright: "2026"
+logo: ""
+description: >-
+  An executable, tested companion to H. Mellmann's diploma thesis "Ein anderes Modell der
+  Welt - Alternative Methoden zur Lokalisierung mobiler Roboter" (HU Berlin, 2011).
+
+only_build_toc_files: true
+exclude_patterns:
+  - .venv
+  - .venv/**
+  - _build
+  - _build/**
+  - src
+  - tests
+  - benchmarks
+  - figures
+  - .ci
+  - "**/.ipynb_checkpoints"
+  - README.md
+
+execute:
+  # `make book` passes --config with `force` on CI (CI=true); a cache is fine locally.
+  execute_notebooks: cache
+  timeout: 900
+  allow_errors: false
+  run_in_temp: false
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - colon_fence
+    - deflist
+    - dollarmath
+    - html_image
+    - substitution
+
+bibtex_bibfiles:
+  - book/references.bib
+
+repository:
+  url: https://github.com/worldmodel-book/worldmodel
+  path_to_book: ""
+  branch: main
+
+launch_buttons:
+  notebook_interface: jupyterlab
+  binderhub_url: "https://mybinder.org"
+  colab_url: "https://colab.research.google.com"
+
+html:
+  use_repository_button: true
+  use_issues_button: false
+  use_edit_page_button: false
+  home_page_in_navbar: true
+  extra_footer: >-
+    Built from the tested package <code>worldmodel</code>; every figure is computed when the
+    book is built.
+
+latex:
+  latex_documents:
+    targetname: worldmodel.tex
+
+sphinx:
+  local_extensions:
+    thesis_numbers: book/_ext
+  extra_extensions:
+    - sphinx_proof
+    - sphinx_exercise
+    - sphinx-mathjax-offline
+  config:
+    numfig: true
+    math_numfig: true
+    math_eqref_format: "({number})"
+    numfig_format:
+      figure: "Figure %s"
+      table: "Table %s"
+      code-block: "Listing %s"
+      section: "Section %s"
+    html_show_copyright: false
+    html_last_updated_fmt: ""
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain
+    nb_merge_streams: true
+    nb_render_markdown_format: myst
+    # offline ipywidgets: the html-manager and require.js are vendored from npm into
+    # _build/vendor by `make book` (never committed) and copied to the site root.
+    html_extra_path:
+      - _build/vendor
+    nb_ipywidgets_js:
+      "../vendor/require.min.js":
+        "data-worldmodel": "vendored"
+      "../vendor/widgets-shim.js":
+        "data-worldmodel": "vendored"
+      "../vendor/html-manager/dist/embed-amd.js":
+        "data-jupyter-widgets-cdn": "../vendor/npm/"
+        "data-jupyter-widgets-cdn-only": "true"

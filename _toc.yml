@@ -1,0 +1,22 @@
+# Table of contents: https://jupyterbook.org/en/stable/structure/toc.html
+format: jb-book
+root: book/index
+parts:
+  - caption: Front matter
+    chapters:
+      - file: book/preface
+      - file: book/notation
+      - file: book/glossary
+  - caption: The thesis
+    chapters:
+      - file: book/ch1_introduction
+      - file: book/ch2_1_geometry
+  - caption: Appendices
+    chapters:
+      - file: book/appendix_a
+      - file: book/appendix_b
+  - caption: Back matter
+    chapters:
+      - file: book/package
+      - file: book/errata
+      - file: book/bibliography

@@ -1,0 +1,95 @@
+"""Sphinx extension: number equations, figures and tables with the thesis' own numbers.
+
+Sphinx numbers displayed equations and figures by their position in the book, which cannot
+reproduce the thesis' numbering (the book shows (2.28) where the thesis has (2.28), and a page
+may hold (2.1)-(2.14) next to (A.6)). This extension derives the number from the ledger label:
+
+=================  =================  ===========================
+label              number shown       where
+=================  =================  ===========================
+``eq-2-28``        (2.28)             ``$$ ... $$ (eq-2-28)``
+``eq-A-6``         (A.6)
+``fig-2-3``        Figure 2.3         ``:name: fig-2-3``
+``tab-B-1``        Table B.1
+=================  =================  ===========================
+
+A label may carry a suffix that starts with a letter, ``eq-2-7--printed`` or
+``eq-2-7-corrected``: it shows the same number (2.7) and is used for "as printed" forms next to
+corrected ones on the errata page.
+
+A displayed equation may instead carry ``\\tag{...}``; the tag is taken out of the LaTeX and
+becomes that equation's number (for equations without a ledger label).
+
+It works by overriding the numbers Sphinx assigns (``env.toc_fignumbers``) once they are
+assigned, so ``{eq}``, ``{numref}`` and the rendered numbers all agree.
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from docutils import nodes
+from sphinx.application import Sphinx
+from sphinx.environment import BuildEnvironment
+from sphinx.util import logging
+
+logger = logging.getLogger(__name__)
+
+LABEL = re.compile(r"(?:^|-)(eq|fig|tab)-([0-9]+|[A-Z])-([0-9]+)(?:-+[a-z][a-z0-9-]*)?$")
+TAG = re.compile(r"\\tag\{([^}]*)\}")
+
+
+def thesis_number(node_id: str) -> tuple[str, ...] | None:
+    """``'equation-eq-2-28'`` -> ``('2', '28')``; ``None`` for ids that are not ledger labels."""
+    m = LABEL.search(node_id)
+    return (m.group(2), m.group(3)) if m else None
+
+
+def take_tags(app: Sphinx, doctree: nodes.document) -> None:
+    r"""Move ``\tag{X}`` out of labelled display math; remember X for the number override."""
+    env = app.env
+    tags = env.domaindata.setdefault("thesis_numbers", {}).setdefault("tags", {})
+    for node in doctree.findall(nodes.math_block):
+        text = node.astext()
+        m = TAG.search(text)
+        if not m:
+            continue
+        if not node.get("ids"):
+            logger.warning("\\tag{%s} on an unlabelled equation: give it a label", m.group(1),
+                           location=node)
+            continue
+        new = TAG.sub("", text)
+        node.children = [nodes.Text(new)]
+        tags[node["ids"][0]] = tuple(m.group(1).split("."))
+
+
+def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
+    """After Sphinx numbered everything, put the thesis numbers in place."""
+    tags = env.domaindata.get("thesis_numbers", {}).get("tags", {})
+    for docname, by_type in env.toc_fignumbers.items():
+        for figtype in ("displaymath", "figure", "table"):
+            numbers = by_type.get(figtype, {})
+            for node_id in list(numbers):
+                number = tags.get(node_id) or thesis_number(node_id)
+                if number is not None:
+                    numbers[node_id] = number
+                elif figtype == "displaymath":
+                    logger.warning(
+                        "equation %s in %s has no thesis label (eq-2-28) and no \\tag: "
+                        "drop the label or give it one", node_id, docname)
+    return []
+
+
+def check_config(app: Sphinx, config: Any) -> None:
+    if not (config.numfig and config.math_numfig):
+        logger.warning("thesis_numbers needs numfig and math_numfig enabled")
+
+
+def setup(app: Sphinx) -> dict[str, Any]:
+    app.connect("config-inited", check_config)
+    app.connect("doctree-read", take_tags)
+    # after TocTreeCollector.assign_figure_numbers (connected at the default priority 500)
+    app.connect("env-get-updated", override_numbers, priority=900)
+    return {"version": "1.0", "parallel_read_safe": False, "parallel_write_safe": True,
+            "env_version": 1}
