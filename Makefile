@@ -11,6 +11,8 @@ export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# the chapters' kernel "python3" is the one installed into .venv (it wins over user kernels)
+export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 # NB: never export MPLBACKEND here - the kernels inherit it and figures vanish.
 
 JB_FLAGS := -W -n --keep-going
@@ -54,19 +56,19 @@ unit: $(STAMP)
 	$(BIN)/python -m pytest tests/unit -q
 
 nbval: $(STAMP)
-	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book -q
+	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book exercises -q
 
 site: $(STAMP)
 	bash tools/ensure_chromium.sh
 	$(BIN)/python -m pytest tests/site -q
 
+# Everything: the book build (-W, zero warnings), then one pytest run over the unit and property
+# tests, every chapter and exercise notebook (nbval, via conftest.py) and the built site.
 test: $(STAMP)
-	$(BIN)/python -m pytest tests/unit -q
-	$(BIN)/python -m pytest --nbval -p no:cacheprovider book -q
 	$(MAKE) book
 	bash tools/ensure_chromium.sh
-	$(BIN)/python -m pytest tests/site -q
-	../shared/tools/thesis-coverage . || true
+	@if [ -x ../shared/tools/thesis-coverage ]; then ../shared/tools/thesis-coverage . ; fi
+	$(BIN)/python -m pytest tests book exercises --nbval-lax -p no:cacheprovider
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --notebook-dir=book

@@ -19,6 +19,10 @@ exclude_patterns:
   - figures
   - .ci
   - "**/.ipynb_checkpoints"
+  - .pytest_cache
+  - .hypothesis
+  - tools
+  - exercises/solutions
   - README.md
 
 execute:

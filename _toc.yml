@@ -15,6 +15,9 @@ parts:
     chapters:
       - file: book/appendix_a
       - file: book/appendix_b
+  - caption: Exercises
+    chapters:
+      - file: exercises/ex_2_1_geometry
   - caption: Back matter
     chapters:
       - file: book/package

@@ -36,14 +36,15 @@ from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
 
-LABEL = re.compile(r"(?:^|-)(eq|fig|tab)-([0-9]+|[A-Z])-([0-9]+)(?:-+[a-z][a-z0-9-]*)?$")
+LABEL = re.compile(r"(?:^|-)(eq|fig|tab)-([0-9]+|[A-Z])-([0-9]+)(?:-+[a-z][a-z0-9-]*)?$", re.IGNORECASE)
 TAG = re.compile(r"\\tag\{([^}]*)\}")
 
 
 def thesis_number(node_id: str) -> tuple[str, ...] | None:
     """``'equation-eq-2-28'`` -> ``('2', '28')``; ``None`` for ids that are not ledger labels."""
     m = LABEL.search(node_id)
-    return (m.group(2), m.group(3)) if m else None
+    # docutils lower-cases ids ('equation-eq-a-6'); appendix letters are capitals
+    return (m.group(2).upper(), m.group(3)) if m else None
 
 
 def take_tags(app: Sphinx, doctree: nodes.document) -> None:

@@ -115,7 +115,10 @@ def pixel_to_camera(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
     ddx = v.positive_scalar("dx", dx)
     ddy = v.positive_scalar("dy", dy)
     ccx, ccy = v.finite_scalar("cx", cx), v.finite_scalar("cy", cy)
-    uu, rr = np.broadcast_arrays(uu, rr)
+    try:
+        uu, rr = np.broadcast_arrays(uu, rr)
+    except ValueError:
+        raise ValueError(f"u and v must have broadcastable shapes, got {uu.shape} and {rr.shape}") from None
     return np.stack([np.full(uu.shape, ff), (ccx - uu) * ddx, (ccy - rr) * ddy], axis=-1)
 
 
@@ -203,7 +206,7 @@ class CameraIntrinsics:
     def __post_init__(self) -> None:
         for name in ("width", "height"):
             val = getattr(self, name)
-            if not isinstance(val, (int, np.integer)) or val <= 0:
+            if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val <= 0:
                 raise ValueError(f"{name} must be a positive integer, got {val!r}")
         for name in ("fx", "fy"):
             object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name)))

@@ -115,8 +115,9 @@ def camera_transform_printed(rotation: ArrayLike, omega: ArrayLike) -> Array:
     r"""Thesis (2.7) *as printed*: :math:`M = \begin{pmatrix} R & -\omega\\ 0 & 1\end{pmatrix}`.
 
     Kept for the errata page. It is not the inverse of the camera-to-robot map
-    :math:`P = R\tilde p + \omega` of (2.11) unless ``R`` is the identity; use
-    :func:`camera_transform`.
+    :math:`P = R\tilde p + \omega` of (2.11) unless :math:`R^\top = R` and
+    :math:`R\omega = \omega` (the identity, or a half turn about an axis through
+    :math:`\omega`); use :func:`camera_transform`.
     """
     r = v.rotation_matrix("rotation", rotation)
     w = v.finite_array("omega", omega, ndim=(1,), last=3)
@@ -158,6 +159,8 @@ def normalize_angle(angle: ArrayLike) -> Array | float:
     """Map angles to the half-open interval (-pi, pi], the range of :func:`atan2_cases`."""
     a = v.finite_array("angle", angle)
     out = np.pi - np.mod(np.pi - a, 2.0 * np.pi)
+    # np.mod can round up to exactly 2 pi just above pi: keep the half-open range
+    out = np.where(out <= -np.pi, out + 2.0 * np.pi, out)
     return float(out) if out.ndim == 0 else out
 
 
@@ -174,7 +177,9 @@ def atan2_cases(y: float, x: float) -> float:
     if xx > 0:
         return math.atan(yy / xx)
     if xx < 0:
-        return math.atan(yy / xx) + (math.pi if yy >= 0 else -math.pi)
+        out = math.atan(yy / xx) + (math.pi if yy >= 0 else -math.pi)
+        # for a tiny y < 0 the sum rounds to -pi exactly; the range stays (-pi, pi]
+        return math.pi if out <= -math.pi else out
     if yy > 0:
         return math.pi / 2
     if yy < 0:

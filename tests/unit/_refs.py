@@ -10,9 +10,15 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from hypothesis import settings
 from hypothesis import strategies as st
 
 from worldmodel.camera import Camera, CameraIntrinsics, CameraPose
+
+#: settings of the property tests: cheap properties get 300 examples, the camera round trips
+#: 150; no example database is written (the suite leaves no files behind).
+CHEAP = settings(max_examples=300, deadline=None, database=None)
+MEDIUM = settings(max_examples=150, deadline=None, database=None)
 
 # ----------------------------------------------------------------- the printed matrices
 

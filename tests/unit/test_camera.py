@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -20,11 +20,10 @@ from worldmodel.camera import (
 from worldmodel.geometry import rotation_xyz
 
 from ._refs import (
+    CHEAP, MEDIUM,
     assert_rotation, cameras, cv_camera_z, cv_project, heights, intrinsics, pans, rolls, tilts,
 )
 
-CHEAP = settings(max_examples=300, deadline=None)
-MEDIUM = settings(max_examples=150, deadline=None)
 
 pos = st.floats(0.01, 1e4)
 anything = st.floats(-1e4, 1e4)
@@ -395,6 +394,18 @@ def test_ground_points_returns_valid_ones_and_mask_eq_2_14(cam, us, vs):
         np.testing.assert_allclose(pts, cam.ground_point(pixels[mask]), atol=0)
         np.testing.assert_allclose(cam.project(pts), pixels[mask],
                                    atol=1e-6 * max(1.0, float(np.abs(pixels).max())))
+
+
+def test_ground_points_mixed_eq_2_14(level_camera):
+    """eq-2-14: R = I, horizon row v = cy = 240: sky, ground, on-the-line, ground."""
+    pixels = np.array([[100.0, 100.0], [100.0, 300.0], [320.0, 240.0], [500.0, 440.0]])
+    pts, mask = level_camera.ground_points(pixels)
+    np.testing.assert_array_equal(mask, [False, True, False, True])
+    # similar triangles: straight-ahead distance h fy / (v - cy), lateral (cx - u) h / (v - cy)
+    h, f = 400.0, 500.0
+    expected = [[h * f / 60.0, (320.0 - 100.0) * h / 60.0, 0.0],
+                [h * f / 200.0, (320.0 - 500.0) * h / 200.0, 0.0]]
+    np.testing.assert_allclose(pts, expected, rtol=1e-12)
 
 
 def test_ground_points_all_above_horizon_eq_2_14(level_camera):

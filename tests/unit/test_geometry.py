@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import assume, example, given, settings
+from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
@@ -22,11 +22,11 @@ from worldmodel.geometry import (
 )
 
 from ._refs import (
+    CHEAP,
     assert_rotation, coords, finite_angles, pose_matrix, r2_printed, rx_printed, ry_printed,
     rz_printed, wide_angles,
 )
 
-CHEAP = settings(max_examples=300, deadline=None)
 S3 = math.sqrt(3.0) / 2.0
 
 vec3 = st.tuples(coords, coords, coords).map(np.array)
@@ -257,7 +257,7 @@ def test_normalize_angle_keeps_array_shape_eq_A_2():
                                                                  10.0 - 4 * math.pi]], atol=1e-12)
 
 
-def test_normalize_angle_just_above_pi_stays_in_range_eq_A_2_BUG():
+def test_normalize_angle_just_above_pi_stays_in_range_eq_A_2():
     """eq-A-2, eq-A-7 (BUG): the angle one ulp above pi must not come out as -pi.
 
     normalize_angle documents the half-open range (-pi, pi] and itself maps -pi to +pi, but
@@ -336,7 +336,7 @@ def test_atan2_cases_range_and_direction_eq_A_6_eq_A_7(my, mx, sy, sx):
         assert math.isclose(math.sin(r), y / n, abs_tol=1e-12)
 
 
-def test_atan2_cases_tiny_negative_y_stays_in_range_eq_A_6_BUG():
+def test_atan2_cases_tiny_negative_y_stays_in_range_eq_A_6():
     """eq-A-6, eq-A-7 (BUG, minor): for x < 0 and a tiny y < 0, arctan(y/x) - pi rounds to -pi.
 
     The documented range is (-pi, pi] (and normalize_angle maps -pi to +pi), but

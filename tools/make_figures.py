@@ -1,0 +1,38 @@
+"""Regenerate the book's thesis figures as files in figures/ (``make figures``).
+
+The chapters compute the same figures when the book is built; this script writes them as
+PNG files at the thesis' parameters for use outside the book (slides, the README). Every
+figure comes from the package's own geometry.
+"""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")          # this script only writes files; the book's kernels are not affected
+
+from worldmodel import plotting, robots  # noqa: E402
+
+
+def main(out: pathlib.Path) -> None:
+    out.mkdir(parents=True, exist_ok=True)
+    figures = {
+        "fig-2-2.png": lambda: plotting.draw_pinhole_model(point=(1.0, 0.35, 0.25), f=0.45),
+        "fig-2-3.png": lambda: plotting.draw_frames_and_horizon(
+            robots.AIBO_ERS7.camera(tilt=math.radians(20), roll=math.radians(5))),
+        "explorer-2-1.png": lambda: plotting.camera_explorer_figure(
+            robots.AIBO_ERS7.camera(tilt=math.radians(20)), (104.0, 120.0)),
+    }
+    for name, make in figures.items():
+        fig = make()
+        fig.savefig(out / name, dpi=110, bbox_inches="tight", metadata={"Software": None})
+        matplotlib.pyplot.close(fig)
+        print("wrote", out / name)
+
+
+if __name__ == "__main__":
+    main(pathlib.Path(sys.argv[1] if len(sys.argv) > 1 else "figures"))
