@@ -4,14 +4,16 @@ Sphinx numbers displayed equations and figures by their position in the book, wh
 reproduce the thesis' numbering (the book shows (2.28) where the thesis has (2.28), and a page
 may hold (2.1)-(2.14) next to (A.6)). This extension derives the number from the ledger label:
 
-=================  =================  ===========================
+=================  =================  ================================
 label              number shown       where
-=================  =================  ===========================
-``eq-2-28``        (2.28)             ``$$ ... $$ (eq-2-28)``
-``eq-A-6``         (A.6)
-``fig-2-3``        Figure 2.3         ``:name: fig-2-3``
-``tab-B-1``        Table B.1
-=================  =================  ===========================
+=================  =================  ================================
+``eq-C-N``         (C.N)              ``$$ ... $$`` followed by the label
+``fig-C-N``        Figure C.N         ``:name:`` of a (glue) figure
+``tab-C-N``        Table C.N          ``:name:`` of a table
+=================  =================  ================================
+
+C is a chapter number or an appendix letter, N the item's number (``eq-2-28`` shows (2.28),
+``eq-A-6`` shows (A.6)).
 
 A label may carry a suffix that starts with a letter, ``eq-2-7--printed`` or
 ``eq-2-7-corrected``: it shows the same number (2.7) and is used for "as printed" forms next to
