@@ -44,6 +44,8 @@ parse:
 bibtex_bibfiles:
   - book/references.bib
 
+# Launch buttons (Binder, Colab) and the repository button need the published repository:
+# the URL below is a placeholder until the book is published - replace it there.
 repository:
   url: https://github.com/worldmodel-book/worldmodel
   path_to_book: ""
@@ -70,6 +72,7 @@ latex:
 sphinx:
   local_extensions:
     thesis_numbers: book/_ext
+    site_fixes: book/_ext
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
@@ -84,6 +87,9 @@ sphinx:
       code-block: "Listing %s"
       section: "Section %s"
     html_show_copyright: false
+    # pydata-sphinx-theme logs "invalid theme mode" on a first visit without it
+    html_context:
+      default_mode: auto
     html_last_updated_fmt: ""
     bibtex_reference_style: author_year
     bibtex_default_style: plain

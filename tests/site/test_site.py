@@ -25,23 +25,10 @@ SCREENSHOTS = ROOT / "_build" / "screenshots"
 # Console messages of type "error" and uncaught page errors that come from the pinned
 # toolchain, not from the book, each with its cause. Anything not matched here fails the
 # test; drop an entry once its cause is fixed.
-KNOWN_PAGE_ERRORS = {
-    r"Identifier 'THEBE_JS_URL' has already been declared": (
-        "Sphinx 7.4.7 writes every inline <script> that an extension registers after "
-        "Builder.init() twice: StandaloneHTMLBuilder.prepare_writing() re-adds "
-        "app.registry.js_files with filename '' instead of None, which defeats its "
-        "de-duplication. sphinx-thebe's `const THEBE_JS_URL = ...` then throws on the second "
-        "copy (harmless: the first copy defined it; sphinx-togglebutton's `var` survives)."
-    ),
-}
-KNOWN_CONSOLE_ERRORS = {
-    r"Got invalid theme mode: \. Resetting to auto\.": (
-        "pydata-sphinx-theme 0.17 on a first visit: the page sets "
-        "dataset.mode = localStorage.mode || default_mode, and Jupyter Book leaves "
-        "html_theme_options.default_mode empty, so the theme script logs this and uses "
-        "'auto'."
-    ),
-}
+KNOWN_PAGE_ERRORS: dict[str, str] = {}
+# (the duplicated inline scripts of Sphinx 7.4.7 are removed by book/_ext/site_fixes.py, and
+# the theme's "invalid theme mode" message by html_context.default_mode in _config.yml)
+KNOWN_CONSOLE_ERRORS: dict[str, str] = {}
 
 
 def known(message: str, table: dict[str, str]) -> bool:
@@ -256,7 +243,8 @@ def test_widgets_rendered(visit, path):
 
 
 def test_geometry_sliders(visit):
-    """The ipywidgets.interactive of chapter 2.1: five working sliders and its figure."""
+    """The explorer of chapter 2.1: five working sliders, their output area, and the static
+    figure at the default values just before them."""
     v = visit(GEOMETRY)
     sliders = v.page.locator(".widget-slider")
     assert sliders.count() >= 5, f"{sliders.count()} sliders rendered on {GEOMETRY}"
@@ -266,9 +254,13 @@ def test_geometry_sliders(visit):
         assert slider.locator(".widget-readout").inner_text().strip(), f"slider {i} has no readout"
         handle = slider.locator(".noUi-handle, .slider-handle, [role=slider]")
         assert handle.count(), f"slider {i} has no handle"
-    figure = v.page.locator(".widget-output img")
-    assert figure.count() >= 1, "the interactive's output figure is not rendered"
-    assert v.js("(img) => img.naturalWidth", figure.first.element_handle()) > 0
+    output = v.page.locator(".widget-output")
+    assert output.count() >= 1, "the explorer's output area is not rendered"
+    assert "Move a slider" in output.first.inner_text(), "the output area lost its hint"
+    # the static figure at the default values sits in the cell right before the widgets
+    static = v.page.locator("#explorer-camera-height-tilt-and-roll img")
+    assert static.count() >= 1, "no static explorer figure at the default values"
+    assert v.js("(img) => img.naturalWidth", static.first.element_handle()) > 0
 
 
 def test_geometry_screenshot(visit):
