@@ -16,9 +16,11 @@ export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 # NB: never export MPLBACKEND here - the kernels inherit it and figures vanish.
 
 JB_FLAGS := -W -n --keep-going
-# CI executes every chapter afresh; locally jupyter-cache skips unchanged chapters.
+# CI executes every chapter afresh (execute_notebooks: force, in a generated _config.ci.yml
+# beside _config.yml so that its relative paths still hold); locally jupyter-cache skips
+# unchanged chapters.
 ifeq ($(CI),true)
-JB_CONFIG := --config _build/_config.ci.yml
+JB_CONFIG := --config _config.ci.yml
 endif
 
 .PHONY: help install book test unit nbval site lab figures vendor clean coverage
@@ -44,7 +46,7 @@ vendor: $(STAMP)
 book: $(STAMP) vendor
 	@mkdir -p _build
 ifeq ($(CI),true)
-	sed 's/^  execute_notebooks: cache/  execute_notebooks: force/' _config.yml > _build/_config.ci.yml
+	sed 's/^  execute_notebooks: cache/  execute_notebooks: force/' _config.yml > _config.ci.yml
 endif
 	$(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
 	@echo

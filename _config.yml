@@ -24,6 +24,7 @@ exclude_patterns:
   - tools
   - exercises/solutions
   - README.md
+  - _config.ci.yml
 
 execute:
   # `make book` passes --config with `force` on CI (CI=true); a cache is fine locally.

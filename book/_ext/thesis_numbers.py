@@ -10,6 +10,9 @@ label              number shown       where
 ``eq-C-N``         (C.N)              ``$$ ... $$`` followed by the label
 ``fig-C-N``        Figure C.N         ``:name:`` of a (glue) figure
 ``tab-C-N``        Table C.N          ``:name:`` of a table
+``def-C-S-N``      Definition C.S.N   ``:label:`` of a sphinx-proof directive
+``thm-``, ``cor-`` Theorem, Corollary likewise (the thesis' Satz, Korollar)
+``alg-N``          Algorithm N        ``:label:`` of ``{prf:algorithm}``
 =================  =================  ================================
 
 C is a chapter number or an appendix letter, N the item's number (``eq-2-28`` shows (2.28),
@@ -18,6 +21,9 @@ C is a chapter number or an appendix letter, N the item's number (``eq-2-28`` sh
 A label may carry a suffix that starts with a letter, ``eq-2-7--printed`` or
 ``eq-2-7-corrected``: it shows the same number (2.7) and is used for "as printed" forms next to
 corrected ones on the errata page.
+
+Reference proofs (definitions, theorems, algorithms) with ``{prf:ref}``, equations with
+``{eq}``, figures and tables with ``{numref}``.
 
 A displayed equation may instead carry ``\\tag{...}``; the tag is taken out of the LaTeX and
 becomes that equation's number (for equations without a ledger label).
@@ -38,15 +44,26 @@ from sphinx.util import logging
 
 logger = logging.getLogger(__name__)
 
-LABEL = re.compile(r"(?:^|-)(eq|fig|tab)-([0-9]+|[A-Z])-([0-9]+)(?:-+[a-z][a-z0-9-]*)?$", re.IGNORECASE)
+LABEL = re.compile(
+    r"(?:^|-)(eq|fig|tab|def|thm|cor|lem|alg)-((?:[0-9]+|[A-Z])(?:-[0-9]+)*)(?:-+[a-z][a-z0-9-]*)?$",
+    re.IGNORECASE,
+)
+#: how many parts each kind of ledger number has: (2.28), Definition 3.1.1, Algorithm 2
+PARTS = {"eq": 2, "fig": 2, "tab": 2, "def": 3, "thm": 3, "cor": 3, "lem": 3, "alg": 1}
+#: Sphinx's figure types whose numbers are replaced; sphinx-proof's directives add theirs.
+SKIP_TYPES = {"section", "code-block"}
 TAG = re.compile(r"\\tag\{([^}]*)\}")
 
 
 def thesis_number(node_id: str) -> tuple[str, ...] | None:
-    """``'equation-eq-2-28'`` -> ``('2', '28')``; ``None`` for ids that are not ledger labels."""
+    """``'equation-eq-2-28'`` -> ``('2', '28')``, ``'def-3-1-1'`` -> ``('3', '1', '1')``,
+    ``'alg-2'`` -> ``('2',)``; ``None`` for ids that are not ledger labels."""
     m = LABEL.search(node_id)
+    if not m:
+        return None
     # docutils lower-cases ids ('equation-eq-a-6'); appendix letters are capitals
-    return (m.group(2).upper(), m.group(3)) if m else None
+    parts = tuple(part.upper() for part in m.group(2).split("-"))
+    return parts if len(parts) == PARTS[m.group(1).lower()] else None
 
 
 def take_tags(app: Sphinx, doctree: nodes.document) -> None:
@@ -71,8 +88,9 @@ def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
     """After Sphinx numbered everything, put the thesis numbers in place."""
     tags = env.domaindata.get("thesis_numbers", {}).get("tags", {})
     for docname, by_type in env.toc_fignumbers.items():
-        for figtype in ("displaymath", "figure", "table"):
-            numbers = by_type.get(figtype, {})
+        for figtype, numbers in by_type.items():
+            if figtype in SKIP_TYPES:
+                continue
             for node_id in list(numbers):
                 number = tags.get(node_id) or thesis_number(node_id)
                 if number is not None:

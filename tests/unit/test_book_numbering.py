@@ -1,0 +1,43 @@
+"""The book's numbering extension maps ledger labels to the thesis' numbers.
+
+The extension lives in book/_ext (it is part of the book, not of the package), so it is loaded
+here from its file. The site test checks the rendered numbers (2.1)-(2.14) in the browser.
+"""
+
+import importlib.util
+import pathlib
+
+import pytest
+
+EXT = pathlib.Path(__file__).resolve().parents[2] / "book" / "_ext" / "thesis_numbers.py"
+
+
+@pytest.fixture(scope="module")
+def ext():
+    spec = importlib.util.spec_from_file_location("thesis_numbers", EXT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("node_id, number", [
+    ("equation-eq-2-28", ("2", "28")),        # eq-2-28: as Sphinx writes the id of (2.28)
+    ("equation-eq-2-1", ("2", "1")),          # eq-2-1
+    ("equation-eq-a-6", ("A", "6")),          # eq-A-6: ids are lower-cased, the letter is not
+    ("equation-eq-2-7-printed", ("2", "7")),  # eq-2-7 as printed on the errata page
+    ("equation-eq-a-6-corrected", ("A", "6")),
+    ("fig-2-3", ("2", "3")),                  # fig-2-3
+    ("tab-b-1", ("B", "1")),                  # tab-B-1
+    ("def-3-1-1", ("3", "1", "1")),           # def-3-1-1 (sphinx-proof)
+    ("proof-thm-3-3-1", ("3", "3", "1")),     # thm-3-3-1
+    ("alg-2", ("2",)),                        # alg-2
+])
+def test_ledger_labels_give_thesis_numbers(ext, node_id, number):
+    """Labels eq-2-28, eq-A-6, fig-2-3, tab-B-1, def-3-1-1, thm-3-3-1, alg-2 -> thesis numbers."""
+    assert ext.thesis_number(node_id) == number
+
+
+@pytest.mark.parametrize("node_id", ["equation-foo", "figure-1", "ex-2-1-horizon", "id1", "eq-2"])
+def test_other_ids_keep_sphinx_numbers(ext, node_id):
+    """Ids that are not ledger labels (eq-2-1 style) are left alone."""
+    assert ext.thesis_number(node_id) is None
