@@ -11,6 +11,8 @@ parts:
     chapters:
       - file: book/ch1_introduction
       - file: book/ch2_1_geometry
+      - file: book/ch2_2_methods
+      - file: book/ch2_3_errors
   - caption: Appendices
     chapters:
       - file: book/appendix_a

@@ -19,7 +19,8 @@ from .camera import Camera, HorizonError, pinhole_project
 __all__ = [
     "ground_grid_polylines", "project_polyline", "draw_image_frame", "draw_camera_view",
     "draw_ground_view", "draw_frame_3d", "draw_pinhole_model", "draw_frames_and_horizon",
-    "camera_explorer_figure",
+    "camera_explorer_figure", "draw_ball_geometry", "draw_landmark_geometry",
+    "draw_corner_geometry", "draw_neck_geometry", "frames_to_jshtml",
 ]
 
 Array = NDArray[np.float64]
@@ -255,3 +256,277 @@ def camera_explorer_figure(cam: Camera, pixel: tuple[float, float]) -> plt.Figur
     draw_ground_view(ax1, cam, pixel=pixel)
     fig.tight_layout()
     return fig
+
+
+# --------------------------------------------------------------------------- §2.2 diagrams
+
+
+def _side_view_axes(ax: Axes, xmax: float, zmax: float) -> None:
+    ax.set_aspect("equal")
+    ax.axhline(0, color="0.3", lw=1.5)
+    ax.set_xlim(-0.08 * xmax, xmax)
+    ax.set_ylim(-0.08 * zmax, zmax)
+    ax.set_xlabel("x (forward) [mm]")
+    ax.set_ylabel("z (up) [mm]")
+
+
+def _ray(ax: Axes, origin: ArrayLike, angle: float, length: float, **kw) -> None:
+    """A ray in the x-z plane at ``angle`` below the horizontal (positive = down)."""
+    o = np.asarray(origin, dtype=float)
+    ax.plot([o[0], o[0] + length * math.cos(angle)], [o[1], o[1] - length * math.sin(angle)], **kw)
+
+
+def _arc(ax: Axes, centre: ArrayLike, radius: float, a0: float, a1: float, label: str = "",
+         **kw) -> None:
+    """An angle arc between two directions given as mathematical angles (rad, CCW from +x)."""
+    c = np.asarray(centre, dtype=float)
+    t = np.linspace(a0, a1, 50)
+    ax.plot(c[0] + radius * np.cos(t), c[1] + radius * np.sin(t), lw=1, **kw)
+    if label:
+        m = (a0 + a1) / 2
+        ax.text(c[0] + 1.25 * radius * math.cos(m), c[1] + 1.25 * radius * math.sin(m), label,
+                ha="center", va="center", **{k: v for k, v in kw.items() if k == "color"})
+
+
+def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Figure:
+    """Figure 2.4: the tilt and the ball as reference object, from a camera and a ball.
+
+    Left: side view with the tilt beta, the vertical angle gamma of the ball centre in the
+    image (measured by projecting it with ``cam``), the bearing angle pi/2 - beta + gamma to
+    the vertical, d and q. Right: the ball's angular radius alpha, sin(alpha) = rho/q (2.17).
+    """
+    h = cam.pose.height
+    beta = cam.pose.tilt
+    centre = np.array([ball_distance, 0.0, rho])
+    k = cam.intrinsics
+    _, v = cam.project(centre)
+    gamma = math.atan((k.cy - v) / k.fy)                 # above the optical axis, as measured
+    q = float(np.linalg.norm(centre - cam.pose.omega))
+    alpha = math.asin(rho / q)
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 3.8), gridspec_kw={"width_ratios": [1.6, 1]})
+    _side_view_axes(ax, 1.1 * ball_distance, 2.2 * h)
+    c = np.array([0.0, h])
+    ax.plot(*c, "ko")
+    ax.text(-0.05 * ball_distance, h, "C", ha="right")
+    ax.plot([0, 0], [0, h], color="0.5", ls=":")
+    ax.text(0.01 * ball_distance, h / 2, "h", color="0.3")
+    _ray(ax, c, 0.0, 0.5 * ball_distance, color="0.6", ls="--")               # horizontal
+    _ray(ax, c, beta, 1.05 * ball_distance, color="C0", lw=1.5)               # optical axis
+    _ray(ax, c, beta - gamma, q, color="C1", lw=1.2)                          # ray to the ball
+    ax.add_patch(plt.Circle((ball_distance, rho), rho, color="C1", alpha=0.6))
+    r = 0.32 * ball_distance
+    _arc(ax, c, r, -beta, 0.0, "β", color="C0")
+    _arc(ax, c, 0.8 * r, -beta, -(beta - gamma), "γ", color="C1")
+    _arc(ax, c, 0.18 * ball_distance, -math.pi / 2, -(beta - gamma), "π/2−β+γ", color="C2")
+    ax.annotate("", xy=(ball_distance, -0.04 * h), xytext=(0, -0.04 * h),
+                arrowprops=dict(arrowstyle="<->", color="0.3"))
+    ax.text(ball_distance / 2, -0.07 * h, "d", ha="center", va="top")
+    ax.text(0.55 * ball_distance, h - 0.55 * (h - rho) + 0.05 * h, "q", color="C1")
+    ax.set_title(f"tilt β = {math.degrees(beta):.0f}°, γ = {math.degrees(gamma):.1f}°")
+    # right: angular radius
+    ax2.set_aspect("equal")
+    ax2.axis("off")
+    ax2.plot(0, 0, "ko")
+    ax2.text(-0.03, 0, "C", ha="right", va="center")
+    ax2.add_patch(plt.Circle((1.0, 0.0), math.sin(alpha) * 4, color="C1", alpha=0.6))
+    a_draw = math.asin(min(0.9, 4 * math.sin(alpha)))            # exaggerated for legibility
+    rr = 4 * math.sin(alpha)
+    for s in (1, -1):
+        t = (math.cos(a_draw), s * math.sin(a_draw))
+        ax2.plot([0, t[0] * math.cos(a_draw)], [0, t[1] * math.cos(a_draw)], color="C1")
+    ax2.plot([0, 1], [0, 0], color="0.4", ls="--")
+    ax2.plot([1, 1 - rr * math.sin(a_draw)], [0, rr * math.cos(a_draw)], color="k", lw=1)
+    ax2.text(1.02, 0.5 * rr, "ρ")
+    ax2.text(0.5, -0.08, "q", ha="center")
+    _arc(ax2, (0, 0), 0.3, 0, a_draw, "α", color="k")
+    ax2.set_xlim(-0.15, 1.4)
+    ax2.set_ylim(-0.6, 0.6)
+    ax2.set_title(f"angular radius α = {math.degrees(alpha):.2f}° (drawn enlarged)")
+    fig.tight_layout()
+    return fig
+
+
+def draw_landmark_geometry(cam: Camera, distance: float, landmark_height: float) -> plt.Figure:
+    """Figure 2.8: tilt beta, landmark of height h_R, the image angles gamma (top) and delta (foot).
+
+    The angles are measured as the camera sees them: the landmark's top and foot are projected
+    with ``cam`` and converted to angles above/below the optical axis.
+    """
+    h, beta = cam.pose.height, cam.pose.tilt
+    k = cam.intrinsics
+    top = np.array([distance, 0.0, landmark_height])
+    foot = np.array([distance, 0.0, 0.0])
+    gamma = math.atan((k.cy - cam.project(top)[1]) / k.fy)
+    delta = math.atan((cam.project(foot)[1] - k.cy) / k.fy)
+    fig, ax = plt.subplots(figsize=(9, 4.2))
+    _side_view_axes(ax, 1.15 * distance, 1.35 * landmark_height)
+    c = np.array([0.0, h])
+    ax.plot(*c, "ko")
+    ax.text(-0.03 * distance, h, "C", ha="right")
+    ax.plot([distance, distance], [0, landmark_height], color="C3", lw=6, solid_capstyle="butt")
+    ax.text(distance * 1.02, landmark_height / 2, "$h_R$", color="C3")
+    ax.plot([0, 0], [0, h], color="0.5", ls=":")
+    ax.text(0.01 * distance, h / 2, "h", color="0.3")
+    _ray(ax, c, 0.0, 1.1 * distance, color=HORIZON, ls="--", lw=1)
+    ax.text(1.1 * distance, h, " horizon", color=HORIZON, va="center")
+    _ray(ax, c, beta, 1.05 * distance, color="C0", lw=1.5)
+    ax.text(1.05 * distance * math.cos(beta), h - 1.05 * distance * math.sin(beta), " optical axis",
+            color="C0", va="center")
+    ax.plot([0, distance], [h, landmark_height], color="C1")
+    ax.plot([0, distance], [h, 0], color="C1")
+    r = 0.35 * distance
+    _arc(ax, c, r, -beta, 0.0, "β", color="C0")
+    _arc(ax, c, 0.55 * r, -beta, math.atan2(landmark_height - h, distance), "γ", color="C1")
+    _arc(ax, c, 0.8 * r, -math.atan2(h, distance), -beta, "δ", color="C2")
+    ax.annotate("", xy=(distance, -0.05 * h), xytext=(0, -0.05 * h),
+                arrowprops=dict(arrowstyle="<->", color="0.3"))
+    ax.text(distance / 2, -0.08 * h, "d", ha="center", va="top")
+    ax.set_title(f"β = {math.degrees(beta):.0f}°: γ = {math.degrees(gamma):.1f}° above, "
+                 f"δ = {math.degrees(delta):.1f}° below the image centre")
+    fig.tight_layout()
+    return fig
+
+
+def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
+                         length: float = 250.0, wrong_tilt: float | None = None) -> plt.Figure:
+    """Figure 2.5: a field-line corner and its image; point numbering; the decomposition of v.
+
+    ``corner`` is the corner point on the ground (mm), ``directions`` the two leg directions
+    (radians, CCW from the robot's x axis). Top left: the image with the points projected by
+    ``cam``. Top right: the corner on the ground with the bisector; p2 lies counter-clockwise
+    of it. Bottom: v decomposed into b along w and a along Rz(pi/2) w, (2.23)-(2.25), for the
+    image points projected back onto the ground with the tilt ``wrong_tilt`` (default: the
+    camera's own tilt + 5 degrees), so that the projected corner is no longer right-angled.
+    """
+    p1 = np.array([*np.asarray(corner, dtype=float), 0.0])
+    d = np.asarray(directions, dtype=float)
+    bis = math.atan2(np.sin(d).sum(), np.cos(d).sum())
+    ends = [p1 + length * np.array([math.cos(a), math.sin(a), 0.0]) for a in d]
+    # p2: the end counter-clockwise of the bisector
+    ccw = [math.sin(a - bis) > 0 for a in d]
+    p2, p3 = (ends[0], ends[1]) if ccw[0] else (ends[1], ends[0])
+    fig = plt.figure(figsize=(11, 7.5))
+    ax0 = fig.add_subplot(2, 2, 1)
+    draw_image_frame(ax0, cam)
+    for p, name in ((p1, "$p_1$"), (p2, "$p_2$"), (p3, "$p_3$")):
+        u, v = cam.project(p)
+        ax0.plot(u, v, "o", color="k")
+        ax0.text(u + 2, v - 2, name)
+    for e in (p2, p3):
+        seg = np.array([cam.project(p1 + t * (e - p1)) for t in np.linspace(0, 1, 30)])
+        ax0.plot(seg[:, 0], seg[:, 1], color="0.25", lw=3)
+    ax0.set_title("the corner in the image")
+    ax1 = fig.add_subplot(2, 2, 2)
+    ax1.set_aspect("equal")
+    for e in (p2, p3):
+        ax1.plot([p1[0], e[0]], [p1[1], e[1]], color="0.2", lw=3)
+    b_end = p1[:2] + 1.1 * length * np.array([math.cos(bis), math.sin(bis)])
+    ax1.plot([p1[0], b_end[0]], [p1[1], b_end[1]], "k:", label="bisector")
+    for p, name in ((p1, "$P_1$"), (p2, "$P_2$"), (p3, "$P_3$")):
+        ax1.plot(p[0], p[1], "o", color="k")
+        ax1.text(p[0] + 15, p[1] + 15, name)
+    ax1.plot(0, 0, marker=(3, 0, -90), ms=12, color="k")
+    ax1.text(0, -60, "robot", ha="center", va="top")
+    ax1.set_xlabel("x [mm]")
+    ax1.set_ylabel("y [mm]")
+    ax1.legend(loc="lower right", fontsize="small")
+    ax1.set_title("on the ground: $p_2$ counter-clockwise of the bisector")
+    ax2 = fig.add_subplot(2, 1, 2)
+    ax2.set_aspect("equal")
+    wrong = cam.with_pose(tilt=cam.pose.tilt + math.radians(5) if wrong_tilt is None else wrong_tilt)
+    q1, q2, q3 = wrong.ground_point(cam.project(np.array([p1, p2, p3])))
+    vv, ww = (q2 - q1)[:2], (q3 - q1)[:2]
+    nw = np.array([-ww[1], ww[0]])
+    b = vv @ ww / np.linalg.norm(ww)
+    a = vv @ nw / np.linalg.norm(ww)
+    o = np.zeros(2)
+    for vec, col, name in ((vv, "C0", "v"), (ww, "C1", "w")):
+        ax2.annotate("", xy=vec, xytext=o, arrowprops=dict(arrowstyle="->", color=col, lw=2))
+        ax2.text(*(1.05 * vec), name, color=col)
+    bw = b * ww / np.linalg.norm(ww)
+    ax2.annotate("", xy=bw, xytext=o, arrowprops=dict(arrowstyle="->", color="C2", lw=1.5, ls="--"))
+    ax2.text(*(0.5 * bw - 0.08 * nw / np.linalg.norm(nw) * length), "b", color="C2")
+    ax2.annotate("", xy=vv, xytext=bw, arrowprops=dict(arrowstyle="->", color="C3", lw=1.5, ls="--"))
+    ax2.text(*(bw + 0.5 * (vv - bw) + 0.05 * length * ww / np.linalg.norm(ww)), "a", color="C3")
+    ax2.plot(*o, "ko")
+    ax2.text(-0.06 * length, -0.06 * length, "$P_1$")
+    lim = 1.25 * max(np.linalg.norm(vv), np.linalg.norm(ww))
+    ax2.set_xlim(-lim, lim)
+    ax2.set_ylim(-lim, lim)
+    ax2.axis("off")
+    ax2.set_title(f"projected with tilt {math.degrees(wrong.pose.tilt):.0f}° instead of "
+                  f"{math.degrees(cam.pose.tilt):.0f}°:  v = b·w/|w| + a·Rz(π/2)w/|w|,  "
+                  f"b = {b:.0f} mm, a = {a:.0f} mm,  "
+                  f"φ = π − atan2(a, b) = {math.degrees(math.pi - math.atan2(a, b)):.1f}°")
+    fig.tight_layout()
+    return fig
+
+
+def draw_neck_geometry(phi: float, H: float, l1: float, l2: float, theta: float) -> plt.Figure:
+    """Figure 2.10: the Aibo's neck joint and the camera height, placed by (2.38)/(2.39).
+
+    The neck joint N sits at height H; the first link l1 leaves it at the joint angle phi
+    (from the vertical), the second link l2 reaches the camera C, whose height is
+    h(phi) = H + l1 cos(phi) - l2 sin(pi/2 - theta - phi) (2.38) and whose tilt is
+    beta = pi - theta + phi (2.39).
+    """
+    # (2.38) fixes the heights only; horizontally the links are placed so that the head is in
+    # front of the neck, as on the robot
+    n = np.array([0.0, H])
+    a = n + l1 * np.array([-math.sin(phi), math.cos(phi)])
+    u = np.array([math.sin(theta + phi), -math.cos(theta + phi)])
+    c = a + l2 * u
+    h = H + l1 * math.cos(phi) - l2 * math.sin(math.pi / 2 - theta - phi)
+    beta = math.pi - theta + phi
+    assert abs(c[1] - h) < 1e-9
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    span = 2.6 * (l1 + l2)
+    _side_view_axes(ax, span, H + 1.6 * (l1 + l2))
+    ax.set_xlim(-span / 3, span)
+    ax.plot([n[0], n[0]], [0, n[1]], color="0.4", lw=4, label="body / neck")
+    ax.plot([n[0], a[0], c[0]], [n[1], a[1], c[1]], color="k", lw=2.5)
+    ax.plot(*n, "o", color="C0", ms=9)
+    ax.text(n[0] - 8, n[1], "N", ha="right", color="C0")
+    ax.text(*((n + a) / 2 + [-4, 6]), "$l_1$", ha="right")
+    ax.text(*((a + c) / 2 + [5, 0]), "$l_2$")
+    ax.plot(*c, "o", color="C1", ms=9)
+    ax.text(c[0] + 6, c[1] + 6, "C", color="C1")
+    _ray(ax, c, beta, 0.9 * span, color="C1", ls="--")
+    _ray(ax, c, 0.0, 0.45 * span, color="0.6", ls=":")
+    _arc(ax, c, 0.25 * span, -beta, 0.0, "β", color="C1")
+    l1_dir = math.atan2(math.cos(phi), -math.sin(phi))
+    _arc(ax, n, 0.35 * l1, min(l1_dir, math.pi / 2), max(l1_dir, math.pi / 2), "φ", color="C0")
+    ax.plot([n[0], n[0]], [n[1], n[1] + 1.2 * l1], color="C0", ls=":", lw=1)
+    ax.annotate("", xy=(-span / 3 + 10, H), xytext=(-span / 3 + 10, 0),
+                arrowprops=dict(arrowstyle="<->", color="0.3"))
+    ax.text(-span / 3 + 14, H / 2, "H")
+    ax.annotate("", xy=(c[0] + 0.35 * span, h), xytext=(c[0] + 0.35 * span, 0),
+                arrowprops=dict(arrowstyle="<->", color="C1"))
+    ax.text(c[0] + 0.36 * span, h / 2, "h(φ)", color="C1")
+    ax.set_title(f"φ = {math.degrees(phi):.0f}°, θ = {math.degrees(theta):.0f}°: "
+                 f"h = {h:.1f} mm, β = {math.degrees(beta):.0f}°")
+    fig.tight_layout()
+    return fig
+
+
+def frames_to_jshtml(draw, values, *, figsize=(8, 4), interval: int = 400) -> str:
+    """A kernel-free slider: render ``draw(fig, value)`` for each value as an animation's frames.
+
+    Returns the HTML of :meth:`matplotlib.animation.Animation.to_jshtml` -- the frames are
+    embedded as images and the player (a slider with buttons) is plain JavaScript, so it works
+    on the static site without a kernel.
+    """
+    from matplotlib import animation
+
+    values = list(values)
+    fig = plt.figure(figsize=figsize)
+
+    def update(i: int):
+        fig.clf()
+        draw(fig, values[i])
+        return []
+
+    anim = animation.FuncAnimation(fig, update, frames=len(values), interval=interval, blit=False)
+    html = anim.to_jshtml(default_mode="once")
+    plt.close(fig)
+    return html
