@@ -45,10 +45,15 @@ vendor: $(STAMP)
 
 book: $(STAMP) vendor
 	@mkdir -p _build
+	@# jupyter-cache keys on the notebooks only: when the package changed, execute afresh
+	@if [ -f _build/.src-stamp ] && [ -n "$$(find src book/_ext -name '*.py' -newer _build/.src-stamp | head -1)" ]; then \
+		echo "src/ changed since the last build: re-executing every chapter"; \
+		rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute; fi
 ifeq ($(CI),true)
 	sed 's/^  execute_notebooks: cache/  execute_notebooks: force/' _config.yml > _config.ci.yml
 endif
 	$(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
+	@touch _build/.src-stamp
 	@echo
 	@echo "The book is at: file://$(CURDIR)/_build/html/index.html"
 

@@ -20,7 +20,7 @@ __all__ = [
     "ground_grid_polylines", "project_polyline", "draw_image_frame", "draw_camera_view",
     "draw_ground_view", "draw_frame_3d", "draw_pinhole_model", "draw_frames_and_horizon",
     "camera_explorer_figure", "draw_ball_geometry", "draw_landmark_geometry",
-    "draw_corner_geometry", "draw_neck_geometry", "frames_to_jshtml",
+    "draw_corner_geometry", "draw_neck_geometry", "frames_to_jshtml", "live_controls",
 ]
 
 Array = NDArray[np.float64]
@@ -529,4 +529,54 @@ def frames_to_jshtml(draw, values, *, figsize=(8, 4), interval: int = 400) -> st
     anim = animation.FuncAnimation(fig, update, frames=len(values), interval=interval, blit=False)
     html = anim.to_jshtml(default_mode="once")
     plt.close(fig)
+    return _offline_player(html)
+
+
+#: matplotlib's player loads Font Awesome 4 from a CDN for its button icons; the book must work
+#: offline, so the link is dropped and the icons become plain characters.
+_PLAYER_ICONS = {
+    "fa fa-minus": "\u2212", "fa fa-fast-backward": "\u23ee", "fa fa-step-backward": "\u25c0\u2759",
+    "fa fa-play fa-flip-horizontal": "\u25c0", "fa fa-pause": "\u23f8", "fa fa-play": "\u25b6",
+    "fa fa-step-forward": "\u2759\u25b6", "fa fa-fast-forward": "\u23ed", "fa fa-plus": "+",
+}
+
+
+def _offline_player(html: str) -> str:
+    import re
+
+    html = re.sub(r'<link rel="stylesheet"\s+href="https?://[^"]*font-awesome[^"]*">', "", html)
+    for cls, char in sorted(_PLAYER_ICONS.items(), key=lambda kv: -len(kv[0])):
+        html = html.replace(f'<i class="{cls}"></i>', f'<span aria-hidden="true">{char}</span>')
+    if "://" in re.sub(r"data:[^\"']*", "", html):
+        raise RuntimeError("the animation player still refers to a remote resource")
     return html
+
+
+def live_controls(draw, layout: list[list[str]] | None = None, **controls):
+    """Sliders that redraw a figure with a running kernel; used by the book's widget cells.
+
+    ``draw(**values)`` draws one figure for the slider values. The chapter shows the static
+    figure at the default values just above the widget, so the widget's own output area starts
+    with a one-line hint and draws only once a slider moves -- the static page shows the
+    controls without a duplicate figure. ``layout`` groups control names into rows.
+
+    Returns an ``ipywidgets.VBox`` of the controls and the output area.
+    """
+    import ipywidgets as widgets
+
+    state = {"moved": False}
+
+    def redraw(**values):
+        if not state["moved"]:
+            state["moved"] = True
+            print("Move a slider to redraw (needs a running kernel).")
+            return
+        draw(**values)
+        plt.show()
+
+    for c in controls.values():
+        if hasattr(c, "style") and hasattr(c.style, "description_width"):
+            c.style.description_width = "initial"
+    out = widgets.interactive_output(redraw, controls)
+    rows = layout or [list(controls)]
+    return widgets.VBox([widgets.HBox([controls[n] for n in row]) for row in rows] + [out])
