@@ -7,18 +7,20 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
               odometry (A.2)-(A.5), atan2 (A.6)-(A.8)
 ``camera``    the pinhole camera of §2.1: projection (2.1), pixels -> rays (2.10)/(2.11),
               ground points (2.12)-(2.14), the horizon (2.2)
+``reference`` §2.2: tilt and roll from reference objects (ball, corner, landmarks, neck)
+``errors``    §2.3: the error analysis of those methods
 ``robots``    the robots of appendix B and their cameras
 ``roots``     root finding (A.1): the Newton iteration and the scipy-based solver
 ``plotting``  drawing helpers used by the book's figures and widgets
 """
 
-from . import camera, geometry, robots, roots  # noqa: F401  (plotting is imported on demand)
+from . import camera, errors, geometry, reference, robots, roots  # noqa: F401  (plotting on demand)
 from .camera import BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError
 from .geometry import Pose2D
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "camera", "geometry", "robots", "roots",
+    "camera", "errors", "geometry", "reference", "robots", "roots",
     "Camera", "CameraIntrinsics", "CameraPose", "HorizonError", "BehindCameraError", "Pose2D",
 ]

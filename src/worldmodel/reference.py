@@ -887,7 +887,9 @@ def tilt_intercept(gamma: float, delta: float, h: float, H: float) -> float:
 
     The thesis prints a minus sign before :math:`\frac{h}{H}\tan\gamma` in (2.32) and again in
     (2.42) (:func:`tilt_intercept_printed`). The intercept approximation (2.28) makes this exact
-    for :math:`\beta = 0` only; §2.3.2 bounds the error (below 0.5° for the Aibo).
+    for :math:`\beta = 0` only; §2.3.2 bounds the error (for the Aibo at most about 0.67° over
+    the tilts with the landmark in view, below 0.5° from about 85 cm on; see
+    :func:`worldmodel.errors.max_intercept_deviation`).
 
     Parameters
     ----------

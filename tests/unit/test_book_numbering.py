@@ -28,12 +28,13 @@ def ext():
     ("equation-eq-a-6-corrected", ("A", "6")),
     ("fig-2-3", ("2", "3")),                  # fig-2-3
     ("tab-b-1", ("B", "1")),                  # tab-B-1
-    ("def-3-1-1", ("3", "1", "1")),           # def-3-1-1 (sphinx-proof)
-    ("proof-thm-3-3-1", ("3", "3", "1")),     # thm-3-3-1
-    ("alg-2", ("2",)),                        # alg-2
+    # sphinx-proof labels (invented numbers: chapter 3's items are tested where they are built)
+    ("def-9-1-1", ("9", "1", "1")),
+    ("proof-thm-9-3-1", ("9", "3", "1")),
+    ("alg-9", ("9",)),
 ])
 def test_ledger_labels_give_thesis_numbers(ext, node_id, number):
-    """Labels eq-2-28, eq-A-6, fig-2-3, tab-B-1, def-3-1-1, thm-3-3-1, alg-2 -> thesis numbers."""
+    """Ledger-style labels (eq-2-28, eq-A-6, fig-2-3, tab-B-1, definitions, algorithms) -> numbers."""
     assert ext.thesis_number(node_id) == number
 
 
