@@ -13,6 +13,7 @@ parts:
       - file: book/ch2_1_geometry
       - file: book/ch2_2_methods
       - file: book/ch2_3_errors
+      - file: book/ch3_constraints
   - caption: Appendices
     chapters:
       - file: book/appendix_a

@@ -9,18 +9,22 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
               ground points (2.12)-(2.14), the horizon (2.2)
 ``reference`` §2.2: tilt and roll from reference objects (ball, corner, landmarks, neck)
 ``errors``    §2.3: the error analysis of those methods
+``intervals``   §3.4: boxes and unions of boxes, soft-cut, interval hull
+``constraints`` §3.1–3.4: constraints, IK and Amb, BSCP, MCI
 ``robots``    the robots of appendix B and their cameras
 ``roots``     root finding (A.1): the Newton iteration and the scipy-based solver
 ``plotting``  drawing helpers used by the book's figures and widgets
 """
 
-from . import camera, errors, geometry, reference, robots, roots  # noqa: F401  (plotting on demand)
+from . import (  # noqa: F401  (plotting is imported on demand)
+    camera, constraints, errors, geometry, intervals, reference, robots, roots,
+)
 from .camera import BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError
 from .geometry import Pose2D
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "camera", "errors", "geometry", "reference", "robots", "roots",
+    "camera", "constraints", "errors", "geometry", "intervals", "reference", "robots", "roots",
     "Camera", "CameraIntrinsics", "CameraPose", "HorizonError", "BehindCameraError", "Pose2D",
 ]

@@ -21,6 +21,7 @@ __all__ = [
     "draw_ground_view", "draw_frame_3d", "draw_pinhole_model", "draw_frames_and_horizon",
     "camera_explorer_figure", "draw_ball_geometry", "draw_landmark_geometry",
     "draw_corner_geometry", "draw_neck_geometry", "frames_to_jshtml", "live_controls",
+    "draw_boxes", "shade_field",
 ]
 
 Array = NDArray[np.float64]
@@ -580,3 +581,29 @@ def live_controls(draw, layout: list[list[str]] | None = None, **controls):
     out = widgets.interactive_output(redraw, controls)
     rows = layout or [list(controls)]
     return widgets.VBox([widgets.HBox([controls[n] for n in row]) for row in rows] + [out])
+
+
+# --------------------------------------------------------------------------- chapter 3
+
+
+def draw_boxes(ax: Axes, boxes, *, facecolor: str = "C0", edgecolor: str | None = None,
+               alpha: float = 0.35, lw: float = 1.0, label: str | None = None, **kw) -> None:
+    """Draw the boxes of a 2D :class:`worldmodel.intervals.BoxUnion` (or a (n, 2, 2) array)."""
+    bounds = np.asarray(getattr(boxes, "bounds", boxes), dtype=float)
+    if bounds.size == 0:
+        return
+    if bounds.ndim != 3 or bounds.shape[1:] != (2, 2):
+        raise ValueError(f"boxes must be 2-dimensional, got bounds of shape {bounds.shape}")
+    for i, b in enumerate(bounds):
+        ax.add_patch(plt.Rectangle((b[0, 0], b[1, 0]), b[0, 1] - b[0, 0], b[1, 1] - b[1, 0],
+                                   facecolor=facecolor, edgecolor=edgecolor or facecolor,
+                                   alpha=alpha, lw=lw, label=label if i == 0 else None, **kw))
+
+
+def shade_field(ax: Axes, values: ArrayLike, extent: tuple[float, float, float, float], *,
+                cmap: str = "gray", label: str | None = None, **kw):
+    """Show a scalar field sampled on a regular grid (rows = y) as an image, e.g. d(p, C) of fig. 3.1."""
+    im = ax.imshow(np.asarray(values), origin="lower", extent=extent, cmap=cmap, **kw)
+    if label:
+        plt.colorbar(im, ax=ax, label=label)
+    return im
