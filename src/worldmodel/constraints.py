@@ -726,10 +726,11 @@ class HalfPlaneConstraint(Constraint):
             if n[j] == 0:
                 continue
             others = _sum_except(t_lo, j)
-            cut = (c - others) / n[j]
-            # outward rounding by a few ulps, so that rounding never cuts off a solution
-            mag = abs(c) + np.where(np.isfinite(others), np.abs(others), 0.0)
-            cut = cut + np.sign(n[j]) * (_PAD_ULPS * _EPS * mag / abs(n[j]))
+            with np.errstate(over="ignore", divide="ignore"):   # tiny n_j: no cut (inf)
+                cut = (c - others) / n[j]
+                # outward rounding by a few ulps, so that rounding never cuts off a solution
+                mag = abs(c) + np.where(np.isfinite(others), np.abs(others), 0.0)
+                cut = cut + np.sign(n[j]) * (_PAD_ULPS * _EPS * mag / abs(n[j]))
             if n[j] > 0:
                 nhi[:, j] = np.maximum(np.minimum(hi[:, j], cut), lo[:, j])
             else:
@@ -833,10 +834,13 @@ class HyperplaneConstraint(Constraint):
             return pts - ((pts @ n - c) / (self._norm ** 2))[:, None] * n
         nz = n != 0
         nn = n[nz]
-        bp = np.concatenate(((pts[:, nz] - lo[nz]) / nn, (pts[:, nz] - hi[nz]) / nn), axis=1)
+        with np.errstate(over="ignore"):
+            bp = np.concatenate(((pts[:, nz] - lo[nz]) / nn, (pts[:, nz] - hi[nz]) / nn), axis=1)
+        bp = np.clip(bp, -1e300, 1e300)            # tiny n_i: far breakpoints, never inf - inf
         bp.sort(axis=1)                                                   # (m, B)
-        xs = np.clip(pts[:, None, :] - bp[:, :, None] * n, lo, hi)        # (m, B, k)
-        g = xs @ n                                                        # non-increasing in bp
+        with np.errstate(over="ignore"):
+            xs = np.clip(pts[:, None, nz] - bp[:, :, None] * nn, lo[nz], hi[nz])   # (m, B, k')
+        g = xs @ nn + (np.clip(pts[:, ~nz], lo[~nz], hi[~nz]) @ n[~nz])[:, None]  # non-increasing
         m, nb = bp.shape
         below = g <= c                                                    # True from some index on
         idx = np.where(below.any(axis=1), below.argmax(axis=1), nb - 1)
@@ -847,7 +851,8 @@ class HyperplaneConstraint(Constraint):
         with np.errstate(invalid="ignore", divide="ignore"):
             frac = np.where(g0 > g1, (g0 - c) / (g0 - g1), 0.0)
         lam = np.where(idx == 0, l0, l0 + np.clip(frac, 0.0, 1.0) * (l1 - l0))
-        return np.clip(pts - lam[:, None] * n, lo, hi)
+        with np.errstate(over="ignore"):
+            return np.clip(pts - lam[:, None] * n, lo, hi)
 
     def _distance_raw(self, pts: Array) -> Array:
         if not self._bounded:
@@ -877,8 +882,9 @@ class HyperplaneConstraint(Constraint):
         for j in range(self._k):
             if n[j] == 0:
                 continue
-            a = (c - _sum_except(t_hi, j)) / n[j]
-            b = (c - _sum_except(t_lo, j)) / n[j]
+            with np.errstate(over="ignore", divide="ignore"):
+                a = (c - _sum_except(t_hi, j)) / n[j]
+                b = (c - _sum_except(t_lo, j)) / n[j]
             if n[j] < 0:
                 a, b = b, a
             new_lo = np.maximum(lo[:, j], a)
@@ -954,7 +960,8 @@ class SegmentConstraint(Constraint):
     def _closest(self, pts: Array) -> Array:
         if self._l2 == 0:
             return np.broadcast_to(self._a, pts.shape)
-        t = np.clip((pts - self._a) @ self._d / self._l2, 0.0, 1.0)
+        with np.errstate(over="ignore", invalid="ignore"):
+            t = np.clip((pts - self._a) @ self._d / self._l2, 0.0, 1.0)
         return self._a + t[:, None] * self._d
 
     def _distance_raw(self, pts: Array) -> Array:
@@ -969,8 +976,9 @@ class SegmentConstraint(Constraint):
             if d[j] == 0:
                 ok &= (lo[:, j] <= a[j]) & (a[j] <= hi[:, j])
                 continue
-            s0 = (lo[:, j] - a[j]) / d[j]
-            s1 = (hi[:, j] - a[j]) / d[j]
+            with np.errstate(over="ignore", divide="ignore"):    # tiny d_j: t -> ±inf
+                s0 = (lo[:, j] - a[j]) / d[j]
+                s1 = (hi[:, j] - a[j]) / d[j]
             t0 = np.maximum(t0, np.minimum(s0, s1))
             t1 = np.minimum(t1, np.maximum(s0, s1))
         scale = float(np.abs(np.concatenate((self._a, self._b))).max()) + 1e-300
@@ -1167,6 +1175,11 @@ def _annulus_params(c: Constraint) -> tuple[Array, float, float] | None:
 
 def _seg_seg_distance(a1: Array, b1: Array, a2: Array, b2: Array) -> float:
     """Exact distance of two segments in R^k (closest points, Ericson's clamped solution)."""
+    with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
+        return _seg_seg_distance_raw(a1, b1, a2, b2)
+
+
+def _seg_seg_distance_raw(a1: Array, b1: Array, a2: Array, b2: Array) -> float:
     d1, d2, r = b1 - a1, b2 - a2, a1 - a2
     a, e, f = d1 @ d1, d2 @ d2, d2 @ r
     if a == 0 and e == 0:

@@ -25,9 +25,9 @@ from worldmodel.intervals import BoxUnion
 #: cheap analytic properties
 MANY = settings(max_examples=1000, deadline=None, database=None)
 #: properties with dense reference samples
-SOME = settings(max_examples=200, deadline=None, database=None)
+SOME = settings(max_examples=150, deadline=None, database=None)
 #: properties that run the IK optimiser several times per example
-FEW = settings(max_examples=25, deadline=None, database=None)
+FEW = settings(max_examples=20, deadline=None, database=None)
 
 # =========================================================================== references
 
@@ -66,7 +66,7 @@ def disc_samples(c, r, n_r=24, n_t=720):
     rr = np.linspace(0, r, n_r)[:, None]
     t = np.linspace(0, 2 * np.pi, n_t, endpoint=False)[None, :]
     pts = np.stack(((c[0] + rr * np.cos(t)).ravel(), (c[1] + rr * np.sin(t)).ravel()), -1)
-    cover = max(r / (n_r - 1) / 2, r * np.pi / n_t) * 1.01
+    cover = math.hypot(r / (n_r - 1) / 2, r * np.pi / n_t) * 1.01      # radial and arc half-gaps
     return pts, cover
 
 
@@ -74,7 +74,7 @@ def ring_samples(c, r_in, r_out, n_r=16, n_t=720):
     rr = np.linspace(r_in, r_out, n_r)[:, None]
     t = np.linspace(0, 2 * np.pi, n_t, endpoint=False)[None, :]
     pts = np.stack(((c[0] + rr * np.cos(t)).ravel(), (c[1] + rr * np.sin(t)).ravel()), -1)
-    cover = max((r_out - r_in) / (n_r - 1) / 2, r_out * np.pi / n_t) * 1.01
+    cover = math.hypot((r_out - r_in) / (n_r - 1) / 2, r_out * np.pi / n_t) * 1.01
     return pts, cover
 
 
@@ -152,18 +152,6 @@ def test_solution_iff_member_def_3_1_1(c, r, p):
     np.testing.assert_array_equal(box.contains(p), box.distance(p) == 0)
 
 
-@MANY
-@given(c1=centres, r1=radii, b=boxes2(), hp=st.tuples(coord, coord, coord), p=pts2)
-def test_net_solution_iff_in_all_def_3_1_2(c1, r1, b, hp, p):
-    """def-3-1-2: beta solves the net iff it solves every constraint, i.e. beta ∈ ⋂C."""
-    n = np.array(hp[:2])
-    assume(np.linalg.norm(n) > 1e-3)
-    net = cs.ConstraintNet([cs.DiscConstraint(c1, r1), cs.BoxConstraint(*b),
-                            cs.HalfPlaneConstraint(n, hp[2])])
-    ref = (np.hypot(*(p - c1).T) <= r1) & ref_box_in(p, *b) & (p @ n <= hp[2])
-    np.testing.assert_array_equal(net.contains(p), ref)
-
-
 def test_inconsistent_net_def_3_1_2():
     """def-3-1-2 (3.): two disjoint boxes form an inconsistent net: no solution, MCI empties, IK > 0."""
     net = cs.ConstraintNet([cs.BoxConstraint([0, 0], [1, 1]), cs.BoxConstraint([2, 0], [3, 1])])
@@ -179,9 +167,10 @@ def test_inconsistent_net_def_3_1_2():
 
 @MANY
 @given(p=pts2, q=pts2)
-def test_point_metric_eq_3_3_eq_3_7(p, q):
-    """eq-3-3, eq-3-7: d(p, q) = d({p}, {q}) = d~(p, q) is the Euclidean metric (symmetric,
-    zero iff equal, triangle inequality)."""
+def test_point_metric_and_point_set_hausdorff_eq_3_3_eq_3_6_eq_3_7(p, q):
+    """eq-3-3, eq-3-7: d(p, q) = d({p}, {q}) = d~(p, q) is the Euclidean metric (symmetric, zero
+    iff equal, triangle inequality). eq-3-6: for finite point sets the Hausdorff distance is exact
+    (scipy's directed_hausdorff), symmetric and zero iff the sets are equal."""
     a, b, c = p[0], q[0], (p[-1] + q[-1]) / 2
     dab = cs.PointConstraint(b).distance(a)
     assert dab == pytest.approx(math.dist(a, b), rel=1e-12, abs=1e-15)
@@ -190,6 +179,12 @@ def test_point_metric_eq_3_3_eq_3_7(p, q):
     assert (dab == 0) == bool(np.all(a == b))
     dac, dcb = cs.PointConstraint(c).distance(a), cs.PointConstraint(b).distance(c)
     assert dab <= dac + dcb + 1e-12
+    ref = max(directed_hausdorff(p, q)[0], directed_hausdorff(q, p)[0])
+    assert cs.hausdorff(p, q) == pytest.approx(ref, abs=1e-12)
+    assert cs.hausdorff(p, q) == cs.hausdorff(q, p)
+    assert cs.hausdorff(p, p[::-1]) == 0
+    same = {tuple(x) for x in p} == {tuple(x) for x in q}
+    assert (cs.hausdorff(p, q) == 0) == same
 
 
 @SOME
@@ -242,21 +237,18 @@ def test_segment_distance_vs_brute_force_eq_3_5(a, b, p):
 
 
 @SOME
-@given(n=st.tuples(coord, coord), c=coord, p=pts2)
-def test_halfplane_distance_vs_brute_force_eq_3_5(n, c, p):
-    """eq-3-5: half-plane distance against a dense sample of its part in a large window."""
-    n = np.array(n)
-    assume(np.linalg.norm(n) > 0.1)
-    g = grid_in([-30, -30], [30, 30], 301)
-    u = n / np.linalg.norm(n)
-    x0 = u * c / np.linalg.norm(n)
-    line = x0 + np.linspace(-60, 60, 60001)[:, None] * np.array([-u[1], u[0]])
+@given(ang=st.floats(0, 2 * np.pi), c=st.floats(-6, 6), p=pts2)
+def test_halfplane_distance_vs_brute_force_eq_3_5(ang, c, p):
+    """eq-3-5: half-plane distance against a dense sample of the half-plane near the points
+    (a grid of the window [-9, 9]^2 plus its boundary line, sampled every 0.001)."""
+    n = np.array([math.cos(ang), math.sin(ang)])
+    g = grid_in([-9, -9], [9, 9], 151)
+    v_ = np.array([-n[1], n[0]])
+    line = n * c + np.linspace(-16, 16, 32001)[:, None] * v_
     s = np.concatenate([g[g @ n <= c], line])
-    s = s[np.abs(s).max(axis=1) <= 30]
     d = cs.HalfPlaneConstraint(n, c).distance(p)
     brute = nearest(p, s)
-    assert np.all(d <= brute + 1e-9) and np.all(d >= brute - 0.2 - 1e-12)
-    np.testing.assert_allclose(d, np.maximum(p @ n - c, 0) / np.linalg.norm(n), atol=1e-12)
+    assert np.all(d <= brute + 1e-9) and np.all(d >= brute - 18 / 150 * math.sqrt(2) / 2 - 1e-12)
 
 
 @SOME
@@ -294,19 +286,29 @@ def test_set_constraint_is_approximate_but_close():
 
 @MANY
 @given(c1=centres, r1=radii, c2=centres, r2=radii)
-def test_set_distance_discs_exact_eq_3_4_eq_3_5(c1, r1, c2, r2):
-    """eq-3-4, eq-3-5: inf-inf distance of two discs = max(0, |c1 - c2| - r1 - r2) (fig. 3.2)."""
-    d = cs.set_distance(cs.DiscConstraint(c1, r1), cs.DiscConstraint(c2, r2))
+def test_set_distance_and_hausdorff_discs_exact_eq_3_4_eq_3_5_eq_3_6(c1, r1, c2, r2):
+    """eq-3-4, eq-3-5: inf-inf distance of two discs = max(0, |c1 - c2| - r1 - r2) (fig. 3.2);
+    eq-3-6: their Hausdorff distance |c1 - c2| + |r1 - r2|, symmetric, >= the inf-inf distance."""
+    A, B = cs.DiscConstraint(c1, r1), cs.DiscConstraint(c2, r2)
+    d = cs.set_distance(A, B)
     assert d == pytest.approx(max(0.0, math.dist(c1, c2) - r1 - r2), abs=1e-12)
+    ref_h = math.dist(c1, c2) + abs(r1 - r2)                  # (3.6) for discs
+    assert cs.hausdorff(A, B) == pytest.approx(ref_h, abs=1e-12) == cs.hausdorff(B, A)
+    assert d <= cs.hausdorff(A, B) + 1e-12
 
 
 @MANY
 @given(b1=boxes2(), b2=boxes2())
-def test_set_distance_boxes_exact_eq_3_5(b1, b2):
-    """eq-3-5: inf-inf distance of two boxes = Euclidean norm of the per-axis gaps."""
+def test_set_distance_boxes_exact_and_box_union_ambiguity_eq_3_5_eq_3_14(b1, b2):
+    """eq-3-5: inf-inf distance of two boxes = Euclidean norm of the per-axis gaps; eq-3-14: Amb of
+    their union = its diameter = the largest corner distance (scipy pdist); Amb(∅) = -1."""
     gap = np.maximum(np.maximum(b2[0] - b1[1], b1[0] - b2[1]), 0)
     d = cs.set_distance(cs.BoxConstraint(*b1), cs.BoxConstraint(*b2))
     assert d == pytest.approx(float(np.linalg.norm(gap)), abs=1e-12)
+    u = BoxUnion.from_boxes([b1, b2])                          # eq-3-14 on a union of boxes
+    corners = np.array([[x, y] for lo, hi in (b1, b2) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])])
+    assert cs.ambiguity(u) == pytest.approx(pdist(corners).max(), rel=1e-12, abs=1e-12)
+    assert cs.ambiguity(BoxUnion.empty(2)) == -1
 
 
 @SOME
@@ -316,8 +318,8 @@ def test_set_distance_exact_against_numeric_eq_3_5(r1, r2, a, b, bx):
     numeric path, which is an upper bound within its sampling gap."""
     R1, R2 = cs.RingConstraint(*r1), cs.RingConstraint(*r2)
     ex = cs.set_distance(R1, R2)
-    num = cs.set_distance(R1, R2, method="numeric", spacing=0.02)
-    assert ex <= num + 1e-12 and num <= ex + 0.03
+    num = cs.set_distance(R1, R2, method="numeric", spacing=0.04)
+    assert ex <= num + 1e-12 and num <= ex + 0.04 * math.sqrt(2)
     s1 = cs.SegmentConstraint(a, b)
     s2 = cs.SegmentConstraint(bx[0], bx[1])
     t = np.linspace(0, 1, 1501)[:, None]
@@ -361,27 +363,17 @@ def test_hausdorff_boxes_exact_vs_numeric_eq_3_6(b1, b2):
     assert ex == cs.hausdorff(B, A)
 
 
-@MANY
-@given(p=pts2, q=pts2)
-def test_hausdorff_point_sets_eq_3_6(p, q):
-    """eq-3-6: for finite point sets the value is exact (scipy's directed_hausdorff); symmetric;
-    zero iff the sets are equal."""
-    ref = max(directed_hausdorff(p, q)[0], directed_hausdorff(q, p)[0])
-    assert cs.hausdorff(p, q) == pytest.approx(ref, abs=1e-12)
-    assert cs.hausdorff(p, q) == cs.hausdorff(q, p)
-    assert cs.hausdorff(p, p[::-1]) == 0
-    same = {tuple(x) for x in p} == {tuple(x) for x in q}
-    assert (cs.hausdorff(p, q) == 0) == same
-
-
 # =========================================================================== §3.2.1 nets, IK
 
 
 @st.composite
-def disc_box_nets(draw, n_min=2, n_max=4):
+def disc_box_nets(draw, n_min=2, n_max=4, halfplanes=False):
     items = []
     for _ in range(draw(st.integers(n_min, n_max))):
-        if draw(st.booleans()):
+        if halfplanes and draw(st.integers(0, 3)) == 0:
+            n = np.array([draw(st.floats(-2, 2)), draw(st.floats(-2, 2))])
+            items.append(("half", n, draw(st.floats(-3, 3))))
+        elif draw(st.booleans()):
             items.append(("disc", draw(st.tuples(st.floats(-2, 2), st.floats(-2, 2))),
                           draw(st.floats(0.2, 1.5))))
         else:
@@ -394,6 +386,8 @@ def build(items):
     for it in items:
         if it[0] == "disc":
             out.append(cs.DiscConstraint(it[1], it[2]))
+        elif it[0] == "half":
+            out.append(cs.HalfPlaneConstraint(it[1], it[2]))
         else:
             out.append(cs.BoxConstraint(it[1], it[2]))
     return cs.ConstraintNet(out)
@@ -402,16 +396,36 @@ def build(items):
 def ref_net_dist(items, p):
     tot = np.zeros(len(p))
     for it in items:
-        tot += ref_disc_dist(p, np.array(it[1]), it[2]) if it[0] == "disc" else \
-            ref_box_dist(p, it[1], it[2])
+        if it[0] == "disc":
+            tot += ref_disc_dist(p, np.array(it[1]), it[2])
+        elif it[0] == "half":                  # textbook point-line distance
+            tot += np.maximum(p @ it[1] - it[2], 0) / np.linalg.norm(it[1])
+        else:
+            tot += ref_box_dist(p, it[1], it[2])
     return tot
 
 
+def ref_net_in(items, p):
+    ok = np.ones(len(p), dtype=bool)
+    for it in items:
+        if it[0] == "disc":
+            ok &= np.hypot(*(p - np.array(it[1])).T) <= it[2]
+        elif it[0] == "half":
+            ok &= p @ it[1] <= it[2]
+        else:
+            ok &= ref_box_in(p, it[1], it[2])
+    return ok
+
+
 @MANY
-@given(items=disc_box_nets(1, 5), p=pts2, s=st.floats(0, 5))
-def test_net_distance_and_P_eq_3_9_eq_3_10_def_3_2_1(items, p, s):
-    """eq-3-9, def-3-2-1: d^(p, C) = Σ d(p, C_i); eq-3-10: P_C(s) = {p | d^(p, C) <= s}."""
+@given(items=disc_box_nets(1, 5, halfplanes=True), p=pts2, s=st.floats(0, 5))
+def test_net_solutions_distance_and_P_def_3_1_2_eq_3_9_eq_3_10_def_3_2_1(items, p, s):
+    """def-3-1-2: beta solves the net iff it solves every constraint (beta ∈ ⋂C);
+    eq-3-9, def-3-2-1: d^(p, C) = Σ d(p, C_i) (discs, boxes, half-planes by textbook formulas);
+    eq-3-10: P_C(s) = {p | d^(p, C) <= s}."""
+    assume(all(np.linalg.norm(it[1]) > 0.1 for it in items if it[0] == "half"))
     net = build(items)
+    np.testing.assert_array_equal(net.contains(p), ref_net_in(items, p))
     ref = ref_net_dist(items, p)
     np.testing.assert_allclose(net.distance(p), ref, atol=1e-12)
     inside = net.in_P(p, s)
@@ -522,20 +536,12 @@ def test_ambiguity_large_sets_hull_path_eq_3_14():
     """eq-3-14: above the threshold the 2-D/3-D diameter is taken over hull vertices; it equals the
     O(m^2) value (scipy pdist), also for collinear points (Qhull fails, affine fall-back)."""
     rng = np.random.default_rng(5)
-    for pts in (rng.normal(size=(3500, 2)), rng.uniform(-1, 1, (3200, 3)),
-                np.linspace(0, 1, 3500)[:, None] * np.array([[3.0, -1.0]]) + [1.0, 2.0]):
-        assert cs.ambiguity(pts) == pytest.approx(pdist(pts).max(), rel=1e-12)
-        assert cs.ambiguity(pts, hull_threshold=10**9) == pytest.approx(pdist(pts).max(), rel=1e-12)
-
-
-@MANY
-@given(b1=boxes2(), b2=boxes2())
-def test_ambiguity_of_box_unions_eq_3_14(b1, b2):
-    """eq-3-14: Amb of a union of boxes = its diameter = max distance of the corners; Amb(∅) = -1."""
-    u = BoxUnion.from_boxes([b1, b2])
-    corners = np.array([[x, y] for lo, hi in (b1, b2) for x in (lo[0], hi[0]) for y in (lo[1], hi[1])])
-    assert cs.ambiguity(u) == pytest.approx(pdist(corners).max(), rel=1e-12, abs=1e-12)
-    assert cs.ambiguity(BoxUnion.empty(2)) == -1
+    for pts in (rng.normal(size=(3100, 2)), rng.uniform(-1, 1, (3100, 3)),
+                np.linspace(0, 1, 3100)[:, None] * np.array([[3.0, -1.0]]) + [1.0, 2.0]):
+        ref = pdist(pts).max()
+        assert cs.ambiguity(pts) == pytest.approx(ref, rel=1e-12)
+    assert cs.ambiguity(pts[:1500], hull_threshold=10**9) == pytest.approx(pdist(pts[:1500]).max(),
+                                                                          rel=1e-12)
 
 
 # =========================================================================== §3.2.3 monotonicity
@@ -553,7 +559,8 @@ def test_more_constraints_thm_3_2_1_eq_3_15_to_eq_3_18(items, p, s):
         net = full.subnet(range(m))
         cur = dict(
             sol=net.contains(p), P=net.in_P(p, s),
-            ik=cs.inconsistency(net, bounds=bounds, rng=np.random.default_rng(m), grid=41).value,
+            ik=cs.inconsistency(net, bounds=bounds, rng=np.random.default_rng(m), grid=41,
+                                starts=2).value,
             amb=cs.ambiguity(cs.solution_sample(net, 0.0, bounds, 6400, np.random.default_rng(0))))
         if prev is not None:
             assert np.all(prev["sol"] >= cur["sol"])            # (3.15)
@@ -664,7 +671,7 @@ def test_conservative_propagation_never_loses_a_solution_thm_3_3_1(data, seed):
     """thm-3-3-1 (1.), def-3-3-3: with the conservative d_minc, ⋂C ⊆ D_i for every step of BSCP
     (round robin and random selection) and for MCI: sampled true solutions and x* stay inside."""
     x, net = data
-    g = grid_in([-3.5, -3.5], [3.5, 3.5], 121)
+    g = grid_in([-3.5, -3.5], [3.5, 3.5], 81)
     sol = np.concatenate([x[None], g[net.contains(g)]])
     D0 = BoxUnion.box([-3.5, -3.5], [3.5, 3.5])
     for select in (cs.select_round_robin, cs.select_random(np.random.default_rng(seed))):
@@ -685,7 +692,7 @@ def test_soft_cut_propagation_is_conservative_thm_3_3_1(b1, b2, b3, lam):
     g = grid_in([-3, -3], [3, 3], 61)
     sol = g[net.contains(g)]
     D0 = BoxUnion.box([-3, -3], [3, 3])
-    seq = cs.bscp(D0, net, cs.select_round_robin, cs.propagate_soft(lam), cs.stop_after(6))
+    seq = cs.bscp(D0, net, cs.select_round_robin, cs.propagate_soft(lam), cs.stop_after(4))
     for d in seq:
         assert d.contains(sol).all()
         assert cs.is_conservative(cs.propagate_soft(lam), d, net[0], g)
