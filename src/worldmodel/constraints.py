@@ -204,16 +204,24 @@ def _circle_points(c: Array, r: float, h: float) -> Array:
 
 
 def _rownorm(d: Array) -> Array:
-    """Euclidean norm over the last axis without under-/overflow (hypot for k = 2, scaled sum of
-    squares otherwise), so that ``|p - q| = 0`` iff ``p = q`` even for tiny differences."""
-    if d.shape[-1] == 2:
-        return np.hypot(d[..., 0], d[..., 1])
+    """Euclidean norm over the last axis without under-/overflow, so that ``|p - q| = 0`` iff
+    ``p = q`` even for tiny differences: the plain sum of squares, recomputed with scaling
+    (``hypot`` for k = 2) only where the squares leave the safe range."""
     if d.shape[-1] == 1:
         return np.abs(d[..., 0])
-    scale = np.abs(d).max(axis=-1)
-    safe = np.where(scale > 0, scale, 1.0)
-    q = d / safe[..., None]
-    return scale * np.sqrt(np.einsum("...k,...k->...", q, q))
+    sq = np.einsum("...k,...k->...", d, d)
+    out = np.sqrt(sq)
+    bad = (sq < 1e-290) | (sq > 1e290)
+    if bad.any():
+        db = d[bad]
+        if d.shape[-1] == 2:
+            out[bad] = np.hypot(db[:, 0], db[:, 1])
+        else:
+            scale = np.abs(db).max(axis=-1)
+            safe = np.where(scale > 0, scale, 1.0)
+            q = db / safe[:, None]
+            out[bad] = scale * np.sqrt(np.einsum("ik,ik->i", q, q))
+    return out
 
 
 def _pairwise_box_gap(lo1: Array, hi1: Array, lo2: Array, hi2: Array) -> Array:
@@ -405,18 +413,44 @@ class UnionConstraint(Constraint):
     def _distance_raw(self, pts: Array) -> Array:
         m = pts.shape[0]
         n, k = self._lo.shape
+        lo_t, hi_t = self._lo.T, self._hi.T                     # (k, n)
         out = np.empty(m)
-        step = max(1, _CHUNK // max(1, n * k))
+        step = max(1, (1 << 15) // max(1, n))                  # cache-sized chunks
         for s in range(0, m, step):
-            p = pts[s:s + step, None, :]
-            g = np.maximum(np.maximum(self._lo - p, p - self._hi), 0.0)
-            out[s:s + step] = _rownorm(g).min(axis=1)
+            p = pts[s:s + step]
+            sq = np.zeros((p.shape[0], n))
+            inside = np.ones((p.shape[0], n), dtype=bool)
+            for j in range(k):                                  # loop over axes, not boxes
+                pj = p[:, j][:, None]
+                with np.errstate(invalid="ignore"):
+                    g = np.maximum(np.maximum(lo_t[j] - pj, pj - hi_t[j]), 0.0)
+                inside &= g == 0
+                sq += g * g
+            best = sq.min(axis=1)
+            res = np.sqrt(best)
+            redo = (best < 1e-290) & ~inside.any(axis=1)        # underflow: recompute robustly
+            if redo.any():
+                q = p[redo][:, None, :]
+                g3 = np.maximum(np.maximum(self._lo - q, q - self._hi), 0.0)
+                res[redo] = _rownorm(g3).min(axis=1)
+            out[s:s + step] = res
         return out
 
     def _contains_raw(self, pts: Array, tol: float) -> BoolArray:
-        if tol == 0.0:
-            return np.asarray(self._boxes.contains(pts), dtype=bool)
-        return self._distance_raw(pts) <= tol
+        if tol > 0.0:
+            return self._distance_raw(pts) <= tol
+        n, k = self._lo.shape
+        lo_t, hi_t = self._lo.T, self._hi.T
+        out = np.empty(pts.shape[0], dtype=bool)
+        step = max(1, (1 << 15) // max(1, n))                  # per-axis, cache-sized chunks
+        for s in range(0, pts.shape[0], step):
+            p = pts[s:s + step]
+            inside = np.ones((p.shape[0], n), dtype=bool)
+            for j in range(k):
+                pj = p[:, j][:, None]
+                inside &= (lo_t[j] <= pj) & (pj <= hi_t[j])
+            out[s:s + step] = inside.any(axis=1)
+        return out
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
         plo = np.maximum(lo[:, None, :], self._lo[None])          # (nD, nC, k)
@@ -521,41 +555,37 @@ def _annulus_minc(c: Array, r_in: float, r_out: float, lo: Array, hi: Array
     blo = np.where(ok[:, None], blo, c)             # keep the arithmetic finite
     bhi = np.where(ok[:, None], bhi, c)
     x0, y0, x1, y1 = blo[:, 0], blo[:, 1], bhi[:, 0], bhi[:, 1]
-    xs: list[Array] = []
-    ys: list[Array] = []
-    vs: list[BoolArray] = []
-    for X in (x0, x1):                              # corners inside the ring
-        for Y in (y0, y1):
-            rho = np.hypot(X - cx, Y - cy)
-            xs.append(X)
-            ys.append(Y)
-            vs.append((rho <= r_out + tol) & (rho >= r_in - tol))
+    ex = np.stack((x0, x1), axis=1)                 # (n, 2) vertical edges x = const
+    ey = np.stack((y0, y1), axis=1)                 # (n, 2) horizontal edges y = const
+    # corners inside the ring
+    CX = np.repeat(ex, 2, axis=1)                   # x0 x0 x1 x1
+    CY = np.tile(ey, (1, 2))                        # y0 y1 y0 y1
+    rho = np.hypot(CX - cx, CY - cy)
+    xs, ys, vs = [CX], [CY], [(rho <= r_out + tol) & (rho >= r_in - tol)]
     radii = [r_out] + ([r_in] if r_in > 0 else [])
     for r in radii:
         qtol = 2 * r * tol + tol * tol
-        for X in (x0, x1):                          # vertical edges x = X
-            q = r * r - (X - cx) ** 2
+        for edge, other, centre_e, centre_o, o_lo, o_hi, vertical in (
+                (ex, ey, cx, cy, y0, y1, True), (ey, ex, cy, cx, x0, x1, False)):
+            q = r * r - (edge - centre_e) ** 2       # (n, 2): edge ∩ circle, two roots each
             good = q >= -qtol
             root = np.sqrt(np.maximum(q, 0.0))
-            for Y in (cy + root, cy - root):
-                xs.append(X)
-                ys.append(Y)
-                vs.append(good & (Y >= y0 - tol) & (Y <= y1 + tol))
-        for Y in (y0, y1):                          # horizontal edges y = Y
-            q = r * r - (Y - cy) ** 2
-            good = q >= -qtol
-            root = np.sqrt(np.maximum(q, 0.0))
-            for X in (cx + root, cx - root):
-                xs.append(X)
-                ys.append(Y)
-                vs.append(good & (X >= x0 - tol) & (X <= x1 + tol))
-        for px, py in ((cx + r, cy), (cx - r, cy), (cx, cy + r), (cx, cy - r)):
-            xs.append(np.full_like(x0, px))
-            ys.append(np.full_like(x0, py))
-            vs.append((px >= x0 - tol) & (px <= x1 + tol) & (py >= y0 - tol) & (py <= y1 + tol))
-    X = np.stack(xs, axis=1)
-    Y = np.stack(ys, axis=1)
-    V = np.stack(vs, axis=1) & ok[:, None]
+            E = np.concatenate((edge, edge), axis=1)
+            O = np.concatenate((centre_o + root, centre_o - root), axis=1)
+            V_ = np.concatenate((good, good), axis=1) & (O >= o_lo[:, None] - tol) \
+                & (O <= o_hi[:, None] + tol)
+            xs.append(E if vertical else O)
+            ys.append(O if vertical else E)
+            vs.append(V_)
+        px = np.array([cx + r, cx - r, cx, cx])      # axis-extreme points of the circle
+        py = np.array([cy, cy, cy + r, cy - r])
+        xs.append(np.broadcast_to(px, (x0.size, 4)))
+        ys.append(np.broadcast_to(py, (x0.size, 4)))
+        vs.append((px >= x0[:, None] - tol) & (px <= x1[:, None] + tol)
+                  & (py >= y0[:, None] - tol) & (py <= y1[:, None] + tol))
+    X = np.concatenate(xs, axis=1)
+    Y = np.concatenate(ys, axis=1)
+    V = np.concatenate(vs, axis=1) & ok[:, None]
     keep = V.any(axis=1)
     nlo = np.stack((np.where(V, X, np.inf).min(axis=1), np.where(V, Y, np.inf).min(axis=1)), -1)
     nhi = np.stack((np.where(V, X, -np.inf).max(axis=1), np.where(V, Y, -np.inf).max(axis=1)), -1)
@@ -581,7 +611,10 @@ class RingConstraint(Constraint):
     Distance ``max(r_in - |p - c|, |p - c| - r_out, 0)``, exact. ``d_minc`` is exact: the
     projection intervals of ``ring ∩ box`` are taken over the candidates {box corners in the
     ring} ∪ {intersections of the box edges with both circles} ∪ {the circles' axis-extreme points
-    inside the box} (see the module notes on outward rounding).
+    inside the box} (see the module notes on outward rounding). Candidates are accepted within
+    ``64 eps (r_out + |c|_inf)`` of the ring and of the box, so that rounding never drops a true
+    extreme point; consequently a piece of ``ring ∩ box`` that misses the box by less than that
+    (a tangency or touching corner) is kept and can widen the result.
     """
 
     def __init__(self, centre: ArrayLike, r_in: float, r_out: float) -> None:
@@ -1066,9 +1099,9 @@ class SetConstraint(Constraint):
     is 0 where the predicate holds, otherwise the distance to the nearest member grid node --
     **approximate**: an overestimate, by at most about ``h sqrt(k)`` for sets that are smooth
     at scale ``h`` (some node of the cell around the nearest boundary point is a member);
-    features thinner than ``h`` can be missed altogether. ``propagate_box`` returns, per box, the hull of
-    the member nodes inside it, enlarged by ``h / 2`` (the cells the nodes stand for) and clipped
-    to the box and to ``bounds`` -- an approximation of ``d_minc`` at grid resolution.
+    features thinner than ``h`` can be missed altogether. ``propagate_box`` returns, per box, the
+    hull of the member nodes whose cells (side ``h``) meet the box, enlarged by ``h / 2`` and
+    clipped to the box and to ``bounds`` -- an approximation of ``d_minc`` at grid resolution.
     """
 
     def __init__(self, predicate: Callable[[Array], ArrayLike], bounds: Any,
@@ -1202,7 +1235,8 @@ def _seg_seg_distance_raw(a1: Array, b1: Array, a2: Array, b2: Array) -> float:
     best = float(_rownorm((a1 + s * d1 - (a2 + t * d2))[None])[0])
     # guard the clamped solution with the four end-point distances (exact fall-back)
     s1, s2 = SegmentConstraint(a1, b1), SegmentConstraint(a2, b2)
-    ends = min(s2._distance_raw(np.stack((a1, b1))).min(), s1._distance_raw(np.stack((a2, b2))).min())
+    ends = min(s2._distance_raw(np.stack((a1, b1))).min(),
+               s1._distance_raw(np.stack((a2, b2))).min())
     return min(best, float(ends))
 
 

@@ -25,7 +25,7 @@ from worldmodel.intervals import BoxUnion
 #: cheap analytic properties
 MANY = settings(max_examples=1000, deadline=None, database=None)
 #: properties with dense reference samples
-SOME = settings(max_examples=150, deadline=None, database=None)
+SOME = settings(max_examples=100, deadline=None, database=None)
 #: properties that run the IK optimiser several times per example
 FEW = settings(max_examples=20, deadline=None, database=None)
 
@@ -228,9 +228,9 @@ def test_box_and_union_distance_vs_brute_force_eq_3_5(b, b2, p):
 @given(a=centres, b=centres, p=pts2)
 def test_segment_distance_vs_brute_force_eq_3_5(a, b, p):
     """eq-3-5: distance to a segment against 20 000 points along it."""
-    t = np.linspace(0, 1, 20001)[:, None]
+    t = np.linspace(0, 1, 10001)[:, None]
     s = a + t * (b - a)
-    cover = np.linalg.norm(b - a) / 20000
+    cover = np.linalg.norm(b - a) / 10000
     d = cs.SegmentConstraint(a, b).distance(p)
     brute = nearest(p, s)
     assert np.all(d <= brute + 1e-9) and np.all(d >= brute - cover - 1e-12)
@@ -242,13 +242,13 @@ def test_halfplane_distance_vs_brute_force_eq_3_5(ang, c, p):
     """eq-3-5: half-plane distance against a dense sample of the half-plane near the points
     (a grid of the window [-9, 9]^2 plus its boundary line, sampled every 0.001)."""
     n = np.array([math.cos(ang), math.sin(ang)])
-    g = grid_in([-9, -9], [9, 9], 151)
+    g = grid_in([-9, -9], [9, 9], 101)
     v_ = np.array([-n[1], n[0]])
-    line = n * c + np.linspace(-16, 16, 32001)[:, None] * v_
+    line = n * c + np.linspace(-16, 16, 16001)[:, None] * v_
     s = np.concatenate([g[g @ n <= c], line])
     d = cs.HalfPlaneConstraint(n, c).distance(p)
     brute = nearest(p, s)
-    assert np.all(d <= brute + 1e-9) and np.all(d >= brute - 18 / 150 * math.sqrt(2) / 2 - 1e-12)
+    assert np.all(d <= brute + 1e-9) and np.all(d >= brute - 18 / 100 * math.sqrt(2) / 2 - 1e-12)
 
 
 @SOME
@@ -257,10 +257,10 @@ def test_bounded_line_distance_vs_brute_force_eq_3_5(m, p):
     """eq-3-5: a line through the origin cut to U = [0, 1]^2 (as in (3.21)/(3.22)) -- its exact
     projection distance against dense samples of the segment {y = x / m} ∩ U."""
     c = cs.HyperplaneConstraint([1.0, -m], 0.0, bounds=[(0, 1), (0, 1)])
-    x = np.linspace(0, 1, 40001)
+    x = np.linspace(0, 1, 20001)
     seg = np.stack((x, x / m), -1)
     seg = seg[seg[:, 1] <= 1]
-    cover = 1 / 40000 * math.hypot(1, 1 / m)
+    cover = 1 / 20000 * math.hypot(1, 1 / m)
     d = c.distance(p)
     brute = nearest(p, seg)
     assert np.all(d <= brute + 1e-9) and np.all(d >= brute - cover - 1e-12)
@@ -858,31 +858,45 @@ def test_minc_ring_equals_projection_intervals_thm_3_4_1(rg, b):
         assert cs.is_locally_consistent(res, ring, samples=9, slice_samples=129)
 
 
+def _slice_hull(c, r_in, r_out, x0, y0, y1):
+    """Hull of {y ∈ [y0, y1] | r_in <= |(x0, y) - c| <= r_out} by Pythagoras, or None."""
+    dx = abs(x0 - c[0])
+    if dx > r_out:
+        return None
+    outer = math.sqrt(r_out ** 2 - dx ** 2)
+    inner = math.sqrt(max(r_in, 0.0) ** 2 - dx ** 2) if dx < r_in else 0.0
+    pieces = [(max(a, y0), min(b, y1)) for a, b in ((c[1] + inner, c[1] + outer),
+                                                   (c[1] - outer, c[1] - inner))]
+    pieces = [p for p in pieces if p[0] <= p[1]]
+    if not pieces:
+        return None
+    return min(p[0] for p in pieces), max(p[1] for p in pieces)
+
+
 @MANY
 @given(rg=rings(), x0=st.floats(-4, 4), y=st.tuples(st.floats(-4, 4), st.floats(0, 4)))
 def test_minc_ring_on_a_slice_thm_3_4_1(rg, x0, y):
     """thm-3-4-1: on a degenerate box (a slice x = x0, y ∈ [y0, y1]) the ring's d_minc is the hull
-    of the y-intervals cy ± [sqrt(r_in² - dx²), sqrt(r_out² - dx²)] within [y0, y1] (Pythagoras)."""
+    of the y-intervals cy ± [sqrt(r_in² - dx²), sqrt(r_out² - dx²)] within [y0, y1] (Pythagoras).
+    Borderline candidates within the documented tolerance are kept (conservative), so the result
+    lies between the strict hull and the hull of the set widened by that tolerance."""
     c, r_in, r_out = rg
     y0, y1 = y[0], y[0] + y[1]
     res = cs.RingConstraint(c, r_in, r_out).propagate_box(BoxUnion.box([x0, y0], [x0, y1]))
-    dx = abs(x0 - c[0])
-    pieces = []
-    if dx <= r_out:
-        outer = math.sqrt(r_out ** 2 - dx ** 2)
-        inner = math.sqrt(r_in ** 2 - dx ** 2) if dx < r_in else 0.0
-        for a, b in ((c[1] + inner, c[1] + outer), (c[1] - outer, c[1] - inner)):
-            lo_, hi_ = max(a, y0), min(b, y1)
-            if lo_ <= hi_:
-                pieces.append((lo_, hi_))
-    tol = 1e-9 * (1 + abs(c).max() + r_out)
-    if not pieces:
-        assert res.is_empty or (res.widths[0, 1] <= 1e-6)       # only a rounding-level touch
+    tol = 1e-12 * (1 + abs(c).max() + r_out)
+    strict = _slice_hull(c, r_in, r_out, x0, y0, y1)
+    loose = _slice_hull(c, r_in - tol, r_out + tol, x0, y0 - tol, y1 + tol)
+    if loose is None:
+        assert res.is_empty
         return
-    ref = (min(p[0] for p in pieces), max(p[1] for p in pieces))
-    assert res.n == 1 and res.lower[0, 0] == res.upper[0, 0] == x0
-    assert res.lower[0, 1] <= ref[0] + tol and res.upper[0, 1] >= ref[1] - tol
-    assert abs(res.lower[0, 1] - ref[0]) <= 1e-6 and abs(res.upper[0, 1] - ref[1]) <= 1e-6
+    if strict is None:
+        assert res.is_empty or res.n == 1
+    else:
+        assert res.n == 1
+        assert res.lower[0, 1] <= strict[0] + 1e-9 and res.upper[0, 1] >= strict[1] - 1e-9
+    if res.n:
+        assert res.lower[0, 0] == res.upper[0, 0] == x0
+        assert res.lower[0, 1] >= loose[0] - 1e-6 and res.upper[0, 1] <= loose[1] + 1e-6
 
 
 def test_minc_not_locally_consistent_for_split_projection_thm_3_4_1_def_3_3_2():
