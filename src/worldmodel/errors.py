@@ -55,6 +55,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
 
 from . import _validate as v
+from . import reference as _reference
 from .camera import Camera
 from .reference import (
     order_corner_points, tilt_from_ball, tilt_from_corner, tilt_implicit, tilt_intercept,
@@ -100,16 +101,8 @@ def _fov(name: str, value: Any) -> float:
     return v.in_range(name, value, 0.0, math.pi, closed=False)
 
 
-def _landmark_heights(h: Any, H: Any) -> tuple[float, float]:
-    """Camera height h and landmark height H with H > h (the landmark reaches above the horizon)."""
-    hh = v.positive_scalar("h", h)
-    HH = v.positive_scalar("H", H)
-    if not HH > hh:
-        raise ValueError(
-            f"H must be > h = {hh!r} mm (the landmark must reach above the camera, §2.2.3), "
-            f"got H = {HH!r}"
-        )
-    return hh, HH
+# the landmark must reach above the camera (§2.2.3): one check, shared with reference
+_landmark_heights = _reference._landmark_heights
 
 
 def _elementwise(func: Callable[..., float], *args: Any) -> Array:
