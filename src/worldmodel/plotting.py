@@ -21,7 +21,9 @@ __all__ = [
     "draw_ground_view", "draw_frame_3d", "draw_pinhole_model", "draw_frames_and_horizon",
     "camera_explorer_figure", "draw_ball_geometry", "draw_landmark_geometry",
     "draw_corner_geometry", "draw_neck_geometry", "frames_to_jshtml", "live_controls",
-    "draw_boxes", "shade_field",
+    "draw_boxes", "shade_field", "draw_field", "draw_robot", "draw_percepts", "draw_belief",
+    "draw_particles", "draw_post_measurement", "draw_line_landmark_geometry",
+    "draw_line_local_view", "draw_line_boxes_figure", "draw_line_constraint_region",
 ]
 
 Array = NDArray[np.float64]
@@ -607,3 +609,219 @@ def shade_field(ax: Axes, values: ArrayLike, extent: tuple[float, float, float, 
     if label:
         plt.colorbar(im, ax=ax, label=label)
     return im
+
+
+# --------------------------------------------------------------------------- chapter 4
+
+FIELD_GREEN = "#cfe8c4"
+LINE_WHITE = "#ffffff"
+POST_COLOURS = {"blue": "#1f77b4", "yellow": "#e6b800"}
+
+
+def draw_field(ax: Axes, field, *, carpet: bool = True, labels: bool = False) -> None:
+    """Draw a :class:`worldmodel.field.Field`: carpet, white lines, posts or pylons."""
+    if carpet:
+        cl, cw = field.carpet_length, field.carpet_width
+        ax.add_patch(plt.Rectangle((-cl / 2, -cw / 2), cl, cw, facecolor=FIELD_GREEN,
+                                   edgecolor="none", zorder=0))
+    lw = max(1.0, field.line_width / 25.0)
+    for seg in field.segments:
+        ax.plot(seg[:, 0], seg[:, 1], color=LINE_WHITE, lw=lw, solid_capstyle="butt", zorder=1)
+    for lm in field.landmarks:
+        if lm.kind == "post":
+            c = POST_COLOURS.get(lm.colour, "k")
+            ax.plot(lm.x, lm.y, "o", ms=7, color=c, mec="k", zorder=5)
+        else:
+            top, bottom = lm.colour.split("-")
+            pal = {"pink": "#ff69b4", "yellow": "#e6b800", "blue": "#1f77b4"}
+            ax.plot(lm.x, lm.y, "o", ms=10, color=pal.get(top, "k"), mec="k", zorder=5)
+            ax.plot(lm.x, lm.y, "o", ms=5, color=pal.get(bottom, "k"), mec="none", zorder=6)
+        if labels:
+            ax.annotate(lm.name, (lm.x, lm.y), textcoords="offset points", xytext=(4, 4),
+                        fontsize=7)
+    hx, hy = field.carpet_length / 2, field.carpet_width / 2
+    ax.set_xlim(-hx - 100, hx + 100)
+    ax.set_ylim(-hy - 100, hy + 100)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+
+
+def draw_robot(ax: Axes, pose, *, color: str = "k", size: float = 180.0, label: str | None = None,
+               **kw) -> None:
+    """A robot at a :class:`~worldmodel.geometry.Pose2D`: a circle with a heading arrow."""
+    x, y, a = pose.x, pose.y, pose.alpha
+    ax.add_patch(plt.Circle((x, y), size / 2, facecolor="none", edgecolor=color, lw=1.5,
+                            zorder=7, label=label, **kw))
+    ax.annotate("", (x + size * math.cos(a), y + size * math.sin(a)), (x, y),
+                arrowprops=dict(arrowstyle="-|>", color=color, lw=1.5), zorder=7)
+
+
+def draw_percepts(ax: Axes, pose, percepts, *, line_color: str = "k",
+                  landmark_color: str = "C3", false_color: str = "C1") -> None:
+    """Draw percepts (robot coordinates) as seen from ``pose``: thick segments for lines, rays
+    for landmarks; false positives (simulator ground truth) in another colour."""
+    from .percepts import LandmarkPercept, LinePercept
+
+    for p in percepts:
+        c = false_color if p.false_positive else None
+        if isinstance(p, LinePercept):
+            w = pose @ p.points
+            ax.plot(w[:, 0], w[:, 1], color=c or line_color, lw=3.0, zorder=6,
+                    solid_capstyle="round")
+        elif isinstance(p, LandmarkPercept):
+            w = pose @ p.point
+            ax.plot([pose.x, w[0]], [pose.y, w[1]], ls="--", lw=1.0,
+                    color=c or landmark_color, zorder=6)
+
+
+def draw_belief(ax: Axes, boxes, *, facecolor: str = "0.45", edgecolor: str = "k",
+                alpha: float = 0.35, lw: float = 0.6, label: str | None = None) -> None:
+    """Draw the (x, y) projection of a belief over (x, y, alpha) (a k = 3 BoxUnion)."""
+    b = np.asarray(getattr(boxes, "bounds", boxes), dtype=float)
+    if b.size == 0:
+        return
+    draw_boxes(ax, b[:, :2, :], facecolor=facecolor, edgecolor=edgecolor, alpha=alpha, lw=lw,
+               label=label)
+
+
+def draw_particles(ax: Axes, particles: ArrayLike, weights: ArrayLike | None = None, *,
+                   color: str = "C0", length: float = 90.0, label: str | None = None) -> None:
+    """Particles ``(n, 3)`` as short heading strokes; dot size follows the weight."""
+    p = np.asarray(particles, dtype=float)
+    if p.size == 0:
+        return
+    w = np.ones(len(p)) if weights is None else np.asarray(weights, dtype=float)
+    s = 4.0 + 40.0 * w / max(float(w.max()), 1e-300)
+    ax.scatter(p[:, 0], p[:, 1], s=s, color=color, zorder=8, label=label, lw=0)
+    dx, dy = length * np.cos(p[:, 2]), length * np.sin(p[:, 2])
+    ax.quiver(p[:, 0], p[:, 1], dx, dy, color=color, angles="xy", scale_units="xy", scale=1,
+              width=0.002, zorder=8)
+
+
+def _label(ax: Axes, xy, text: str, offset=(4, 4), **kw) -> None:
+    ax.annotate(text, xy, textcoords="offset points", xytext=offset, fontsize=9, **kw)
+
+
+def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
+    """Figure 4.1: (a) a robot on the field measuring distance and bearing to goal posts;
+    (b) the same geometry close up with ``d`` and ``beta`` marked. ``percepts`` are the
+    :class:`~worldmodel.percepts.LandmarkPercept` of ``posts`` (same order)."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    draw_field(ax1, field)
+    draw_robot(ax1, pose)
+    for lm, p in zip(posts, percepts):
+        ax1.plot([pose.x, lm.x], [pose.y, lm.y], "--", color="C3", lw=1)
+    ax1.set_title("a) robot and goal posts")
+    # b) close-up in world coordinates
+    draw_robot(ax2, pose, size=120)
+    a = pose.alpha
+    ax2.plot([pose.x, pose.x + 900 * math.cos(a)], [pose.y, pose.y + 900 * math.sin(a)],
+             color="0.5", lw=0.8)
+    _label(ax2, (pose.x + 900 * math.cos(a), pose.y + 900 * math.sin(a)), "heading α")
+    for k, (lm, p) in enumerate(zip(posts, percepts)):
+        c = POST_COLOURS.get(lm.colour, "k")
+        ax2.plot([pose.x, lm.x], [pose.y, lm.y], "-", color=c, lw=1.2)
+        ax2.plot(lm.x, lm.y, "o", color=c, mec="k", ms=8)
+        mid = (0.5 * (pose.x + lm.x), 0.5 * (pose.y + lm.y))
+        _label(ax2, mid, f"d{k + 1} = {p.distance:.0f} mm", offset=(4, -12 if k else 6))
+        r = 300 + 120 * k
+        th = np.linspace(a, a + p.bearing, 40)
+        ax2.plot(pose.x + r * np.cos(th), pose.y + r * np.sin(th), color=c, lw=1)
+        _label(ax2, (pose.x + r * math.cos(th[-1]), pose.y + r * math.sin(th[-1])),
+               f"β{k + 1} = {math.degrees(p.bearing):.1f}°")
+    ax2.set_aspect("equal")
+    ax2.set_title("b) distance d and bearing β to each post")
+    ax2.set_xlabel("x (mm)")
+    ax2.set_ylabel("y (mm)")
+    fig.tight_layout()
+    return fig
+
+
+def draw_line_landmark_geometry(landmark, pose) -> plt.Figure:
+    """Figure 4.2: the geometry of a line landmark ``(d, beta, t_min, t_max)`` and a robot at
+    ``pose``: p0 = d eta, the ends p1, p2, the foot q, d' and beta'."""
+    fig, ax = plt.subplots(figsize=(6.5, 5.5))
+    t = np.linspace(landmark.t_min - 1500, landmark.t_max + 1500, 2)
+    g = landmark.point(t)
+    ax.plot(g[:, 0], g[:, 1], color="0.6", lw=1, ls="--", label="$g_L$")
+    p1, p2 = landmark.endpoints
+    ax.plot([p1[0], p2[0]], [p1[1], p2[1]], color="k", lw=4, solid_capstyle="butt",
+            label="segment L")
+    p0 = landmark.p0
+    ax.plot([0, p0[0]], [0, p0[1]], color="C2", lw=1)
+    for name, pt in (("$p_0 = d\\eta$", p0), ("$p_1$", p1), ("$p_2$", p2), ("origin", (0, 0))):
+        ax.plot(*pt, "o", color="k", ms=4)
+        _label(ax, pt, name)
+    q = landmark.projection(pose.x, pose.y)
+    ax.plot([pose.x, q[0]], [pose.y, q[1]], color="C3", lw=1.2)
+    ax.plot(*q, "o", color="C3", ms=5)
+    _label(ax, q, "q")
+    d_loc, b_loc, _, _ = landmark.local(pose.x, pose.y, pose.alpha)
+    _label(ax, (0.5 * (pose.x + q[0]), 0.5 * (pose.y + q[1])), f"d' = {float(d_loc):.0f}",
+           color="C3")
+    draw_robot(ax, pose, size=160)
+    _label(ax, (pose.x, pose.y), f"p, β' = {math.degrees(float(b_loc)):.0f}°", offset=(6, -14))
+    e, n = landmark.eta, landmark.nu
+    for vec, name, c in ((e, "η", "C0"), (n, "ν", "C1")):
+        ax.annotate("", p0 + 500 * vec, p0, arrowprops=dict(arrowstyle="-|>", color=c))
+        _label(ax, p0 + 500 * vec, name, color=c)
+    ax.set_aspect("equal")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    fig.tight_layout()
+    return fig
+
+
+def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figure:
+    """Figure 4.3: a line landmark seen from the robot. Left: the field with the seen part
+    q1-q2 of the segment; right: the percept ``(d', beta', t'_min, t'_max)`` in robot
+    coordinates. ``seen`` = (t0, t1), the seen part as parameters of the landmark."""
+    from .field import local_line_points
+    from .percepts import LinePercept
+
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.5))
+    p1, p2 = landmark.endpoints
+    ax1.plot([p1[0], p2[0]], [p1[1], p2[1]], color="0.6", lw=4, solid_capstyle="butt")
+    q12 = landmark.point(np.array(seen))
+    ax1.plot(q12[:, 0], q12[:, 1], color="k", lw=4, solid_capstyle="butt")
+    for name, pt in (("$q_1$", q12[0]), ("$q_2$", q12[1])):
+        _label(ax1, pt, name)
+    draw_robot(ax1, pose, size=160)
+    q = landmark.projection(pose.x, pose.y)
+    ax1.plot([pose.x, q[0]], [pose.y, q[1]], color="C3", lw=1)
+    _label(ax1, q, "q", color="C3")
+    ax1.set_aspect("equal")
+    ax1.set_title("field")
+    local = pose.inverse() @ q12
+    perc = LinePercept.from_points(local[0], local[1])
+    ends = local_line_points(perc.d, perc.beta, np.array([perc.t_min - 800, perc.t_max + 800]))
+    ax2.plot(ends[:, 0], ends[:, 1], color="0.6", lw=1, ls="--")
+    ax2.plot(perc.points[:, 0], perc.points[:, 1], color="k", lw=4, solid_capstyle="butt")
+    foot = local_line_points(perc.d, perc.beta, 0.0)
+    ax2.plot([0, foot[0]], [0, foot[1]], color="C3", lw=1)
+    _label(ax2, foot, "q", color="C3")
+    ax2.annotate("", (250, 0), (0, 0), arrowprops=dict(arrowstyle="-|>", color="k"))
+    ax2.annotate("", (0, 250), (0, 0), arrowprops=dict(arrowstyle="-|>", color="k"))
+    _label(ax2, (250, 0), "x (ahead)")
+    _label(ax2, (0, 250), "y (left)")
+    ax2.set_title(f"robot: d' = {perc.d:.0f}, β' = {math.degrees(perc.beta):.0f}°, "
+                  f"t' = [{perc.t_min:.0f}, {perc.t_max:.0f}]", fontsize=9)
+    ax2.set_aspect("equal")
+    fig.tight_layout()
+    return fig
+
+
+def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.Figure:
+    """Figure 4.6: a) the boxes of the first seen segment, b) the propagation of two."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    for ax, boxes, title, fc in ((axes[0], boxes_one, "a) one seen segment", "0.55"),
+                                 (axes[1], boxes_two, "b) two segments propagated", "k")):
+        draw_field(ax, field)
+        draw_belief(ax, boxes, facecolor=fc, alpha=0.45 if fc == "k" else 0.3)
+        draw_percepts(ax, pose, percepts[:1] if ax is axes[0] else percepts)
+        draw_robot(ax, pose, color="C3")
+        ax.set_title(title)
+    fig.tight_layout()
+    return fig

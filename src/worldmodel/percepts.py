@@ -1,0 +1,174 @@
+r"""What a robot perceives, in its own coordinates (thesis §4.1): the percept data types.
+
+All percepts are given in the *robot frame on the ground*: origin below the robot, x
+forward, y to the left, angles counter-clockwise from x. They are the "abstract sensors" of
+§4.1 -- the output of image processing plus the camera geometry of chapter 2.
+
+* :class:`LinePercept` -- a seen line segment ``(d, beta, t_min, t_max)`` (4.17): ``d >= 0`` is
+  the distance from the robot to the (infinite) line, ``beta`` the direction, in robot
+  coordinates, from the robot to the foot of its perpendicular on the line, and
+  ``t_min <= t_max`` the ends along the local line direction ``beta - pi/2``
+  (the convention of :meth:`worldmodel.field.LineLandmark.local`).
+* :class:`LandmarkPercept` -- a pylon or goal post of a colour seen at ``distance`` (4.10)
+  and ``bearing`` (the corrected (4.11): the direction from the robot to the landmark, in
+  robot coordinates).
+
+The constraints built from them are in :mod:`worldmodel.percept_constraints`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Literal, Union
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _validate as v
+from .field import local_line_points
+from .geometry import normalize_angle
+
+__all__ = ["LinePercept", "LandmarkPercept", "Percept", "Tolerances"]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class LinePercept:
+    r"""A seen line segment in robot coordinates, ``(d, beta, t_min, t_max)`` (4.17).
+
+    ``false_positive`` is ground-truth metadata set by the simulator for spurious lines; the
+    locators never read it.
+    """
+
+    d: float
+    beta: float
+    t_min: float
+    t_max: float
+    false_positive: bool = False
+
+    def __post_init__(self) -> None:
+        d = v.finite_scalar("d", self.d)
+        if d < 0:
+            raise ValueError(f"d must be >= 0 (a distance), got {d!r}")
+        object.__setattr__(self, "d", d)
+        object.__setattr__(self, "beta",
+                           float(normalize_angle(v.finite_scalar("beta", self.beta))))
+        t0 = v.finite_scalar("t_min", self.t_min)
+        t1 = v.finite_scalar("t_max", self.t_max)
+        if t0 > t1:
+            raise ValueError(f"t_min must be <= t_max, got t_min={t0!r}, t_max={t1!r}")
+        object.__setattr__(self, "t_min", t0)
+        object.__setattr__(self, "t_max", t1)
+        object.__setattr__(self, "false_positive", bool(self.false_positive))
+
+    @classmethod
+    def from_points(cls, q1: ArrayLike, q2: ArrayLike, false_positive: bool = False
+                    ) -> "LinePercept":
+        """The percept of the segment ``q1``-``q2`` given in robot coordinates."""
+        a = v.finite_array("q1", q1, ndim=(1,), last=2)
+        b = v.finite_array("q2", q2, ndim=(1,), last=2)
+        if np.allclose(a, b):
+            raise ValueError(f"q1 and q2 must differ, got {v._show(a)} twice")
+        direction = math.atan2(b[1] - a[1], b[0] - a[0])
+        n_dir = np.array([math.cos(direction), math.sin(direction)])
+        normal = np.array([-n_dir[1], n_dir[0]])
+        signed = float(normal @ a)
+        if signed < 0:                       # make d >= 0: flip the direction
+            direction += math.pi
+            n_dir, normal, signed = -n_dir, -normal, -signed
+        beta = direction + math.pi / 2      # direction of the foot point
+        # local direction is beta - pi/2 = direction; t along it
+        t = sorted((float(n_dir @ a), float(n_dir @ b)))
+        return cls(signed, beta, t[0], t[1], false_positive=false_positive)
+
+    @property
+    def points(self) -> Array:
+        """The two end points in robot coordinates, shape ``(2, 2)``."""
+        return local_line_points(self.d, self.beta, np.array([self.t_min, self.t_max]))
+
+    @property
+    def length(self) -> float:
+        return self.t_max - self.t_min
+
+    def as_tuple(self) -> tuple[float, float, float, float]:
+        return (self.d, self.beta, self.t_min, self.t_max)
+
+
+@dataclass(frozen=True)
+class LandmarkPercept:
+    """A pylon or goal post seen at ``distance`` (mm, > 0) and ``bearing`` (rad).
+
+    ``colour`` is what tells landmarks apart (see :class:`worldmodel.field.PointLandmark`);
+    ``kind`` is ``"pylon"`` or ``"post"``. ``false_positive`` as for :class:`LinePercept`.
+    """
+
+    colour: str
+    distance: float
+    bearing: float
+    kind: Literal["pylon", "post"] = "post"
+    false_positive: bool = False
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.colour, str) or not self.colour:
+            raise ValueError(f"colour must be a non-empty string, got {self.colour!r}")
+        if self.kind not in ("pylon", "post"):
+            raise ValueError(f"kind must be 'pylon' or 'post', got {self.kind!r}")
+        object.__setattr__(self, "distance", v.positive_scalar("distance", self.distance))
+        object.__setattr__(self, "bearing",
+                           float(normalize_angle(v.finite_scalar("bearing", self.bearing))))
+        object.__setattr__(self, "false_positive", bool(self.false_positive))
+
+    @property
+    def point(self) -> Array:
+        """The landmark's position in robot coordinates."""
+        return self.distance * np.array([math.cos(self.bearing), math.sin(self.bearing)])
+
+
+Percept = Union[LinePercept, LandmarkPercept]
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    r"""The tolerances ``epsilon`` of the percept constraints (4.3), (4.12), (4.13), (4.28)-(4.30).
+
+    Attributes
+    ----------
+    line_d
+        ``eps_d`` of (4.28), mm.
+    line_beta
+        ``eps_beta`` of (4.29), rad.
+    line_t
+        ``eps_t`` of (4.30), mm.
+    landmark_d
+        ``eps_d`` of (4.12), mm -- or, if ``landmark_d_relative`` > 0, that fraction of the
+        measured distance is added (distance errors grow with distance).
+    landmark_beta
+        ``eps_beta`` of (4.13), rad.
+    """
+
+    line_d: float = 150.0
+    line_beta: float = 0.15
+    line_t: float = 200.0
+    landmark_d: float = 150.0
+    landmark_d_relative: float = 0.1
+    landmark_beta: float = 0.1
+
+    def __post_init__(self) -> None:
+        for name in ("line_d", "line_beta", "line_t", "landmark_d", "landmark_beta"):
+            object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name)))
+        object.__setattr__(self, "landmark_d_relative",
+                           v.positive_scalar("landmark_d_relative", self.landmark_d_relative,
+                                             allow_zero=True))
+
+    def landmark_distance(self, distance: float) -> float:
+        """The distance tolerance for a landmark seen at ``distance``."""
+        return self.landmark_d + self.landmark_d_relative * float(distance)
+
+    def scaled(self, factor: float) -> "Tolerances":
+        """All tolerances times ``factor > 0`` (for the epsilon slider of the log explorer)."""
+        f = v.positive_scalar("factor", factor)
+        return Tolerances(self.line_d * f, self.line_beta * f, self.line_t * f,
+                          self.landmark_d * f, self.landmark_d_relative * f,
+                          self.landmark_beta * f)
