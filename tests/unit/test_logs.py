@@ -1,0 +1,323 @@
+"""Tests of worldmodel.logs -- the log format and the log player of thesis §4.3.1.
+
+The log player "erlaubt das Aufnehmen und wieder Abspielen einer Bewegungstrajektorie"
+(§4.3.1); the comparison of §4.3.2 (fig-4-9) replays one log into several locators. The
+references here are independent: floats compared bit by bit with float.hex, the file read
+back with plain json, dead reckoning recomposed with 3x3 matrices of (A.3) (eq-A-4, eq-A-5),
+errors with math.hypot and math.atan2.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from worldmodel import logs
+from worldmodel import simulator as sim
+from worldmodel.geometry import Pose2D
+from worldmodel.percepts import LandmarkPercept, LinePercept
+
+from ._refs import CHEAP, pose_matrix
+
+# ----------------------------------------------------------------- helpers
+
+
+def floats_of(log: logs.Log) -> list[str]:
+    """Every float of every frame, as float.hex (bit-exact), in a fixed order."""
+    out: list[str] = []
+    for f in log.frames:
+        out += [float(f.time).hex(), float(f.pan).hex()]
+        out += [float(x).hex() for x in f.odometry.as_tuple() + f.truth.as_tuple()]
+        for p in f.percepts:
+            if isinstance(p, LinePercept):
+                out += [float(x).hex() for x in (p.d, p.beta, p.t_min, p.t_max)]
+            else:
+                out += [float(x).hex() for x in (p.distance, p.bearing)]
+    return out
+
+
+@pytest.fixture(scope="module")
+def scan_log() -> logs.Log:
+    """fig-4-11: the Nao scan, with false lines, plus a kidnap to have both flags."""
+    log = sim.nao_goal_scan_scenario(np.random.default_rng(3), n_frames=60, false_line_rate=0.5)
+    assert any(p.false_positive for f in log.frames for p in f.percepts)
+    return log
+
+
+@pytest.fixture(scope="module")
+def kidnap_log() -> logs.Log:
+    return sim.kidnap_scenario(np.random.default_rng(4), n_frames=60, kidnap_frame=30)
+
+
+def write_lines(tmp_path, lines, name="bad.jsonl"):
+    p = tmp_path / name
+    p.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return p
+
+
+# =========================================================================== round trip
+
+
+@pytest.mark.parametrize("which", ["scan", "kidnap"])
+def test_write_read_round_trips_exactly(tmp_path, scan_log, kidnap_log, which):
+    """§4.3.1 log player: a written log reads back equal, every float bit-identical, with the
+    false-positive and kidnap flags."""
+    log = scan_log if which == "scan" else kidnap_log
+    path = tmp_path / "run.jsonl"
+    logs.write_log(log, path)
+    back = logs.read_log(path)
+    assert back == log
+    assert back.metadata == log.metadata
+    assert floats_of(back) == floats_of(log)
+    assert [p.false_positive for f in back for p in f.percepts] == \
+        [p.false_positive for f in log for p in f.percepts]
+    assert [f.kidnapped for f in back] == [f.kidnapped for f in log]
+    if which == "kidnap":
+        assert [f.index for f in back if f.kidnapped] == [30]
+
+
+def test_file_is_the_documented_json_lines(tmp_path, kidnap_log):
+    """The format: a header line, then one object per frame with tagged percepts (plain json)."""
+    path = tmp_path / "run.jsonl"
+    logs.write_log(kidnap_log, path)
+    lines = path.read_text(encoding="utf-8").splitlines()
+    assert len(lines) == 1 + len(kidnap_log)
+    head = json.loads(lines[0])
+    assert head["format"] == "worldmodel-log" and head["version"] == 1
+    assert head["n_frames"] == len(kidnap_log)
+    assert head["metadata"]["field"] == "spl" and head["metadata"]["robot"] == "nao"
+    for k, text in enumerate(lines[1:]):
+        obj = json.loads(text)
+        assert set(obj) == {"index", "time", "odometry", "truth", "pan", "kidnapped", "percepts"}
+        assert obj["index"] == k
+        f = kidnap_log.frames[k]
+        assert obj["truth"] == list(f.truth.as_tuple())
+        for p, q in zip(obj["percepts"], f.percepts):
+            assert p["type"] == ("line" if isinstance(q, LinePercept) else "landmark")
+
+
+@CHEAP
+@given(x=st.floats(allow_nan=False, allow_infinity=False))
+def test_json_writes_floats_by_repr(x):
+    """Python's json writes floats with repr, which reads back bit-identical."""
+    assert json.dumps(x) == repr(x)
+    assert float.hex(json.loads(json.dumps(x))) == float.hex(x)
+
+
+finite = st.floats(-1e12, 1e12, allow_nan=False, allow_infinity=False)
+tiny_or_huge = st.sampled_from([5e-324, 1e-300, 1.0 + 2**-52, 1e300, 0.1, 1 / 3])
+
+
+@CHEAP
+@given(d=st.one_of(st.floats(0.0, 1e9), tiny_or_huge), beta=st.floats(-math.pi, math.pi),
+       t=st.tuples(finite, finite), pose=st.tuples(finite, finite, st.floats(-math.pi, math.pi)),
+       dist=st.one_of(st.floats(1e-3, 1e9), tiny_or_huge), bearing=st.floats(-3.14, 3.14),
+       time_=st.floats(0.0, 1e6), fp=st.booleans(), kid=st.booleans())
+def test_arbitrary_floats_round_trip(d, beta, t, pose, dist, bearing, time_, fp, kid):
+    """Any valid percept and pose numbers survive the text format bit for bit."""
+    ps = (LinePercept(d, beta, min(t), max(t), false_positive=fp),
+          LandmarkPercept("blue", dist, bearing, "post", false_positive=not fp))
+    p = Pose2D(*pose)
+    f0 = logs.Frame(0, time_, p, ps, p, pan=beta, kidnapped=kid)
+    f1 = logs.Frame(1, time_ + 1.0, Pose2D(0.0, 0.0, 0.0), (), p)
+    log = logs.Log({"version": 1, "note": [d, dist]}, (f0, f1))
+    back = logs.log_from_lines(logs.log_to_lines(log))
+    assert back == log
+    assert floats_of(back) == floats_of(log)
+
+
+def test_metadata_is_stored_as_json():
+    """Metadata is kept in its JSON form, so equality survives the round trip."""
+    log = logs.Log({"a": (1, 2), 3: "x"}, ())
+    assert log.metadata == {"a": [1, 2], "3": "x"}
+    with pytest.raises(ValueError, match="metadata"):
+        logs.Log({"f": float("nan")}, ())
+    with pytest.raises(ValueError, match="metadata"):
+        logs.Log({"f": object()}, ())
+
+
+def test_frames_are_validated():
+    p = Pose2D(0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="index"):
+        logs.Log({}, (logs.Frame(1, 0.0, p, (), p),))
+    with pytest.raises(ValueError, match="percepts"):
+        logs.Frame(0, 0.0, p, ("line",), p)
+    with pytest.raises(ValueError, match="odometry"):
+        logs.Frame(0, 0.0, (0, 0, 0), (), p)
+    with pytest.raises(ValueError, match="time"):
+        logs.Frame(0, float("inf"), p, (), p)
+
+
+# =========================================================================== bad files
+
+
+def _good_lines(log) -> list[str]:
+    return logs.log_to_lines(log)
+
+
+def small_log() -> logs.Log:
+    return sim.aibo_pylon_line_scenario(np.random.default_rng(0), n_frames=3)
+
+
+def _mutate(lines, no, fn):
+    """Apply fn to the JSON object on (1-based) line ``no``."""
+    out = list(lines)
+    obj = json.loads(out[no - 1])
+    fn(obj)
+    out[no - 1] = json.dumps(obj)
+    return out
+
+
+def _drop(key):
+    return lambda obj: obj.pop(key)
+
+
+@pytest.mark.parametrize("make, pattern", [
+    (lambda ls: _mutate(ls, 1, lambda o: o.update(format="csv")), r"line 1: not a worldmodel log"),
+    (lambda ls: _mutate(ls, 1, lambda o: o.update(version=2)), r"line 1: unsupported log version 2"),
+    (lambda ls: _mutate(ls, 1, _drop("metadata")), r"line 1: .*missing field 'metadata'"),
+    (lambda ls: _mutate(ls, 3, _drop("truth")), r"line 3: frame 1 is missing field 'truth'"),
+    (lambda ls: _mutate(ls, 2, _drop("odometry")), r"line 2: frame 0 is missing field 'odometry'"),
+    (lambda ls: _mutate(ls, 4, lambda o: o.update(pan="left")), r"line 4: .*'pan' must be a finite"),
+    (lambda ls: _mutate(ls, 3, lambda o: o.update(truth=[1.0, 2.0])), r"line 3: .*'truth' must be a list of 3"),
+    (lambda ls: _mutate(ls, 3, lambda o: o.update(kidnapped=1)), r"line 3: .*'kidnapped' must be true or false"),
+    (lambda ls: _mutate(ls, 3, lambda o: o.update(index=5)), r"line 3: frame index 5 out of order"),
+    (lambda ls: _mutate(ls, 2, lambda o: o["percepts"][0].update(type="ball")),
+     r"line 2: percept 0 has unknown type 'ball'"),
+    (lambda ls: _mutate(ls, 2, lambda o: o["percepts"][0].pop("beta")),
+     r"line 2: percept 0 is missing field 'beta'"),
+    (lambda ls: _mutate(ls, 2, lambda o: o["percepts"][0].update(d=-5.0)), r"line 2: percept 0: d must be >= 0"),
+    (lambda ls: ls[:1] + ["{not json"] + ls[2:], r"line 2: not valid JSON"),
+    (lambda ls: ls[:-1], r"line 3: the header announces 3 frames, the file holds 2"),
+    (lambda ls: [], r"line 1: empty file"),
+    (lambda ls: [ls[0].replace('"version": 1', '"version": NaN')], r"line 1: unsupported log version"),
+])
+def test_bad_files_raise_with_line_numbers(tmp_path, make, pattern):
+    """read_log: wrong format/version, missing or ill-typed fields, broken JSON, truncation --
+    a ValueError that names the line."""
+    path = write_lines(tmp_path, make(_good_lines(small_log())))
+    with pytest.raises(ValueError, match=pattern):
+        logs.read_log(path)
+
+
+def test_non_finite_numbers_are_refused(tmp_path):
+    """NaN is accepted by Python's json parser but refused by the log reader (no silent NaN)."""
+    lines = _good_lines(small_log())
+    obj = json.loads(lines[2])
+    obj["time"] = float("nan")
+    lines[2] = json.dumps(obj)              # writes NaN
+    with pytest.raises(ValueError, match=r"line 3: .*'time' must be a finite number"):
+        logs.read_log(write_lines(tmp_path, lines))
+
+
+# =========================================================================== the log player
+
+
+class Recorder:
+    """A locator that records what it is given and returns a fixed pose."""
+
+    def __init__(self) -> None:
+        self.resets = 0
+        self.calls: list[tuple[Pose2D, tuple]] = []
+
+    def reset(self) -> None:
+        self.resets += 1
+        self.calls = []
+
+    def step(self, odometry, percepts):
+        self.calls.append((odometry, tuple(percepts)))
+        return Pose2D(0.0, 0.0, 0.0)
+
+
+def test_replay_dead_reckoning_errors_computed_independently(kidnap_log):
+    """§4.3.2 (fig-4-9): replaying dead reckoning from the true start; estimates by 3x3 matrix
+    products (eq-A-4, eq-A-5), errors by hypot and atan2 -- the kidnap shows up as a jump."""
+    log = kidnap_log
+    start = log.frames[0].truth
+    seen = []
+    res = logs.replay(log, logs.DeadReckoning(start),
+                      observe=lambda f, loc, est: seen.append((f.index, est, loc.pose)))
+    m = pose_matrix(*start.as_tuple())
+    for k, f in enumerate(log.frames):
+        if k:
+            m = m @ pose_matrix(*f.odometry.as_tuple())
+        x, y, a = m[0, 2], m[1, 2], math.atan2(m[1, 0], m[0, 0])
+        np.testing.assert_allclose(res.estimates[k, :2], (x, y), atol=1e-6)
+        assert abs(math.remainder(res.estimates[k, 2] - a, 2 * math.pi)) < 1e-9
+        tx, ty, ta = f.truth.as_tuple()
+        assert res.truth[k].tolist() == [tx, ty, ta]
+        assert res.position_errors[k] == pytest.approx(math.hypot(x - tx, y - ty), abs=1e-6)
+        want_h = math.atan2(math.sin(a - ta), math.cos(a - ta))
+        assert abs(math.remainder(res.heading_errors[k] - want_h, 2 * math.pi)) < 1e-9
+        assert -math.pi < res.heading_errors[k] <= math.pi
+    assert res.position_errors[30] > 2000.0 > res.position_errors[29]     # the kidnap
+    assert [s[0] for s in seen] == list(range(len(log)))
+    assert all(s[1] == s[2] for s in seen)
+    assert res.step_times.shape == (len(log),) and np.all(res.step_times >= 0)
+    assert res.name == "DeadReckoning"
+    summ = res.summary()
+    assert summ["mean_position_error"] == pytest.approx(res.position_errors.mean())
+    assert summ["max_step_time"] == pytest.approx(res.step_times.max())
+
+
+def test_exact_odometry_dead_reckoning_has_no_error():
+    """eq-A-4: with exact odometry, dead reckoning from the true start follows the truth."""
+    path = sim.circle_path((-1500.0, 0.0), 1000.0, 50)
+    log = sim.simulate(sim.World(), path, sim.Perception.exact(), sim.OdometryNoise.exact(),
+                       np.random.default_rng(0))
+    res = logs.replay(log, logs.DeadReckoning(path[0].pose))
+    assert res.position_errors.max() < 1e-8
+    assert np.abs(res.heading_errors).max() < 1e-12
+
+
+def test_replay_feeds_every_locator_the_same_data(scan_log):
+    """§4.3.2: the same log into two locators: each gets exactly the frames' odometry and
+    percepts (never the truth), after one reset; truth arrays are identical."""
+    a, b = Recorder(), Recorder()
+    ra, rb = logs.replay(scan_log, a), logs.replay(scan_log, b)
+    assert a.resets == b.resets == 1
+    want = [(f.odometry, f.percepts) for f in scan_log.frames]
+    assert a.calls == want and b.calls == want
+    np.testing.assert_array_equal(ra.truth, rb.truth)
+    assert isinstance(a, logs.Locator) and isinstance(logs.DeadReckoning(Pose2D(0, 0, 0)),
+                                                        logs.Locator)
+    # replaying twice resets the locator: the second run equals the first
+    dr = logs.DeadReckoning(scan_log.frames[0].truth)
+    r1, r2 = logs.replay(scan_log, dr), logs.replay(scan_log, dr)
+    np.testing.assert_array_equal(r1.estimates, r2.estimates)
+
+
+class Sleeper(Recorder):
+    def step(self, odometry, percepts):
+        time.sleep(0.002)
+        return super().step(odometry, percepts)
+
+
+def test_replay_times_the_step_only():
+    """§4.3.2 (run time, as compared in the thesis): each step is timed with perf_counter;
+    the observer's time is not counted."""
+    log = small_log()
+    res = logs.replay(log, Sleeper(), observe=lambda *a: time.sleep(0.02))
+    assert np.all(res.step_times >= 0.002)
+    assert np.median(res.step_times) < 0.015
+
+
+def test_replay_bad_input(scan_log):
+    class Bad(Recorder):
+        def step(self, odometry, percepts):
+            return (0.0, 0.0, 0.0)
+
+    with pytest.raises(ValueError, match="Pose2D"):
+        logs.replay(scan_log, Bad())
+    with pytest.raises(ValueError, match="locator"):
+        logs.replay(scan_log, object())
+    with pytest.raises(ValueError, match="log"):
+        logs.replay([], Recorder())
+    with pytest.raises(ValueError, match="observe"):
+        logs.replay(scan_log, Recorder(), observe=3)
