@@ -638,9 +638,88 @@ def line_percept_boxes(percept: LinePercept, field: Field, tol: Tolerances,
     _check_type("field", field, Field)
     _check_type("tol", tol, Tolerances)
     k = _pieces(pieces)
-    dom = field.domain
-    parts = [line_boxes(percept, ln, tol, dom, pieces=k).bounds for ln in field.lines]
-    return BoxUnion(np.concatenate(parts, axis=0).reshape(-1, 3, 2))
+    lo, hi = field.domain
+    table = _line_table(field)
+    parts = []
+    for straight, kk in ((True, 1), (False, k)):
+        sel = table["straight"] == straight
+        if sel.any():
+            parts.append(_line_boxes_batch(percept, tol, {n: a[sel] for n, a in table.items()},
+                                           kk, lo, hi))
+    out = np.concatenate(parts, axis=0) if parts else np.empty((0, 3, 2))
+    if out.shape[0] == 0:
+        return BoxUnion.empty(3)
+    wrapped = wrap_alpha_boxes(out).bounds
+    return BoxUnion(_clip_boxes(np.array(wrapped), lo, hi).reshape(-1, 3, 2))
+
+
+_LINE_TABLES: dict[int, tuple[Field, dict[str, Array]]] = {}
+
+
+def _line_table(field: Field) -> dict[str, Array]:
+    """The field's lines as arrays (cached per field object)."""
+    hit = _LINE_TABLES.get(id(field))
+    if hit is not None and hit[0] is field:
+        return hit[1]
+    lines = field.lines
+    straight = np.array([ln.is_axis_parallel for ln in lines])
+    nu_ = np.array([ln.nu for ln in lines])
+    eta_ = np.array([ln.eta for ln in lines])
+    nu_[straight], eta_[straight] = np.round(nu_[straight]), np.round(eta_[straight])
+    table = {"d": np.array([ln.d for ln in lines]), "beta": np.array([ln.beta for ln in lines]),
+             "t_min": np.array([ln.t_min for ln in lines]),
+             "t_max": np.array([ln.t_max for ln in lines]),
+             "nu": nu_, "eta": eta_, "straight": straight}
+    _LINE_TABLES[id(field)] = (field, table)
+    return table
+
+
+def _line_boxes_batch(percept: LinePercept, tol: Tolerances, t: dict[str, Array], k: int,
+                      lo: Array, hi: Array) -> Array:
+    """:func:`line_boxes` for many lines at once (same formulas, vectorised); ``(n, 3, 2)``
+    with unwrapped headings."""
+    scale = (float(np.max(np.abs(np.concatenate((lo[:2], hi[:2]))))) + float(np.max(np.abs(t["d"])))
+             + float(np.max(np.abs(np.concatenate((t["t_min"], t["t_max"])))))
+             + percept.d + tol.line_d + abs(percept.t_min) + abs(percept.t_max) + tol.line_t)
+    pad = _PAD_ULPS * _EPS * scale
+    pad_a = _PAD_ULPS * _EPS * math.pi
+    g_hi = percept.d + tol.line_d
+    g_lo = max(0.0, percept.d - tol.line_d)
+    e_t = tol.line_t
+    frac = np.linspace(0.0, 1.0, k + 1)
+    out = []
+    for s in (1, -1):
+        if s > 0:
+            g = (g_lo, g_hi)
+            u_lo = t["t_min"] - percept.t_min - e_t
+            u_hi = t["t_max"] - percept.t_max + e_t
+        else:
+            g = (-g_hi, -g_lo)
+            u_lo = percept.t_max + t["t_min"] - e_t
+            u_hi = percept.t_min + t["t_max"] + e_t
+        ok = u_lo <= u_hi
+        if not ok.any():
+            continue
+        u_lo, u_hi = u_lo[ok], u_hi[ok]
+        nu_, eta_, d = t["nu"][ok], t["eta"][ok], t["d"][ok]
+        e = u_lo[:, None] + (u_hi - u_lo)[:, None] * frac[None, :]
+        e[:, 0], e[:, -1] = u_lo, u_hi
+        ua, ub = e[:, :-1], e[:, 1:]                                       # (L, k)
+        corners = []
+        for gg in g:
+            for uu in (ua, ub):
+                corners.append(uu[..., None] * nu_[:, None, :]
+                               + (d - gg)[:, None, None] * eta_[:, None, :])
+        c4 = np.stack(corners, axis=0)                                     # (4, L, k, 2)
+        plo = c4.min(axis=0) - pad
+        phi = c4.max(axis=0) + pad
+        c = t["beta"][ok] + s * math.pi / 2 - percept.beta
+        b = np.empty(ua.shape + (3, 2))
+        b[..., :2, 0], b[..., :2, 1] = plo, phi
+        b[..., 2, 0] = (c - tol.line_beta - pad_a)[:, None]
+        b[..., 2, 1] = (c + tol.line_beta + pad_a)[:, None]
+        out.append(b.reshape(-1, 3, 2))
+    return np.concatenate(out, axis=0) if out else np.empty((0, 3, 2))
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,8 @@ __all__ = [
     "draw_boxes", "shade_field", "draw_field", "draw_robot", "draw_percepts", "draw_belief",
     "draw_particles", "draw_post_measurement", "draw_line_landmark_geometry",
     "draw_line_local_view", "draw_line_boxes_figure", "draw_line_constraint_region",
+    "draw_odometry_figure", "draw_error_traces", "draw_simulator_view", "draw_step_times",
+    "draw_traces", "draw_aibo_figure", "draw_area_timeline",
 ]
 
 Array = NDArray[np.float64]
@@ -823,5 +825,203 @@ def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.F
         draw_percepts(ax, pose, percepts[:1] if ax is axes[0] else percepts)
         draw_robot(ax, pose, color="C3")
         ax.set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def draw_odometry_figure(box, moved, grown, step) -> plt.Figure:
+    """Figure 4.5: a) a box moved with the odometry, b) the moved box enlarged. The dashed box
+    is the initial constraint; the arrow the robot's step from the box's centre."""
+    from .geometry import Pose2D
+
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharex=True, sharey=True)
+    c = box.centres[0]
+    end = Pose2D(*c) @ step
+    for ax, new, title in ((axes[0], moved, "a) moved"), (axes[1], grown, "b) enlarged")):
+        draw_boxes(ax, box.bounds[:, :2, :], facecolor="none", edgecolor="k", alpha=1.0,
+                   lw=1.2, ls="--")
+        if ax is axes[1]:
+            draw_boxes(ax, moved.bounds[:, :2, :], facecolor="none", edgecolor="0.5",
+                       alpha=1.0, lw=0.8, ls=":")
+        draw_boxes(ax, new.bounds[:, :2, :], facecolor="0.6", edgecolor="k", alpha=0.5)
+        ax.annotate("", (end.x, end.y), (c[0], c[1]),
+                    arrowprops=dict(arrowstyle="-|>", color="C3", lw=1.5))
+        ax.set_aspect("equal")
+        ax.set_title(title)
+        ax.set_xlabel("x (mm)")
+    axes[0].set_ylabel("y (mm)")
+    axes[0].autoscale_view()
+    fig.tight_layout()
+    return fig
+
+
+def draw_error_traces(runs: dict, *, marks=(), ax: Axes | None = None,
+                      ylabel: str = "position error (mm)") -> plt.Figure:
+    """Position error over the frames for several replays (``{label: Replay}``); vertical
+    lines at ``marks`` (e.g. a kidnapping)."""
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(9, 3.4))
+    else:
+        fig = ax.figure
+    for i, (label, run) in enumerate(runs.items()):
+        ax.plot(np.asarray(run.position_errors), lw=1.2, color=f"C{i}", label=label)
+    for m in marks:
+        ax.axvline(m, color="k", ls="--", lw=1)
+    ax.set_xlabel("frame")
+    ax.set_ylabel(ylabel)
+    ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def draw_line_constraint_region(landmark, regions) -> plt.Figure:
+    """Figure 4.4: the position part of a line constraint -- distance band (light), shift band
+    (darker) and their intersection (darkest) on each side of the landmark; ``regions`` is
+    :func:`worldmodel.percept_constraints.line_position_region`'s output."""
+    fig, ax = plt.subplots(figsize=(6.5, 6))
+    for side in regions:
+        ax.add_patch(plt.Polygon(side.distance_band, closed=True, facecolor="0.85",
+                                 edgecolor="0.7", lw=0.6, zorder=1))
+        if side.shift_band is not None:
+            ax.add_patch(plt.Polygon(side.shift_band, closed=True, facecolor="0.65",
+                                     edgecolor="0.5", lw=0.6, alpha=0.7, zorder=2))
+        if side.intersection is not None:
+            ax.add_patch(plt.Polygon(side.intersection, closed=True, facecolor="0.3",
+                                     edgecolor="k", lw=0.8, zorder=3))
+    p1, p2 = landmark.endpoints
+    ax.plot([p1[0], p2[0]], [p1[1], p2[1]], color="k", lw=4, solid_capstyle="butt", zorder=4)
+    ax.plot(0, 0, "k+", ms=10)
+    _label(ax, (0, 0), "origin")
+    ax.autoscale_view()
+    ax.set_aspect("equal")
+    ax.set_xlabel("x")
+    ax.set_ylabel("y")
+    fig.tight_layout()
+    return fig
+
+
+def draw_simulator_view(ax: Axes, field, pose, view, percepts, boxes=None, *,
+                        title: str | None = None) -> None:
+    """One simulator view (figure 4.7): the field, the robot's view sector (``view`` a
+    :class:`worldmodel.simulator.ViewModel`), its percepts and the resulting position boxes."""
+    draw_field(ax, field)
+    if boxes is not None:
+        draw_belief(ax, boxes, facecolor="0.35", alpha=0.45)
+    poly = pose @ view.footprint()
+    ax.fill(poly[:, 0], poly[:, 1], color="C0", alpha=0.12, lw=0)
+    ax.plot(poly[:, 0], poly[:, 1], color="C0", lw=0.6)
+    draw_percepts(ax, pose, percepts)
+    draw_robot(ax, pose, color="C3")
+    if title:
+        ax.set_title(title)
+
+
+def draw_step_times(runs: dict, *, ax: Axes | None = None) -> plt.Figure:
+    """Figure 4.8: computation time per step (ms) of each replay over the frames."""
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(9, 3.4))
+    else:
+        fig = ax.figure
+    styles = [dict(color="0.6", lw=1.2), dict(color="k", lw=1.0)]
+    for i, (label, run) in enumerate(runs.items()):
+        ax.plot(1000 * np.asarray(run.step_times), label=label, **styles[i % 2])
+    ax.set_xlabel("frame")
+    ax.set_ylabel("time per step (ms)")
+    ax.set_yscale("log")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def draw_traces(field, runs: dict, truth: ArrayLike) -> plt.Figure:
+    """Figure 4.9: the estimated traces of each replay against the true trajectory."""
+    t = np.asarray(truth, dtype=float)
+    fig, axes = plt.subplots(1, len(runs), figsize=(5.2 * len(runs), 4.2))
+    axes = np.atleast_1d(axes)
+    letters = "abcdefgh"
+    for i, (ax, (label, run)) in enumerate(zip(axes, runs.items())):
+        draw_field(ax, field)
+        ax.plot(t[:, 0], t[:, 1], color="0.5", lw=3, alpha=0.7, label="ground truth")
+        e = np.asarray(run.estimates)
+        ax.plot(e[:, 0], e[:, 1], color="k", lw=0.9, label=label)
+        ax.set_title(f"{letters[i]}) {label}")
+        ax.legend(fontsize=7, loc="lower left")
+    fig.tight_layout()
+    return fig
+
+
+def draw_aibo_figure(field, pose, percepts, locator, pf) -> plt.Figure:
+    """Figure 4.10: a) the percept constraints of one frame, b) the propagated constraint
+    (``locator.boxes``, its components outlined thick), c) the particles of ``pf``."""
+    from .localization import components
+
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    cons = [locator.percept_constraint(p) for p in percepts]
+    ax = axes[0]
+    draw_field(ax, field)
+    for c in cons:
+        draw_belief(ax, c, facecolor="0.55", alpha=0.25, lw=0.3)
+    draw_percepts(ax, pose, percepts)
+    draw_robot(ax, pose, color="C3")
+    ax.set_title("a) constraints of the pylon and the line")
+    ax = axes[1]
+    draw_field(ax, field)
+    draw_belief(ax, locator.boxes, facecolor="0.3", alpha=0.5)
+    for comp in components(locator.boxes):
+        h = locator.boxes[comp].hull().bounds[0]
+        ax.add_patch(plt.Rectangle((h[0, 0], h[1, 0]), h[0, 1] - h[0, 0], h[1, 1] - h[1, 0],
+                                   facecolor="none", edgecolor="k", lw=2.5, zorder=9))
+    draw_robot(ax, pose, color="C3")
+    ax.set_title("b) after the propagation")
+    ax = axes[2]
+    draw_field(ax, field)
+    draw_particles(ax, pf.particles, pf.weights)
+    draw_robot(ax, pose, color="C3")
+    ax.set_title("c) MCPF, 100 particles")
+    fig.tight_layout()
+    return fig
+
+
+def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent: ArrayLike,
+                       percepts_per_frame) -> plt.Figure:
+    """Figure 4.11: the area of the position constraint (m^2) over time; the percepts of each
+    frame (posts, lines, false lines); the counts of consistent and inconsistent percepts.
+    Frames without a consistent percept are shaded."""
+    from .percepts import LandmarkPercept, LinePercept
+
+    area = np.asarray(area, dtype=float)
+    nc, ni = np.asarray(n_consistent), np.asarray(n_inconsistent)
+    t = np.arange(len(area))
+    fig, axes = plt.subplots(3, 1, figsize=(10, 6.2), sharex=True,
+                             gridspec_kw=dict(height_ratios=[2.2, 1.2, 1.2]))
+    quiet = nc == 0
+    for ax in axes:
+        start = None
+        for k in range(len(t) + 1):
+            q = k < len(t) and quiet[k]
+            if q and start is None:
+                start = k
+            if not q and start is not None:
+                ax.axvspan(start - 0.5, k - 0.5, color="C1", alpha=0.15, lw=0)
+                start = None
+    axes[0].plot(t, area, color="k", lw=1.2)
+    axes[0].set_yscale("log")
+    axes[0].set_ylabel("area (m²)")
+    rows = {"goal post": 2, "line": 1, "false line": 0}
+    for k, per in enumerate(percepts_per_frame):
+        for p in per:
+            if isinstance(p, LandmarkPercept):
+                axes[1].plot(k, rows["goal post"], "|", color="C0", ms=8)
+            elif isinstance(p, LinePercept):
+                row = "false line" if p.false_positive else "line"
+                axes[1].plot(k, rows[row], "|", color="C1" if p.false_positive else "k", ms=8)
+    axes[1].set_yticks(list(rows.values()), list(rows.keys()))
+    axes[1].set_ylim(-0.6, 2.6)
+    axes[2].step(t, nc, where="mid", color="C2", label="consistent")
+    axes[2].step(t, ni, where="mid", color="C3", label="inconsistent")
+    axes[2].set_ylabel("percepts")
+    axes[2].set_xlabel("frame")
+    axes[2].legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     return fig

@@ -662,3 +662,27 @@ def test_bad_input_raises_naming_the_argument(call, name):
     """Bad input: ValueError naming the argument (never a silent NaN)."""
     with pytest.raises(ValueError, match=name):
         call()
+
+
+def test_line_percept_boxes_batch_equals_union_of_line_boxes_eq_4_28_to_eq_4_30():
+    """eq-4-28, eq-4-29, eq-4-30: the vectorised union over the field's lines has the same
+    boxes as :func:`line_boxes` called line by line (an independent, scalar code path)."""
+
+    rng = np.random.default_rng(77)
+    tol = Tolerances()
+    for fld in (SPL_2010, AIBO_2005):
+        for _ in range(40):
+            ln = fld.lines[rng.integers(len(fld.lines))]
+            pose = rng.uniform(*fld.domain)
+            t0, t1 = np.sort(rng.uniform(ln.t_min, ln.t_max, 2))
+            q = Pose2D(*pose).inverse() @ ln.point(np.array([t0, max(t1, t0 + 1.0)]))
+            per = LinePercept.from_points(q[0], q[1])
+            for pieces in (1, 3):
+                a = pc.line_percept_boxes(per, fld, tol, pieces=pieces)
+                b = BoxUnion.from_boxes([pc.line_boxes(per, x, tol, fld.domain, pieces=pieces)
+                                         for x in fld.lines], k=3)
+                assert a.n == b.n
+                if a.n:
+                    ka = np.sort(a.bounds.reshape(a.n, -1), axis=0)
+                    kb = np.sort(b.bounds.reshape(b.n, -1), axis=0)
+                    np.testing.assert_allclose(ka, kb, atol=1e-6)
