@@ -23,13 +23,14 @@ ifeq ($(CI),true)
 JB_CONFIG := --config _config.ci.yml
 endif
 
-.PHONY: help install book test unit nbval site lab figures vendor clean coverage
+.PHONY: help install book test unit nbval site lab figures vendor clean coverage bench
 
 help:
 	@echo "make book     build the HTML book into _build/html (creates .venv, installs)"
 	@echo "make test     unit/property tests, nbval over every chapter, book build, site test"
 	@echo "make lab      JupyterLab on the chapters"
 	@echo "make figures  regenerate figures/ from the package"
+	@echo "make bench    run the benchmarks (on demand; prints tables and ratios)"
 	@echo "make clean    remove _build"
 
 $(STAMP): requirements.txt pyproject.toml
@@ -56,6 +57,9 @@ endif
 	@touch _build/.src-stamp
 	@echo
 	@echo "The book is at: file://$(CURDIR)/_build/html/index.html"
+
+bench: $(STAMP)
+	for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
 
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/unit -q

@@ -14,6 +14,9 @@ parts:
       - file: book/ch2_2_methods
       - file: book/ch2_3_errors
       - file: book/ch3_constraints
+      - file: book/ch4_1_percepts
+      - file: book/ch4_2_algorithms
+      - file: book/ch4_3_experiments
   - caption: Appendices
     chapters:
       - file: book/appendix_a
@@ -21,6 +24,7 @@ parts:
   - caption: Exercises
     chapters:
       - file: exercises/ex_2_1_geometry
+      - file: exercises/ex_4_localization
   - caption: Back matter
     chapters:
       - file: book/package
