@@ -247,3 +247,58 @@ def test_locator_dead_reckoning_keeps_the_truth_without_percepts():
         loc.step(relative_motion(truth, nxt), [])
         truth = nxt
         assert loc.contains(truth)
+
+
+# ------------------------------------------------------------------ on simulated logs
+
+from worldmodel import logs, simulator  # noqa: E402
+
+
+def _exact_log(seed: int, n_frames: int = 60, perception=None):
+    world = simulator.World(SPL_2010)
+    rng = np.random.default_rng(seed)
+    centre = rng.uniform([-1500, -800], [1500, 800])
+    path = simulator.circle_path(centre, 700.0, n_frames, pan_amplitude=0.8)
+    return simulator.simulate(world, path, perception or simulator.Perception.exact(),
+                              simulator.OdometryNoise.exact(), rng)
+
+
+@pytest.mark.parametrize("integration", ["greedy", "all", "maximal"])
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_noise_free_logs_keep_the_truth_alg_4_alg_5(integration, seed):
+    """alg-4, alg-5 (with eq-4-31 .. eq-4-34): on noise-free logs every percept constraint
+    contains the true pose, so greedy and consistent integration -- from the whole field,
+    with the box budget -- keep it in every frame."""
+    lg = _exact_log(seed)
+    lc = ConstraintLocator(SPL_2010, Tolerances(), integration=integration)
+    misses = []
+    logs.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
+    assert not any(misses)
+
+
+def test_bounded_noise_keeps_the_truth_maximal_subset():
+    """alg-5: with percept noise bounded by the tolerances (uniform within epsilon) the
+    truth stays inside the constraint in every frame."""
+    per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"))
+    for seed in (4, 5):
+        lg = _exact_log(seed, perception=per)
+        lc = ConstraintLocator(SPL_2010, Tolerances())
+        misses = []
+        logs.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
+        assert not any(misses)
+
+
+def test_constraint_locator_recovers_from_a_kidnapping_eq_4_35():
+    """eq-4-35 and §4.2.3: after the robot is carried to the mirror-image place (where the
+    lines look alike), the IDR switch lets the constraint locator recover: its error is below
+    500 mm for 10 frames in a row within 30 frames of the kidnapping, on several seeds."""
+    for seed in (7, 8, 9):
+        lg = simulator.kidnap_scenario(np.random.default_rng(seed))
+        k = next(f.index for f in lg.frames if f.kidnapped)
+        switched = []
+        run = logs.replay(lg, ConstraintLocator(SPL_2010, Tolerances()),
+                          observe=lambda f, l, e: switched.append(l.info.switched))
+        err = run.position_errors[k:]
+        ok = [i for i in range(30) if np.all(err[i:i + 10] < 500.0)]
+        assert ok, f"seed {seed}: no recovery within 30 frames"
+        assert any(switched[k:k + 30]), f"seed {seed}: the IDR switch never fired"
