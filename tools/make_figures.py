@@ -15,7 +15,10 @@ import matplotlib
 
 matplotlib.use("Agg")          # this script only writes files; the book's kernels are not affected
 
-from worldmodel import plotting, robots  # noqa: E402
+from worldmodel import percept_constraints, plotting, robots  # noqa: E402
+from worldmodel.field import LineLandmark  # noqa: E402
+from worldmodel.geometry import Pose2D  # noqa: E402
+from worldmodel.percepts import LinePercept, Tolerances  # noqa: E402
 
 
 def main(out: pathlib.Path) -> None:
@@ -26,6 +29,16 @@ def main(out: pathlib.Path) -> None:
             robots.AIBO_ERS7.camera(tilt=math.radians(20), roll=math.radians(5))),
         "explorer-2-1.png": lambda: plotting.camera_explorer_figure(
             robots.AIBO_ERS7.camera(tilt=math.radians(20)), (104.0, 120.0)),
+        "fig-4-2.png": lambda: plotting.draw_line_landmark_geometry(
+            LineLandmark.from_endpoints((-1500.0, 800.0), (1500.0, 2200.0)), Pose2D(300.0, -200.0, 0.6)),
+        "fig-4-3.png": lambda: plotting.draw_line_local_view(
+            LineLandmark.from_endpoints((-1500.0, 800.0), (1500.0, 2200.0)), Pose2D(300.0, -200.0, 0.6),
+            seen=(-600.0, 900.0)),
+        "fig-4-4.png": lambda: plotting.draw_line_constraint_region(
+            LineLandmark(3.0, -0.3, -1.0, 2.0),
+            percept_constraints.line_position_region(
+                LinePercept(2.0, 0.0, 0.5, 1.0), LineLandmark(3.0, -0.3, -1.0, 2.0),
+                Tolerances(line_d=0.2, line_beta=0.1, line_t=0.2))),
     }
     for name, make in figures.items():
         fig = make()
