@@ -130,24 +130,23 @@ def move_boxes_printed(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     return wrap_alpha_boxes(np.stack((lo, hi), axis=-1))
 
 
-def _lam(name: str, lam: ArrayLike) -> Array:
-    arr = v.finite_array(name, lam, ndim=(0, 1))
+def _per_axis(name: str, value: ArrayLike, minimum: float, what: str = "") -> Array:
+    """A scalar or an (x, y, alpha) vector, every entry >= ``minimum``."""
+    arr = v.finite_array(name, value, ndim=(0, 1))
     if arr.ndim == 1 and arr.size != 3:
         raise ValueError(f"{name} must be a scalar or have 3 entries (x, y, alpha), got "
                          f"{v._show(arr)}")
-    if np.any(arr < 1):
-        raise ValueError(f"{name} must be >= 1 (an enlargement), got {v._show(arr)}")
+    if np.any(arr < minimum):
+        raise ValueError(f"{name} must be >= {minimum:g}{what}, got {v._show(arr)}")
     return np.broadcast_to(arr, (3,)).astype(float)
+
+
+def _lam(name: str, lam: ArrayLike) -> Array:
+    return _per_axis(name, lam, 1.0, " (an enlargement)")
 
 
 def _margin(name: str, margin: ArrayLike) -> Array:
-    arr = v.finite_array(name, margin, ndim=(0, 1))
-    if arr.ndim == 1 and arr.size != 3:
-        raise ValueError(f"{name} must be a scalar or have 3 entries (x, y, alpha), got "
-                         f"{v._show(arr)}")
-    if np.any(arr < 0):
-        raise ValueError(f"{name} must be >= 0, got {v._show(arr)}")
-    return np.broadcast_to(arr, (3,)).astype(float)
+    return _per_axis(name, margin, 0.0)
 
 
 def clip_to_domain(boxes: BoxUnion, domain: tuple[ArrayLike, ArrayLike]) -> BoxUnion:
