@@ -87,3 +87,11 @@ def rotation_matrix(name: str, value: ArrayLike, *, dim: int = 3,
     if not np.allclose(arr @ arr.T, np.eye(dim), atol=atol) or np.linalg.det(arr) < 0:
         raise ValueError(f"{name} must be a rotation (orthonormal, det +1), got {_show(arr)}")
     return arr
+
+
+def ordered_pair(lo_name: str, lo: Any, hi_name: str, hi: Any) -> tuple[float, float]:
+    """Two finite scalars with ``lo <= hi`` (e.g. the ends ``t_min``, ``t_max`` of a segment)."""
+    a, b = finite_scalar(lo_name, lo), finite_scalar(hi_name, hi)
+    if a > b:
+        raise ValueError(f"{lo_name} must be <= {hi_name}, got {lo_name}={a!r}, {hi_name}={b!r}")
+    return a, b

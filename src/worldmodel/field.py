@@ -109,10 +109,7 @@ class LineLandmark:
     def __post_init__(self) -> None:
         object.__setattr__(self, "d", v.finite_scalar("d", self.d))
         object.__setattr__(self, "beta", v.finite_scalar("beta", self.beta))
-        t0 = v.finite_scalar("t_min", self.t_min)
-        t1 = v.finite_scalar("t_max", self.t_max)
-        if t0 > t1:
-            raise ValueError(f"t_min must be <= t_max, got t_min={t0!r}, t_max={t1!r}")
+        t0, t1 = v.ordered_pair("t_min", self.t_min, "t_max", self.t_max)
         object.__setattr__(self, "t_min", t0)
         object.__setattr__(self, "t_max", t1)
 

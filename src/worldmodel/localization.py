@@ -45,8 +45,8 @@ from . import _validate as v
 from .field import Field
 from .geometry import Pose2D, normalize_angle
 from .intervals import BoxUnion
-from .percept_constraints import landmark_boxes, line_percept_boxes, wrap_alpha_boxes
-from .percepts import LandmarkPercept, LinePercept, Percept, Tolerances
+from .percept_constraints import percept_boxes, wrap_alpha_boxes
+from .percepts import Percept, Tolerances
 
 __all__ = [
     "move_boxes", "move_boxes_printed", "enlarge_boxes", "enlarge_boxes_printed",
@@ -585,13 +585,9 @@ class ConstraintLocator:
         self.prediction = self.boxes
 
     def percept_constraint(self, percept: Percept) -> BoxUnion:
-        """The percept's constraint as boxes (:mod:`worldmodel.percept_constraints`)."""
-        if isinstance(percept, LinePercept):
-            return line_percept_boxes(percept, self.field, self.tol, pieces=self.line_pieces)
-        if isinstance(percept, LandmarkPercept):
-            return landmark_boxes(percept, self.field, self.tol, cell=self.cell)
-        raise ValueError(f"percept must be a LinePercept or a LandmarkPercept, got "
-                         f"{type(percept).__name__}")
+        """The percept's constraint as boxes (:func:`worldmodel.percept_constraints.percept_boxes`)."""
+        return percept_boxes(percept, self.field, self.tol, pieces=self.line_pieces,
+                             cell=self.cell)
 
     def _budget(self, boxes: BoxUnion) -> BoxUnion:
         return reduce_boxes(boxes, self.max_boxes, self.merge_delta)

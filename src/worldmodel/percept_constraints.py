@@ -790,15 +790,15 @@ def line_position_region(percept: LinePercept, landmark: LineLandmark, tol: Tole
 # ====================================================================== dispatch and wrapping
 
 
-def percept_boxes(percept: LinePercept | LandmarkPercept, field: Field, tol: Tolerances,
-                  **kw: Any) -> BoxUnion:
-    """Box cover of a percept's constraint: :func:`line_percept_boxes` for a
-    :class:`~worldmodel.percepts.LinePercept` (keyword ``pieces``), :func:`landmark_boxes`
-    for a :class:`~worldmodel.percepts.LandmarkPercept` (keyword ``cell``)."""
+def percept_boxes(percept: LinePercept | LandmarkPercept, field: Field, tol: Tolerances, *,
+                  pieces: int = 4, cell: float = 200.0) -> BoxUnion:
+    """Box cover of a percept's constraint: :func:`line_percept_boxes` (with ``pieces``) for a
+    :class:`~worldmodel.percepts.LinePercept`, :func:`landmark_boxes` (with ``cell``) for a
+    :class:`~worldmodel.percepts.LandmarkPercept`; the other keyword is ignored."""
     if isinstance(percept, LinePercept):
-        return line_percept_boxes(percept, field, tol, **kw)
+        return line_percept_boxes(percept, field, tol, pieces=pieces)
     if isinstance(percept, LandmarkPercept):
-        return landmark_boxes(percept, field, tol, **kw)
+        return landmark_boxes(percept, field, tol, cell=cell)
     raise ValueError(f"percept must be a LinePercept or a LandmarkPercept, got "
                      f"{type(percept).__name__}")
 

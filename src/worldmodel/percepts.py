@@ -55,10 +55,7 @@ class LinePercept:
         object.__setattr__(self, "d", d)
         object.__setattr__(self, "beta",
                            float(normalize_angle(v.finite_scalar("beta", self.beta))))
-        t0 = v.finite_scalar("t_min", self.t_min)
-        t1 = v.finite_scalar("t_max", self.t_max)
-        if t0 > t1:
-            raise ValueError(f"t_min must be <= t_max, got t_min={t0!r}, t_max={t1!r}")
+        t0, t1 = v.ordered_pair("t_min", self.t_min, "t_max", self.t_max)
         object.__setattr__(self, "t_min", t0)
         object.__setattr__(self, "t_max", t1)
         object.__setattr__(self, "false_positive", bool(self.false_positive))
