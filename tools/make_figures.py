@@ -38,7 +38,7 @@ def main(out: pathlib.Path) -> None:
             LineLandmark(3.0, -0.3, -1.0, 2.0),
             percept_constraints.line_position_region(
                 LinePercept(2.0, 0.0, 0.5, 1.0), LineLandmark(3.0, -0.3, -1.0, 2.0),
-                Tolerances(line_d=0.2, line_beta=0.1, line_t=0.2))),
+                Tolerances(line_d=0.2, line_d_relative=0.0, line_beta=0.1, line_t=0.2))),
     }
     for name, make in figures.items():
         fig = make()

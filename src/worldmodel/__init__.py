@@ -15,16 +15,19 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 ``percepts``    §4.1: line and landmark percepts, the tolerances epsilon
 ``percept_constraints`` §4.1: percept constraints (4.1)-(4.30) as unions of boxes
 ``localization``  §4.2: odometry prediction, Algorithms 4/5, IDR, the constraint locator
-``particles``   §4.3.2: the Monte Carlo particle filter
-``simulator``   §4.3.1: the abstract simulator; ``logs`` its log format and player
+``box_kernels``   §4.1-4.2 compiled: the constraint locator's step on box arrays (numba)
+``particles``   §4.3.2: the Monte Carlo particle filter (``particle_kernels``: compiled)
+``simulator``   §4.3.1: the abstract simulator; ``logs`` its log format
+``experiments`` §4.3.2: the harness -- replay logs into locators, errors, coverage, times
 ``robots``    the robots of appendix B and their cameras
 ``roots``     root finding (A.1): the Newton iteration and the scipy-based solver
 ``plotting``  drawing helpers used by the book's figures and widgets
 """
 
 from . import (  # noqa: F401  (plotting is imported on demand)
-    camera, constraints, errors, field, geometry, intervals, localization, logs, particles,
-    percept_constraints, percepts, reference, robots, roots, simulator,
+    box_kernels, camera, constraints, errors, experiments, field, geometry, intervals,
+    localization, logs, particles, percept_constraints, percepts, reference, robots, roots,
+    simulator,
 )
 from .camera import BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError
 from .geometry import Pose2D
@@ -32,7 +35,8 @@ from .geometry import Pose2D
 __version__ = "0.1.0"
 
 __all__ = [
-    "camera", "constraints", "errors", "field", "geometry", "intervals", "localization", "logs",
-    "particles", "percept_constraints", "percepts", "reference", "robots", "roots", "simulator",
+    "box_kernels", "camera", "constraints", "errors", "experiments", "field", "geometry",
+    "intervals", "localization", "logs", "particles", "percept_constraints", "percepts",
+    "reference", "robots", "roots", "simulator",
     "Camera", "CameraIntrinsics", "CameraPose", "HorizonError", "BehindCameraError", "Pose2D",
 ]

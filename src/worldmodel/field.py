@@ -297,6 +297,19 @@ class Field:
             raise ValueError(f"colour must be one of {colours}, got {colour!r}")
         return out
 
+    @property
+    def colours(self) -> tuple[str, ...]:
+        """The distinct landmark colours, sorted: a colour's index here is how the compiled
+        kernels (and :func:`worldmodel.percepts.pack_percepts`) name it."""
+        return tuple(sorted({lm.colour for lm in self.landmarks}))
+
+    def landmark_table(self) -> Array:
+        """The point landmarks as an ``(m, 3)`` array ``(x, y, colour index)`` (colour index
+        into :attr:`colours`), the map the compiled kernels read."""
+        cols = self.colours
+        return np.array([[lm.x, lm.y, float(cols.index(lm.colour))] for lm in self.landmarks],
+                        dtype=float).reshape(-1, 3)
+
     def contains(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.bool_]:
         """Whether positions lie on the carpet."""
         xx, yy, _ = _poses(x, y, 0.0)

@@ -207,6 +207,16 @@ class Pose2D:
         object.__setattr__(self, "y", v.finite_scalar("y", self.y))
         object.__setattr__(self, "alpha", normalize_angle(v.finite_scalar("alpha", self.alpha)))
 
+    @classmethod
+    def _unchecked(cls, x: float, y: float, alpha: float) -> "Pose2D":
+        """A pose from values known to be finite floats with ``alpha`` in (-pi, pi] (the
+        compiled kernels' results): no validation, for the locators' hot paths."""
+        out = object.__new__(cls)
+        object.__setattr__(out, "x", x)
+        object.__setattr__(out, "y", y)
+        object.__setattr__(out, "alpha", alpha)
+        return out
+
     @property
     def translation(self) -> Array:
         return np.array([self.x, self.y])

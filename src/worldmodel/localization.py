@@ -14,17 +14,29 @@ is the BSCP of chapter 3 specialised to localization:
    IDR (4.35) (:func:`idr`); when the data stay inconsistent, add the inconsistent data as
    a possible position -- this is what lets the locator recover from a kidnapping.
 4. **Estimate** (§4.2.4): the centre of the largest connected component
-   (:func:`estimate_pose`).
+   (:func:`estimate_pose`) -- the thesis' estimate; or, beyond the thesis (its §4.4 leaves
+   the choice of the best point open), the *point filter*: a pose tracked with the odometry
+   and corrected by the frame's percepts that the integration used, kept inside the
+   constraint (:func:`worldmodel.box_kernels.point_filter`).
+
+:class:`ConstraintLocator` runs a whole step as one compiled call
+(:func:`worldmodel.box_kernels.constraint_step`); the functions of this module are the
+reference implementations of the same formulas on :class:`~worldmodel.intervals.BoxUnion`
+values, used by the book to show each formula and by the tests to check the kernels.
 
 Two printed formulas are not used as printed (see the errata page):
 
-* (4.32) moves the two corners ``a, b`` of a box by ``o``. With a heading interval the moved
-  set is not a box (each heading turns the step differently), and the box spanned by the two
-  moved corners can miss the moved true pose (:func:`move_boxes_printed` keeps the printed
-  form for the comparison). :func:`move_boxes` returns the exact bounding box of the moved
-  set instead -- conservative. The odometry used is the robot-frame increment
-  ``p^-1 q`` (:func:`worldmodel.geometry.relative_motion`): the world-frame ``o = q p^-1`` of
-  (A.5) depends on the unknown pose ``p`` itself.
+* (4.32) moves the two corners ``a, b`` of a box by ``o``. How that fails depends on which
+  ``o`` is meant. With the robot-frame increment ``p^-1 q``
+  (:func:`worldmodel.geometry.relative_motion`, what odometry measures), every heading of the
+  box turns the step differently, so with a heading interval the moved set is not a box and
+  the box spanned by the moved corners can miss moved poses. With the world-frame
+  ``o = q p^-1`` of (A.5), applied from the left, the whole box is rotated about the world
+  origin by the turn, so even a box with a single heading loses poses: its xy rectangle
+  rotates and the two moved corners no longer span it. (:func:`move_boxes_printed` keeps the
+  printed form, :func:`move_boxes_printed_world` the world-frame reading.)
+  :func:`move_boxes` returns the exact bounding box of the moved set instead, rounded
+  outwards -- conservative.
 * (4.33)/(4.34) scale about the origin (``[lambda a, lambda b]``), which also *moves* a box
   far from the origin; the enlargement is meant about the box's centre
   (:func:`enlarge_boxes`; the printed form is :func:`enlarge_boxes_printed`).
@@ -35,24 +47,26 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as v
+from . import box_kernels as bk
 from .field import Field
 from .geometry import Pose2D, normalize_angle
 from .intervals import BoxUnion
 from .percept_constraints import percept_boxes, wrap_alpha_boxes
-from .percepts import Percept, Tolerances
+from .percepts import Percept, Tolerances, pack_percepts
 
 __all__ = [
-    "move_boxes", "move_boxes_printed", "enlarge_boxes", "enlarge_boxes_printed",
+    "move_boxes", "move_boxes_printed", "move_boxes_printed_world", "enlarge_boxes",
+    "enlarge_boxes_printed",
     "clip_to_domain", "predict", "greedy_integration", "consistent_integration",
     "increase_boundaries", "idr", "IntegrationResult", "components", "estimate_pose",
-    "xy_area", "reduce_boxes", "ConstraintLocator", "StepInfo",
+    "xy_area", "reduce_boxes", "ConstraintLocator", "StepInfo", "PointFilterNoise",
 ]
 
 Array = NDArray[np.float64]
@@ -84,6 +98,23 @@ def _cos_range(lo: Array, hi: Array) -> tuple[Array, Array]:
     return mn, mx
 
 
+def _moved_bounds(boxes: BoxUnion, o: Pose2D) -> Array:
+    """The moved boxes of :func:`move_boxes` as ``(n, 3, 2)`` bounds, headings not wrapped."""
+    lo, hi = boxes.lower, boxes.upper
+    r, phi = math.hypot(o.x, o.y), math.atan2(o.y, o.x)
+    cmin, cmax = _cos_range(lo[:, 2] + phi, hi[:, 2] + phi)
+    smin, smax = _cos_range(lo[:, 2] + phi - math.pi / 2, hi[:, 2] + phi - math.pi / 2)
+    # outward rounding: a few ulps of the problem's scale (as the percept boxes)
+    pad = bk.PAD_ULPS * bk.EPS * (np.abs(lo[:, 0]) + np.abs(hi[:, 0]) + np.abs(lo[:, 1])
+                                  + np.abs(hi[:, 1]) + r)
+    pad_a = bk.PAD_ULPS * bk.EPS * (math.pi + np.abs(lo[:, 2]) + np.abs(hi[:, 2]) + abs(o.alpha))
+    out = np.empty((boxes.n, 3, 2))
+    out[:, 0, 0], out[:, 0, 1] = lo[:, 0] + r * cmin - pad, hi[:, 0] + r * cmax + pad
+    out[:, 1, 0], out[:, 1, 1] = lo[:, 1] + r * smin - pad, hi[:, 1] + r * smax + pad
+    out[:, 2, 0], out[:, 2, 1] = lo[:, 2] + o.alpha - pad_a, hi[:, 2] + o.alpha + pad_a
+    return out
+
+
 def move_boxes(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     r"""Move every box with the robot-frame odometry increment, (4.31)/(4.32), conservatively.
 
@@ -91,22 +122,16 @@ def move_boxes(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     ``x' = x + r cos(alpha + phi)``, ``y' = y + r sin(alpha + phi)``, ``alpha' = alpha + d_alpha``
     with ``(r, phi)`` the step in polar form. For a box, the exact range of
     ``r cos(alpha + phi)`` over its heading interval is added to its x interval (likewise y),
-    so the result is the smallest box containing the moved box: every moved member of C lies
-    in C' (4.31). Headings are wrapped back into [-pi, pi] (a box crossing +-pi is split).
+    so the result is the smallest box containing the moved box, widened by a few ulps of the
+    problem's scale (:data:`worldmodel.box_kernels.PAD_ULPS`) so that rounding never moves a
+    pose out: every moved member of C lies in C' (4.31). Headings are wrapped back into
+    [-pi, pi] (a box crossing +-pi is split).
     """
     boxes = _check_boxes("boxes", boxes)
     o = _check_pose("odometry", odometry)
     if boxes.is_empty:
         return boxes
-    lo, hi = boxes.lower.copy(), boxes.upper.copy()
-    r, phi = math.hypot(o.x, o.y), math.atan2(o.y, o.x)
-    cmin, cmax = _cos_range(lo[:, 2] + phi, hi[:, 2] + phi)
-    smin, smax = _cos_range(lo[:, 2] + phi - math.pi / 2, hi[:, 2] + phi - math.pi / 2)
-    out = np.empty((boxes.n, 3, 2))
-    out[:, 0, 0], out[:, 0, 1] = lo[:, 0] + r * cmin, hi[:, 0] + r * cmax
-    out[:, 1, 0], out[:, 1, 1] = lo[:, 1] + r * smin, hi[:, 1] + r * smax
-    out[:, 2, 0], out[:, 2, 1] = lo[:, 2] + o.alpha, hi[:, 2] + o.alpha
-    return wrap_alpha_boxes(out)
+    return wrap_alpha_boxes(_moved_bounds(boxes, o))
 
 
 def move_boxes_printed(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
@@ -126,6 +151,29 @@ def move_boxes_printed(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
         corners.append(np.stack((c[:, 0] + np.cos(a) * o.x - np.sin(a) * o.y,
                                  c[:, 1] + np.sin(a) * o.x + np.cos(a) * o.y,
                                  a + o.alpha), axis=-1))
+    lo, hi = np.minimum(*corners), np.maximum(*corners)
+    return wrap_alpha_boxes(np.stack((lo, hi), axis=-1))
+
+
+def move_boxes_printed_world(boxes: BoxUnion, p: Pose2D, q: Pose2D) -> BoxUnion:
+    r"""(4.32) as printed, with the world-frame odometry ``o = q p^-1`` of (A.5).
+
+    ``o`` acts from the left: a pose ``c`` moves to ``o c``, which turns its position about
+    the world origin by ``alpha_q - alpha_p``. The two corners are moved this way and span
+    the result. Even for a box with a single heading this loses poses: the moved xy rectangle
+    is rotated, and the box spanned by its two moved corners does not contain it. Kept for
+    the errata page.
+    """
+    from .geometry import odometry as world_odometry
+    boxes = _check_boxes("boxes", boxes)
+    o = world_odometry(_check_pose("p", p), _check_pose("q", q))
+    if boxes.is_empty:
+        return boxes
+    c, s = math.cos(o.alpha), math.sin(o.alpha)
+    corners = []
+    for k in (boxes.lower, boxes.upper):
+        corners.append(np.stack((c * k[:, 0] - s * k[:, 1] + o.x, s * k[:, 0] + c * k[:, 1] + o.y,
+                                 k[:, 2] + o.alpha), axis=-1))
     lo, hi = np.minimum(*corners), np.maximum(*corners)
     return wrap_alpha_boxes(np.stack((lo, hi), axis=-1))
 
@@ -196,8 +244,32 @@ def enlarge_boxes_printed(boxes: BoxUnion, lam: float) -> BoxUnion:
 def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
             margin: ArrayLike = 0.0, domain: tuple[ArrayLike, ArrayLike] | None = None
             ) -> BoxUnion:
-    r"""The prediction step of §4.2.1: :func:`move_boxes` then :func:`enlarge_boxes`."""
-    return enlarge_boxes(move_boxes(boxes, odometry), lam, margin, domain)
+    r"""The prediction step of §4.2.1: :func:`move_boxes` then :func:`enlarge_boxes`.
+
+    The enlargement is applied to the moved boxes before their headings are wrapped into
+    [-pi, pi] (so a box that crosses +-pi is enlarged as one box), and it never makes a box
+    smaller than the moved box, even by rounding. This is the reference of
+    :func:`worldmodel.box_kernels.predict_boxes`, which computes the same boxes.
+    """
+    boxes = _check_boxes("boxes", boxes)
+    o = _check_pose("odometry", odometry)
+    f, m = _lam("lam", lam), _margin("margin", margin)
+    if boxes.is_empty:
+        return boxes
+    b = _moved_bounds(boxes, o)
+    c = 0.5 * (b[..., 0] + b[..., 1])
+    h = 0.5 * (b[..., 1] - b[..., 0]) * f
+    b[..., 0] = np.minimum(b[..., 0], c - h) - m
+    b[..., 1] = np.maximum(b[..., 1], c + h) + m
+    if domain is not None:
+        dlo = v.finite_array("domain[0]", domain[0], ndim=(1,), last=3)
+        dhi = v.finite_array("domain[1]", domain[1], ndim=(1,), last=3)
+        b[:, :2, 0] = np.maximum(b[:, :2, 0], dlo[:2])
+        b[:, :2, 1] = np.minimum(b[:, :2, 1], dhi[:2])
+        b = b[np.all(b[:, :2, 0] <= b[:, :2, 1], axis=1)]
+        if b.shape[0] == 0:
+            return BoxUnion.empty(3)
+    return wrap_alpha_boxes(b)
 
 
 def _intersect(a: BoxUnion, b: BoxUnion) -> BoxUnion:
@@ -430,72 +502,148 @@ def xy_area(boxes: BoxUnion) -> float:
 # ------------------------------------------------------------------ the box budget
 
 
-def _grid_hulls(boxes: BoxUnion, cell: Array) -> BoxUnion:
-    """Hull of the boxes whose centres fall into the same grid cell (vectorised)."""
-    keys = np.floor(boxes.centres / cell).astype(np.int64)
-    _, inverse = np.unique(keys, axis=0, return_inverse=True)
-    inverse = inverse.ravel()
-    m = int(inverse.max()) + 1
-    lo = np.full((m, 3), np.inf)
-    hi = np.full((m, 3), -np.inf)
-    np.minimum.at(lo, inverse, boxes.lower)
-    np.maximum.at(hi, inverse, boxes.upper)
-    return BoxUnion(np.stack((lo, hi), axis=-1))
-
-
-def reduce_boxes(boxes: BoxUnion, max_boxes: int, delta: float = 1.5,
-                 cell: ArrayLike = (100.0, 100.0, 0.1)) -> BoxUnion:
+def reduce_boxes(boxes: BoxUnion, max_boxes: int) -> tuple[BoxUnion, float]:
     r"""Keep a belief within ``max_boxes`` boxes, conservatively (the result covers the input).
 
-    Boxes contained in another box are dropped first. If there are still too many, and at most
-    ``4 max_boxes``, the interval-hull merging of Algorithm 3 (:meth:`BoxUnion.merge` with
-    ``delta``) is applied -- it is a Python loop, so for large unions a vectorised pre-step
-    first replaces the boxes whose centres share a grid cell by their hull, doubling the cell
-    until the budget holds.
+    Boxes contained in another box are dropped first (the set is unchanged). If there are
+    still too many, the pair of boxes whose interval hull (3.40) adds the least volume to
+    their union, ``|H_I(C, D)| - |C| - |D| + |C n D|`` (volumes regularised by 1 mm, 1 mm,
+    1 mrad per side so that flat boxes count), is replaced by the hull, until the budget
+    holds (:func:`worldmodel.box_kernels.reduce_boxes`).
+
+    Unlike Algorithm 3 with (3.41), which compares the hull of an *already grown* box with
+    ``delta`` times its union with the next one -- so that merges cascade and a ring of a
+    hundred cells can end as a few boxes many times its volume -- every merge here is ranked
+    by the volume it adds, measured on the boxes as they are, and only as many merges are done
+    as the budget needs.
+
+    Returns
+    -------
+    reduced
+        At most ``max_boxes`` boxes covering ``boxes``.
+    added
+        The volume the merges added (mm^2 rad), an upper bound of the growth of the union.
     """
     boxes = _check_boxes("boxes", boxes)
-    if not isinstance(max_boxes, (int, np.integer)) or max_boxes < 1:
+    if isinstance(max_boxes, bool) or not isinstance(max_boxes, (int, np.integer)) \
+            or max_boxes < 1:
         raise ValueError(f"max_boxes must be an integer >= 1, got {max_boxes!r}")
-    if boxes.n <= max_boxes:
-        return boxes
-    lo, hi = boxes.lower, boxes.upper
-    if boxes.n <= 2000:
-        inside = np.all((lo[None, :, :] <= lo[:, None, :]) & (hi[:, None, :] <= hi[None, :, :]),
-                        axis=2)                         # inside[i, j]: box i within box j
-        np.fill_diagonal(inside, False)
-        same = inside & inside.T                         # duplicates: keep the first
-        drop = np.any(inside & ~same, axis=1) | np.any(np.triu(same), axis=0)
-        if drop.any():
-            boxes = boxes[~drop]
-    c = np.asarray(cell, dtype=float) * np.ones(3)
-    while boxes.n > 4 * max_boxes:
-        boxes = _grid_hulls(boxes, c)
-        c = 2 * c
-    if boxes.n > max_boxes:
-        boxes = boxes.merge(delta)
-    while boxes.n > max_boxes:
-        boxes = _grid_hulls(boxes, c)
-        c = 2 * c
-    return boxes
+    if boxes.n == 0:
+        return boxes, 0.0
+    b = np.ascontiguousarray(boxes.bounds, dtype=float).copy()
+    out, n, added = bk.reduce_boxes(b, boxes.n, int(max_boxes))
+    return BoxUnion._trusted(out[:n].copy()), float(added)
 
 
 # ------------------------------------------------------------------ the locator
 
 
-@dataclass
-class StepInfo:
-    """Diagnostics of one :meth:`ConstraintLocator.step` (for the figures)."""
+@dataclass(frozen=True)
+class PointFilterNoise:
+    """Motion noise of the constraint locator's point filter (beyond the thesis).
 
-    n_percepts: int = 0
-    n_consistent: int = 0
-    n_inconsistent: int = 0
-    idr: float = 0.0
-    accepted: bool = True
-    switched: bool = False
-    n_boxes: int = 0
-    area: float = 0.0
-    used: tuple[bool, ...] = ()
-    percept_boxes: list[BoxUnion] = field(default_factory=list)
+    The same model and defaults as the particle filter's
+    :class:`~worldmodel.particles.MotionNoise`, so that both locators assume the same odometry:
+    a constant uniform part (``xy`` mm, ``angle`` rad per step, used as its standard deviation
+    ``/sqrt(3)``) and a slip part proportional to the motion (``slip_translation`` of the
+    distance, ``slip_rotation`` of the turn and ``slip_drift`` rad per mm walked).
+    """
+
+    xy: float = 5.0
+    angle: float = 0.005
+    slip_translation: float = 0.10
+    slip_rotation: float = 0.10
+    slip_drift: float = 1.0e-4
+
+    def __post_init__(self) -> None:
+        for name in ("xy", "angle", "slip_translation", "slip_rotation", "slip_drift"):
+            object.__setattr__(self, name,
+                               v.positive_scalar(name, getattr(self, name), allow_zero=True))
+
+
+class StepInfo:
+    """Diagnostics of one :meth:`ConstraintLocator.step` (for the figures and the harness).
+
+    Attributes
+    ----------
+    n_percepts, n_consistent, n_inconsistent
+        Percepts of the frame; those whose constraint meets the prediction, and those whose
+        (non-empty) constraint does not -- the counts of (4.35).
+    idr
+        The frame's inconsistent data ratio (4.35) (:func:`idr`).
+    accepted
+        False if the data were rejected and the boundaries increased (Algorithm 5).
+    switched
+        True if the IDR switch added the inconsistent data as a possible position (§4.2.3).
+    recovered
+        True if the prediction left the carpet (e.g. an odometry jump) and the locator
+        restarted from the whole field (global localization) instead of failing.
+    used, consistent
+        Per percept: intersected into the belief; meets the prediction.
+    n_boxes, n_boxes_before_budget
+        Boxes of the belief after and before the box budget (:func:`reduce_boxes`).
+    budget_added
+        Volume the box budget added this step (mm^2 rad; an upper bound).
+    area
+        Area (mm^2) of the belief's projection onto the field (computed when first read).
+    percept_boxes
+        The percepts' constraints as boxes over the whole field (computed when first read).
+    """
+
+    def __init__(self, locator: "ConstraintLocator", percepts: Sequence[Percept],
+                 raw: Array, used: NDArray[np.bool_], consistent: NDArray[np.bool_]) -> None:
+        self._locator = locator
+        self._boxes = locator.boxes if raw.size == 0 else None
+        self._percepts = tuple(percepts)
+        self.n_percepts = len(self._percepts)
+        if raw.size:
+            self.n_consistent = int(raw[bk.O_N_CONS])
+            self.n_inconsistent = int(raw[bk.O_N_INC])
+            self.accepted = bool(raw[bk.O_ACCEPTED])
+            self.switched = bool(raw[bk.O_SWITCHED])
+            self.recovered = bool(raw[bk.O_RECOVERED])
+            self.n_boxes_before_budget = int(raw[bk.O_N_PRE])
+            self.budget_added = float(raw[bk.O_ADDED])
+        else:
+            self.n_consistent = self.n_inconsistent = 0
+            self.accepted, self.switched, self.recovered = True, False, False
+            self.n_boxes_before_budget = locator.boxes.n
+            self.budget_added = 0.0
+        self.used = tuple(bool(u) for u in used)
+        self.consistent = tuple(bool(c) for c in consistent)
+        self.idr = idr(self.n_inconsistent, self.n_consistent)
+        self.n_boxes = locator.boxes.n
+        self._area: float | None = None
+        self._percept_boxes: list[BoxUnion] | None = None
+        self._belief = locator.boxes
+
+    @property
+    def area(self) -> float:
+        if self._area is None:
+            self._area = xy_area(self._belief)
+        return self._area
+
+    @property
+    def percept_boxes(self) -> list[BoxUnion]:
+        if self._percept_boxes is None:
+            self._percept_boxes = [self._locator.percept_constraint(p) for p in self._percepts]
+        return self._percept_boxes
+
+    def __repr__(self) -> str:
+        return (f"StepInfo(n_percepts={self.n_percepts}, n_consistent={self.n_consistent}, "
+                f"n_inconsistent={self.n_inconsistent}, accepted={self.accepted}, "
+                f"switched={self.switched}, recovered={self.recovered}, "
+                f"n_boxes={self.n_boxes})")
+
+
+_MODES = {"greedy": 0, "all": 1, "maximal": 2}
+_ESTIMATORS = ("centre", "point")
+
+
+def _count(name: str, value: object, lo: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
+        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
+    return int(value)
 
 
 class ConstraintLocator:
@@ -520,11 +668,29 @@ class ConstraintLocator:
         The switch of §4.2.3: when the IDR summed over the last ``idr_window`` frames
         exceeds ``idr_threshold``, the intersection of the current inconsistent percept
         constraints (if not empty) is added to the belief as a possible position.
-    max_boxes, merge_delta
-        Box budget: beyond ``max_boxes`` boxes the belief is merged with the interval hull
-        (Algorithm 3, ``delta = merge_delta``), then per component, so it stays conservative.
+    max_boxes
+        Box budget: beyond ``max_boxes`` boxes the belief is reduced by :func:`reduce_boxes`
+        (conservative; the volume it adds is reported in :attr:`info`).
+    chain_cap
+        Inside an integration, a running intersection with more than ``chain_cap`` boxes is
+        reduced to ``max(max_boxes, chain_cap // 2)`` boxes the same way (default
+        ``4 max_boxes``): the intersections of fine covers then cannot explode.
+    subset_budget
+        Intersections the exhaustive search of the maximal consistent subset may spend
+        before it falls back to greedy integration.
     line_pieces, cell
         Resolution of the oblique-line and landmark constraint covers.
+    estimator
+        ``"centre"``: the thesis' estimate (§4.2.4), the centre of the largest component;
+        ``"point"``: the point filter (beyond the thesis), a pose tracked with the odometry,
+        corrected by the percepts the integration used and kept inside the constraint. Both
+        are computed every step (:attr:`centre_estimate`, :attr:`point_estimate`); this
+        chooses what :meth:`step` returns.
+    motion
+        :class:`PointFilterNoise` of the point filter.
+    initial
+        Start belief (a :class:`BoxUnion`, or a :class:`Pose2D` known exactly); default the
+        whole field.
     """
 
     def __init__(self, field: Field, tol: Tolerances | None = None, *,
@@ -532,14 +698,18 @@ class ConstraintLocator:
                  integration: Literal["maximal", "all", "greedy"] = "maximal",
                  grow: ArrayLike = 1.25, grow_margin: ArrayLike = (50.0, 50.0, 0.05),
                  idr_threshold: float = 1.0, idr_window: int = 5,
-                 max_boxes: int = 60, merge_delta: float = 1.5,
+                 max_boxes: int = 60, chain_cap: int | None = None, subset_budget: int = 256,
                  line_pieces: int = 2, cell: float = 250.0,
+                 estimator: Literal["centre", "point"] = "centre",
+                 motion: PointFilterNoise | None = None,
                  initial: BoxUnion | Pose2D | None = None) -> None:
         if not isinstance(field, Field):
             raise ValueError(f"field must be a worldmodel.field.Field, got {type(field).__name__}")
-        if integration not in ("maximal", "all", "greedy"):
+        if integration not in _MODES:
             raise ValueError(f"integration must be 'maximal', 'all' or 'greedy', got "
                              f"{integration!r}")
+        if estimator not in _ESTIMATORS:
+            raise ValueError(f"estimator must be 'centre' or 'point', got {estimator!r}")
         self.field = field
         self.tol = tol if tol is not None else Tolerances()
         if not isinstance(self.tol, Tolerances):
@@ -550,20 +720,46 @@ class ConstraintLocator:
         self.grow = _lam("grow", grow)
         self.grow_margin = _margin("grow_margin", grow_margin)
         self.idr_threshold = v.positive_scalar("idr_threshold", idr_threshold)
-        if not isinstance(idr_window, (int, np.integer)) or idr_window < 1:
-            raise ValueError(f"idr_window must be an integer >= 1, got {idr_window!r}")
-        self.idr_window = int(idr_window)
-        if not isinstance(max_boxes, (int, np.integer)) or max_boxes < 1:
-            raise ValueError(f"max_boxes must be an integer >= 1, got {max_boxes!r}")
-        self.max_boxes = int(max_boxes)
-        self.merge_delta = v.finite_scalar("merge_delta", merge_delta)
-        if self.merge_delta < 1:
-            raise ValueError(f"merge_delta must be >= 1, got {self.merge_delta!r}")
-        if not isinstance(line_pieces, (int, np.integer)) or line_pieces < 1:
-            raise ValueError(f"line_pieces must be an integer >= 1, got {line_pieces!r}")
-        self.line_pieces = int(line_pieces)
+        self.idr_window = _count("idr_window", idr_window, 1)
+        self.max_boxes = _count("max_boxes", max_boxes, 1)
+        self.chain_cap = (4 * self.max_boxes if chain_cap is None
+                          else _count("chain_cap", chain_cap, 2))
+        self.subset_budget = _count("subset_budget", subset_budget, 1)
+        self.line_pieces = _count("line_pieces", line_pieces, 1)
         self.cell = v.positive_scalar("cell", cell)
+        self.estimator = estimator
+        self.motion = motion if motion is not None else PointFilterNoise()
+        if not isinstance(self.motion, PointFilterNoise):
+            raise ValueError(f"motion must be a PointFilterNoise, got {type(motion).__name__}")
         self.domain = field.domain
+        # the arrays the compiled step reads
+        self._colours = field.colours
+        self._table = bk.line_table(field)
+        self._landmarks = np.ascontiguousarray(field.landmark_table())
+        fp = np.zeros(bk.N_FPARAMS)
+        fp[bk.F_LAM:bk.F_LAM + 3] = self.lam
+        fp[bk.F_MARGIN:bk.F_MARGIN + 3] = self.margin
+        fp[bk.F_GROW:bk.F_GROW + 3] = self.grow
+        fp[bk.F_GROW_MARGIN:bk.F_GROW_MARGIN + 3] = self.grow_margin
+        fp[bk.F_DLO:bk.F_DLO + 3], fp[bk.F_DHI:bk.F_DHI + 3] = self.domain
+        fp[bk.F_IDR] = self.idr_threshold
+        fp[bk.F_CELL] = self.cell
+        fp[bk.F_TOL:bk.F_TOL + 7] = self.tol.as_array()
+        fp[bk.F_SIGMA] = self.tol.k_sigma
+        mo = self.motion
+        fp[bk.F_MOTION:bk.F_MOTION + 5] = (mo.xy, mo.angle, mo.slip_translation,
+                                           mo.slip_rotation, mo.slip_drift)
+        fp[bk.F_GATE] = 16.0
+        fp[bk.F_WIDE], fp[bk.F_WIDE + 1] = 2000.0, 2.0
+        self._fp = fp
+        ip = np.zeros(bk.N_IPARAMS, dtype=np.int64)
+        ip[bk.I_MODE] = _MODES[integration]
+        ip[bk.I_MAX_BOXES] = self.max_boxes
+        ip[bk.I_PIECES] = self.line_pieces
+        ip[bk.I_WINDOW] = self.idr_window
+        ip[bk.I_BUDGET] = self.subset_budget
+        ip[bk.I_CHAIN_CAP] = self.chain_cap
+        self._ip = ip
         self._initial = initial
         self.reset()
 
@@ -574,73 +770,90 @@ class ConstraintLocator:
         init = initial if initial is not None else self._initial
         lo, hi = self.domain
         if init is None:
-            self.boxes = BoxUnion.box(lo, hi)
+            start = BoxUnion.box(lo, hi)
         elif isinstance(init, Pose2D):
             p = np.array(init.as_tuple())
-            self.boxes = clip_to_domain(BoxUnion.box(p, p), self.domain)
+            start = clip_to_domain(BoxUnion.box(p, p), self.domain)
         else:
-            self.boxes = clip_to_domain(_check_boxes("initial", init), self.domain)
-        self._history: list[tuple[int, int]] = []
-        self.info = StepInfo(n_boxes=self.boxes.n, area=xy_area(self.boxes))
-        self.prediction = self.boxes
+            start = clip_to_domain(_check_boxes("initial", init), self.domain)
+        if start.is_empty:
+            raise ValueError("initial must meet the field's domain (the carpet x [-pi, pi]), "
+                             f"got {init!r}")
+        self._b = np.ascontiguousarray(start.bounds, dtype=float).copy()
+        self._n = start.n
+        self._pred: tuple[Array, int] = (self._b, self._n)
+        self._boxes: BoxUnion | None = start
+        self._hist = np.full((self.idr_window, 2), -1, dtype=np.int64)
+        self._pf = np.zeros(13)
+        cx, cy, ca, _ = bk.centre_estimate(self._b, self._n)
+        self._centre = Pose2D._unchecked(float(cx), float(cy), float(ca))
+        self._point = self._centre
+        self._info_raw = (np.zeros(0), (), np.zeros(0, dtype=bool), np.zeros(0, dtype=bool))
+        self._info: StepInfo | None = None
+
+    @property
+    def boxes(self) -> BoxUnion:
+        """The belief :math:`C^B_t` as a :class:`BoxUnion` (k = 3)."""
+        if self._boxes is None:
+            self._boxes = BoxUnion._trusted(self._b[:self._n])
+        return self._boxes
+
+    @property
+    def prediction(self) -> BoxUnion:
+        r"""The last step's prediction :math:`\hat C^B_t`."""
+        b, n = self._pred
+        return BoxUnion._trusted(b[:n])
+
+    @property
+    def info(self) -> StepInfo:
+        """Diagnostics of the last step (:class:`StepInfo`)."""
+        if self._info is None:
+            raw, percepts, used, consistent = self._info_raw
+            self._info = StepInfo(self, percepts, raw, used, consistent)
+        return self._info
+
+    @property
+    def centre_estimate(self) -> Pose2D:
+        """The thesis' estimate (§4.2.4) after the last step."""
+        return self._centre
+
+    @property
+    def point_estimate(self) -> Pose2D:
+        """The point filter's estimate after the last step (beyond the thesis)."""
+        return self._point
 
     def percept_constraint(self, percept: Percept) -> BoxUnion:
-        """The percept's constraint as boxes (:func:`worldmodel.percept_constraints.percept_boxes`)."""
+        """The percept's constraint as boxes over the whole field
+        (:func:`worldmodel.percept_constraints.percept_boxes`, the reference implementation
+        of what the compiled step computes)."""
         return percept_boxes(percept, self.field, self.tol, pieces=self.line_pieces,
                              cell=self.cell)
 
-    def _budget(self, boxes: BoxUnion) -> BoxUnion:
-        return reduce_boxes(boxes, self.max_boxes, self.merge_delta)
-
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
-        """One prediction + correction step; returns the estimate (§4.2.4)."""
-        pred = predict(self.boxes, _check_pose("odometry", odometry), self.lam, self.margin,
-                       self.domain)
-        self.prediction = pred
-        cons = [self.percept_constraint(p) for p in percepts]
-        cons_nonempty = [c for c in cons if not c.is_empty]
-        info = StepInfo(n_percepts=len(percepts), percept_boxes=cons)
-        if self.integration == "greedy":
-            new, used_ne = greedy_integration(pred, cons_nonempty)
-            consistent = tuple(not pred.intersect(c).is_empty for c in cons_nonempty)
-            accepted = any(used_ne) or not cons_nonempty
-        else:
-            res = consistent_integration(pred, cons_nonempty, subset=self.integration,
-                                         factor=self.grow, margin=self.grow_margin,
-                                         domain=self.domain)
-            new, used_ne, consistent, accepted = (res.boxes, res.used, res.consistent,
-                                                  res.accepted)
-        n_c = int(sum(consistent))
-        n_i = len(consistent) - n_c
-        self._history.append((n_i, n_c))
-        self._history = self._history[-self.idr_window:]
-        window = idr(sum(h[0] for h in self._history), sum(h[1] for h in self._history))
-        switched = False
-        if window > self.idr_threshold and n_i > 0:
-            s = BoxUnion.box(*self.domain)
-            for c, ok in zip(cons_nonempty, consistent):
-                if not ok:
-                    t = s.intersect(c)
-                    if not t.is_empty:
-                        s = t
-            if s.n and s.volume() < 0.5 * BoxUnion.box(*self.domain).volume():
-                new = new.union(self._budget(s))
-                switched = True
-                self._history = []
-        self.boxes = self._budget(new) if not new.is_empty else pred
-        info.n_consistent, info.n_inconsistent = n_c, n_i
-        info.idr = idr(n_i, n_c)
-        info.accepted, info.switched = accepted, switched
-        info.n_boxes, info.area = self.boxes.n, xy_area(self.boxes)
-        used_iter = iter(used_ne)
-        info.used = tuple(bool(next(used_iter)) if not c.is_empty else False for c in cons)
-        self.info = info
-        return estimate_pose(self.boxes)
+        """One prediction + correction step; returns the estimate (:attr:`estimator`)."""
+        o = odometry if type(odometry) is Pose2D else _check_pose("odometry", odometry)
+        if isinstance(percepts, (str, bytes)) or not isinstance(percepts, Sequence):
+            raise ValueError("percepts must be a sequence of LinePercept/LandmarkPercept, got "
+                             f"{type(percepts).__name__}")
+        packed = pack_percepts(percepts, self._colours)
+        out = bk.constraint_step(self._b, self._n, o.x, o.y, o.alpha, packed, self._table,
+                                 self._landmarks, self._fp, self._ip, self._hist, self._pf)
+        b, n, pred, npred, raw, used, consistent, best = out
+        self._b, self._n, self._pred = b, n, (pred, npred)
+        self._boxes = None
+        self._info = None
+        self._info_raw = (raw, percepts, used, consistent)
+        self._centre = Pose2D._unchecked(float(raw[bk.O_CX]), float(raw[bk.O_CX + 1]),
+                                         float(raw[bk.O_CX + 2]))
+        self._point = Pose2D._unchecked(float(best[0]), float(best[1]), float(best[2]))
+        return self._point if self.estimator == "point" else self._centre
 
     def estimate(self) -> Pose2D:
-        return estimate_pose(self.boxes)
+        """The estimate of the last step (the start belief's centre before the first)."""
+        return self._point if self.estimator == "point" else self._centre
 
     def contains(self, pose: Pose2D) -> bool:
-        """Whether the belief contains ``pose`` (the heading taken modulo 2 pi)."""
+        """Whether the belief contains ``pose``, the heading taken modulo 2 pi (a belief box
+        ending at -pi contains a pose with heading +pi)."""
         p = _check_pose("pose", pose)
-        return bool(self.boxes.contains(np.array(p.as_tuple()))) if self.boxes.n else False
+        return bool(bk.contains_pose(self._b, self._n, p.x, p.y, p.alpha))

@@ -7,8 +7,9 @@ Experiments gewährleistet ist". Here:
 * :class:`Frame` and :class:`Log` hold one run: per frame the measured odometry increment,
   the percepts, the true pose and head pan, and whether the robot was kidnapped;
 * :func:`write_log` / :func:`read_log` store a log in a documented JSON Lines file;
-* :func:`replay` plays a log into any :class:`Locator` and times each step, so that locators
-  are compared on identical data (the experiment of §4.3.2, figures 4.8 and 4.9).
+* the log player that replays a log into a locator and times each step -- so that locators
+  are compared on identical data (the experiment of §4.3.2, figures 4.8 and 4.9) -- is
+  :func:`worldmodel.experiments.replay`, with the rest of the experiments harness.
 
 The file format (version 1)
 ---------------------------
@@ -43,21 +44,20 @@ from __future__ import annotations
 import json
 import math
 import os
-import time
-from collections.abc import Callable, Iterator, Mapping, Sequence
-from dataclasses import dataclass, field
-from typing import Any, Protocol, runtime_checkable
+from collections.abc import Iterator, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from . import _validate as v
-from .geometry import Pose2D, normalize_angle
+from .geometry import Pose2D
 from .percepts import LandmarkPercept, LinePercept, Percept
 
 __all__ = [
     "LOG_FORMAT", "LOG_VERSION", "Frame", "Log", "write_log", "read_log", "log_to_lines",
-    "log_from_lines", "Locator", "DeadReckoning", "Replay", "replay",
+    "log_from_lines",
 ]
 
 Array = NDArray[np.float64]
@@ -90,7 +90,7 @@ class Frame:
         What the robot reported (:class:`~worldmodel.percepts.LinePercept`,
         :class:`~worldmodel.percepts.LandmarkPercept`), a tuple.
     truth
-        The true pose (never shown to a locator by :func:`replay`).
+        The true pose (never shown to a locator by :func:`worldmodel.experiments.replay`).
     pan
         Head pan, rad.
     kidnapped
@@ -360,124 +360,3 @@ def read_log(path: str | os.PathLike[str]) -> Log:
     with open(path, encoding="utf-8") as fh:
         text = fh.read()
     return log_from_lines(text.split("\n"))
-
-
-# =========================================================================== the log player
-
-
-@runtime_checkable
-class Locator(Protocol):
-    """What :func:`replay` drives: a localization method.
-
-    ``reset()`` forgets everything (called once before the first frame); ``step(odometry,
-    percepts)`` takes the measured increment and the frame's percepts and returns the pose
-    estimate.
-    """
-
-    def reset(self) -> None: ...
-
-    def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D: ...
-
-
-class DeadReckoning:
-    """The trivial locator: compose the odometry onto a known start, ignore the percepts."""
-
-    def __init__(self, start: Pose2D) -> None:
-        self.start = _pose("start", start)
-        self.pose = start
-
-    def reset(self) -> None:
-        self.pose = self.start
-
-    def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
-        out = self.pose @ odometry
-        assert isinstance(out, Pose2D)
-        self.pose = out
-        return out
-
-
-@dataclass(frozen=True)
-class Replay:
-    """The result of :func:`replay`.
-
-    Attributes
-    ----------
-    estimates, truth
-        ``(n, 3)`` poses ``(x, y, alpha)``.
-    step_times
-        ``(n,)`` wall-clock seconds of each ``locator.step`` (``time.perf_counter``).
-    position_errors
-        ``(n,)`` Euclidean distance estimate-truth, mm.
-    heading_errors
-        ``(n,)`` estimate minus truth heading, wrapped to (-pi, pi], rad.
-    name
-        The locator's class name.
-    """
-
-    estimates: Array
-    truth: Array
-    step_times: Array
-    position_errors: Array
-    heading_errors: Array
-    name: str = ""
-    metadata: dict[str, Any] = field(default_factory=dict, compare=False)
-
-    __hash__ = None  # type: ignore[assignment]
-
-    def __len__(self) -> int:
-        return len(self.step_times)
-
-    def summary(self) -> dict[str, float]:
-        """Mean/median/max position error (mm), mean |heading error| (rad), mean/max step time (s)."""
-        pe, he, st = self.position_errors, np.abs(self.heading_errors), self.step_times
-        if len(st) == 0:
-            raise ValueError("an empty replay has no summary")
-        return {"mean_position_error": float(pe.mean()),
-                "median_position_error": float(np.median(pe)),
-                "max_position_error": float(pe.max()),
-                "mean_heading_error": float(he.mean()),
-                "mean_step_time": float(st.mean()), "max_step_time": float(st.max())}
-
-
-def replay(log: Log, locator: Locator, *,
-           observe: Callable[[Frame, Locator, Pose2D], None] | None = None) -> Replay:
-    """Play ``log`` into ``locator`` (the log player of §4.3.1).
-
-    Calls ``locator.reset()``, then for each frame ``locator.step(frame.odometry,
-    frame.percepts)``, timing each step with :func:`time.perf_counter`; after each step
-    ``observe(frame, locator, estimate)`` if given (to capture boxes or particles -- its time
-    is not counted). The truth is never passed to the locator.
-
-    Raises
-    ------
-    ValueError
-        If ``locator`` lacks ``reset``/``step`` or a step returns something other than a
-        :class:`~worldmodel.geometry.Pose2D`.
-    """
-    if not isinstance(log, Log):
-        raise ValueError(f"log must be a Log, got {type(log).__name__}")
-    if not callable(getattr(locator, "reset", None)) or not callable(getattr(locator, "step", None)):
-        raise ValueError(f"locator must have reset() and step(odometry, percepts), got "
-                         f"{type(locator).__name__}")
-    if observe is not None and not callable(observe):
-        raise ValueError(f"observe must be callable or None, got {type(observe).__name__}")
-    n = len(log.frames)
-    est = np.empty((n, 3))
-    times = np.empty(n)
-    clock = time.perf_counter
-    locator.reset()
-    for k, frame in enumerate(log.frames):
-        t0 = clock()
-        out = locator.step(frame.odometry, frame.percepts)
-        times[k] = clock() - t0
-        if not isinstance(out, Pose2D):
-            raise ValueError(f"locator.step must return a Pose2D, got {type(out).__name__} at "
-                             f"frame {k}")
-        est[k] = out.as_tuple()
-        if observe is not None:
-            observe(frame, locator, out)
-    truth = log.truth
-    pos_err = np.hypot(est[:, 0] - truth[:, 0], est[:, 1] - truth[:, 1])
-    head_err = np.asarray(normalize_angle(est[:, 2] - truth[:, 2]), dtype=float).reshape(n)
-    return Replay(est, truth, times, pos_err, head_err, type(locator).__name__,
-                  dict(log.metadata))

@@ -523,7 +523,7 @@ def in_line_constraint(percept: LinePercept, landmark: LineLandmark, poses: Arra
     _check_type("tol", tol, Tolerances)
     p, single = _poses("poses", poses)
     d, b, t0, t1 = landmark.local(p[:, 0], p[:, 1], p[:, 2])
-    ok = ((np.abs(d - percept.d) <= tol.line_d)
+    ok = ((np.abs(d - percept.d) <= tol.line_distance(percept.d))
           & (np.abs(_wrap(b - percept.beta)) <= tol.line_beta)
           & (t0 - tol.line_t <= percept.t_min)
           & (percept.t_max <= t1 + tol.line_t))
@@ -533,8 +533,9 @@ def in_line_constraint(percept: LinePercept, landmark: LineLandmark, poses: Arra
 def _side_ranges(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, s: int
                  ) -> tuple[tuple[float, float], tuple[float, float]]:
     """``(g0_lo, g0_hi), (u_lo, u_hi)`` of the position rectangle on side ``s`` (u may be empty)."""
-    g_hi = percept.d + tol.line_d
-    g_lo = max(0.0, percept.d - tol.line_d)
+    eps_d = tol.line_distance(percept.d)
+    g_hi = percept.d + eps_d
+    g_lo = max(0.0, percept.d - eps_d)
     e_t = tol.line_t
     if s > 0:
         return (g_lo, g_hi), (landmark.t_min - percept.t_min - e_t,
@@ -599,7 +600,8 @@ def line_boxes(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, do
     k_req = _pieces(pieces)
     k = 1 if landmark.is_axis_parallel else k_req
     scale = (float(np.max(np.abs(np.concatenate((lo[:2], hi[:2]))))) + abs(landmark.d)
-             + abs(landmark.t_min) + abs(landmark.t_max) + percept.d + tol.line_d
+             + abs(landmark.t_min) + abs(landmark.t_max) + percept.d
+             + tol.line_distance(percept.d)
              + abs(percept.t_min) + abs(percept.t_max) + tol.line_t)
     pad = _PAD_ULPS * _EPS * scale
     pad_a = _PAD_ULPS * _EPS * math.pi
@@ -640,12 +642,14 @@ def line_percept_boxes(percept: LinePercept, field: Field, tol: Tolerances,
     k = _pieces(pieces)
     lo, hi = field.domain
     table = _line_table(field)
+    line_scale = (float(np.max(np.abs(table["d"])))
+                  + float(np.max(np.abs(np.concatenate((table["t_min"], table["t_max"]))))))
     parts = []
     for straight, kk in ((True, 1), (False, k)):
         sel = table["straight"] == straight
         if sel.any():
             parts.append(_line_boxes_batch(percept, tol, {n: a[sel] for n, a in table.items()},
-                                           kk, lo, hi))
+                                           kk, lo, hi, line_scale))
     out = np.concatenate(parts, axis=0) if parts else np.empty((0, 3, 2))
     if out.shape[0] == 0:
         return BoxUnion.empty(3)
@@ -675,16 +679,18 @@ def _line_table(field: Field) -> dict[str, Array]:
 
 
 def _line_boxes_batch(percept: LinePercept, tol: Tolerances, t: dict[str, Array], k: int,
-                      lo: Array, hi: Array) -> Array:
+                      lo: Array, hi: Array, line_scale: float) -> Array:
     """:func:`line_boxes` for many lines at once (same formulas, vectorised); ``(n, 3, 2)``
-    with unwrapped headings."""
-    scale = (float(np.max(np.abs(np.concatenate((lo[:2], hi[:2]))))) + float(np.max(np.abs(t["d"])))
-             + float(np.max(np.abs(np.concatenate((t["t_min"], t["t_max"])))))
-             + percept.d + tol.line_d + abs(percept.t_min) + abs(percept.t_max) + tol.line_t)
+    with unwrapped headings. ``line_scale`` is ``max |d_L| + max |t_L|`` over the field's
+    lines (the scale of the outward rounding, as :func:`worldmodel.box_kernels.line_cover`)."""
+    scale = (float(np.max(np.abs(np.concatenate((lo[:2], hi[:2]))))) + line_scale
+             + percept.d + tol.line_distance(percept.d) + abs(percept.t_min)
+             + abs(percept.t_max) + tol.line_t)
     pad = _PAD_ULPS * _EPS * scale
     pad_a = _PAD_ULPS * _EPS * math.pi
-    g_hi = percept.d + tol.line_d
-    g_lo = max(0.0, percept.d - tol.line_d)
+    eps_d = tol.line_distance(percept.d)
+    g_hi = percept.d + eps_d
+    g_lo = max(0.0, percept.d - eps_d)
     e_t = tol.line_t
     frac = np.linspace(0.0, 1.0, k + 1)
     out = []
@@ -769,7 +775,7 @@ def line_position_region(percept: LinePercept, landmark: LineLandmark, tol: Tole
     _check_type("percept", percept, LinePercept)
     _check_type("landmark", landmark, LineLandmark)
     _check_type("tol", tol, Tolerances)
-    reach = percept.d + tol.line_d
+    reach = percept.d + tol.line_distance(percept.d)
     m = (0.25 * (landmark.length + reach) if margin is None
          else v.positive_scalar("margin", margin, allow_zero=True))
     out = []

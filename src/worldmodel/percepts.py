@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from collections.abc import Sequence
 from typing import Literal, Union
 
 import numpy as np
@@ -29,7 +30,8 @@ from . import _validate as v
 from .field import local_line_points
 from .geometry import normalize_angle
 
-__all__ = ["LinePercept", "LandmarkPercept", "Percept", "Tolerances"]
+__all__ = ["LinePercept", "LandmarkPercept", "Percept", "Tolerances", "pack_percepts",
+           "LINE", "LANDMARK", "DEFAULT_K_SIGMA"]
 
 Array = NDArray[np.float64]
 
@@ -126,46 +128,137 @@ class LandmarkPercept:
 Percept = Union[LinePercept, LandmarkPercept]
 
 
+#: the tolerance factor of the default :class:`Tolerances`: every epsilon spans this many
+#: standard deviations of the noise it is meant for (chosen in chapter 4.3 so that the true
+#: pose stays inside the constraint in at least 99 % of the frames of the default scenario)
+DEFAULT_K_SIGMA = 3.5
+
+
 @dataclass(frozen=True)
 class Tolerances:
     r"""The tolerances ``epsilon`` of the percept constraints (4.3), (4.12), (4.13), (4.28)-(4.30).
 
+    Distances are measured less exactly the farther away they are, so the two distance
+    tolerances grow with the measured distance ``d``: ``eps = a + b d``. The defaults are
+    :data:`DEFAULT_K_SIGMA` = 3.5 times the standard deviations of the simulator's default
+    :class:`~worldmodel.simulator.SensorNoise` (line distance 30 mm + 2 %, direction 0.05 rad,
+    ends 50 mm; landmark distance 50 mm + 5 %, bearing 0.03 rad) -- see
+    :meth:`for_noise`.
+
     Attributes
     ----------
-    line_d
-        ``eps_d`` of (4.28), mm.
+    line_d, line_d_relative
+        ``eps_d = line_d + line_d_relative * d`` of (4.28), mm and a fraction of ``d``.
     line_beta
         ``eps_beta`` of (4.29), rad.
     line_t
         ``eps_t`` of (4.30), mm.
-    landmark_d
-        ``eps_d`` of (4.12), mm -- or, if ``landmark_d_relative`` > 0, that fraction of the
-        measured distance is added (distance errors grow with distance).
+    landmark_d, landmark_d_relative
+        ``eps_d = landmark_d + landmark_d_relative * d`` of (4.12).
     landmark_beta
         ``eps_beta`` of (4.13), rad.
+    k_sigma
+        How many standard deviations of the noise the tolerances span (> 0). Only the point
+        filter of the constraint locator reads it, to turn each ``eps`` into a standard
+        deviation ``eps / k_sigma``; the constraints themselves use the ``eps``.
     """
 
-    line_d: float = 150.0
-    line_beta: float = 0.15
-    line_t: float = 200.0
-    landmark_d: float = 150.0
-    landmark_d_relative: float = 0.1
-    landmark_beta: float = 0.1
+    line_d: float = 105.0
+    line_d_relative: float = 0.07
+    line_beta: float = 0.175
+    line_t: float = 175.0
+    landmark_d: float = 175.0
+    landmark_d_relative: float = 0.175
+    landmark_beta: float = 0.105
+    k_sigma: float = DEFAULT_K_SIGMA
 
     def __post_init__(self) -> None:
-        for name in ("line_d", "line_beta", "line_t", "landmark_d", "landmark_beta"):
+        for name in ("line_d", "line_beta", "line_t", "landmark_d", "landmark_beta",
+                     "k_sigma"):
             object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name)))
-        object.__setattr__(self, "landmark_d_relative",
-                           v.positive_scalar("landmark_d_relative", self.landmark_d_relative,
-                                             allow_zero=True))
+        for name in ("line_d_relative", "landmark_d_relative"):
+            object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name),
+                                                             allow_zero=True))
+
+    @classmethod
+    def for_noise(cls, noise: object, k_sigma: float = DEFAULT_K_SIGMA) -> "Tolerances":
+        """``k_sigma`` times the standard deviations of a noise model.
+
+        ``noise`` is anything with the attributes of :class:`~worldmodel.simulator.SensorNoise`
+        (``line_d``, ``line_d_relative``, ``line_beta``, ``line_t``, ``landmark_distance``,
+        ``landmark_distance_relative``, ``landmark_bearing``). Zero sigmas give the smallest
+        tolerance ``1e-9`` (a constraint needs ``eps > 0``).
+        """
+        k = v.positive_scalar("k_sigma", k_sigma)
+        try:
+            vals = [float(getattr(noise, a)) for a in (
+                "line_d", "line_d_relative", "line_beta", "line_t", "landmark_distance",
+                "landmark_distance_relative", "landmark_bearing")]
+        except (AttributeError, TypeError, ValueError):
+            raise ValueError("noise must have the attributes of simulator.SensorNoise, got "
+                             f"{type(noise).__name__}") from None
+        ld, ldr, lb, lt, md, mdr, mb = (k * x for x in vals)
+        tiny = 1e-9
+        return cls(max(ld, tiny), ldr, max(lb, tiny), max(lt, tiny), max(md, tiny), mdr,
+                   max(mb, tiny), k)
+
+    def line_distance(self, d: float) -> float:
+        """The distance tolerance ``eps_d`` for a line seen at distance ``d``."""
+        return self.line_d + self.line_d_relative * float(d)
 
     def landmark_distance(self, distance: float) -> float:
         """The distance tolerance for a landmark seen at ``distance``."""
         return self.landmark_d + self.landmark_d_relative * float(distance)
 
     def scaled(self, factor: float) -> "Tolerances":
-        """All tolerances times ``factor > 0`` (for the epsilon slider of the log explorer)."""
+        """All tolerances times ``factor > 0`` (they then span ``factor * k_sigma`` sigmas)."""
         f = v.positive_scalar("factor", factor)
-        return Tolerances(self.line_d * f, self.line_beta * f, self.line_t * f,
-                          self.landmark_d * f, self.landmark_d_relative * f,
-                          self.landmark_beta * f)
+        return Tolerances(self.line_d * f, self.line_d_relative * f, self.line_beta * f,
+                          self.line_t * f, self.landmark_d * f, self.landmark_d_relative * f,
+                          self.landmark_beta * f, self.k_sigma * f)
+
+    def as_array(self) -> Array:
+        """``(line_d, line_d_relative, line_beta, line_t, landmark_d, landmark_d_relative,
+        landmark_beta)``, the order the compiled kernels read."""
+        return np.array([self.line_d, self.line_d_relative, self.line_beta, self.line_t,
+                         self.landmark_d, self.landmark_d_relative, self.landmark_beta])
+
+
+# ====================================================================== packed percepts
+
+#: row kind of a line percept in :func:`pack_percepts`
+LINE = 0
+#: row kind of a landmark percept in :func:`pack_percepts`
+LANDMARK = 1
+
+
+def pack_percepts(percepts: "Sequence[Percept]", colours: Sequence[str]) -> Array:
+    """The percepts of a frame as one ``(n, 5)`` float array, the input of the compiled kernels.
+
+    Rows are ``(LINE, d, beta, t_min, t_max)`` for a :class:`LinePercept` and ``(LANDMARK,
+    distance, bearing, colour index, 0)`` for a :class:`LandmarkPercept`, the colour index
+    into ``colours`` (a field's :attr:`~worldmodel.field.Field.colours`). The values are the
+    percepts' own (already validated) numbers.
+
+    Raises
+    ------
+    ValueError
+        Naming ``percepts[i]`` if an item is not a percept or its colour is not in ``colours``.
+    """
+    out = np.zeros((len(percepts), 5))
+    for i, p in enumerate(percepts):
+        if type(p) is LinePercept or isinstance(p, LinePercept):
+            out[i, 0] = LINE
+            out[i, 1], out[i, 2], out[i, 3], out[i, 4] = p.d, p.beta, p.t_min, p.t_max
+        elif isinstance(p, LandmarkPercept):
+            try:
+                c = colours.index(p.colour)
+            except ValueError:
+                raise ValueError(f"percepts[{i}].colour must be one of {list(colours)}, got "
+                                 f"{p.colour!r}") from None
+            out[i, 0] = LANDMARK
+            out[i, 1], out[i, 2], out[i, 3] = p.distance, p.bearing, c
+        else:
+            raise ValueError(f"percepts[{i}] must be a LinePercept or a LandmarkPercept, got "
+                             f"{type(p).__name__}")
+    return out

@@ -251,7 +251,7 @@ def test_locator_dead_reckoning_keeps_the_truth_without_percepts():
 
 # ------------------------------------------------------------------ on simulated logs
 
-from worldmodel import logs, simulator  # noqa: E402
+from worldmodel import experiments, simulator  # noqa: E402
 
 
 def _exact_log(seed: int, n_frames: int = 60, perception=None):
@@ -272,7 +272,7 @@ def test_noise_free_logs_keep_the_truth_alg_4_alg_5(integration, seed):
     lg = _exact_log(seed)
     lc = ConstraintLocator(SPL_2010, Tolerances(), integration=integration)
     misses = []
-    logs.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
+    experiments.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
     assert not any(misses)
 
 
@@ -284,7 +284,7 @@ def test_bounded_noise_keeps_the_truth_maximal_subset():
         lg = _exact_log(seed, perception=per)
         lc = ConstraintLocator(SPL_2010, Tolerances())
         misses = []
-        logs.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
+        experiments.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
         assert not any(misses)
 
 
@@ -296,7 +296,7 @@ def test_constraint_locator_recovers_from_a_kidnapping_eq_4_35():
         lg = simulator.kidnap_scenario(np.random.default_rng(seed))
         k = next(f.index for f in lg.frames if f.kidnapped)
         switched = []
-        run = logs.replay(lg, ConstraintLocator(SPL_2010, Tolerances()),
+        run = experiments.replay(lg, ConstraintLocator(SPL_2010, Tolerances()),
                           observe=lambda f, l, e: switched.append(l.info.switched))
         err = run.position_errors[k:]
         ok = [i for i in range(30) if np.all(err[i:i + 10] < 500.0)]

@@ -18,7 +18,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from worldmodel import logs
+from worldmodel import experiments, logs
 from worldmodel import simulator as sim
 from worldmodel.geometry import Pose2D
 from worldmodel.percepts import LandmarkPercept, LinePercept
@@ -241,7 +241,7 @@ def test_replay_dead_reckoning_errors_computed_independently(kidnap_log):
     log = kidnap_log
     start = log.frames[0].truth
     seen = []
-    res = logs.replay(log, logs.DeadReckoning(start),
+    res = experiments.replay(log, experiments.DeadReckoning(start),
                       observe=lambda f, loc, est: seen.append((f.index, est, loc.pose)))
     m = pose_matrix(*start.as_tuple())
     for k, f in enumerate(log.frames):
@@ -271,7 +271,7 @@ def test_exact_odometry_dead_reckoning_has_no_error():
     path = sim.circle_path((-1500.0, 0.0), 1000.0, 50)
     log = sim.simulate(sim.World(), path, sim.Perception.exact(), sim.OdometryNoise.exact(),
                        np.random.default_rng(0))
-    res = logs.replay(log, logs.DeadReckoning(path[0].pose))
+    res = experiments.replay(log, experiments.DeadReckoning(path[0].pose))
     assert res.position_errors.max() < 1e-8
     assert np.abs(res.heading_errors).max() < 1e-12
 
@@ -280,16 +280,16 @@ def test_replay_feeds_every_locator_the_same_data(scan_log):
     """§4.3.2: the same log into two locators: each gets exactly the frames' odometry and
     percepts (never the truth), after one reset; truth arrays are identical."""
     a, b = Recorder(), Recorder()
-    ra, rb = logs.replay(scan_log, a), logs.replay(scan_log, b)
+    ra, rb = experiments.replay(scan_log, a), experiments.replay(scan_log, b)
     assert a.resets == b.resets == 1
     want = [(f.odometry, f.percepts) for f in scan_log.frames]
     assert a.calls == want and b.calls == want
     np.testing.assert_array_equal(ra.truth, rb.truth)
-    assert isinstance(a, logs.Locator) and isinstance(logs.DeadReckoning(Pose2D(0, 0, 0)),
-                                                        logs.Locator)
+    assert isinstance(a, experiments.Locator) and isinstance(experiments.DeadReckoning(Pose2D(0, 0, 0)),
+                                                        experiments.Locator)
     # replaying twice resets the locator: the second run equals the first
-    dr = logs.DeadReckoning(scan_log.frames[0].truth)
-    r1, r2 = logs.replay(scan_log, dr), logs.replay(scan_log, dr)
+    dr = experiments.DeadReckoning(scan_log.frames[0].truth)
+    r1, r2 = experiments.replay(scan_log, dr), experiments.replay(scan_log, dr)
     np.testing.assert_array_equal(r1.estimates, r2.estimates)
 
 
@@ -303,7 +303,7 @@ def test_replay_times_the_step_only():
     """§4.3.2 (run time, as compared in the thesis): each step is timed with perf_counter;
     the observer's time is not counted."""
     log = small_log()
-    res = logs.replay(log, Sleeper(), observe=lambda *a: time.sleep(0.02))
+    res = experiments.replay(log, Sleeper(), observe=lambda *a: time.sleep(0.02))
     assert np.all(res.step_times >= 0.002)
     assert np.median(res.step_times) < 0.015
 
@@ -314,10 +314,10 @@ def test_replay_bad_input(scan_log):
             return (0.0, 0.0, 0.0)
 
     with pytest.raises(ValueError, match="Pose2D"):
-        logs.replay(scan_log, Bad())
+        experiments.replay(scan_log, Bad())
     with pytest.raises(ValueError, match="locator"):
-        logs.replay(scan_log, object())
+        experiments.replay(scan_log, object())
     with pytest.raises(ValueError, match="log"):
-        logs.replay([], Recorder())
+        experiments.replay([], Recorder())
     with pytest.raises(ValueError, match="observe"):
-        logs.replay(scan_log, Recorder(), observe=3)
+        experiments.replay(scan_log, Recorder(), observe=3)

@@ -29,7 +29,7 @@ from worldmodel.percepts import LandmarkPercept, LinePercept, Tolerances
 
 from ._refs import CHEAP, MEDIUM
 
-TOL = Tolerances()                     # line_d 150, line_beta 0.15, line_t 200, ...
+TOL = Tolerances()                     # the defaults: 3.5 sigma of the simulator noise
 INSIDE = 1.0 - 1e-9                    # noise stays strictly inside the tolerances
 FIELDS = (SPL_2010, AIBO_2005)
 
@@ -361,7 +361,7 @@ def test_eq_4_17_percept_without_noise_matches_local():
     assert percept.d == pytest.approx(1000.0)
     # the foot (0, 500) is behind-left: world direction pi, in robot coordinates pi - 0.5
     assert percept.beta == pytest.approx(math.pi - 0.5)
-    tiny = Tolerances(line_d=1e-6, line_beta=1e-9, line_t=1e-6)
+    tiny = Tolerances(line_d=1e-6, line_d_relative=0.0, line_beta=1e-9, line_t=1e-6)
     assert pc.in_line_constraint(percept, line, np.array(pose), tiny)
     assert not pc.in_line_constraint(percept, line, np.array([1000.0, 500.0, 0.6]), tiny)
     assert not pc.in_line_constraint(percept, line, np.array([1001.0, 500.0, 0.5]), tiny)
@@ -475,7 +475,7 @@ def test_eq_4_30_too_long_segment_gives_no_boxes():
 
 FIG_LINE = LineLandmark(3.0, -0.3, -1.0, 2.0)
 FIG_PERCEPT = LinePercept(2.0, 0.4, 0.5, 1.0)
-FIG_TOL = Tolerances(line_d=0.2, line_beta=0.1, line_t=0.2)
+FIG_TOL = Tolerances(line_d=0.2, line_d_relative=0.0, line_beta=0.1, line_t=0.2)
 
 
 def test_fig_4_4_region_numbers():

@@ -11,6 +11,7 @@ head and false lines (§4.3.4, fig-4-11), kidnapping (§4.2.3).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -423,13 +424,34 @@ def test_uniform_noise_stays_within_its_bounds(pose, pan, key, seed):
 
 
 def test_uniform_noise_defaults_inside_default_tolerances():
-    """The uniform bounds lie inside the percept tolerances up to 6 m (as documented)."""
+    """eq-4-12, eq-4-28: the uniform bounds lie inside the percept tolerances up to 6 m (as
+    documented), the distance tolerance taken at the *measured* distance (the truth plus
+    the largest error)."""
     n, t = sim.SensorNoise(model="uniform"), Tolerances()
     for d in (0.0, 3000.0, 6000.0):
-        assert n.line_d_scale(d) <= t.line_d
-        assert n.landmark_distance_scale(d) <= t.landmark_distance(d)
+        e = n.line_d_scale(d)
+        assert e <= t.line_distance(max(0.0, d - e)) and e <= t.line_distance(d + e)
+        e = n.landmark_distance_scale(d)
+        assert e <= t.landmark_distance(max(1.0, d - e))
     assert n.line_beta <= t.line_beta and n.line_t <= t.line_t
     assert n.landmark_bearing <= t.landmark_beta
+
+
+def test_default_tolerances_are_k_sigma_of_the_default_noise_eq_4_3():
+    """eq-4-3: the default tolerances are k_sigma standard deviations of the simulator's
+    default Gaussian noise, each distance tolerance growing with the distance as the noise
+    does (a + b d)."""
+    n, t = sim.SensorNoise(), Tolerances()
+    made = Tolerances.for_noise(n, t.k_sigma)
+    assert dataclasses.astuple(made) == pytest.approx(dataclasses.astuple(t), rel=1e-12)
+    for d in (0.0, 1000.0, 4000.0):
+        assert t.line_distance(d) == pytest.approx(t.k_sigma * n.line_d_scale(d))
+        assert t.landmark_distance(d) == pytest.approx(t.k_sigma * n.landmark_distance_scale(d))
+    assert t.line_beta == pytest.approx(t.k_sigma * n.line_beta)
+    assert t.line_t == pytest.approx(t.k_sigma * n.line_t)
+    assert t.landmark_beta == pytest.approx(t.k_sigma * n.landmark_bearing)
+    wide = t.scaled(2.0)
+    assert wide.k_sigma == 2 * t.k_sigma and wide.line_distance(500) == 2 * t.line_distance(500)
 
 
 def _errors(pose, pan, perception, n_frames, seed):
