@@ -1,114 +1,159 @@
-"""Constraint localization (MCI) vs the Monte Carlo particle filter on the same logs (thesis §4.3.2).
+"""Constraint localization vs the Monte Carlo particle filter on the same logs (thesis §4.3.2).
 
-Part 1 replays the same simulated logs into both locators and prints, per log and locator,
-the step time (median and the 10th-90th percentile spread), the ratio MCPF / constraints of the
-median step times (the thesis: the constraint method was 5-10 times faster), the mean position
-and heading errors after the first ``SKIP`` frames, and the fraction of frames whose true pose
-lies inside the constraint.
+Part 1 replays the same simulated logs into three locators -- the constraint locator with the
+thesis' estimate (centre of the largest component), the same locator with the point filter
+(beyond the thesis) and the MCPF with 100 particles -- for several scenarios and seeds, and
+prints per scenario and locator: step-time percentiles (median, p90, p99, max), the ratio
+MCPF / constraints of the median step times (per log; the thesis: the constraint method was
+5-10 times faster), the mean position and heading errors after the first ``SKIP`` frames as
+mean and 95 % interval over the seeds, and the share of frames whose true pose lies inside the
+constraint.
 
-Part 2 measures how the constraint locator's step cost grows with the number of percepts per
-frame, with the box budget (hull merging, Algorithm 3) and without it.
+Part 2 measures how the constraint step's cost grows with the number of percepts per frame
+and with the number of boxes of the belief, with the box budget and without it.
 
-Run on demand: ``.venv/bin/python benchmarks/bench_localization.py [n_seeds]``. Nothing here is
-asserted; compare machines by the ratios.
+Everything goes through :mod:`worldmodel.experiments` (the harness the book uses); both
+locators are compiled before anything is timed. Results are also written as JSON to
+``_build/bench/localization.json``. Nothing here is asserted; compare machines by the ratios.
+
+Run on demand: ``make bench`` or ``.venv/bin/python benchmarks/bench_localization.py [n_seeds]``.
 """
 
 from __future__ import annotations
 
+import json
+import os
+import pathlib
+import platform
 import sys
 import time
 
 import numpy as np
 
+from worldmodel import experiments as ex
 from worldmodel import localization as loc
-from worldmodel import logs, simulator
+from worldmodel import simulator
 from worldmodel.field import SPL_2010
-from worldmodel.geometry import Pose2D, relative_motion
 from worldmodel.intervals import BoxUnion
 from worldmodel.particles import ParticleFilter
 from worldmodel.percepts import Tolerances
 
 SKIP = 30
 TOL = Tolerances()
+OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "localization.json"
 
 
-def run_pair(log: logs.Log, seed: int) -> dict[str, dict[str, float]]:
-    inside: list[bool] = []
-    rc = logs.replay(log, loc.ConstraintLocator(SPL_2010, TOL),
-                     observe=lambda f, l, e: inside.append(l.contains(f.truth)))
-    rm = logs.replay(log, ParticleFilter(SPL_2010, n_particles=100,
-                                         rng=np.random.default_rng(seed)))
-    out = {}
-    for name, r in (("constraints", rc), ("mcpf", rm)):
-        st = 1000 * r.step_times
-        out[name] = {
-            "median_ms": float(np.median(st)),
-            "p10_ms": float(np.percentile(st, 10)), "p90_ms": float(np.percentile(st, 90)),
-            "pos_err_mm": float(r.position_errors[SKIP:].mean()),
-            "head_err_deg": float(np.degrees(np.abs(r.heading_errors[SKIP:])).mean()),
-        }
-    out["constraints"]["inside"] = float(np.mean(inside[SKIP:]))
+def scenarios() -> dict:
+    scan = simulator.Perception(line_detection=0.5, landmark_detection=0.7)
+    return {
+        "circle, global start": (lambda r: simulator.circle_scenario(r), False),
+        "circle, tracking": (lambda r: simulator.circle_scenario(r), True),
+        "nao goal scan": (lambda r: simulator.nao_goal_scan_scenario(r, perception=scan), False),
+        "kidnap": (lambda r: simulator.kidnap_scenario(r), False),
+    }
+
+
+def locators(log, seed: int, tracking: bool) -> dict:
+    start = log.frames[0].truth
+    init_box = None
+    pf_kw = {}
+    if tracking:
+        s0 = np.array(start.as_tuple())
+        init_box = BoxUnion.box(s0 - [200, 200, 0.2], s0 + [200, 200, 0.2])
+        pf_kw = dict(initial=start, initial_spread=(100.0, 100.0, 0.1))
+    return {
+        "constraints (centre)": loc.ConstraintLocator(SPL_2010, TOL, estimator="centre",
+                                                      initial=init_box),
+        "constraints (point)": loc.ConstraintLocator(SPL_2010, TOL, estimator="point",
+                                                     initial=init_box),
+        "MCPF 100": ParticleFilter(SPL_2010, 100, rng=np.random.default_rng(seed), **pf_kw),
+    }
+
+
+def part1(n_seeds: int) -> dict:
+    print(f"Part 1: the same logs into every locator ({n_seeds} seeds per scenario, errors "
+          f"after frame {SKIP}, mean ± 95 % interval over the seeds)")
+    head = (f"{'locator':22s} {'median':>7s} {'p90':>7s} {'p99':>7s} {'max':>7s}  "
+            f"{'pos err mm':>14s} {'head err °':>12s} {'in set':>7s}")
+    report = {}
+    for scen, (make, tracking) in scenarios().items():
+        runs: dict[str, list] = {}
+        for k in range(n_seeds):
+            log = make(np.random.default_rng(1000 + k))
+            for name, r in ex.compare(log, locators(log, 2000 + k, tracking)).items():
+                runs.setdefault(name, []).append(r)
+        print(f"\n== {scen}  (step times in ms)")
+        print(head)
+        rep = {}
+        for name, rs in runs.items():
+            s = ex.summarize(rs, SKIP)
+            t = s.times
+            cov = f"{s.coverage[0]:7.1%}" if s.coverage else " " * 7
+            print(f"{name:22s} {t['median_ms']:7.3f} {t['p90_ms']:7.3f} {t['p99_ms']:7.3f} "
+                  f"{t['max_ms']:7.2f}  {s.position_error[0]:7.1f} ± {s.position_error[1]:4.1f} "
+                  f"{s.heading_error[0]:6.2f} ± {s.heading_error[1]:3.1f} {cov}")
+            rep[name] = {"times_ms": t, "position_error_mm": s.position_error,
+                         "heading_error_deg": s.heading_error, "coverage": s.coverage}
+        ratios = [np.median(m.step_times) / np.median(c.step_times)
+                  for m, c in zip(runs["MCPF 100"], runs["constraints (point)"])]
+        print(f"ratio MCPF / constraints of the median step times, per log: median "
+              f"{np.median(ratios):.1f}, range {min(ratios):.1f}-{max(ratios):.1f} "
+              f"(thesis: 5-10)")
+        rep["ratio_median"] = float(np.median(ratios))
+        rep["ratio_range"] = (float(min(ratios)), float(max(ratios)))
+        report[scen] = rep
+    return report
+
+
+def part2() -> dict:
+    print("\nPart 2: constraint step time (µs) vs percepts per frame and vs boxes of the "
+          "belief (tracking, bounded noise; best of 5 per frame, median over 20 frames)")
+    out = ex.step_cost_scaling(np.random.default_rng(5))
+    for key, label in (("percepts", "percepts"), ("boxes", "boxes in")):
+        print(f"{label:>8s} {'budget 60':>10s} {'boxes':>6s} {'no budget':>10s} {'boxes':>6s}")
+        for x, r in out[key].items():
+            print(f"{x:8d} {r['budget_us']:10.1f} {r['boxes_budget']:6.0f} "
+                  f"{r['no_budget_us']:10.1f} {r['boxes_no_budget']:6.0f}")
     return out
 
 
-def part1(n_seeds: int) -> None:
-    print("Part 1: the same logs into both locators")
-    print(f"{'log':22s} {'locator':12s} {'median ms':>9s} {'p10-p90 ms':>13s} "
-          f"{'pos err mm':>10s} {'head err °':>10s} {'inside':>7s}")
+def part3(n_seeds: int) -> dict:
+    """The volume the box budget adds per step, relative to the belief before the budget."""
+    print("\nPart 3: what the box budget adds (circle, global start; exact volumes of the "
+          "belief before and after the budget, steps where the budget merged)")
     ratios = []
     for k in range(n_seeds):
-        for name, make in (
-            ("circle", lambda r: simulator.circle_scenario(r)),
-            ("nao goal scan", lambda r: simulator.nao_goal_scan_scenario(
-                r, perception=simulator.Perception(line_detection=0.5, landmark_detection=0.7))),
-            ("kidnap", lambda r: simulator.kidnap_scenario(r)),
-        ):
-            log = make(np.random.default_rng(1000 + k))
-            res = run_pair(log, 2000 + k)
-            for loc_name, m in res.items():
-                inside = f"{m['inside']:7.1%}" if "inside" in m else " " * 7
-                print(f"{name + f' #{k}':22s} {loc_name:12s} {m['median_ms']:9.2f} "
-                      f"{m['p10_ms']:6.2f}-{m['p90_ms']:6.2f} {m['pos_err_mm']:10.0f} "
-                      f"{m['head_err_deg']:10.1f} {inside}")
-            ratio = res["mcpf"]["median_ms"] / res["constraints"]["median_ms"]
-            ratios.append(ratio)
-            print(f"{'':22s} ratio MCPF / constraints (median step time): {ratio:.2f}")
-    print(f"\nratio over all logs: median {np.median(ratios):.2f}, "
-          f"range {min(ratios):.2f}-{max(ratios):.2f} (thesis: 5-10)\n")
-
-
-def part2(reps: int = 20) -> None:
-    print("Part 2: constraint step time vs percepts per frame (tracking, bounded noise)")
-    print(f"{'percepts':>8s} {'budget 60 ms':>13s} {'boxes':>6s} {'no budget ms':>13s} {'boxes':>6s}")
-    rng = np.random.default_rng(5)
-    world = simulator.World(SPL_2010)
-    per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"), false_line_rate=0.0)
-    for n in (1, 2, 4, 6, 8, 12):
-        times = {True: [], False: []}
-        boxes = {True: [], False: []}
-        for _ in range(reps):
-            # a pose and n percepts seen from it (several head pans, merged)
-            pose = Pose2D(*rng.uniform([-2500, -1500, -np.pi], [2500, 1500, np.pi]))
-            pool = []
-            for pan in np.linspace(-1.5, 1.5, 7):
-                pool.extend(simulator.perceive(world, pose, float(pan), per, rng))
-            if len(pool) < n:
-                continue
-            chosen = [pool[i] for i in rng.choice(len(pool), n, replace=False)]
-            start = pose @ Pose2D(-80.0, 0.0, 0.0)
-            for budget in (True, False):
-                lc = loc.ConstraintLocator(SPL_2010, TOL, max_boxes=60 if budget else 10**9)
-                lc.reset(BoxUnion.box(np.array(start.as_tuple()) - [300, 300, 0.3],
-                                      np.array(start.as_tuple()) + [300, 300, 0.3]))
-                t0 = time.perf_counter()
-                lc.step(relative_motion(start, pose), chosen)
-                times[budget].append(time.perf_counter() - t0)
-                boxes[budget].append(lc.boxes.n)
-        print(f"{n:8d} {1000 * np.median(times[True]):13.2f} {np.median(boxes[True]):6.0f} "
-              f"{1000 * np.median(times[False]):13.2f} {np.median(boxes[False]):6.0f}")
+        log = simulator.circle_scenario(np.random.default_rng(1000 + k))
+        lc = loc.ConstraintLocator(SPL_2010, TOL, max_boxes=10**9, chain_cap=10**9)
+        lc.reset()
+        for f in log.frames:
+            lc.step(f.odometry, f.percepts)
+            before = lc.boxes
+            if before.n > 60 and before.n < 400:
+                after, _ = loc.reduce_boxes(before, 60)
+                ratios.append(after.union_volume() / before.union_volume())
+            lc.reset(loc.reduce_boxes(before, 60)[0])
+    if ratios:
+        r = np.array(ratios)
+        print(f"{len(r)} budget steps: volume after / before: median {np.median(r):.3f}, "
+              f"p90 {np.percentile(r, 90):.3f}, max {r.max():.3f}")
+        return {"steps": len(r), "median": float(np.median(r)),
+                "p90": float(np.percentile(r, 90)), "max": float(r.max())}
+    print("the budget never had to merge")
+    return {"steps": 0}
 
 
 if __name__ == "__main__":
-    n_seeds = int(sys.argv[1]) if len(sys.argv) > 1 else 3
-    part1(n_seeds)
-    part2()
+    n_seeds = int(sys.argv[1]) if len(sys.argv) > 1 else 20
+    t0 = time.perf_counter()
+    ex.warm_up()
+    report = {"machine": {"python": platform.python_version(), "processor": platform.processor(),
+                          "machine": platform.machine(), "cpus": os.cpu_count(),
+                          "threads": os.environ.get("OMP_NUM_THREADS")},
+              "n_seeds": n_seeds, "skip": SKIP}
+    report["part1"] = part1(n_seeds)
+    report["part2"] = part2()
+    report["part3"] = part3(min(n_seeds, 5))
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(json.dumps(report, indent=1))
+    print(f"\nwritten to {OUT} ({time.perf_counter() - t0:.0f} s)")

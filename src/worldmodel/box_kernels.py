@@ -89,7 +89,8 @@ O_N_PRE = 5
 O_ADDED = 6
 O_CX = 7             # 3: the thesis' estimate
 O_N_USED = 10
-N_INFO = 11
+O_BEST = 11          # 3: the point filter's estimate
+N_INFO = 14          # then one "used" flag and one "consistent" flag per percept
 
 
 # ====================================================================== scalar helpers
@@ -246,11 +247,12 @@ def line_table(field: object) -> Array:
 @njit
 def line_cover(d: float, beta: float, t_min: float, t_max: float, table: Array, pieces: int,
                eps_d: float, eps_b: float, eps_t: float, dlo: Array, dhi: Array,
-               roi: Array, out: Array, n: int) -> tuple[Array, int]:
+               roi: Array, out: Array, n: int) -> tuple[Array, int, bool]:
     r"""Append the boxes of the line constraint (4.28)-(4.30) of the percept ``(d, beta,
     t_min, t_max)`` over all field lines (the union of
     :func:`worldmodel.percept_constraints.line_boxes`), keeping only boxes that meet the
-    region of interest ``roi`` (``[[x0, x1], [y0, y1]]``).
+    region of interest ``roi`` (``[[x0, x1], [y0, y1]]``). The flag returned last says
+    whether the full cover (without ``roi``) is non-empty.
 
     On side ``s = +-1`` of line ``L`` the positions form the rectangle ``s g_0 in [max(0,
     d - eps_d), d + eps_d]``, ``u in [t^L_min - t_min - eps_t, t^L_max - t_max + eps_t]``
@@ -270,6 +272,7 @@ def line_cover(d: float, beta: float, t_min: float, t_max: float, table: Array, 
     pad_a = PAD_ULPS * EPS * PI
     g_hi = d + eps_d
     g_lo = max(0.0, d - eps_d)
+    full_nonempty = False
     for si in range(2):
         s = 1.0 if si == 0 else -1.0
         if si == 0:
@@ -313,10 +316,11 @@ def line_cover(d: float, beta: float, t_min: float, t_max: float, table: Array, 
                 y1 = min(y1 + pad, dhi[1])
                 if x0 > x1 or y0 > y1:
                     continue
+                full_nonempty = True
                 if x0 > roi[0, 1] or roi[0, 0] > x1 or y0 > roi[1, 1] or roi[1, 0] > y1:
                     continue
                 out, n = _push_wrapped(out, n, x0, x1, y0, y1, a0, a1)
-    return out, n
+    return out, n, full_nonempty
 
 
 @njit
@@ -847,7 +851,8 @@ def _line_residual(m: Array, row: Array, table: Array, sig_d: float, sig_b: floa
 @njit
 def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: float,
                  percepts: Array, used: NDArray[np.bool_], table: Array, landmarks: Array,
-                 fp: Array, restart: bool) -> tuple[float, float, float]:
+                 fp: Array, restart: bool, centre: Array, hull: Array
+                 ) -> tuple[float, float, float]:
     r"""A best point inside the constraint (beyond the thesis, which leaves this open, §4.4).
 
     ``state`` holds ``(initialised, m_x, m_y, m_alpha, P (9 entries))``: a pose and its
@@ -866,7 +871,8 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
     4. *project* the pose into the constraint: if it left the belief, it is moved to the
        nearest point of the nearest box (Mahalanobis distance).
 
-    Returns the estimate ``(x, y, alpha)``.
+    ``centre`` and ``hull`` are the thesis' estimate and its component's hull
+    (:func:`centre_estimate`). Returns the estimate ``(x, y, alpha)``.
     """
     k_sig = fp[F_SIGMA]
     sig_d_a, sig_d_b = fp[F_TOL + 0] / k_sig, fp[F_TOL + 1] / k_sig
@@ -878,7 +884,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
     gate = fp[F_GATE]
     m = state[1:4].copy()
     P = state[4:13].copy().reshape(3, 3)
-    cx, cy, ca, hull = centre_estimate(boxes, nb)
+    cx, cy, ca = centre[0], centre[1], centre[2]
     wide = ((hull[0, 1] - hull[0, 0]) > fp[F_WIDE] or (hull[1, 1] - hull[1, 0]) > fp[F_WIDE]
             or (hull[2, 1] - hull[2, 0]) > fp[F_WIDE + 1])
     init = state[0] > 0.5 and not restart and not wide
@@ -1013,20 +1019,8 @@ def _percept_cover(row: Array, table: Array, landmarks: Array, fp: Array, ip: Ar
     buf = np.empty((64, 3, 2))
     if row[0] < 0.5:
         eps_d = fp[F_TOL + 0] + fp[F_TOL + 1] * row[1]
-        full = np.empty((2, 2))
-        full[0, 0], full[0, 1] = dlo[0], dhi[0]
-        full[1, 0], full[1, 1] = dlo[1], dhi[1]
-        # the full cover is cheap for lines: build it, then keep what meets roi
-        buf, n = line_cover(row[1], row[2], row[3], row[4], table, ip[I_PIECES], eps_d,
-                            fp[F_TOL + 2], fp[F_TOL + 3], dlo, dhi, full, buf, 0)
-        nonempty = n > 0
-        k = 0
-        for i in range(n):
-            if (buf[i, 0, 0] <= roi[0, 1] and roi[0, 0] <= buf[i, 0, 1]
-                    and buf[i, 1, 0] <= roi[1, 1] and roi[1, 0] <= buf[i, 1, 1]):
-                buf[k] = buf[i]
-                k += 1
-        return buf, k, nonempty
+        return line_cover(row[1], row[2], row[3], row[4], table, ip[I_PIECES], eps_d,
+                          fp[F_TOL + 2], fp[F_TOL + 3], dlo, dhi, roi, buf, 0)
     eps_d = fp[F_TOL + 4] + fp[F_TOL + 5] * row[1]
     return landmark_cover(row[1], row[2], row[3], landmarks, eps_d, fp[F_TOL + 6],
                           fp[F_CELL], dlo, dhi, roi, buf, 0)
@@ -1045,8 +1039,7 @@ def _chain(s: Array, ns: int, c: Array, nc: int, cap: int, keep: int) -> tuple[A
 def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, percepts: Array,
                     table: Array, landmarks: Array, fp: Array, ip: Array,
                     history: NDArray[np.int64], pf_state: Array
-                    ) -> tuple[Array, int, Array, int, Array, NDArray[np.bool_],
-                               NDArray[np.bool_], Array]:
+                    ) -> tuple[Array, int, Array, int, Array]:
     r"""One step of the constraint locator (§4.2) on arrays.
 
     Parameters
@@ -1074,16 +1067,14 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
     prediction, n_prediction
         The prediction :math:`\hat C^B_t`.
     info
-        ``N_INFO`` numbers (the ``O_*`` indices): counts, flags, the box budget's added
-        volume and the thesis' estimate.
-    used, consistent
-        Per percept: intersected into the belief; meets the prediction.
-    best
-        The point filter's estimate ``(x, y, alpha)``.
+        ``N_INFO + 2 P`` numbers: at the ``O_*`` indices counts, flags, the box budget's
+        added volume, the thesis' estimate and the point filter's; then per percept whether
+        it was intersected into the belief (``used``), then whether it meets the prediction
+        (``consistent``), as 0/1.
     """
     lam, margin = fp[F_LAM:F_LAM + 3], fp[F_MARGIN:F_MARGIN + 3]
     dlo, dhi = fp[F_DLO:F_DLO + 3], fp[F_DHI:F_DHI + 3]
-    info = np.zeros(N_INFO)
+    info = np.zeros(N_INFO + 2 * percepts.shape[0])
     # ---- prediction (4.31)-(4.34); a belief that left the carpet restarts from all of it
     pred, npred = predict_boxes(boxes, n, dx, dy, da, lam, margin, dlo, dhi)
     if npred == 0:
@@ -1101,15 +1092,19 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
             roi[ax, 0] = min(roi[ax, 0], pred[i, ax, 0])
             roi[ax, 1] = max(roi[ax, 1], pred[i, ax, 1])
     P = percepts.shape[0]
-    covers = []
+    # every percept's cover in one buffer: percept q owns cov[start[q]:start[q] + counts[q]]
+    cov = np.empty((64 * max(P, 1), 3, 2))
+    start = np.zeros(P, dtype=np.int64)
     counts = np.zeros(P, dtype=np.int64)
     nonempty = np.zeros(P, dtype=np.bool_)
     consistent = np.zeros(P, dtype=np.bool_)
+    total = 0
     for q in range(P):
         cb, nc, ne = _percept_cover(percepts[q], table, landmarks, fp, ip, roi)
-        covers.append(cb)
-        counts[q] = nc
-        nonempty[q] = ne
+        cov = _grow(cov, total + nc)
+        cov[total:total + nc] = cb[:nc]
+        start[q], counts[q], nonempty[q] = total, nc, ne
+        total += nc
         consistent[q] = ne and meets(pred, npred, cb, nc)
     used = np.zeros(P, dtype=np.bool_)
     cap = ip[I_CHAIN_CAP]
@@ -1126,7 +1121,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
         for q in range(P):
             if not nonempty[q]:
                 continue
-            t, nt = _chain(new, nnew, covers[q], counts[q], cap, keep)
+            t, nt = _chain(new, nnew, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
             if nt > 0:
                 new, nnew = t, nt
                 used[q] = True
@@ -1141,7 +1136,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
             for q in range(P):
                 if not nonempty[q]:
                     continue
-                s, ns = _chain(s, ns, covers[q], counts[q], cap, keep)
+                s, ns = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
                 if ns == 0:
                     break
             if ns > 0:
@@ -1171,7 +1166,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
                     s, ns = pred, npred
                     for t in range(size):
                         q = idx[comb[t]]
-                        s, ns = _chain(s, ns, covers[q], counts[q], cap, keep)
+                        s, ns = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
                         calls += 1
                         if ns == 0:
                             break
@@ -1207,7 +1202,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
                 anyu = False
                 for t in range(ni):
                     q = idx[t]
-                    tt, nt = _chain(s, ns, covers[q], counts[q], cap, keep)
+                    tt, nt = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
                     if nt > 0:
                         s, ns = tt, nt
                         used[q] = True
@@ -1270,12 +1265,12 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
     out, nout, added = reduce_boxes(new, nnew, ip[I_MAX_BOXES])
     info[O_ADDED] = added
     # ---- estimates
-    cx, cy, ca, _ = centre_estimate(out, nout)
+    cx, cy, ca, hull = centre_estimate(out, nout)
     info[O_CX], info[O_CX + 1], info[O_CX + 2] = cx, cy, ca
-    best = np.empty(3)
-    best[0], best[1], best[2] = point_filter(pf_state, out, nout, dx, dy, da, percepts, used,
-                                             table, landmarks, fp,
-                                             switched or info[O_RECOVERED] > 0.5)
+    bx, by, ba = point_filter(pf_state, out, nout, dx, dy, da, percepts, used, table,
+                              landmarks, fp, switched or info[O_RECOVERED] > 0.5,
+                              info[O_CX:O_CX + 3], hull)
+    info[O_BEST], info[O_BEST + 1], info[O_BEST + 2] = bx, by, ba
     info[O_N_CONS], info[O_N_INC] = n_c, n_i
     info[O_ACCEPTED] = 1.0 if accepted else 0.0
     info[O_SWITCHED] = 1.0 if switched else 0.0
@@ -1283,5 +1278,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
     for q in range(P):
         if used[q]:
             nu += 1
+        info[N_INFO + q] = 1.0 if used[q] else 0.0
+        info[N_INFO + P + q] = 1.0 if consistent[q] else 0.0
     info[O_N_USED] = nu
-    return out, nout, pred, npred, info, used, consistent, best
+    return out, nout, pred, npred, info

@@ -14,7 +14,9 @@ errors, coverage and times the same way:
 * :func:`compare` -- the same log into several locators;
 * :func:`summarize` -- statistics over many runs (seeds): mean and 95 % interval of the
   errors after the first ``skip`` frames, the truth coverage, and step-time percentiles
-  (:func:`time_stats`), the figures of §4.3.2.
+  (:func:`time_stats`), the figures of §4.3.2;
+* :func:`step_cost_scaling` -- the constraint step's cost against percepts per frame and
+  boxes of the belief, with and without the box budget.
 
 Timing: :func:`replay` times ``locator.step`` alone with :func:`time.perf_counter`. The
 compiled kernels of both locators are compiled (or loaded from numba's cache) by
@@ -39,7 +41,7 @@ from .percepts import Percept
 
 __all__ = [
     "Locator", "DeadReckoning", "Replay", "replay", "compare", "warm_up", "time_stats",
-    "mean_ci", "summarize", "Summary",
+    "mean_ci", "summarize", "Summary", "step_cost_scaling",
 ]
 
 Array = NDArray[np.float64]
@@ -283,3 +285,80 @@ def summarize(runs: Sequence[Replay], skip: int = 30) -> Summary:
            if all("coverage" in s for s in sums) else None)
     times = time_stats(np.concatenate([r.step_times[skip:] for r in runs]))
     return Summary(pe, he, cov, times, len(runs), int(skip))
+
+
+def _frame_with(world: Any, per: Any, n: int, rng: np.random.Generator
+                ) -> tuple[Pose2D, list[Percept]]:
+    """A random pose and ``n`` percepts seen from it (several head pans merged)."""
+    from . import simulator
+    lo, hi = world.field.domain
+    while True:
+        pose = Pose2D(*rng.uniform(0.75 * lo, 0.75 * hi))
+        pool: list[Percept] = []
+        for pan in np.linspace(-1.5, 1.5, 7):
+            pool.extend(simulator.perceive(world, pose, float(pan), per, rng))
+        if len(pool) >= n:
+            return pose, [pool[i] for i in rng.choice(len(pool), n, replace=False)]
+
+
+def _best_time(locator: Any, odo: Pose2D, percepts: list[Percept], reps: int) -> float:
+    best = math.inf
+    for _ in range(reps):
+        locator.reset()
+        t0 = time.perf_counter()
+        locator.step(odo, percepts)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def step_cost_scaling(rng: np.random.Generator, *, percepts: Sequence[int] = (1, 2, 4, 6, 8, 12, 16),
+                      boxes: Sequence[int] = (1, 10, 30, 100, 300, 1000), frames: int = 20,
+                      max_boxes: int = 60, reps: int = 5) -> dict[str, dict[int, dict[str, float]]]:
+    """How the constraint step's cost grows (the thesis warns that the box count grows).
+
+    Tracking on the SPL field with noise bounded by the tolerances: for each number of
+    percepts per frame, ``frames`` random frames (pose, that many percepts, a start belief of
+    600 x 600 mm x 0.6 rad 80 mm behind); for each number of boxes of the belief, a start
+    belief of that many 100 x 100 mm x 0.1 rad boxes around the start and 4 percepts. Each
+    step is timed ``reps`` times (best kept), with the box budget ``max_boxes`` and without a
+    budget. Returns ``{"percepts": {n: stats}, "boxes": {n: stats}}`` with the medians over
+    the frames: ``budget_us``, ``no_budget_us``, ``boxes_budget``, ``boxes_no_budget``.
+    """
+    from . import simulator
+    from .field import SPL_2010
+    from .intervals import BoxUnion
+    from .localization import ConstraintLocator
+    warm_up()
+    world = simulator.World(SPL_2010)
+    per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"))
+    out: dict[str, dict[int, dict[str, float]]] = {"percepts": {}, "boxes": {}}
+
+    def run(key: str, x: int, n_percepts: int, start_belief: Callable[[Array], BoxUnion]) -> None:
+        t: dict[bool, list[float]] = {True: [], False: []}
+        nb: dict[bool, list[int]] = {True: [], False: []}
+        for _ in range(frames):
+            pose, chosen = _frame_with(world, per, n_percepts, rng)
+            start = pose @ Pose2D(-80.0, 0.0, 0.0)
+            assert isinstance(start, Pose2D)
+            init = start_belief(np.array(start.as_tuple()))
+            odo = Pose2D(80.0, 0.0, 0.0)
+            for budget in (True, False):
+                lc = ConstraintLocator(SPL_2010, initial=init,
+                                       max_boxes=max_boxes if budget else 10**9,
+                                       chain_cap=None if budget else 10**9)
+                t[budget].append(_best_time(lc, odo, chosen, reps))
+                nb[budget].append(lc.boxes.n)
+        out[key][x] = {"budget_us": 1e6 * float(np.median(t[True])),
+                       "no_budget_us": 1e6 * float(np.median(t[False])),
+                       "boxes_budget": float(np.median(nb[True])),
+                       "boxes_no_budget": float(np.median(nb[False]))}
+
+    for n in percepts:
+        run("percepts", int(n), int(n),
+            lambda s0: BoxUnion.box(s0 - [300.0, 300.0, 0.3], s0 + [300.0, 300.0, 0.3]))
+    for m in boxes:
+        def scattered(s0: Array, m: int = int(m)) -> BoxUnion:
+            lo = s0 + rng.uniform([-400.0, -400.0, -0.3], [300.0, 300.0, 0.2], size=(m, 3))
+            return BoxUnion(np.stack((lo, lo + [100.0, 100.0, 0.1]), axis=-1))
+        run("boxes", int(m), 4, scattered)
+    return out

@@ -28,10 +28,12 @@ the segment being ``{g_L(t) | t in [t_min, t_max]}``. :meth:`LineLandmark.local`
 landmark as a robot at ``(x, y, alpha)`` sees it, (4.18)-(4.27), with two corrections
 (see the book's errata page):
 
-* (4.20) is printed as :math:`\pi/2 + \alpha - \alpha_L`; the angle, in robot coordinates,
-  of the direction from the robot to the foot ``q`` of its perpendicular on the line is
-  :math:`\beta_L + s\,\pi/2 - \alpha` with ``s = sign(g_0)`` (the robot's heading enters
-  with a minus sign, as in the bearing (4.11));
+* (4.20) is printed as :math:`\pi/2 + \alpha - \alpha_L`. In the thesis' own
+  parametrisation (4.14)/(4.15) the seen line has the direction angle
+  :math:`\beta_L - \alpha` (plus pi on the far side, ``s = sign(g_0) = -1``, so that
+  ``d' >= 0``): both angles enter with the opposite sign. This package's *convention* is the
+  bearing of the foot ``q`` of the robot's perpendicular on the line,
+  :math:`\beta_L + s\,\pi/2 - \alpha` -- the direction angle plus pi/2;
 * (4.22)/(4.23) multiply by ``sign(g^d_t)``, but ``g^d_t = |g_0| >= 0`` (4.19), so the
   printed factor is always +1; the mirroring the text asks for needs ``sign(g_0)``.
 

@@ -591,11 +591,12 @@ class StepInfo:
     """
 
     def __init__(self, locator: "ConstraintLocator", percepts: Sequence[Percept],
-                 raw: Array, used: NDArray[np.bool_], consistent: NDArray[np.bool_]) -> None:
+                 raw: Array) -> None:
         self._locator = locator
-        self._boxes = locator.boxes if raw.size == 0 else None
         self._percepts = tuple(percepts)
-        self.n_percepts = len(self._percepts)
+        self.n_percepts = n = len(self._percepts)
+        flags = raw[bk.N_INFO:] > 0.5 if raw.size else np.zeros(0, dtype=bool)
+        used, consistent = flags[:n], flags[n:2 * n]
         if raw.size:
             self.n_consistent = int(raw[bk.O_N_CONS])
             self.n_inconsistent = int(raw[bk.O_N_INC])
@@ -788,7 +789,7 @@ class ConstraintLocator:
         cx, cy, ca, _ = bk.centre_estimate(self._b, self._n)
         self._centre = Pose2D._unchecked(float(cx), float(cy), float(ca))
         self._point = self._centre
-        self._info_raw = (np.zeros(0), (), np.zeros(0, dtype=bool), np.zeros(0, dtype=bool))
+        self._info_raw: tuple[Array, Sequence[Percept]] = (np.zeros(0), ())
         self._info: StepInfo | None = None
 
     @property
@@ -808,8 +809,8 @@ class ConstraintLocator:
     def info(self) -> StepInfo:
         """Diagnostics of the last step (:class:`StepInfo`)."""
         if self._info is None:
-            raw, percepts, used, consistent = self._info_raw
-            self._info = StepInfo(self, percepts, raw, used, consistent)
+            raw, percepts = self._info_raw
+            self._info = StepInfo(self, percepts, raw)
         return self._info
 
     @property
@@ -838,14 +839,15 @@ class ConstraintLocator:
         packed = pack_percepts(percepts, self._colours)
         out = bk.constraint_step(self._b, self._n, o.x, o.y, o.alpha, packed, self._table,
                                  self._landmarks, self._fp, self._ip, self._hist, self._pf)
-        b, n, pred, npred, raw, used, consistent, best = out
+        b, n, pred, npred, raw = out
         self._b, self._n, self._pred = b, n, (pred, npred)
         self._boxes = None
         self._info = None
-        self._info_raw = (raw, percepts, used, consistent)
+        self._info_raw = (raw, percepts)
         self._centre = Pose2D._unchecked(float(raw[bk.O_CX]), float(raw[bk.O_CX + 1]),
                                          float(raw[bk.O_CX + 2]))
-        self._point = Pose2D._unchecked(float(best[0]), float(best[1]), float(best[2]))
+        self._point = Pose2D._unchecked(float(raw[bk.O_BEST]), float(raw[bk.O_BEST + 1]),
+                                        float(raw[bk.O_BEST + 2]))
         return self._point if self.estimator == "point" else self._centre
 
     def estimate(self) -> Pose2D:

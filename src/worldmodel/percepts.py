@@ -245,20 +245,21 @@ def pack_percepts(percepts: "Sequence[Percept]", colours: Sequence[str]) -> Arra
     ValueError
         Naming ``percepts[i]`` if an item is not a percept or its colour is not in ``colours``.
     """
-    out = np.zeros((len(percepts), 5))
+    rows = []
     for i, p in enumerate(percepts):
-        if type(p) is LinePercept or isinstance(p, LinePercept):
-            out[i, 0] = LINE
-            out[i, 1], out[i, 2], out[i, 3], out[i, 4] = p.d, p.beta, p.t_min, p.t_max
-        elif isinstance(p, LandmarkPercept):
+        t = type(p)
+        if t is LinePercept or (t is not LandmarkPercept and isinstance(p, LinePercept)):
+            rows.append((0.0, p.d, p.beta, p.t_min, p.t_max))
+        elif t is LandmarkPercept or isinstance(p, LandmarkPercept):
             try:
                 c = colours.index(p.colour)
             except ValueError:
                 raise ValueError(f"percepts[{i}].colour must be one of {list(colours)}, got "
                                  f"{p.colour!r}") from None
-            out[i, 0] = LANDMARK
-            out[i, 1], out[i, 2], out[i, 3] = p.distance, p.bearing, c
+            rows.append((1.0, p.distance, p.bearing, float(c), 0.0))
         else:
             raise ValueError(f"percepts[{i}] must be a LinePercept or a LandmarkPercept, got "
                              f"{type(p).__name__}")
-    return out
+    if not rows:
+        return np.zeros((0, 5))
+    return np.array(rows, dtype=float)

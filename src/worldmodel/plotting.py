@@ -25,7 +25,8 @@ __all__ = [
     "draw_particles", "draw_post_measurement", "draw_line_landmark_geometry",
     "draw_line_local_view", "draw_line_boxes_figure", "draw_line_constraint_region",
     "draw_odometry_figure", "draw_error_traces", "draw_simulator_view", "draw_step_times",
-    "draw_traces", "draw_aibo_figure", "draw_area_timeline",
+    "draw_traces", "draw_aibo_figure", "draw_area_timeline", "draw_coverage_vs_tolerance",
+    "draw_scaling",
 ]
 
 Array = NDArray[np.float64]
@@ -917,19 +918,90 @@ def draw_simulator_view(ax: Axes, field, pose, view, percepts, boxes=None, *,
         ax.set_title(title)
 
 
-def draw_step_times(runs: dict, *, ax: Axes | None = None) -> plt.Figure:
-    """Figure 4.8: computation time per step (ms) of each replay over the frames."""
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(9, 3.4))
-    else:
-        fig = ax.figure
-    styles = [dict(color="0.6", lw=1.2), dict(color="k", lw=1.0)]
-    for i, (label, run) in enumerate(runs.items()):
-        ax.plot(1000 * np.asarray(run.step_times), label=label, **styles[i % 2])
+def draw_step_times(example: dict, pooled: dict | None = None) -> plt.Figure:
+    """Figure 4.8: computation time per step.
+
+    ``example`` maps a label to one :class:`~worldmodel.experiments.Replay`: panel a) shows
+    its step times over the frames (grey, then black, as in the thesis). ``pooled`` maps a
+    label to the step times (s) of many runs: panel b) shows their distribution (the share of
+    steps faster than a time, log axis) with the median, p90 and p99 marked.
+    """
+    ncols = 1 if pooled is None else 2
+    fig, axes = plt.subplots(1, ncols, figsize=(6.2 * ncols, 3.6), squeeze=False)
+    styles = [dict(color="0.6", lw=1.2), dict(color="k", lw=1.0), dict(color="C0", lw=1.0)]
+    ax = axes[0, 0]
+    for i, (label, run) in enumerate(example.items()):
+        ax.plot(1000 * np.asarray(run.step_times), label=label, **styles[i % 3])
     ax.set_xlabel("frame")
     ax.set_ylabel("time per step (ms)")
     ax.set_yscale("log")
     ax.legend(fontsize=8)
+    ax.set_title("a) one log" if pooled is not None else "")
+    if pooled is not None:
+        ax = axes[0, 1]
+        for i, (label, times) in enumerate(pooled.items()):
+            t = np.sort(1000 * np.asarray(times, dtype=float).ravel())
+            st = styles[i % 3]
+            ax.plot(t, np.arange(1, t.size + 1) / t.size, label=label, **st)
+            for q, mk in ((50, "o"), (90, "s"), (99, "^")):
+                v = np.percentile(t, q)
+                ax.plot(v, q / 100, mk, color=st["color"], ms=5)
+        ax.set_xscale("log")
+        ax.set_xlabel("time per step (ms)")
+        ax.set_ylabel("share of steps at most this fast")
+        ax.set_title("b) all logs: distribution (marks: median, p90, p99)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def draw_coverage_vs_tolerance(factors: ArrayLike, coverage: ArrayLike, errors: ArrayLike,
+                               *, default: float = 1.0, target: float = 0.99) -> plt.Figure:
+    """The share of frames whose constraint contains the true pose (left) and the point
+    estimate's error (right) against a factor on all tolerances epsilon; ``coverage`` and
+    ``errors`` are ``(len(factors), runs)`` arrays (one column per seed)."""
+    f = np.asarray(factors, dtype=float)
+    c = np.asarray(coverage, dtype=float)
+    e = np.asarray(errors, dtype=float)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    ax = axes[0]
+    ax.plot(f, 100 * c.mean(axis=1), "o-", color="k")
+    ax.fill_between(f, 100 * c.min(axis=1), 100 * c.max(axis=1), color="0.8", lw=0)
+    ax.axhline(100 * target, color="C3", ls="--", lw=1)
+    ax.axvline(default, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("factor on every tolerance ε (1 = the default)")
+    ax.set_ylabel("frames with the truth in the set (%)")
+    ax.set_title("a) coverage (mean, range over the seeds)")
+    ax = axes[1]
+    ax.plot(f, e.mean(axis=1), "o-", color="k")
+    ax.fill_between(f, e.min(axis=1), e.max(axis=1), color="0.8", lw=0)
+    ax.axvline(default, color="0.5", ls=":", lw=1)
+    ax.set_xlabel("factor on every tolerance ε (1 = the default)")
+    ax.set_ylabel("mean position error (mm)")
+    ax.set_title("b) error of the point estimate")
+    fig.tight_layout()
+    return fig
+
+
+def draw_scaling(percepts: dict, boxes: dict) -> plt.Figure:
+    """The constraint step's cost (µs) against percepts per frame (left) and against boxes of
+    the belief (right), with and without the box budget. Each argument maps the x value to
+    ``{"budget_us", "no_budget_us"}``."""
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    for ax, data, xl in ((axes[0], percepts, "percepts in the frame"),
+                         (axes[1], boxes, "boxes of the belief before the step")):
+        x = np.array(sorted(data))
+        ax.plot(x, [data[k]["budget_us"] for k in x], "o-", color="k", label="with the budget (60)")
+        ax.plot(x, [data[k]["no_budget_us"] for k in x], "s--", color="0.55",
+                label="without a budget")
+        ax.set_xlabel(xl)
+        ax.set_ylabel("time per step (µs)")
+        ax.set_yscale("log")
+        ax.legend(fontsize=8)
+    axes[1].set_xscale("log")
+    axes[0].set_title("a) cost per percept")
+    axes[1].set_title("b) cost per box")
     fig.tight_layout()
     return fig
 
@@ -951,7 +1023,8 @@ def draw_traces(field, runs: dict, truth: ArrayLike) -> plt.Figure:
     return fig
 
 
-def draw_aibo_figure(field, pose, percepts, locator, pf) -> plt.Figure:
+def draw_aibo_figure(field, pose, percepts, locator, pf, *,
+                     pf_title: str = "c) MCPF, 100 particles") -> plt.Figure:
     """Figure 4.10: a) the percept constraints of one frame, b) the propagated constraint
     (``locator.boxes``, its components outlined thick), c) the particles of ``pf``."""
     from .localization import components
@@ -973,12 +1046,12 @@ def draw_aibo_figure(field, pose, percepts, locator, pf) -> plt.Figure:
         ax.add_patch(plt.Rectangle((h[0, 0], h[1, 0]), h[0, 1] - h[0, 0], h[1, 1] - h[1, 0],
                                    facecolor="none", edgecolor="k", lw=2.5, zorder=9))
     draw_robot(ax, pose, color="C3")
-    ax.set_title("b) after the propagation")
+    ax.set_title("b) after one propagation step")
     ax = axes[2]
     draw_field(ax, field)
     draw_particles(ax, pf.particles, pf.weights)
     draw_robot(ax, pose, color="C3")
-    ax.set_title("c) MCPF, 100 particles")
+    ax.set_title(pf_title)
     fig.tight_layout()
     return fig
 
@@ -987,7 +1060,8 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
                        percepts_per_frame) -> plt.Figure:
     """Figure 4.11: the area of the position constraint (m^2) over time; the percepts of each
     frame (posts, lines, false lines); the counts of consistent and inconsistent percepts.
-    Frames without a consistent percept are shaded."""
+    Shaded orange: frames in which percepts arrived but none was consistent (they are
+    rejected and the boundaries increased); light grey: frames without any percept."""
     from .percepts import LandmarkPercept, LinePercept
 
     area = np.asarray(area, dtype=float)
@@ -995,19 +1069,24 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
     t = np.arange(len(area))
     fig, axes = plt.subplots(3, 1, figsize=(10, 6.2), sharex=True,
                              gridspec_kw=dict(height_ratios=[2.2, 1.2, 1.2]))
-    quiet = nc == 0
-    for ax in axes:
-        start = None
-        for k in range(len(t) + 1):
-            q = k < len(t) and quiet[k]
-            if q and start is None:
-                start = k
-            if not q and start is not None:
-                ax.axvspan(start - 0.5, k - 0.5, color="C1", alpha=0.15, lw=0)
-                start = None
+    rejected = (nc == 0) & (ni > 0)
+    empty = (nc == 0) & (ni == 0)
+    for mask, colour, alpha in ((empty, "0.6", 0.12), (rejected, "C1", 0.3)):
+        for ax in axes:
+            start = None
+            for k in range(len(t) + 1):
+                q = k < len(t) and mask[k]
+                if q and start is None:
+                    start = k
+                if not q and start is not None:
+                    ax.axvspan(start - 0.5, k - 0.5, color=colour, alpha=alpha, lw=0)
+                    start = None
     axes[0].plot(t, area, color="k", lw=1.2)
+    axes[0].plot(t[rejected], area[rejected], "o", color="C1", ms=4,
+                 label="all percepts rejected")
     axes[0].set_yscale("log")
     axes[0].set_ylabel("area (m²)")
+    axes[0].legend(fontsize=8, loc="upper right")
     rows = {"goal post": 2, "line": 1, "false line": 0}
     for k, per in enumerate(percepts_per_frame):
         for p in per:

@@ -105,14 +105,15 @@ def test_line_cover_equals_line_percept_boxes_eq_4_28_to_eq_4_30(pieces):
     for p in _line_percepts(rng, 40):
         ref = pc.line_percept_boxes(p, SPL_2010, TOL, pieces=pieces).bounds
         eps_d = TOL.line_distance(p.d)
-        out, n = bk.line_cover(p.d, p.beta, p.t_min, p.t_max, table, pieces, eps_d,
-                               TOL.line_beta, TOL.line_t, DLO, DHI, FULL_ROI,
-                               np.empty((4, 3, 2)), 0)
+        out, n, nonempty = bk.line_cover(p.d, p.beta, p.t_min, p.t_max, table, pieces, eps_d,
+                                         TOL.line_beta, TOL.line_t, DLO, DHI, FULL_ROI,
+                                         np.empty((4, 3, 2)), 0)
         _same_boxes(out[:n], ref, atol=1e-9)
+        assert nonempty == (len(ref) > 0)
         roi = np.array([[-800.0, 1200.0], [-300.0, 900.0]])
-        out, n = bk.line_cover(p.d, p.beta, p.t_min, p.t_max, table, pieces, eps_d,
-                               TOL.line_beta, TOL.line_t, DLO, DHI, roi,
-                               np.empty((4, 3, 2)), 0)
+        out, n, _ = bk.line_cover(p.d, p.beta, p.t_min, p.t_max, table, pieces, eps_d,
+                                  TOL.line_beta, TOL.line_t, DLO, DHI, roi,
+                                  np.empty((4, 3, 2)), 0)
         meet = ((ref[:, 0, 0] <= roi[0, 1]) & (roi[0, 0] <= ref[:, 0, 1])
                 & (ref[:, 1, 0] <= roi[1, 1]) & (roi[1, 0] <= ref[:, 1, 1]))
         _same_boxes(out[:n], ref[meet], atol=1e-9)
