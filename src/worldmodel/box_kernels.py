@@ -42,6 +42,12 @@ from numpy.typing import NDArray
 
 from ._jit import njit
 
+__all__ = [
+    "constraint_step", "predict_boxes", "enlarge_boxes", "line_table", "line_cover",
+    "landmark_cover", "intersect", "meets", "sum_volume", "remove_contained", "reduce_boxes",
+    "components", "centre_estimate", "contains_pose", "point_filter", "wrap_angle", "PAD_ULPS",
+]
+
 Array = NDArray[np.float64]
 
 PI = math.pi

@@ -32,7 +32,7 @@ The filter, per frame (:meth:`ParticleFilter.step`)
      the landmarks of the percept's colour.
    * *Lines*: the percept's two end points and its midpoint are mapped to world coordinates
      for every particle, and their distances to every field segment are computed
-     (particles x 3 points x segments, one vectorised expression). Per particle the
+     (particles x 3 points x segments, one compiled loop). Per particle the
      best-fitting segment is picked by the point distances (each scaled by the bearing
      tolerance at the point's range) plus the direction mismatch modulo pi. Its residuals
      are then expressed as angles, as for a landmark: bearing and elevation of each seen
@@ -55,8 +55,8 @@ The filter, per frame (:meth:`ParticleFilter.step`)
    *sensor resetting*: candidate poses consistent with a seen landmark (on the ring of the
    measured distance around a landmark of that colour, heading from the bearing) or,
    without a landmark, uniform candidates, are scored with the full likelihood of the frame
-   and distinct ones drawn in proportion to it, then jittered; a share ``uniform_share`` is
-   drawn uniformly over the carpet. New particles replace the lightest ones (or part of
+   and distinct ones drawn in proportion to it (successive sampling without replacement),
+   then jittered; a share ``uniform_share`` is drawn uniformly over the carpet. New particles replace the lightest ones (or part of
    the resampled set) at a reduced weight ``inject_weight / n``.
    *Guard*: if even the best particle explains the frame with a per-percept likelihood
    below ``guard_likelihood`` (possible only with ``floor`` = 0) or the weights are not
@@ -72,15 +72,28 @@ The filter, per frame (:meth:`ParticleFilter.step`)
 
 Cost per step
 -------------
-With ``n`` particles, ``L`` field segments (25 on :data:`~worldmodel.field.SPL_2010`), ``k_l``
-line and ``k_p`` landmark percepts, the update is ``O(n (3 L k_l + c k_p))`` (``c`` <= 2
-landmarks per colour), each percept one vectorised numpy expression over particles x field
-segments (about 0.25 ms for a line percept, n = 100); prediction is ``O(n)``, resampling
-``O(n log n)``; sensor resetting scores ``max(100, candidate_factor * k)`` candidates for
-``k`` injected particles; the estimate is ``O(n min(n, 256))`` (the density at up to 256
-particles). Measured on one core in the circle walk of the tests (about 3.5 percepts a
-frame): 3.0 ms per step for n = 100 (update 1.1, injection 1.4, estimate 0.45 ms),
-8.3 ms for n = 300 and 19 ms for n = 1000.
+With ``n`` particles, ``L`` field segments (27 on :data:`~worldmodel.field.SPL_2010`: 11
+lines and the 16 chords of the centre circle), ``k_l`` line and ``k_p`` landmark percepts,
+the update is ``O(n (3 L k_l + c k_p))`` (``c`` <= 2 landmarks per colour); prediction and
+resampling are ``O(n)``; sensor resetting scores ``max(100, candidate_factor * k)``
+candidates for ``k`` injected particles with the same sensor model; the estimate is
+``O(n^2 / s)`` (the density at every ``s``-th particle, ``s = max(1, n // 256)``).
+
+The hot paths -- prediction, sensor model and weight update, sensor resetting, resampling,
+the estimate -- are numba-compiled kernels (:mod:`worldmodel.particle_kernels`), compiled
+with the same options as the constraint locator's (:mod:`worldmodel._jit`), so that the
+timing comparison of figure 4.8 is between equally optimised programs; :meth:`~ParticleFilter.step`
+validates its input once and then works on arrays. The numpy implementations the kernels
+replaced are kept (``_loglik_reference``, ``_density_reference``, ``_mean_shift_reference``,
+``_estimate_reference``) as the tests' cross-check. Measured on one thread of an Intel Xeon
+(Rocket Lake) virtual machine (``OMP_NUM_THREADS=OPENBLAS_NUM_THREADS=1``), as the median
+over the 300 steps of a replay (:func:`worldmodel.experiments.replay`) of
+:func:`~worldmodel.simulator.circle_scenario` (world seed 1000, 4.8 percepts a frame;
+filter seeds 2000-2004), compile time excluded by a warm-up replay: 0.21 ms per step for
+n = 100 (90th percentile 0.55 ms; on average per step the update takes 0.08 ms, sensor
+resetting 0.09 ms, the estimate 0.05 ms, one line percept 0.017 ms for 100 poses, the rest
+is numpy's random draws and Python), 0.65 ms for n = 300 and 3.3 ms for n = 1000. The
+numpy version of the same filter took 1.65 ms (90th percentile 5.0 ms), 4.3 ms and 13 ms.
 
 Randomness: every draw goes through the :class:`numpy.random.Generator` given to the
 constructor (or to :meth:`~ParticleFilter.reset`); the global RNG is never used, so the
@@ -98,9 +111,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as v
+from . import particle_kernels as pk
 from .field import Field
 from .geometry import Pose2D
-from .percepts import LandmarkPercept, LinePercept
+from .percepts import LandmarkPercept, LinePercept, pack_percepts
 
 __all__ = [
     "MotionNoise", "SensorModel", "Resampling", "ParticleFilter",
@@ -370,7 +384,166 @@ class Resampling:
         object.__setattr__(self, "guard_likelihood", g)
 
 
+# ======================================================================= numpy references
+#
+# The numpy implementations of the sensor model and of the estimate, as they were before the
+# compiled kernels (worldmodel.particle_kernels) took over. The filter does not call them;
+# they are the independent cross-check of the tests (same formulas, vectorised).
+
+
+def _landmark_cost_reference(poses: Array, q: LandmarkPercept, lm: Array,
+                             s: SensorModel) -> Array:
+    """Landmark cost per pose (module docstring), ``lm`` the ``(c, 2)`` landmarks of the
+    percept's colour: the minimum over them."""
+    h = s.camera_height
+    dx = lm[None, :, 0] - poses[:, None, 0]
+    dy = lm[None, :, 1] - poses[:, None, 1]
+    e_b = wrap_angle(q.bearing - (np.arctan2(dy, dx) - poses[:, None, 2]))
+    e_d = math.atan2(h, q.distance) - np.arctan2(h, np.hypot(dx, dy))
+    cost = (e_b / s.landmark_bearing) ** 2 + (e_d / s.landmark_elevation) ** 2
+    return cost.min(axis=1)
+
+
+def _line_cost_reference(poses: Array, q: LinePercept, segments: Array,
+                         s: SensorModel) -> Array:
+    """Line cost per pose (module docstring) against the field lines ``segments``
+    ``(L, 2, 2)``: one vectorised expression over poses x 3 points x segments."""
+    h = s.camera_height
+    a = segments[:, 0, :]
+    ab = segments[:, 1, :] - segments[:, 0, :]
+    l2 = np.einsum("ij,ij->i", ab, ab)
+    seg_dir = np.arctan2(ab[:, 1], ab[:, 0])
+    cb, sb = math.cos(q.beta), math.sin(q.beta)
+    tt = np.array([q.t_min, q.t_max, 0.5 * (q.t_min + q.t_max)])
+    # end points and midpoint in robot coordinates (LinePercept.points): (3, 2)
+    pts = np.column_stack((q.d * cb + tt * sb, q.d * sb - tt * cb))
+    r_seen = np.sqrt(pts[:, 0] ** 2 + pts[:, 1] ** 2)          # (3,)
+    c, sn = np.cos(poses[:, 2]), np.sin(poses[:, 2])
+    # seen points relative to the robot, rotated into world axes: (m, 3)
+    vx = c[:, None] * pts[None, :, 0] - sn[:, None] * pts[None, :, 1]
+    vy = sn[:, None] * pts[None, :, 0] + c[:, None] * pts[None, :, 1]
+    wx = poses[:, 0, None] + vx
+    wy = poses[:, 1, None] + vy
+    # 1. the best-fitting segment per particle: nearest points on every segment
+    #    (m, 3, L), point distances scaled by the bearing tolerance at the point's range,
+    #    plus the direction mismatch modulo pi
+    px = wx[..., None] - a[:, 0]
+    py = wy[..., None] - a[:, 1]
+    t = (px * ab[:, 0] + py * ab[:, 1]) / l2
+    np.clip(t, 0.0, 1.0, out=t)
+    ex = px - t * ab[:, 0]
+    ey = py - t * ab[:, 1]
+    scale = 1.0 / (3.0 * (np.maximum(r_seen, h) * s.line_bearing) ** 2)   # (3,)
+    sel = np.einsum("mkl,k->ml", ex * ex + ey * ey, scale)
+    seen_dir = q.beta - math.pi / 2                            # local line direction
+    e_dir = _fold(seen_dir + poses[:, 2, None] - seg_dir[None, :], math.pi)  # (m, L)
+    sel += (e_dir / s.line_direction) ** 2
+    best = np.argmin(sel, axis=1)                              # (m,)
+    rows = np.arange(poses.shape[0])
+    # 2. its residuals as angles: bearing and elevation of each seen point against those
+    #    of its nearest point on the chosen segment, seen from the particle
+    tb = t[rows, :, best]                                      # (m, 3)
+    rx = a[best, 0, None] + tb * ab[best, 0, None] - poses[:, 0, None]
+    ry = a[best, 1, None] + tb * ab[best, 1, None] - poses[:, 1, None]
+    r_q = np.sqrt(rx * rx + ry * ry)
+    # atan2(h, r_seen) - atan2(h, r_q) as one arctan (both angles lie in (0, pi/2])
+    e_d = np.arctan(h * (r_q - r_seen) / (r_seen * r_q + h * h))
+    e_b = np.arctan2(vx * ry - vy * rx, vx * rx + vy * ry)
+    point_cost = ((e_d / s.line_elevation) ** 2 + (e_b / s.line_bearing) ** 2).mean(axis=1)
+    return point_cost + (e_dir[rows, best] / s.line_direction) ** 2
+
+
+def _loglik_reference(poses: Array, percepts: Sequence[LinePercept | LandmarkPercept],
+                      field: Field, sensor: SensorModel) -> Array:
+    """``log p(percepts | pose)`` of ``poses`` ``(m, 3)`` in numpy: the reference of
+    :func:`worldmodel.particle_kernels.loglik` (log of ``floor + (1 - floor) exp(-cost/2)``
+    summed over the percepts, by :func:`numpy.logaddexp`)."""
+    poses = np.asarray(poses, dtype=float).reshape(-1, 3)
+    segments = field.segments
+    out = np.zeros(poses.shape[0])
+    f = sensor.floor
+    log_f, log_g = (math.log(f) if f > 0 else -math.inf), math.log1p(-f)
+    for q in percepts:
+        if isinstance(q, LinePercept):
+            cost = _line_cost_reference(poses, q, segments, sensor)
+        else:
+            lm = np.array([[p.x, p.y] for p in field.landmarks_of_colour(q.colour)])
+            cost = _landmark_cost_reference(poses, q, lm, sensor)
+        # log(floor + (1 - floor) exp(-cost/2)), exact also where exp underflows
+        out += np.logaddexp(log_f, log_g - 0.5 * cost)
+    return out
+
+
+def _kernel_reference(centres: Array, p: Array, bandwidth: tuple[float, float]) -> Array:
+    """The Gaussian kernel ``(c, n)`` between ``centres`` and particles ``p``."""
+    bx, ba = bandwidth
+    d2 = ((centres[:, None, 0] - p[None, :, 0]) ** 2
+          + (centres[:, None, 1] - p[None, :, 1]) ** 2) / bx ** 2 \
+        + (_fold(centres[:, None, 2] - p[None, :, 2], TWO_PI) / ba) ** 2
+    return np.exp(-0.5 * d2)
+
+
+def _density_reference(p: Array, w: Array, centres: Array,
+                       bandwidth: tuple[float, float]) -> Array:
+    """The weighted kernel density of the particles at ``centres`` in numpy (the reference
+    of :func:`worldmodel.particle_kernels.density` / ``self_density``)."""
+    out = np.empty(centres.shape[0])
+    for i in range(0, centres.shape[0], 512):
+        out[i:i + 512] = _kernel_reference(centres[i:i + 512], p, bandwidth) @ w
+    return out
+
+
+def _mean_shift_reference(p: Array, w: Array, start: Array, bandwidth: tuple[float, float],
+                          iters: int = 8) -> Array:
+    """Mean shift from ``start`` in numpy (the reference of
+    :func:`worldmodel.particle_kernels.mean_shift`)."""
+    m = np.array(start, dtype=float)
+    for _ in range(iters):
+        k = _kernel_reference(m[None, :], p, bandwidth)[0] * w
+        tot = k.sum()
+        if not tot > 1e-300:
+            break
+        new_xy = (k @ p[:, :2]) / tot
+        new_a = math.atan2(float(k @ np.sin(p[:, 2])), float(k @ np.cos(p[:, 2])))
+        shift = math.hypot(*(new_xy - m[:2]))
+        m[:2], m[2] = new_xy, new_a
+        if shift < 1.0:
+            break
+    return m
+
+
+def _estimate_reference(p: Array, w: Array, track: Array | None,
+                        bandwidth: tuple[float, float], switch_ratio: float
+                        ) -> tuple[Array, float]:
+    """The estimate (mode, cluster weight) in numpy (the reference of
+    :func:`worldmodel.particle_kernels.estimate`)."""
+    stride = max(1, p.shape[0] // 256)
+    centres = p[::stride]
+    best = _mean_shift_reference(
+        p, w, centres[int(np.argmax(_density_reference(p, w, centres, bandwidth)))], bandwidth)
+    m = best
+    if track is not None:
+        tracked = _mean_shift_reference(p, w, track, bandwidth)
+        d_t, d_b = _density_reference(p, w, np.vstack((tracked, best)), bandwidth)
+        if d_t > 0 and d_b <= switch_ratio * d_t:
+            m = tracked
+    cw = float((_kernel_reference(m[None, :], p, bandwidth)[0] > math.exp(-2.0)) @ w)
+    return m, cw
+
+
 # ======================================================================= the filter
+
+#: the packed percepts of a frame without percepts (never written to)
+_NO_PERCEPTS = np.zeros((0, 5))
+#: stands in for the tracked mode before there is one (never written to)
+_NO_TRACK = np.zeros(3)
+
+
+def _pose(x: float, y: float, alpha: float) -> Pose2D:
+    """A :class:`Pose2D` from trusted finite floats without the validating constructor (the
+    estimate of every step, :meth:`Pose2D._unchecked`); ``alpha`` in [-pi, pi], -pi is moved
+    to pi (the range of Pose2D is (-pi, pi])."""
+    return Pose2D._unchecked(x, y, alpha + TWO_PI if alpha <= -math.pi else alpha)
 
 
 class ParticleFilter:
@@ -394,7 +567,8 @@ class ParticleFilter:
         tracked one to take over.
 
     The particles start uniform over the carpet x [-pi, pi] (:meth:`reset`). The locator
-    interface is :meth:`reset` and :meth:`step`.
+    interface is :meth:`reset` and :meth:`step`. The hot paths run as compiled kernels
+    (:mod:`worldmodel.particle_kernels`) on the particle arrays.
 
     Attributes set by the last frame (for plots and tests): ``cluster_weight`` (weight within
     two kernel widths of the estimate), ``last_injected`` (particles injected),
@@ -429,13 +603,17 @@ class ParticleFilter:
         if self.switch_ratio < 1.0:
             raise ValueError(f"switch_ratio must be >= 1, got {self.switch_ratio!r}")
 
-        segs = field.segments
-        self._seg_a = segs[:, 0, :]
-        self._seg_ab = segs[:, 1, :] - segs[:, 0, :]
-        self._seg_len2 = np.einsum("ij,ij->i", self._seg_ab, self._seg_ab)
-        self._seg_dir = np.arctan2(self._seg_ab[:, 1], self._seg_ab[:, 0])
-        self._lo, self._hi = field.domain
-        self._colour_xy: dict[str, Array] = {}
+        # the map as the kernels read it
+        self._segs = pk.segment_table(field.segments)
+        self._lms = np.ascontiguousarray(field.landmark_table(), dtype=np.float64)
+        self._colours = field.colours
+        lo, hi = field.domain
+        self._lo = np.ascontiguousarray(lo, dtype=np.float64)
+        self._hi = np.ascontiguousarray(hi, dtype=np.float64)
+        self._sp_of: SensorModel | None = None
+        self._sp = np.empty(pk.N_SPARAMS)
+        self._jitter_of: Resampling | None = None
+        self._jitter = np.empty(3)
         self.reset()
 
     @staticmethod
@@ -445,6 +623,23 @@ class ParticleFilter:
         if not isinstance(value, cls):
             raise ValueError(f"{name} must be a {cls.__name__}, got {type(value).__name__}")
         return value
+
+    def _sensor_params(self) -> Array:
+        """The sensor model as the kernels' parameter vector (rebuilt if ``sensor`` changed)."""
+        s = self.sensor
+        if s is not self._sp_of:
+            self._sp = pk.sensor_params(s.camera_height, s.landmark_bearing,
+                                        s.landmark_elevation, s.line_bearing,
+                                        s.line_elevation, s.line_direction, s.floor)
+            self._sp_of = s
+        return self._sp
+
+    def _jitter_sigmas(self) -> Array:
+        r = self.resampling
+        if r is not self._jitter_of:
+            self._jitter = np.array(r.jitter, dtype=np.float64)
+            self._jitter_of = r
+        return self._jitter
 
     # ------------------------------------------------------------------ state
 
@@ -505,10 +700,10 @@ class ParticleFilter:
                 raise ValueError(f"weights must be >= 0, got {v._show(w)}")
             s = w.sum()
             w = w / s if s > 0 and np.isfinite(s) else np.full(p.shape[0], 1.0 / p.shape[0])
-        p = p.copy()
+        p = np.array(p, dtype=np.float64, order="C")            # a C-contiguous copy
         p[:, 2] = wrap_angle(p[:, 2])
         self.n = p.shape[0]
-        self._p, self._w = p, w
+        self._p, self._w = p, np.ascontiguousarray(w, dtype=np.float64)
         self._estimate = None
         self._track = None
 
@@ -552,10 +747,11 @@ class ParticleFilter:
         self.last_guard = False
         self.last_injected = 0
         self.last_resampled = False
-        self._pending: list[LinePercept | LandmarkPercept] = []
+        self._pending: Array = _NO_PERCEPTS
 
     def _uniform(self, m: int) -> Array:
-        return self._rng.uniform(self._lo, self._hi, size=(m, 3))
+        """``m`` poses uniform over the carpet x [-pi, pi) (as ``rng.uniform(lo, hi)``)."""
+        return self._lo + (self._hi - self._lo) * self._rng.random((m, 3))
 
     def _clip(self, p: Array) -> None:
         np.clip(p[:, 0], self._lo[0], self._hi[0], out=p[:, 0])
@@ -569,122 +765,39 @@ class ParticleFilter:
         if not isinstance(odometry, Pose2D):
             raise ValueError("odometry must be a Pose2D (the increment in the robot frame, "
                              f"relative_motion(p, q)), got {type(odometry).__name__}")
+        self._predict(odometry.x, odometry.y, odometry.alpha)
+
+    def _predict(self, dx: float, dy: float, da: float) -> None:
+        """:meth:`predict` of a validated increment: noise drawn here, composed in
+        :func:`~worldmodel.particle_kernels.predict`."""
         m, n, rng = self.motion, self.n, self._rng
-        dx, dy, da = odometry.x, odometry.y, odometry.alpha
         dist = math.hypot(dx, dy)
-        ux = np.full(n, dx)
-        uy = np.full(n, dy)
-        ua = np.full(n, da)
-        if m.xy > 0:
-            ux += rng.uniform(-m.xy, m.xy, n)
-            uy += rng.uniform(-m.xy, m.xy, n)
-        if m.angle > 0:
-            ua += rng.uniform(-m.angle, m.angle, n)
-        st = m.slip_translation * dist
-        sa = m.slip_rotation * abs(da) + m.slip_drift * dist
-        if st > 0:
-            ux += rng.normal(0.0, st, n)
-            uy += rng.normal(0.0, st, n)
-        if sa > 0:
-            ua += rng.normal(0.0, sa, n)
-        p = self._p
-        c, s = np.cos(p[:, 2]), np.sin(p[:, 2])
-        p[:, 0] += c * ux - s * uy
-        p[:, 1] += s * ux + c * uy
-        p[:, 2] += ua
-        self._clip(p)
-        if self._track is not None:                 # the tracked mode moves with the robot
-            t = self._track
-            ct, st_ = math.cos(t[2]), math.sin(t[2])
-            t[0] += ct * dx - st_ * dy
-            t[1] += st_ * dx + ct * dy
-            t[2] = float(wrap_angle(t[2] + da))
+        uni = rng.random((3, n))                # the constant part: U[-xy, xy], U[-angle, angle]
+        gauss = rng.standard_normal((3, n))     # the slip part
+        has_track = self._track is not None
+        pk.predict(self._p, dx, dy, da, uni, gauss, m.xy, m.angle,
+                   m.slip_translation * dist, m.slip_rotation * abs(da) + m.slip_drift * dist,
+                   self._lo, self._hi, self._track if has_track else _NO_TRACK, has_track)
         self._estimate = None
 
     # ------------------------------------------------------------------ likelihoods
 
-    @staticmethod
-    def _check_percepts(percepts: Any) -> list[LinePercept | LandmarkPercept]:
+    def _pack(self, percepts: Any) -> Array:
+        """The percepts of a frame validated and packed for the kernels
+        (:func:`~worldmodel.percepts.pack_percepts`; ValueError naming a bad item)."""
+        if type(percepts) is list or type(percepts) is tuple:
+            return pack_percepts(percepts, self._colours) if percepts else _NO_PERCEPTS
         if isinstance(percepts, (LinePercept, LandmarkPercept)):
-            return [percepts]
+            return pack_percepts([percepts], self._colours)
         if isinstance(percepts, (str, bytes)) or not isinstance(percepts, Sequence):
             raise ValueError("percepts must be a sequence of LinePercept/LandmarkPercept, got "
                              f"{type(percepts).__name__}")
-        out = list(percepts)
-        for i, q in enumerate(out):
-            if not isinstance(q, (LinePercept, LandmarkPercept)):
-                raise ValueError(f"percepts[{i}] must be a LinePercept or LandmarkPercept, got "
-                                 f"{type(q).__name__}")
-        return out
+        return pack_percepts(list(percepts), self._colours)
 
-    def _landmarks_xy(self, colour: str) -> Array:
-        if colour not in self._colour_xy:
-            lms = self.field.landmarks_of_colour(colour)   # ValueError naming the colour
-            self._colour_xy[colour] = np.array([[lm.x, lm.y] for lm in lms])
-        return self._colour_xy[colour]
-
-    def _landmark_cost(self, poses: Array, q: LandmarkPercept) -> Array:
-        s, h = self.sensor, self.sensor.camera_height
-        lm = self._landmarks_xy(q.colour)                          # (c, 2)
-        dx = lm[None, :, 0] - poses[:, None, 0]
-        dy = lm[None, :, 1] - poses[:, None, 1]
-        e_b = wrap_angle(q.bearing - (np.arctan2(dy, dx) - poses[:, None, 2]))
-        e_d = math.atan2(h, q.distance) - np.arctan2(h, np.hypot(dx, dy))
-        cost = (e_b / s.landmark_bearing) ** 2 + (e_d / s.landmark_elevation) ** 2
-        return cost.min(axis=1)
-
-    def _line_cost(self, poses: Array, q: LinePercept) -> Array:
-        s, h = self.sensor, self.sensor.camera_height
-        cb, sb = math.cos(q.beta), math.sin(q.beta)
-        tt = np.array([q.t_min, q.t_max, 0.5 * (q.t_min + q.t_max)])
-        # end points and midpoint in robot coordinates (LinePercept.points): (3, 2)
-        pts = np.column_stack((q.d * cb + tt * sb, q.d * sb - tt * cb))
-        r_seen = np.sqrt(pts[:, 0] ** 2 + pts[:, 1] ** 2)          # (3,)
-        c, sn = np.cos(poses[:, 2]), np.sin(poses[:, 2])
-        # seen points relative to the robot, rotated into world axes: (m, 3)
-        vx = c[:, None] * pts[None, :, 0] - sn[:, None] * pts[None, :, 1]
-        vy = sn[:, None] * pts[None, :, 0] + c[:, None] * pts[None, :, 1]
-        wx = poses[:, 0, None] + vx
-        wy = poses[:, 1, None] + vy
-        # 1. the best-fitting segment per particle: nearest points on every segment
-        #    (m, 3, L), point distances scaled by the bearing tolerance at the point's range,
-        #    plus the direction mismatch modulo pi
-        a, ab, l2 = self._seg_a, self._seg_ab, self._seg_len2
-        px = wx[..., None] - a[:, 0]
-        py = wy[..., None] - a[:, 1]
-        t = (px * ab[:, 0] + py * ab[:, 1]) / l2
-        np.clip(t, 0.0, 1.0, out=t)
-        ex = px - t * ab[:, 0]
-        ey = py - t * ab[:, 1]
-        scale = 1.0 / (3.0 * (np.maximum(r_seen, h) * s.line_bearing) ** 2)   # (3,)
-        sel = np.einsum("mkl,k->ml", ex * ex + ey * ey, scale)
-        seen_dir = q.beta - math.pi / 2                            # local line direction
-        e_dir = _fold(seen_dir + poses[:, 2, None] - self._seg_dir[None, :], math.pi)  # (m, L)
-        sel += (e_dir / s.line_direction) ** 2
-        best = np.argmin(sel, axis=1)                              # (m,)
-        rows = np.arange(poses.shape[0])
-        # 2. its residuals as angles: bearing and elevation of each seen point against those
-        #    of its nearest point on the chosen segment, seen from the particle
-        tb = t[rows, :, best]                                      # (m, 3)
-        rx = a[best, 0, None] + tb * ab[best, 0, None] - poses[:, 0, None]
-        ry = a[best, 1, None] + tb * ab[best, 1, None] - poses[:, 1, None]
-        r_q = np.sqrt(rx * rx + ry * ry)
-        # atan2(h, r_seen) - atan2(h, r_q) as one arctan (both angles lie in (0, pi/2])
-        e_d = np.arctan(h * (r_q - r_seen) / (r_seen * r_q + h * h))
-        e_b = np.arctan2(vx * ry - vy * rx, vx * rx + vy * ry)
-        point_cost = ((e_d / s.line_elevation) ** 2 + (e_b / s.line_bearing) ** 2).mean(axis=1)
-        return point_cost + (e_dir[rows, best] / s.line_direction) ** 2
-
-    def _loglik(self, poses: Array, percepts: list[LinePercept | LandmarkPercept]) -> Array:
-        out = np.zeros(poses.shape[0])
-        f = self.sensor.floor
-        log_f, log_g = (math.log(f) if f > 0 else -math.inf), math.log1p(-f)
-        for q in percepts:
-            cost = self._line_cost(poses, q) if isinstance(q, LinePercept) \
-                else self._landmark_cost(poses, q)
-            # log(floor + (1 - floor) exp(-cost/2)), exact also where exp underflows
-            out += np.logaddexp(log_f, log_g - 0.5 * cost)
-        return out
+    def _loglik(self, poses: Array, packed: Array) -> Array:
+        if packed.shape[0] == 0:
+            return np.zeros(poses.shape[0])
+        return pk.loglik(poses, packed, self._segs, self._lms, self._sensor_params())
 
     def log_likelihood(self, percepts: Sequence[LinePercept | LandmarkPercept],
                        poses: ArrayLike | Pose2D | None = None) -> Array:
@@ -693,104 +806,74 @@ class ParticleFilter:
         Defaults to the current particles. Always finite and <= 0 (each percept's likelihood
         lies in ``[floor, 1]``, or (0, 1] for floor = 0).
         """
-        qs = self._check_percepts(percepts)
+        packed = self._pack(percepts)
         if poses is None:
             arr = self._p
         elif isinstance(poses, Pose2D):
             arr = np.array([poses.as_tuple()])
         else:
-            arr = v.finite_array("poses", poses, ndim=(1, 2), last=3).reshape(-1, 3)
-        return self._loglik(arr, qs)
+            arr = np.ascontiguousarray(
+                v.finite_array("poses", poses, ndim=(1, 2), last=3).reshape(-1, 3))
+        return self._loglik(arr, packed)
 
     # ------------------------------------------------------------------ update
 
     def update(self, percepts: Sequence[LinePercept | LandmarkPercept]) -> None:
         """Weight the particles by the likelihood of ``percepts`` (no-op without percepts)."""
-        qs = self._check_percepts(percepts)
+        self._update(self._pack(percepts))
+
+    def _update(self, packed: Array) -> None:
+        """:meth:`update` of packed percepts
+        (:func:`~worldmodel.particle_kernels.update_weights`)."""
         self.last_guard = False
-        self._pending = qs
+        self._pending = packed
         self._estimate = None
-        if not qs:
+        if packed.shape[0] == 0:
             return
-        ll = self._loglik(self._p, qs)
-        m = len(qs)
-        with np.errstate(divide="ignore"):
-            logw = np.log(self._w) + ll
-        best = float(np.max(ll)) / m
-        if not np.isfinite(best) or best < math.log(self.resampling.guard_likelihood) \
-                or not np.isfinite(np.max(logw)):
-            self._guard(qs)
+        w_new = np.empty(self.n)
+        best, max_logw, w_avg = pk.update_weights(self._p, self._w, packed, self._segs,
+                                                  self._lms, self._sensor_params(), w_new)
+        if not (math.isfinite(best) and math.isfinite(max_logw)) \
+                or best < math.log(self.resampling.guard_likelihood):
+            self._guard(packed)
             return
         # Augmented MCL: the prior-weighted mean of the per-percept (geometric mean) likelihood
-        w_avg = float(self._w @ np.exp(ll / m))
-        w = np.exp(logw - np.max(logw))
-        self._w = w / w.sum()
+        self._w = w_new
         r = self.resampling
         if self._w_slow is None or self._w_fast is None:
             self._w_slow = self._w_fast = w_avg
         else:
             self._w_slow += r.alpha_slow * (w_avg - self._w_slow)
             self._w_fast += r.alpha_fast * (w_avg - self._w_fast)
-        self._estimate = None
 
-    def _guard(self, qs: list[LinePercept | LandmarkPercept]) -> None:
+    def _guard(self, packed: Array) -> None:
         """Every weight (near) zero: uniform weights and re-drawn particles, no division."""
         self.last_guard = True
         k = int(round(self.resampling.guard_inject * self.n))
         if k > 0:
             idx = self._rng.choice(self.n, size=k, replace=False)
-            self._p[idx] = self._inject(k, qs)
+            self._p[idx] = self._inject(k, packed)
         self._w = np.full(self.n, 1.0 / self.n)
         self._estimate = None
 
     # ------------------------------------------------------------------ injection
 
-    def _inject(self, k: int, qs: list[LinePercept | LandmarkPercept]) -> Array:
-        """``k`` new particles: a share uniform, the rest by sensor resetting."""
+    def _inject(self, k: int, packed: Array) -> Array:
+        """``k`` new particles: a share uniform, the rest by sensor resetting
+        (:func:`~worldmodel.particle_kernels.sensor_reset`)."""
         r, rng = self.resampling, self._rng
-        n_uni = int(rng.binomial(k, r.uniform_share)) if qs else k
-        out = [self._uniform(n_uni)]
+        n_uni = int(rng.binomial(k, r.uniform_share)) if packed.shape[0] else k
         n_sr = k - n_uni
-        if n_sr > 0:
-            m = max(100, r.candidate_factor * n_sr)
-            cand = self._candidates(m, qs)
-            ll = self._loglik(cand, qs)
-            # distinct candidates, drawn in proportion to their likelihood (plus a floor so
-            # that there are always enough), then jittered: no delta-like clusters of copies
-            w = np.exp(ll - ll.max()) + 1e-3
-            pick = rng.choice(m, size=n_sr, replace=False, p=w / w.sum())
-            new = cand[pick] + rng.normal(size=(n_sr, 3)) * r.jitter
-            self._clip(new)
-            out.append(new)
-        return np.vstack(out)
-
-    def _candidates(self, m: int, qs: list[LinePercept | LandmarkPercept]) -> Array:
-        """Candidate poses consistent with a seen landmark (or uniform without one)."""
-        rng, s = self._rng, self.sensor
-        lms = [q for q in qs if isinstance(q, LandmarkPercept)]
-        if not lms:
-            return self._uniform(m)
-        which = rng.integers(len(lms), size=m)
-        cand = np.empty((m, 3))
-        for j, q in enumerate(lms):
-            sel = np.flatnonzero(which == j)
-            if sel.size == 0:
-                continue
-            lm = self._landmarks_xy(q.colour)
-            pos = lm[rng.integers(len(lm), size=sel.size)]
-            elev = math.atan2(s.camera_height, q.distance) + \
-                rng.normal(0.0, s.landmark_elevation, sel.size)
-            elev = np.clip(elev, 1e-3, math.pi / 2 - 1e-3)
-            d = s.camera_height / np.tan(elev)
-            phi = rng.uniform(-math.pi, math.pi, sel.size)         # world direction to it
-            cand[sel, 0] = pos[:, 0] - d * np.cos(phi)
-            cand[sel, 1] = pos[:, 1] - d * np.sin(phi)
-            cand[sel, 2] = phi - q.bearing + rng.normal(0.0, s.landmark_bearing, sel.size)
-        off = ~self.field.contains(cand[:, 0], cand[:, 1])
-        if np.any(off):
-            cand[off] = self._uniform(int(off.sum()))
-        cand[:, 2] = wrap_angle(cand[:, 2])
-        return cand
+        if n_sr == 0:
+            return self._uniform(k)
+        m = max(100, r.candidate_factor * n_sr)
+        # candidates consistent with a seen landmark (or uniform without one), scored with
+        # the full likelihood of the frame; distinct ones drawn in proportion to it (plus a
+        # floor so that there are always enough), then jittered: no clusters of copies
+        new = pk.sensor_reset(packed, self._segs, self._lms, self._sensor_params(),
+                              rng.random((7, m)), rng.standard_normal(2 * m + 3 * n_sr), n_sr,
+                              self._jitter_sigmas(), self._lo, self._hi)
+        return new if n_uni == 0 else np.vstack((self._uniform(n_uni), new))
 
     # ------------------------------------------------------------------ resample
 
@@ -804,61 +887,33 @@ class ParticleFilter:
         by the new ones at weight ``1/n`` each and the weights renormalised -- resampling
         only when needed keeps the diversity of 100 particles. Returns whether it resampled.
         """
-        r = self.resampling
-        p_inj = self.injection_probability if self._pending else 0.0
-        k = int(self._rng.binomial(self.n, p_inj)) if p_inj > 0 else 0
-        ess = 1.0 / float(self._w @ self._w)
+        r, n, pending = self.resampling, self.n, self._pending
+        p_inj = self.injection_probability if pending.shape[0] else 0.0
+        k = int(self._rng.binomial(n, p_inj)) if p_inj > 0 else 0
+        w = self._w
+        ess = 1.0 / float(w @ w)
         self.last_injected = k
-        self.last_resampled = bool(force or ess < r.ess_threshold * self.n)
+        self.last_resampled = bool(force or ess < r.ess_threshold * n)
         self._estimate = None
         if self.last_resampled:
-            w = self._w + r.weight_floor / self.n
-            keep = self.n - k
-            parts = [self._p[systematic_resample(w, self._rng, keep)]] if keep > 0 else []
+            keep = n - k
+            if keep > 0:
+                idx = pk.systematic_indices(w + r.weight_floor / n,
+                                            self._rng.uniform(0.0, 1.0), keep)
+                kept = self._p[idx]
+                self._p = kept if k == 0 else np.vstack((kept, self._inject(k, pending)))
+            else:
+                self._p = np.ascontiguousarray(self._inject(k, pending))
+            self._w = np.full(n, 1.0 / n)
             if k > 0:
-                parts.append(self._inject(k, self._pending))
-            self._p = np.vstack(parts)
-            self._w = np.full(self.n, 1.0 / self.n)
-            new = slice(keep, self.n)
-        elif k > 0:
-            new = np.argsort(self._w, kind="stable")[:k]         # the lightest particles
-            self._p[new] = self._inject(k, self._pending)
-        if k > 0:
-            self._w[new] = r.inject_weight / self.n
-            self._w /= self._w.sum()
-        self._pending = []
+                self._w[keep:] = r.inject_weight / n
+                self._w /= self._w.sum()
+        elif k > 0:                               # the k lightest particles are replaced
+            pk.replace_lightest(self._p, self._w, self._inject(k, pending), r.inject_weight / n)
+        self._pending = _NO_PERCEPTS
         return self.last_resampled
 
     # ------------------------------------------------------------------ estimate
-
-    def _kernel(self, centres: Array, p: Array) -> Array:
-        bx, ba = self.bandwidth
-        d2 = ((centres[:, None, 0] - p[None, :, 0]) ** 2
-              + (centres[:, None, 1] - p[None, :, 1]) ** 2) / bx ** 2 \
-            + (_fold(centres[:, None, 2] - p[None, :, 2], TWO_PI) / ba) ** 2
-        return np.exp(-0.5 * d2)
-
-    def _mean_shift(self, m: Array, iters: int = 8) -> Array:
-        p, w = self._p, self._w
-        m = m.copy()
-        for _ in range(iters):
-            k = self._kernel(m[None, :], p)[0] * w
-            tot = k.sum()
-            if not tot > 1e-300:
-                break
-            new_xy = (k @ p[:, :2]) / tot
-            new_a = math.atan2(float(k @ np.sin(p[:, 2])), float(k @ np.cos(p[:, 2])))
-            shift = math.hypot(*(new_xy - m[:2]))
-            m[:2], m[2] = new_xy, new_a
-            if shift < 1.0:
-                break
-        return m
-
-    def _density(self, centres: Array) -> Array:
-        out = np.empty(centres.shape[0])
-        for i in range(0, centres.shape[0], 512):
-            out[i:i + 512] = self._kernel(centres[i:i + 512], self._p) @ self._w
-        return out
 
     def estimate(self) -> Pose2D:
         """The pose of the dominant cluster (kernel density maximum + mean shift).
@@ -868,31 +923,32 @@ class ParticleFilter:
         previous estimate (moved by the odometry) is kept unless the densest mode is
         ``switch_ratio`` times denser, so a few fresh injections do not make the estimate
         jump. :attr:`cluster_weight` is the weight within two kernel widths of the result.
+        (Compiled: :func:`~worldmodel.particle_kernels.estimate`.)
         """
         if self._estimate is not None:
             return self._estimate
         stride = max(1, self.n // 256)            # O(n^2) -> O(256 n) for large sets
-        centres = self._p[::stride]
-        best = self._mean_shift(centres[int(np.argmax(self._density(centres)))])
-        m = best
-        if self._track is not None:
-            tracked = self._mean_shift(self._track)
-            d_t, d_b = self._density(np.vstack((tracked, best)))
-            if d_t > 0 and d_b <= self.switch_ratio * d_t:
-                m = tracked
-        self.cluster_weight = float((self._kernel(m[None, :], self._p)[0] > math.exp(-2.0))
-                                    @ self._w)
-        self._track = m.copy()
-        self._estimate = Pose2D(float(m[0]), float(m[1]), float(m[2]))
+        has_track = self._track is not None
+        mode = np.empty(3)
+        bx, ba = self.bandwidth
+        self.cluster_weight = float(pk.estimate(
+            self._p, self._w, stride, self._track if has_track else _NO_TRACK, has_track,
+            bx, ba, self.switch_ratio, mode))
+        self._track = mode
+        self._estimate = _pose(float(mode[0]), float(mode[1]), float(mode[2]))
         return self._estimate
 
     # ------------------------------------------------------------------ locator interface
 
     def step(self, odometry: Pose2D,
              percepts: Sequence[LinePercept | LandmarkPercept] = ()) -> Pose2D:
-        """One frame: :meth:`predict`, :meth:`update`, :meth:`resample`, :meth:`estimate`."""
-        qs = self._check_percepts(percepts)
-        self.predict(odometry)
-        self.update(qs)
+        """One frame: :meth:`predict`, :meth:`update`, :meth:`resample`, :meth:`estimate`
+        (inputs validated once, then the array paths)."""
+        if not isinstance(odometry, Pose2D):
+            raise ValueError("odometry must be a Pose2D (the increment in the robot frame, "
+                             f"relative_motion(p, q)), got {type(odometry).__name__}")
+        packed = self._pack(percepts)
+        self._predict(odometry.x, odometry.y, odometry.alpha)
+        self._update(packed)
         self.resample()
         return self.estimate()

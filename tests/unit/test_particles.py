@@ -14,8 +14,10 @@ the translation and 0.003 rad + 5 % of the turn on the heading.
 The scenario of figure fig-4-9: the robot walks a circle of radius 1 m around the centre spot,
 40 mm per frame (157 frames a lap), starting from the uniform prior. All numbers asserted
 below are bounds with margin over what the seeds measured (the seeds of the tests and
-further ones, 100-129, run the same way); the measurements are quoted at each test. The file
-runs in about 20 s.
+further ones, 100-129, run the same way); the measurements are quoted at each test (they were
+re-measured when the filter's hot paths became compiled kernels, which changed the random
+stream of a seed; over 100 further seeds, 200-299, the distributions of the convergence
+figures before and after agree, Mann-Whitney p >= 0.24). The file runs in about 10 s.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from worldmodel import particle_kernels as pk
 from worldmodel.field import AIBO_2005, SPL_2010
 from worldmodel.geometry import Pose2D, relative_motion
 from worldmodel.particles import (
@@ -34,11 +37,17 @@ from worldmodel.particles import (
     ParticleFilter,
     Resampling,
     SensorModel,
+    _density_reference,
+    _estimate_reference,
+    _landmark_cost_reference,
+    _loglik_reference,
+    _mean_shift_reference,
     circular_mean,
     effective_sample_size,
     systematic_resample,
+    wrap_angle,
 )
-from worldmodel.percepts import LandmarkPercept, LinePercept
+from worldmodel.percepts import LandmarkPercept, LinePercept, pack_percepts
 
 #: property tests that run a few filter steps per example
 FEW = settings(max_examples=40, deadline=None, database=None)
@@ -184,9 +193,9 @@ def test_circle_convergence(circle_runs):
     localizes the robot walking the 1 m circle.
 
     Measured over seeds 0-5 and 100-129 (36 runs) in the last half of the two-lap walk
-    (frames 158-313): medians 10-29 mm, 95th percentiles 22-71 mm; one run (seed 4) has a
-    two-frame jump of the estimate by 3.1 m (frames 229-230), no other estimate is more
-    than 100 mm off. Converged (below 300 mm for 20 frames in a row) after 6-92 frames.
+    (frames 158-313): medians 10-82 mm, 95th percentiles 20-146 mm; no estimate is more than
+    170 mm off (one run, seed 113, stays 100-170 mm off for 70 frames). Converged (below
+    300 mm for 20 frames in a row) after 12-131 frames.
     Asserted: median < 100 mm and 95th percentile < 300 mm for every seed, converged within
     the first lap.
     """
@@ -202,10 +211,10 @@ def test_kidnapped_robot_recovers(circle_runs):
     """§4.3.2 (kidnapped robot): after the teleport the error is below 300 mm again -- and stays
     there for 20 frames -- within 130 frames, within 40 frames for most seeds.
 
-    Measured (seeds 0-5 and 100-129, 36 runs): 1-93 frames, median 17 (seeds 0-5: 19, 19, 19,
-    2, 93, 57); in the slow runs inspected the cloud first re-converged some 300 mm off on
+    Measured (seeds 0-5 and 100-129, 36 runs): 1-76 frames, median 11.5 (seeds 0-5: 17, 2, 8,
+    16, 29, 20); in the slow runs inspected the cloud first re-converged some 300 mm off on
     ambiguous lines and was corrected by the next goal post in view. Median error of the
-    last 50 frames: 6-130 mm. Recovery goes through the random injection and sensor
+    last 50 frames: 7-108 mm. Recovery goes through the random injection and sensor
     resetting; before it the error is large (the odometry did not see the teleport)."""
     recs = []
     for seed, err in circle_runs.items():
@@ -221,7 +230,7 @@ def test_kidnapped_to_the_mirrored_pose():
     """§4.3.2: the hardest kidnapping on the point-symmetric SPL field -- half a lap ahead, i.e.
     to the mirror image (-x, -y, alpha + pi) of the pose, where every line looks the same. Only a
     goal post tells the two apart, so recovery waits for the next post in view (about 40 frames
-    in this walk). Measured (seeds 0-3 and 100-109): 42-82 frames. Asserted: <= 120 frames."""
+    in this walk). Measured (seeds 0-3 and 100-109): 45-89 frames. Asserted: <= 120 frames."""
     for seed in range(4):
         err = run_circle(seed, 300, kidnap_at=160, jump=78)
         rec = recovery_frames(err, 159)
@@ -230,8 +239,8 @@ def test_kidnapped_to_the_mirrored_pose():
 
 def test_false_lines_do_not_break_localization():
     """§4.3.2 / the robust floor: with a spurious line in 30 % of the frames the filter still
-    localizes. Measured (seeds 0-2 and 100-108, last half of two laps): medians 15-30 mm,
-    95th percentiles 26-89 mm. Asserted: median < 100 mm, 95th percentile < 300 mm."""
+    localizes. Measured (seeds 0-2 and 100-108, last half of two laps): medians 13-40 mm,
+    95th percentiles 26-113 mm. Asserted: median < 100 mm, 95th percentile < 300 mm."""
     for seed in range(3):
         half = run_circle(seed, 2 * LAP, false_line=0.3)[LAP:]
         assert np.median(half) < 100.0, (seed, np.median(half))
@@ -242,7 +251,7 @@ def test_aibo_field_pylons():
     """The filter on the four-legged field with its pylon landmarks (unique colour pairs): a
     robot turning on the spot at (500, -300) by 0.1 rad a frame is found. Measured (seeds
     0-9): error below 300 mm for good after 0-25 frames; over the last 30 of 120 frames at
-    most 13-70 mm, final heading error <= 0.04 rad. Asserted: < 200 mm and < 0.15 rad."""
+    most 11-72 mm, final heading error <= 0.04 rad. Asserted: < 200 mm and < 0.15 rad."""
     for seed in range(3):
         world = np.random.default_rng(seed)
         pf = ParticleFilter(AIBO_2005, 100, rng=np.random.default_rng(seed + 50))
@@ -588,3 +597,394 @@ def test_initial_pose_is_the_reset_default():
     assert abs(p[:, 2].mean() - 0.3) < 0.01
     with pytest.raises(ValueError, match="initial"):
         ParticleFilter(SPL_2010, rng=np.random.default_rng(0), initial=(0, 0, 0))
+
+
+# =========================================================================== compiled kernels
+#
+# The filter runs its hot paths as numba kernels (worldmodel.particle_kernels). They are
+# checked here against the numpy implementations kept in worldmodel.particles (the code the
+# kernels replaced), against exact probabilities, and against Pose2D composition -- never
+# against stored kernel output.
+
+FIELDS = {"spl": SPL_2010, "aibo": AIBO_2005}
+
+
+def _kernel_map(field, sensor):
+    return (pk.segment_table(field.segments), field.landmark_table(),
+            pk.sensor_params(sensor.camera_height, sensor.landmark_bearing,
+                             sensor.landmark_elevation, sensor.line_bearing,
+                             sensor.line_elevation, sensor.line_direction, sensor.floor))
+
+
+def _random_poses(rng, field, m):
+    """Poses over the carpet; a quarter of the headings within 1e-9 of +-pi (and +-pi
+    itself), and poses on and next to a landmark (expected distance 0 and ~1e-9)."""
+    lo, hi = field.domain
+    p = rng.uniform(lo, hi, size=(m, 3))
+    edge = rng.random(m) < 0.25
+    p[edge, 2] = np.sign(rng.uniform(-1, 1, edge.sum())) * (math.pi - rng.uniform(0, 1e-9,
+                                                                                  edge.sum()))
+    p[0, 2], p[1, 2] = math.pi, -math.pi
+    lm = field.landmarks[int(rng.integers(len(field.landmarks)))]
+    p[2, :2] = lm.x, lm.y
+    p[3, :2] = lm.x + 1e-9, lm.y - 1e-9
+    return p
+
+
+def _random_frame(rng, field):
+    """A frame of 1-8 random percepts: lines anywhere (d from 0 to 4 m, any beta, ends
+    either side of the foot point, also of length 0) and landmarks of any colour of the
+    field, one of them seen at distance 1e-3 mm; plus, half of the time, the simulated
+    percepts of a random true pose (the well-fitting case)."""
+    out = []
+    for _ in range(int(rng.integers(1, 9))):
+        if rng.random() < 0.6:
+            t = np.sort(rng.uniform(-2500.0, 2500.0, 2))
+            if rng.random() < 0.1:
+                t[1] = t[0]
+            out.append(LinePercept(rng.uniform(0.0, 4000.0), rng.uniform(-math.pi, math.pi),
+                                   t[0], t[1]))
+        else:
+            out.append(LandmarkPercept(field.colours[int(rng.integers(len(field.colours)))],
+                                       rng.uniform(50.0, 6000.0), rng.uniform(-math.pi, math.pi)))
+    out.append(LandmarkPercept(field.colours[0], 1e-3, rng.uniform(-math.pi, math.pi)))
+    if rng.random() < 0.5:
+        lo, hi = field.domain
+        true = Pose2D(*rng.uniform(lo, hi))
+        out += simulate_percepts(true, rng, field=field)
+    rng.shuffle(out)
+    return out
+
+
+@pytest.mark.parametrize("field_key", ["spl", "aibo"])
+@pytest.mark.parametrize("floor", [0.0, 0.05, 0.3])
+def test_compiled_loglik_matches_numpy_reference(field_key, floor):
+    """fig-4-8 / fig-4-9 (the MCPF of §4.3.2): the compiled sensor model
+    (particle_kernels.loglik, what the filter runs) equals the numpy implementation
+    (_loglik_reference) to 1e-9 for random poses and random frames -- lines and landmarks,
+    headings at and within 1e-9 of +-pi, a landmark seen at distance 1e-3 mm, poses on a
+    landmark -- and for converged clouds with the percepts of their true pose, with floors
+    0, 0.05 and 0.3 (the logaddexp floor)."""
+    field = FIELDS[field_key]
+    rng = np.random.default_rng(7 + int(100 * floor))
+    sensor = SensorModel(floor=floor)
+    segs, lms, sp = _kernel_map(field, sensor)
+    pf = ParticleFilter(field, 10, rng=np.random.default_rng(0), sensor=sensor)
+    lo, hi = field.domain
+    for it in range(60):
+        if it % 3:
+            poses = _random_poses(rng, field, 60)
+            frame = _random_frame(rng, field)
+        else:
+            # a converged cloud and the percepts of its true pose: the headings agree, so
+            # the kernel's segment search can skip whole segments
+            true = Pose2D(*rng.uniform(lo * 0.8, hi * 0.8))
+            poses = np.array(true.as_tuple()) + rng.normal(size=(60, 3)) * [60.0, 60.0, 0.05]
+            poses[:, 2] = wrap_angle(poses[:, 2])
+            frame = simulate_percepts(true, rng, field=field) or _random_frame(rng, field)
+        want = _loglik_reference(poses, frame, field, sensor)
+        got = pk.loglik(poses, pack_percepts(frame, field.colours), segs, lms, sp)
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+        # the public method goes through the same kernel
+        np.testing.assert_allclose(pf.log_likelihood(frame, poses), want, rtol=1e-9, atol=1e-9)
+        assert np.all(np.isfinite(got)) and np.all(got <= 1e-12)
+        if floor > 0:
+            assert np.all(got >= len(frame) * math.log(floor) - 1e-9)
+
+
+def test_compiled_weight_update_matches_numpy():
+    """fig-4-9 (§4.3.2, the update step): update_weights gives the weights ``w exp(ll)``
+    normalised, the best per-percept log-likelihood and the Augmented-MCL average ``sum w
+    exp(ll / k)``, computed here in numpy from the reference likelihood; zero weights stay
+    zero."""
+    rng = np.random.default_rng(11)
+    sensor = SensorModel()
+    segs, lms, sp = _kernel_map(SPL_2010, sensor)
+    for _ in range(20):
+        poses = _random_poses(rng, SPL_2010, 50)
+        frame = _random_frame(rng, SPL_2010)
+        w = rng.random(50)
+        w[rng.random(50) < 0.2] = 0.0
+        w[0] = 1.0
+        w /= w.sum()
+        ll = _loglik_reference(poses, frame, SPL_2010, sensor)
+        k = len(frame)
+        w_new = np.empty(50)
+        best, max_logw, w_avg = pk.update_weights(poses, w, pack_percepts(frame, SPL_2010.colours),
+                                                  segs, lms, sp, w_new)
+        with np.errstate(divide="ignore"):
+            logw = np.log(w) + ll
+        want = np.exp(logw - logw.max())
+        np.testing.assert_allclose(w_new, want / want.sum(), rtol=1e-9, atol=1e-300)
+        assert best == pytest.approx(ll.max() / k, rel=1e-9, abs=1e-9)
+        assert max_logw == pytest.approx(logw.max(), rel=1e-9, abs=1e-9)
+        assert w_avg == pytest.approx(float(w @ np.exp(ll / k)), rel=1e-9)
+        assert np.all(w_new[w == 0] == 0.0)
+
+
+def _cloud(rng, n):
+    """Two clusters, the first around heading pi (wrapping), the second elsewhere, plus a
+    few scattered particles; random weights with some zeros."""
+    a = np.column_stack((rng.normal(800, 150, n // 2), rng.normal(300, 150, n // 2),
+                         wrap_angle(math.pi + rng.normal(0, 0.2, n // 2))))
+    b = np.column_stack((rng.normal(-1200, 200, n - n // 2 - 5),
+                         rng.normal(-700, 200, n - n // 2 - 5),
+                         rng.normal(0.5, 0.3, n - n // 2 - 5)))
+    c = rng.uniform(SPL_2010.domain[0], SPL_2010.domain[1], size=(5, 3))
+    p = np.ascontiguousarray(np.vstack((a, b, c)))
+    w = rng.random(n) * rng.choice([0.1, 1.0], n)
+    w[rng.random(n) < 0.1] = 0.0
+    w[0] += 0.01
+    return p, w / w.sum()
+
+
+@pytest.mark.parametrize("n", [12, 100, 600])
+def test_compiled_density_and_mean_shift_match_reference(n):
+    """fig-4-9 (the estimate of the MCPF, §4.3.2): the compiled kernel density (at given
+    centres, and at every particle with the pairwise-symmetric loop or strided), the mean
+    shift and the whole estimate (densest particle, mean shift, hysteresis against a tracked
+    mode, cluster weight) equal the numpy implementations; for n = 600 the density is
+    evaluated at every second particle, as the filter does."""
+    rng = np.random.default_rng(n)
+    bw = (300.0, 0.4)
+    for _ in range(5):
+        p, w = _cloud(rng, n)
+        centres = np.ascontiguousarray(rng.uniform(-2000, 2000, size=(9, 3)))
+        np.testing.assert_allclose(pk.density(p, w, centres, *bw),
+                                   _density_reference(p, w, centres, bw), rtol=1e-12,
+                                   atol=1e-300)
+        stride = max(1, n // 256)
+        np.testing.assert_allclose(pk.self_density(p, w, stride, *bw),
+                                   _density_reference(p, w, p[::stride], bw), rtol=1e-12,
+                                   atol=1e-300)
+        np.testing.assert_allclose(pk.self_density(p, w, 1, *bw),
+                                   _density_reference(p, w, p, bw), rtol=1e-12, atol=1e-300)
+        start = p[int(rng.integers(n))]
+        got = pk.mean_shift(p, w, np.sin(p[:, 2]), np.cos(p[:, 2]), start.copy(), *bw, 8)
+        want = _mean_shift_reference(p, w, start, bw)
+        np.testing.assert_allclose(got[:2], want[:2], rtol=1e-9, atol=1e-6)
+        assert abs(math.remainder(got[2] - want[2], 2 * math.pi)) < 1e-9
+        for track in (None, start + [150.0, -80.0, 0.1], np.array([-1200.0, -700.0, 0.5])):
+            out = np.empty(3)
+            cw = pk.estimate(p, w, stride, np.zeros(3) if track is None else track,
+                             track is not None, *bw, 2.0, out)
+            mode, cw_ref = _estimate_reference(p, w, track, bw, 2.0)
+            np.testing.assert_allclose(out[:2], mode[:2], rtol=1e-9, atol=1e-6)
+            assert abs(math.remainder(out[2] - mode[2], 2 * math.pi)) < 1e-9
+            assert cw == pytest.approx(cw_ref, rel=1e-12, abs=1e-15)
+
+
+def _successive_sampling_inclusion(w, k):
+    """Exact inclusion probabilities of successive sampling (draw proportional to w, remove,
+    renormalise) of k out of len(w), by enumerating every ordered draw."""
+    from itertools import permutations
+    w = np.asarray(w, dtype=float)
+    incl = np.zeros(w.size)
+    for seq in permutations(range(w.size), k):
+        prob, left = 1.0, w.sum()
+        for i in seq:
+            prob *= w[i] / left
+            left -= w[i]
+        incl[list(seq)] += prob
+    return incl
+
+
+@pytest.mark.parametrize("k", [1, 2, 3])
+def test_weighted_draw_without_replacement_is_successive_sampling(k):
+    """fig-4-9 (sensor resetting of the MCPF, §4.3.2): draw_distinct (Efraimidis-Spirakis
+    keys from exponential numbers of a numpy Generator) returns k distinct indices, and over
+    40000 draws each index is included as often as the exact successive-sampling
+    probability says -- the distribution of ``rng.choice(m, k, replace=False, p=w)`` --
+    within 4.5 standard errors; the first index drawn follows w itself."""
+    w = np.array([0.40, 0.25, 0.15, 0.10, 0.06, 0.04])
+    exact = _successive_sampling_inclusion(w, k)
+    rng = np.random.default_rng(2024 + k)
+    draws = 40_000
+    counts = np.zeros(w.size)
+    first = np.zeros(w.size)
+    for _ in range(draws):
+        idx = pk.draw_distinct(w, rng.standard_exponential(w.size), k)
+        assert idx.shape == (k,) and len(set(idx.tolist())) == k
+        assert np.all((idx >= 0) & (idx < w.size))
+        counts[idx] += 1
+        first[idx[0]] += 1
+    se = np.sqrt(exact * (1 - exact) / draws)
+    assert np.all(np.abs(counts / draws - exact) <= 4.5 * se + 1e-12), (counts / draws, exact)
+    p1 = w / w.sum()
+    se1 = np.sqrt(p1 * (1 - p1) / draws)
+    assert np.all(np.abs(first / draws - p1) <= 4.5 * se1), (first / draws, p1)
+    # all of them: a permutation; a zero-rate key never wins against a positive one
+    perm = pk.draw_distinct(w, rng.standard_exponential(w.size), w.size)
+    assert sorted(perm.tolist()) == list(range(w.size))
+
+
+@MANY
+@given(st.lists(st.tuples(st.floats(-3000, 3000), st.floats(-2000, 2000),
+                          st.floats(-math.pi, math.pi)), min_size=1, max_size=20),
+       st.floats(-300, 300), st.floats(-300, 300), st.floats(-math.pi, math.pi),
+       st.integers(0, 2**32 - 1))
+def test_prediction_kernel_is_pose_composition(poses, dx, dy, da, seed):
+    """fig-4-9 (the motion model of the MCPF, §4.3.2): with zero noise scales the prediction
+    kernel is ``Pose2D(p) @ odometry`` (geometry.Pose2D.__matmul__, (A.3)) for every particle
+    whatever noise numbers it is given -- and the tracked mode moves the same way; with noise
+    it is the composition with the noisy increment, ``dx + xy (2u - 1) + sigma z``,
+    positions clipped to the carpet."""
+    rng = np.random.default_rng(seed)
+    lo, hi = SPL_2010.domain
+    p = np.array(poses, dtype=float)
+    uni, gauss = rng.random((3, len(p))), rng.standard_normal((3, len(p)))
+    odo = Pose2D(dx, dy, da)
+    got = p.copy()
+    track = np.array(poses[0], dtype=float)
+    pk.predict(got, dx, dy, da, uni, gauss, 0.0, 0.0, 0.0, 0.0, lo, hi, track, True)
+    for (x, y, a), g in zip(poses, got):
+        want = Pose2D(x, y, a) @ odo
+        assert g[0] == pytest.approx(min(max(want.x, lo[0]), hi[0]), abs=1e-9)
+        assert g[1] == pytest.approx(min(max(want.y, lo[1]), hi[1]), abs=1e-9)
+        assert -math.pi <= g[2] < math.pi
+        assert abs(math.remainder(g[2] - want.alpha, 2 * math.pi)) < 1e-12
+    want = Pose2D(*poses[0]) @ odo
+    assert track[0] == pytest.approx(want.x, abs=1e-9)
+    assert track[1] == pytest.approx(want.y, abs=1e-9)
+    assert abs(math.remainder(track[2] - want.alpha, 2 * math.pi)) < 1e-12
+    # with noise: the composition with each particle's own increment
+    xy, ang, s_xy, s_a = 5.0, 0.005, 12.0, 0.03
+    got = p.copy()
+    pk.predict(got, dx, dy, da, uni, gauss, xy, ang, s_xy, s_a, lo, hi, track, False)
+    for i, ((x, y, a), g) in enumerate(zip(poses, got)):
+        inc = Pose2D(dx + xy * (2 * uni[0, i] - 1) + s_xy * gauss[0, i],
+                     dy + xy * (2 * uni[1, i] - 1) + s_xy * gauss[1, i],
+                     da + ang * (2 * uni[2, i] - 1) + s_a * gauss[2, i])
+        want = Pose2D(x, y, a) @ inc
+        assert g[0] == pytest.approx(min(max(want.x, lo[0]), hi[0]), abs=1e-9)
+        assert g[1] == pytest.approx(min(max(want.y, lo[1]), hi[1]), abs=1e-9)
+        assert abs(math.remainder(g[2] - want.alpha, 2 * math.pi)) < 1e-9
+
+
+@MANY
+@given(st.lists(st.floats(0.0, 10.0), min_size=1, max_size=60), st.integers(0, 2**32 - 1),
+       st.integers(1, 80))
+def test_compiled_systematic_resampling_matches_numpy(raw, seed, m):
+    """fig-4-9 (resampling of the MCPF, §4.3.2): the compiled low-variance resampling gives
+    the indices of systematic_resample (numpy searchsorted) for the same pointer offset."""
+    w = np.array(raw)
+    if w.sum() <= 0:
+        w = w + 1.0
+    want = systematic_resample(w, np.random.default_rng(seed), m)
+    u = np.random.default_rng(seed).uniform(0.0, 1.0)
+    np.testing.assert_array_equal(pk.systematic_indices(w, u, m), want)
+
+
+@MANY
+@given(st.lists(st.sampled_from([0, 1, 2, 4]), min_size=1, max_size=30), st.integers(1, 60),
+       st.sampled_from([0.0, 0.25, 0.5, 0.999]))
+def test_compiled_systematic_resampling_on_exact_boundaries(raw, m, u):
+    """fig-4-9 (resampling of the MCPF, §4.3.2): pointers that hit a cumulative weight
+    exactly go to the next index, as numpy's ``searchsorted(side="right")``; the reference
+    is written here from the definition. (Weights 0, 1, 2, 4 and offsets 0, 1/4, 1/2: every
+    sum is exact in any order, so both sides compute the same cumulative weights; with other
+    weights a pointer within an ulp of a boundary may fall either way.)"""
+    w = np.array(raw, dtype=float)
+    if w.sum() <= 0:
+        w = w + 1.0
+    c = np.cumsum(w / w.max()) * (m / (w / w.max()).sum())
+    c[-1] = m
+    want = np.minimum(np.searchsorted(c, u + np.arange(m), side="right"), w.size - 1)
+    np.testing.assert_array_equal(pk.systematic_indices(w, u, m), want)
+
+
+@MANY
+@given(st.lists(st.sampled_from([0.0, 1e-3, 0.01, 0.2, 0.5, 1.0]), min_size=1, max_size=40),
+       st.integers(0, 2**32 - 1), st.data())
+def test_replace_lightest_matches_stable_argsort(raw, seed, data):
+    """fig-4-9 (injection without resampling, §4.3.2): the k lightest particles -- numpy's
+    stable argsort, ties in index order -- are replaced and get the given weight; the weights
+    are renormalised."""
+    w = np.array(raw) + 1e-6
+    w /= w.sum()
+    n = w.size
+    k = data.draw(st.integers(1, n))
+    rng = np.random.default_rng(seed)
+    p = rng.normal(size=(n, 3))
+    new = rng.normal(size=(k, 3)) + 100.0
+    want_p, want_w = p.copy(), w.copy()
+    idx = np.argsort(w, kind="stable")[:k]
+    want_p[idx] = new
+    want_w[idx] = 0.05 / n
+    want_w /= want_w.sum()
+    pk.replace_lightest(p, w, new, 0.05 / n)
+    np.testing.assert_array_equal(p, want_p)
+    np.testing.assert_allclose(w, want_w, rtol=1e-13)
+
+
+def test_sensor_resetting_candidates_see_the_landmark():
+    """fig-4-9 (sensor resetting of the MCPF, §4.3.2): without noise every candidate built
+    from a landmark percept sees a landmark of that colour at the measured distance and
+    bearing (its landmark cost, by the numpy reference, is 0); candidates that would leave
+    the carpet are replaced by uniform ones; without a landmark percept all are uniform."""
+    rng = np.random.default_rng(5)
+    sensor = SensorModel()
+    _, lms, sp = _kernel_map(SPL_2010, sensor)
+    lo, hi = SPL_2010.domain
+    frame = [LandmarkPercept("yellow", 1800.0, 0.4), LinePercept(700.0, 0.1, -300.0, 200.0),
+             LandmarkPercept("blue", 2600.0, -1.2)]
+    packed = pack_percepts(frame, SPL_2010.colours)
+    m = 400
+    uni = rng.random((6, m))
+    cand = pk.reset_candidates(packed, lms, sp, uni, np.zeros(m), np.zeros(m), lo, hi)
+    assert np.all(cand >= lo) and np.all(cand <= hi) and np.all(cand[:, 2] < math.pi)
+    fallback = lo + (hi - lo) * uni[3:6].T
+    uniform = np.all(np.isclose(cand[:, :2], fallback[:, :2], rtol=0, atol=1e-9), axis=1)
+    assert 0 < uniform.sum() < m                       # some were off the carpet
+    for q in (frame[0], frame[2]):
+        lm = np.array([[x.x, x.y] for x in SPL_2010.landmarks_of_colour(q.colour)])
+        costs = _landmark_cost_reference(cand, q, lm, sensor)
+        which = np.minimum((uni[0] * 2).astype(int), 1) == (0 if q is frame[0] else 1)
+        assert np.all(costs[which & ~uniform] < 1e-18), costs[which & ~uniform].max()
+    none = pk.reset_candidates(pack_percepts(frame[1:2], SPL_2010.colours), lms, sp, uni,
+                               np.zeros(m), np.zeros(m), lo, hi)
+    np.testing.assert_allclose(none[:, :2], fallback[:, :2], rtol=0, atol=1e-9)
+
+
+def test_sensor_reset_draws_distinct_jittered_candidates():
+    """fig-4-9 (sensor resetting of the MCPF, §4.3.2): with zero jitter the k new particles
+    are k distinct candidates, on the carpet, and the best-scored candidates are the most
+    likely to be drawn (the likelihood of the drawn ones is higher than the average)."""
+    rng = np.random.default_rng(3)
+    sensor = SensorModel()
+    segs, lms, sp = _kernel_map(SPL_2010, sensor)
+    lo, hi = SPL_2010.domain
+    true = SANITY_POSES[0]
+    frame = simulate_percepts(true, rng)
+    packed = pack_percepts(frame, SPL_2010.colours)
+    m, k = 100, 10
+    gain = []
+    for _ in range(30):
+        uni, gauss = rng.random((7, m)), rng.standard_normal(2 * m + 3 * k)
+        new = pk.sensor_reset(packed, segs, lms, sp, uni, gauss, k, np.zeros(3), lo, hi)
+        cand = pk.reset_candidates(packed, lms, sp, np.ascontiguousarray(uni[:6]),
+                                   gauss[:m], gauss[m:2 * m], lo, hi)
+        match = np.flatnonzero(np.all(np.abs(cand[None] - new[:, None]) < 1e-12, axis=2)
+                               .any(axis=0))
+        assert match.size == k                          # k distinct candidates
+        ll = _loglik_reference(cand, frame, SPL_2010, sensor)
+        gain.append(ll[match].mean() - ll.mean())
+    assert np.mean(gain) > 1.0, gain
+
+
+def test_kernels_run_as_plain_python():
+    """The kernels are also plain Python (NUMBA_DISABLE_JIT=1, _jit docstring): the
+    uncompiled sensor model and estimate give the compiled results (fig-4-9, §4.3.2)."""
+    rng = np.random.default_rng(9)
+    sensor = SensorModel()
+    segs, lms, sp = _kernel_map(SPL_2010, sensor)
+    poses = _random_poses(rng, SPL_2010, 20)
+    packed = pack_percepts(_random_frame(rng, SPL_2010), SPL_2010.colours)
+    np.testing.assert_allclose(pk.loglik.py_func(poses, packed, segs, lms, sp),
+                               pk.loglik(poses, packed, segs, lms, sp), rtol=1e-12, atol=1e-12)
+    p, w = _cloud(rng, 40)
+    a, b = np.empty(3), np.empty(3)
+    cw_a = pk.estimate.py_func(p, w, 1, np.zeros(3), False, 300.0, 0.4, 2.0, a)
+    cw_b = pk.estimate(p, w, 1, np.zeros(3), False, 300.0, 0.4, 2.0, b)
+    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-9)
+    assert cw_a == pytest.approx(cw_b, rel=1e-12)
