@@ -119,28 +119,35 @@ def part2() -> dict:
 
 def part3(n_seeds: int) -> dict:
     """The volume the box budget adds per step, relative to the belief before the budget."""
-    print("\nPart 3: what the box budget adds (circle, global start; exact volumes of the "
-          "belief before and after the budget, steps where the budget merged)")
-    ratios = []
-    for k in range(n_seeds):
-        log = simulator.circle_scenario(np.random.default_rng(1000 + k))
-        lc = loc.ConstraintLocator(SPL_2010, TOL, max_boxes=10**9, chain_cap=10**9)
-        lc.reset()
-        for f in log.frames:
-            lc.step(f.odometry, f.percepts)
-            before = lc.boxes
-            if before.n > 60 and before.n < 400:
+    print("\nPart 3: what the box budget adds (exact volumes of the belief before and after "
+          "the budget of 60 boxes, in the steps where it had to merge)")
+    scan = simulator.Perception(line_detection=0.5, landmark_detection=0.7)
+    out = {}
+    for name, make in (("circle, global start", lambda r: simulator.circle_scenario(r)),
+                       ("nao goal scan", lambda r: simulator.nao_goal_scan_scenario(
+                           r, perception=scan))):
+        ratios = []
+        for k in range(n_seeds):
+            log = make(np.random.default_rng(1000 + k))
+            lc = loc.ConstraintLocator(SPL_2010, TOL, max_boxes=10**9, chain_cap=10**9)
+            lc.reset()
+            for f in log.frames:
+                lc.step(f.odometry, f.percepts)
+                before = lc.boxes
                 after, _ = loc.reduce_boxes(before, 60)
-                ratios.append(after.union_volume() / before.union_volume())
-            lc.reset(loc.reduce_boxes(before, 60)[0])
-    if ratios:
-        r = np.array(ratios)
-        print(f"{len(r)} budget steps: volume after / before: median {np.median(r):.3f}, "
-              f"p90 {np.percentile(r, 90):.3f}, max {r.max():.3f}")
-        return {"steps": len(r), "median": float(np.median(r)),
-                "p90": float(np.percentile(r, 90)), "max": float(r.max())}
-    print("the budget never had to merge")
-    return {"steps": 0}
+                if before.n > 60 and before.n < 400:
+                    ratios.append(after.union_volume() / before.union_volume())
+                lc.reset(after)
+        if ratios:
+            r = np.array(ratios)
+            print(f"{name:22s} {len(r):4d} steps: volume after / before: median "
+                  f"{np.median(r):.3f}, p90 {np.percentile(r, 90):.3f}, max {r.max():.3f}")
+            out[name] = {"steps": len(r), "median": float(np.median(r)),
+                         "p90": float(np.percentile(r, 90)), "max": float(r.max())}
+        else:
+            print(f"{name:22s} the budget never had to merge")
+            out[name] = {"steps": 0}
+    return out
 
 
 if __name__ == "__main__":

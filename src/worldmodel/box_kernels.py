@@ -525,6 +525,24 @@ def _merge_cost(b: Array, i: int, j: int) -> float:
 
 
 @njit
+def _merge_cost_v(b: Array, i: int, j: int, vi: float, vj: float) -> float:
+    """:func:`_merge_cost` with the two boxes' regularised volumes given."""
+    h = _vol_reg(min(b[i, 0, 0], b[j, 0, 0]), max(b[i, 0, 1], b[j, 0, 1]),
+                 min(b[i, 1, 0], b[j, 1, 0]), max(b[i, 1, 1], b[j, 1, 1]),
+                 min(b[i, 2, 0], b[j, 2, 0]), max(b[i, 2, 1], b[j, 2, 1]))
+    x0, x1 = max(b[i, 0, 0], b[j, 0, 0]), min(b[i, 0, 1], b[j, 0, 1])
+    if x0 > x1:
+        return h - vi - vj
+    y0, y1 = max(b[i, 1, 0], b[j, 1, 0]), min(b[i, 1, 1], b[j, 1, 1])
+    if y0 > y1:
+        return h - vi - vj
+    a0, a1 = max(b[i, 2, 0], b[j, 2, 0]), min(b[i, 2, 1], b[j, 2, 1])
+    if a0 > a1:
+        return h - vi - vj
+    return h - vi - vj + _vol_reg(x0, x1, y0, y1, a0, a1)
+
+
+@njit
 def _plain_added(b: Array, i: int, j: int) -> float:
     """The same in plain volume: ``|H(C, D)| - |C| - |D| + |C n D|``, an upper bound of what
     the merge adds to the union."""
@@ -538,75 +556,162 @@ def _plain_added(b: Array, i: int, j: int) -> float:
 
 
 @njit
-def reduce_boxes(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, float]:
-    r"""Keep a union within ``max_boxes`` boxes, conservatively, adding little volume.
+def _morton(x: float, y: float, x0: float, y0: float, sx: float, sy: float) -> int:
+    """Interleaved bits of the 16-bit grid coordinates of ``(x, y)`` (a Z-order key: boxes
+    whose keys are close are mostly close on the field)."""
+    ix = int(min(max((x - x0) * sx, 0.0), 65535.0))
+    iy = int(min(max((y - y0) * sy, 0.0), 65535.0))
+    key = 0
+    for bit in range(16):
+        key |= ((ix >> bit) & 1) << (2 * bit)
+        key |= ((iy >> bit) & 1) << (2 * bit + 1)
+    return key
 
-    First boxes contained in others are dropped (the union is unchanged). Then, while there are
-    too many, the two boxes whose interval hull ``H_I(C, D)`` (3.40) adds the least
-    (regularised) volume ``|H| - |C| - |D| + |C n D|`` are replaced by the hull -- merges are
-    ranked by what they *add*, measured on the boxes as they are, so one merge never licenses
-    the next (the cascade of a growing hull checked against (3.41)). Nearest partners are
-    kept per box, so a merge costs O(n).
 
-    Returns the boxes, their number and the plain volume the merges added (an upper bound of
-    the growth of the union).
-    """
-    b, m = remove_contained(boxes, n)
-    if m <= max_boxes:
-        return b, m, 0.0
-    alive = np.ones(m, dtype=np.bool_)
+@njit
+def _merge_round(b: Array, m: int, target: int, window: int) -> tuple[Array, int, float]:
+    """One coarse round of the budget for large unions: every box finds its cheapest partner
+    among its ``window`` neighbours on each side in Z-order of the box centres, and pairs of
+    boxes that are each other's cheapest partner are merged (cheapest first, down to
+    ``target`` boxes). Mutual cheapest pairs are what exact agglomeration would merge first;
+    a round costs O(m window) plus a sort of the keys."""
+    x0 = y0 = math.inf
+    x1 = y1 = -math.inf
+    for i in range(m):
+        cx, cy = 0.5 * (b[i, 0, 0] + b[i, 0, 1]), 0.5 * (b[i, 1, 0] + b[i, 1, 1])
+        x0, x1, y0, y1 = min(x0, cx), max(x1, cx), min(y0, cy), max(y1, cy)
+    sx = 65535.0 / max(x1 - x0, 1e-9)
+    sy = 65535.0 / max(y1 - y0, 1e-9)
+    keys = np.empty(m, dtype=np.int64)
+    for i in range(m):
+        keys[i] = _morton(0.5 * (b[i, 0, 0] + b[i, 0, 1]), 0.5 * (b[i, 1, 0] + b[i, 1, 1]),
+                          x0, y0, sx, sy)
+    order = np.argsort(keys)
     best = np.full(m, -1, dtype=np.int64)
     bestc = np.full(m, math.inf)
+    for a in range(m):
+        i = order[a]
+        for c in range(a + 1, min(a + 1 + window, m)):
+            j = order[c]
+            cost = _merge_cost(b, i, j)
+            if cost < bestc[i]:
+                bestc[i], best[i] = cost, j
+            if cost < bestc[j]:
+                bestc[j], best[j] = cost, i
+    # mutual cheapest pairs, cheapest first
+    pairs = np.empty(m, dtype=np.int64)
+    npairs = 0
     for i in range(m):
-        for j in range(i + 1, m):
-            c = _merge_cost(b, i, j)
-            if c < bestc[i]:
-                bestc[i], best[i] = c, j
-            if c < bestc[j]:
-                bestc[j], best[j] = c, i
+        j = best[i]
+        if j > i and best[j] == i:
+            pairs[npairs] = i
+            npairs += 1
+    if m - npairs < target:                       # more than needed: keep the cheapest
+        sel = np.argsort(bestc[pairs[:npairs]])
+        keep = m - target
+        chosen = np.empty(keep, dtype=np.int64)
+        for q in range(keep):
+            chosen[q] = pairs[sel[q]]
+        pairs, npairs = chosen, keep
+    alive = np.ones(m, dtype=np.bool_)
     added = 0.0
-    count = m
-    while count > max_boxes:
-        i = -1
-        ci = math.inf
-        for k in range(m):
-            if alive[k] and bestc[k] < ci:
-                ci, i = bestc[k], k
+    for q in range(npairs):
+        i = pairs[q]
         j = best[i]
         added += _plain_added(b, i, j)
         b[i, 0, 0], b[i, 0, 1] = min(b[i, 0, 0], b[j, 0, 0]), max(b[i, 0, 1], b[j, 0, 1])
         b[i, 1, 0], b[i, 1, 1] = min(b[i, 1, 0], b[j, 1, 0]), max(b[i, 1, 1], b[j, 1, 1])
         b[i, 2, 0], b[i, 2, 1] = min(b[i, 2, 0], b[j, 2, 0]), max(b[i, 2, 1], b[j, 2, 1])
         alive[j] = False
+    count = m - npairs
+    out = np.empty((max(count, 1), 3, 2))
+    k = 0
+    for i in range(m):
+        if alive[i]:
+            out[k] = b[i]
+            k += 1
+    return out, count, added
+
+
+@njit
+def reduce_boxes(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, float]:
+    r"""Keep a union within ``max_boxes`` boxes, conservatively, adding little volume.
+
+    Boxes contained in others are dropped (the union is unchanged). Then, while there are
+    too many, the two boxes whose interval hull ``H_I(C, D)`` (3.40) adds the least
+    (regularised) volume ``|H| - |C| - |D| + |C n D|`` are replaced by the hull -- merges are
+    ranked by what they *add*, measured on the boxes as they are, so one merge never licenses
+    the next (the cascade of a growing hull checked against (3.41)). Nearest partners are
+    kept per box in a cost matrix, so a merge costs O(n). A union of more than ``1.5 max_boxes`` boxes is first
+    brought down to that size by coarse rounds (:func:`_merge_round`: the same cost, partners
+    among the Z-order neighbours), so that large unions cost O(n log n), not O(n^2).
+
+    Returns the boxes, their number and the plain volume the merges added (an upper bound of
+    the growth of the union).
+    """
+    added = 0.0
+    coarse = max(max_boxes + 8, (3 * max_boxes) // 2)
+    if n > coarse:
+        b = boxes[:n].copy()
+        m = n
+        while m > coarse:
+            b, m2, a = _merge_round(b, m, coarse, 16)
+            added += a
+            if m2 == m:
+                break
+            m = m2
+        boxes, n = b, m
+    b, m = remove_contained(boxes, n)
+    if m <= max_boxes:
+        return b, m, added
+    # exact agglomeration on a cost matrix: C[i, j] is what merging i and j adds
+    vr = np.empty(m)
+    for i in range(m):
+        vr[i] = _vol_reg(b[i, 0, 0], b[i, 0, 1], b[i, 1, 0], b[i, 1, 1], b[i, 2, 0], b[i, 2, 1])
+    C = np.empty((m, m))
+    for i in range(m):
+        C[i, i] = math.inf
+        for j in range(i + 1, m):
+            C[i, j] = C[j, i] = _merge_cost_v(b, i, j, vr[i], vr[j])
+    alive = np.ones(m, dtype=np.bool_)
+    rowmin = np.empty(m)
+    rowarg = np.empty(m, dtype=np.int64)
+    for i in range(m):
+        k = np.argmin(C[i])
+        rowmin[i], rowarg[i] = C[i, k], k
+    count = m
+    while count > max_boxes:
+        i = -1
+        ci = math.inf
+        for k in range(m):
+            if alive[k] and rowmin[k] < ci:
+                ci, i = rowmin[k], k
+        j = rowarg[i]
+        added += _plain_added(b, i, j)
+        b[i, 0, 0], b[i, 0, 1] = min(b[i, 0, 0], b[j, 0, 0]), max(b[i, 0, 1], b[j, 0, 1])
+        b[i, 1, 0], b[i, 1, 1] = min(b[i, 1, 0], b[j, 1, 0]), max(b[i, 1, 1], b[j, 1, 1])
+        b[i, 2, 0], b[i, 2, 1] = min(b[i, 2, 0], b[j, 2, 0]), max(b[i, 2, 1], b[j, 2, 1])
+        vr[i] = _vol_reg(b[i, 0, 0], b[i, 0, 1], b[i, 1, 0], b[i, 1, 1], b[i, 2, 0], b[i, 2, 1])
+        alive[j] = False
         count -= 1
-        # the grown box i: its own nearest partner, and whether it is now nearer to others;
-        # a box whose partner was i or j keeps i if i is still at least as near (every other
-        # partner costs at least the old value), else it looks again
-        bestc[i], best[i] = math.inf, -1
-        stale = np.zeros(m, dtype=np.bool_)
+        for k in range(m):
+            C[j, k] = C[k, j] = math.inf
+        rowmin[i], rowarg[i] = math.inf, i
         for k in range(m):
             if not alive[k] or k == i:
                 continue
-            c = _merge_cost(b, i, k)
-            if c < bestc[i]:
-                bestc[i], best[i] = c, k
-            if best[k] == i or best[k] == j:
-                if c <= bestc[k]:
-                    bestc[k], best[k] = c, i
-                else:
-                    stale[k] = True
-            elif c < bestc[k]:
-                bestc[k], best[k] = c, i
+            c = _merge_cost_v(b, i, k, vr[i], vr[k])
+            C[i, k] = C[k, i] = c
+            if c < rowmin[i]:
+                rowmin[i], rowarg[i] = c, k
         for k in range(m):
-            if not stale[k]:
+            if not alive[k] or k == i:
                 continue
-            bestc[k], best[k] = math.inf, -1
-            for q in range(m):
-                if not alive[q] or q == k:
-                    continue
-                c = _merge_cost(b, k, q)
-                if c < bestc[k]:
-                    bestc[k], best[k] = c, q
+            if rowarg[k] == i or rowarg[k] == j:
+                q = np.argmin(C[k])                  # rescan the stored row, no new costs
+                rowmin[k], rowarg[k] = C[k, q], q
+            elif C[k, i] < rowmin[k]:
+                rowmin[k], rowarg[k] = C[k, i], i
     out = np.empty((max_boxes, 3, 2))
     k = 0
     for i in range(m):
