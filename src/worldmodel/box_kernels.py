@@ -651,6 +651,10 @@ def reduce_boxes(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, floa
     """
     added = 0.0
     coarse = max(max_boxes + 8, (3 * max_boxes) // 2)
+    if n <= 8 * max_boxes:                      # cheap enough: drop contained boxes first
+        boxes, n = remove_contained(boxes, n)
+        if n <= max_boxes:
+            return boxes, n, added
     if n > coarse:
         b = boxes[:n].copy()
         m = n

@@ -734,7 +734,7 @@ class ConstraintLocator:
             raise ValueError(f"motion must be a PointFilterNoise, got {type(motion).__name__}")
         self.domain = field.domain
         # the arrays the compiled step reads
-        self._colours = field.colours
+        self._colours = {c: i for i, c in enumerate(field.colours)}
         self._table = bk.line_table(field)
         self._landmarks = np.ascontiguousarray(field.landmark_table())
         fp = np.zeros(bk.N_FPARAMS)

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import Literal, Union
 
 import numpy as np
@@ -232,34 +232,34 @@ LINE = 0
 LANDMARK = 1
 
 
-def pack_percepts(percepts: "Sequence[Percept]", colours: Sequence[str]) -> Array:
+def pack_percepts(percepts: "Sequence[Percept]",
+                  colours: "Sequence[str] | Mapping[str, int]") -> Array:
     """The percepts of a frame as one ``(n, 5)`` float array, the input of the compiled kernels.
 
     Rows are ``(LINE, d, beta, t_min, t_max)`` for a :class:`LinePercept` and ``(LANDMARK,
     distance, bearing, colour index, 0)`` for a :class:`LandmarkPercept`, the colour index
-    into ``colours`` (a field's :attr:`~worldmodel.field.Field.colours`). The values are the
-    percepts' own (already validated) numbers.
+    into ``colours`` (a field's :attr:`~worldmodel.field.Field.colours`, or a mapping colour
+    -> index built from it once). The values are the percepts' own (already validated)
+    numbers.
 
     Raises
     ------
     ValueError
         Naming ``percepts[i]`` if an item is not a percept or its colour is not in ``colours``.
     """
-    rows = []
+    index = colours if isinstance(colours, Mapping) else {c: i for i, c in enumerate(colours)}
+    rows: list[float] = []
     for i, p in enumerate(percepts):
-        t = type(p)
+        t = p.__class__
         if t is LinePercept or (t is not LandmarkPercept and isinstance(p, LinePercept)):
-            rows.append((0.0, p.d, p.beta, p.t_min, p.t_max))
+            rows.extend((0.0, p.d, p.beta, p.t_min, p.t_max))
         elif t is LandmarkPercept or isinstance(p, LandmarkPercept):
-            try:
-                c = colours.index(p.colour)
-            except ValueError:
-                raise ValueError(f"percepts[{i}].colour must be one of {list(colours)}, got "
-                                 f"{p.colour!r}") from None
-            rows.append((1.0, p.distance, p.bearing, float(c), 0.0))
+            c = index.get(p.colour)
+            if c is None:
+                raise ValueError(f"percepts[{i}].colour must be one of {list(index)}, got "
+                                 f"{p.colour!r}")
+            rows.extend((1.0, p.distance, p.bearing, float(c), 0.0))
         else:
             raise ValueError(f"percepts[{i}] must be a LinePercept or a LandmarkPercept, got "
                              f"{type(p).__name__}")
-    if not rows:
-        return np.zeros((0, 5))
-    return np.array(rows, dtype=float)
+    return np.fromiter(rows, float, len(rows)).reshape(-1, 5)
