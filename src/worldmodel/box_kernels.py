@@ -479,21 +479,40 @@ def sum_volume(b: Array, n: int) -> float:
 
 @njit
 def remove_contained(b: Array, n: int) -> tuple[Array, int]:
-    """Drop every box that lies inside another (of equal boxes the first is kept); the union
-    is unchanged. Larger boxes are visited first, so each box is compared only with the
-    boxes kept so far."""
-    vol = np.empty(n)
+    """Drop boxes that lie inside another (of equal boxes the first is kept); the union is
+    unchanged and the order of the kept boxes is kept.
+
+    A sweep along x: boxes are visited by increasing lower x bound (ties: the wider, then the
+    larger first, so a container is always kept before what it contains), and each is compared only with the kept boxes whose lower x bound is within the widest
+    x extent of it -- the only ones that can contain it. O(n log n + n w) with w the number
+    of boxes in such a window."""
+    if n == 0:
+        return b[:0].copy(), 0
+    wmax = 0.0
+    key = np.empty(n)
     for i in range(n):
-        vol[i] = _vol_reg(b[i, 0, 0], b[i, 0, 1], b[i, 1, 0], b[i, 1, 1], b[i, 2, 0],
-                          b[i, 2, 1])
-    order = np.argsort(-vol, kind="mergesort")
+        wmax = max(wmax, b[i, 0, 1] - b[i, 0, 0])
+        key[i] = -_vol_reg(b[i, 0, 0], b[i, 0, 1], b[i, 1, 0], b[i, 1, 1], b[i, 2, 0],
+                           b[i, 2, 1])
+    # a container comes before what it contains: by lower x, then upper x (descending),
+    # then volume (descending); stable sorts, so equal boxes keep their order
+    order = np.argsort(key, kind="mergesort")
+    for q in range(n):
+        key[q] = -b[order[q], 0, 1]
+    order = order[np.argsort(key, kind="mergesort")]
+    for q in range(n):
+        key[q] = b[order[q], 0, 0]
+    order = order[np.argsort(key, kind="mergesort")]
     keep = np.empty(n, dtype=np.int64)
     nk = 0
     for oi in range(n):
         i = order[oi]
         inside = False
-        for kj in range(nk):
+        reach = b[i, 0, 1] - wmax
+        for kj in range(nk - 1, -1, -1):
             j = keep[kj]
+            if b[j, 0, 0] < reach:
+                break
             if (b[j, 0, 0] <= b[i, 0, 0] and b[i, 0, 1] <= b[j, 0, 1]
                     and b[j, 1, 0] <= b[i, 1, 0] and b[i, 1, 1] <= b[j, 1, 1]
                     and b[j, 2, 0] <= b[i, 2, 0] and b[i, 2, 1] <= b[j, 2, 1]):
@@ -651,10 +670,9 @@ def reduce_boxes(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, floa
     """
     added = 0.0
     coarse = max(max_boxes + 8, (3 * max_boxes) // 2)
-    if n <= 8 * max_boxes:                      # cheap enough: drop contained boxes first
-        boxes, n = remove_contained(boxes, n)
-        if n <= max_boxes:
-            return boxes, n, added
+    boxes, n = remove_contained(boxes, n)
+    if n <= max_boxes:
+        return boxes, n, added
     if n > coarse:
         b = boxes[:n].copy()
         m = n
@@ -1143,7 +1161,7 @@ def _percept_cover(row: Array, table: Array, landmarks: Array, fp: Array, ip: Ar
 
 @njit
 def _chain(s: Array, ns: int, c: Array, nc: int, cap: int, keep: int) -> tuple[Array, int]:
-    """``s n c``, reduced to ``keep`` boxes when it exceeds ``cap`` (conservative)."""
+    """``s n c``, reduced to ``keep`` boxes when it has more than ``cap`` (conservative)."""
     t, nt = intersect(s, ns, c, nc)
     if nt > cap:
         t, nt, _ = reduce_boxes(t, nt, keep)
@@ -1222,8 +1240,10 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
         total += nc
         consistent[q] = ne and meets(pred, npred, cb, nc)
     used = np.zeros(P, dtype=np.bool_)
-    cap = ip[I_CHAIN_CAP]
-    keep = max(ip[I_MAX_BOXES], cap // 2)
+    # a running intersection is cut back when it outgrows the cap and twice the prediction
+    # (an intersection that keeps a large prediction's size is left alone)
+    cap = max(ip[I_CHAIN_CAP], 2 * npred)
+    keep = max(ip[I_MAX_BOXES], ip[I_CHAIN_CAP] // 2, npred)
     mode = ip[I_MODE]
     accepted = True
     new = pred

@@ -673,9 +673,10 @@ class ConstraintLocator:
         Box budget: beyond ``max_boxes`` boxes the belief is reduced by :func:`reduce_boxes`
         (conservative; the volume it adds is reported in :attr:`info`).
     chain_cap
-        Inside an integration, a running intersection with more than ``chain_cap`` boxes is
-        reduced to ``max(max_boxes, chain_cap // 2)`` boxes the same way (default
-        ``4 max_boxes``): the intersections of fine covers then cannot explode.
+        Inside an integration, a running intersection with more than ``chain_cap`` boxes
+        (default ``4 max_boxes``) and more than twice the prediction's boxes is reduced the
+        same way, to ``max(max_boxes, chain_cap // 2)`` boxes or the prediction's size: the
+        intersections of fine covers then cannot multiply.
     subset_budget
         Intersections the exhaustive search of the maximal consistent subset may spend
         before it falls back to greedy integration.
