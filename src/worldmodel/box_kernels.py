@@ -562,6 +562,14 @@ def _merge_cost_v(b: Array, i: int, j: int, vi: float, vj: float) -> float:
 
 
 @njit
+def _absorb(b: Array, i: int, j: int) -> None:
+    """Box ``i`` becomes the interval hull (3.40) of boxes ``i`` and ``j``."""
+    for ax in range(3):
+        b[i, ax, 0] = min(b[i, ax, 0], b[j, ax, 0])
+        b[i, ax, 1] = max(b[i, ax, 1], b[j, ax, 1])
+
+
+@njit
 def _plain_added(b: Array, i: int, j: int) -> float:
     """The same in plain volume: ``|H(C, D)| - |C| - |D| + |C n D|``, an upper bound of what
     the merge adds to the union."""
@@ -638,9 +646,7 @@ def _merge_round(b: Array, m: int, target: int, window: int) -> tuple[Array, int
         i = pairs[q]
         j = best[i]
         added += _plain_added(b, i, j)
-        b[i, 0, 0], b[i, 0, 1] = min(b[i, 0, 0], b[j, 0, 0]), max(b[i, 0, 1], b[j, 0, 1])
-        b[i, 1, 0], b[i, 1, 1] = min(b[i, 1, 0], b[j, 1, 0]), max(b[i, 1, 1], b[j, 1, 1])
-        b[i, 2, 0], b[i, 2, 1] = min(b[i, 2, 0], b[j, 2, 0]), max(b[i, 2, 1], b[j, 2, 1])
+        _absorb(b, i, j)
         alive[j] = False
     count = m - npairs
     out = np.empty((max(count, 1), 3, 2))
@@ -710,9 +716,7 @@ def reduce_boxes(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, floa
                 ci, i = rowmin[k], k
         j = rowarg[i]
         added += _plain_added(b, i, j)
-        b[i, 0, 0], b[i, 0, 1] = min(b[i, 0, 0], b[j, 0, 0]), max(b[i, 0, 1], b[j, 0, 1])
-        b[i, 1, 0], b[i, 1, 1] = min(b[i, 1, 0], b[j, 1, 0]), max(b[i, 1, 1], b[j, 1, 1])
-        b[i, 2, 0], b[i, 2, 1] = min(b[i, 2, 0], b[j, 2, 0]), max(b[i, 2, 1], b[j, 2, 1])
+        _absorb(b, i, j)
         vr[i] = _vol_reg(b[i, 0, 0], b[i, 0, 1], b[i, 1, 0], b[i, 1, 1], b[i, 2, 0], b[i, 2, 1])
         alive[j] = False
         count -= 1

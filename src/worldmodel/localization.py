@@ -58,6 +58,7 @@ from . import box_kernels as bk
 from .field import Field
 from .geometry import Pose2D, normalize_angle
 from .intervals import BoxUnion
+from .particles import MotionNoise
 from .percept_constraints import percept_boxes, wrap_alpha_boxes
 from .percepts import Percept, Tolerances, pack_percepts
 
@@ -66,7 +67,7 @@ __all__ = [
     "enlarge_boxes_printed",
     "clip_to_domain", "predict", "greedy_integration", "consistent_integration",
     "increase_boundaries", "idr", "IntegrationResult", "components", "estimate_pose",
-    "xy_area", "reduce_boxes", "ConstraintLocator", "StepInfo", "PointFilterNoise",
+    "xy_area", "reduce_boxes", "ConstraintLocator", "StepInfo",
 ]
 
 Array = NDArray[np.float64]
@@ -538,29 +539,6 @@ def reduce_boxes(boxes: BoxUnion, max_boxes: int) -> tuple[BoxUnion, float]:
 # ------------------------------------------------------------------ the locator
 
 
-@dataclass(frozen=True)
-class PointFilterNoise:
-    """Motion noise of the constraint locator's point filter (beyond the thesis).
-
-    The same model and defaults as the particle filter's
-    :class:`~worldmodel.particles.MotionNoise`, so that both locators assume the same odometry:
-    a constant uniform part (``xy`` mm, ``angle`` rad per step, used as its standard deviation
-    ``/sqrt(3)``) and a slip part proportional to the motion (``slip_translation`` of the
-    distance, ``slip_rotation`` of the turn and ``slip_drift`` rad per mm walked).
-    """
-
-    xy: float = 5.0
-    angle: float = 0.005
-    slip_translation: float = 0.10
-    slip_rotation: float = 0.10
-    slip_drift: float = 1.0e-4
-
-    def __post_init__(self) -> None:
-        for name in ("xy", "angle", "slip_translation", "slip_rotation", "slip_drift"):
-            object.__setattr__(self, name,
-                               v.positive_scalar(name, getattr(self, name), allow_zero=True))
-
-
 class StepInfo:
     """Diagnostics of one :meth:`ConstraintLocator.step` (for the figures and the harness).
 
@@ -689,7 +667,9 @@ class ConstraintLocator:
         are computed every step (:attr:`centre_estimate`, :attr:`point_estimate`); this
         chooses what :meth:`step` returns.
     motion
-        :class:`PointFilterNoise` of the point filter.
+        Motion noise of the point filter: the particle filter's
+        :class:`~worldmodel.particles.MotionNoise` (same model and defaults, so that both
+        locators assume the same odometry).
     initial
         Start belief (a :class:`BoxUnion`, or a :class:`Pose2D` known exactly); default the
         whole field.
@@ -703,7 +683,7 @@ class ConstraintLocator:
                  max_boxes: int = 60, chain_cap: int | None = None, subset_budget: int = 256,
                  line_pieces: int = 2, cell: float = 250.0,
                  estimator: Literal["centre", "point"] = "centre",
-                 motion: PointFilterNoise | None = None,
+                 motion: MotionNoise | None = None,
                  initial: BoxUnion | Pose2D | None = None) -> None:
         if not isinstance(field, Field):
             raise ValueError(f"field must be a worldmodel.field.Field, got {type(field).__name__}")
@@ -730,9 +710,9 @@ class ConstraintLocator:
         self.line_pieces = _count("line_pieces", line_pieces, 1)
         self.cell = v.positive_scalar("cell", cell)
         self.estimator = estimator
-        self.motion = motion if motion is not None else PointFilterNoise()
-        if not isinstance(self.motion, PointFilterNoise):
-            raise ValueError(f"motion must be a PointFilterNoise, got {type(motion).__name__}")
+        self.motion = motion if motion is not None else MotionNoise()
+        if not isinstance(self.motion, MotionNoise):
+            raise ValueError(f"motion must be a particles.MotionNoise, got {type(motion).__name__}")
         self.domain = field.domain
         # the arrays the compiled step reads
         self._colours = {c: i for i, c in enumerate(field.colours)}
