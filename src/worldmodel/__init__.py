@@ -8,9 +8,11 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 ``camera``    the pinhole camera of §2.1: projection (2.1), pixels -> rays (2.10)/(2.11),
               ground points (2.12)-(2.14), the horizon (2.2)
 ``reference`` §2.2: tilt and roll from reference objects (ball, corner, landmarks, neck)
-``errors``    §2.3: the error analysis of those methods
+``error_analysis``  §2.3: the error analysis of those methods
+``exceptions``  the domain errors (horizon, behind the camera, no root, ...)
 ``intervals``   §3.4: boxes and unions of boxes, soft-cut, interval hull
-``constraints`` §3.1–3.4: constraints, IK and Amb, BSCP, MCI
+``constraints`` §3.1–3.4: constraints, IK and Amb, BSCP, MCI (a package: ``sets``,
+              ``measures``, ``propagation``)
 ``field``       chapter 4: the soccer fields as data, line landmarks (4.14)-(4.27)
 ``percepts``    §4.1: line and landmark percepts, the tolerances epsilon
 ``percept_constraints`` §4.1: percept constraints (4.1)-(4.30) as unions of boxes
@@ -25,18 +27,20 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 """
 
 from . import (  # noqa: F401  (plotting is imported on demand)
-    box_kernels, camera, constraints, errors, experiments, field, geometry, intervals,
-    localization, logs, particles, percept_constraints, percepts, reference, robots, roots,
-    simulator,
+    box_kernels, camera, constraints, error_analysis, exceptions, experiments, field, geometry,
+    intervals, localization, logs, particles, percept_constraints, percepts, reference, robots,
+    roots, simulator,
 )
-from .camera import BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError
+from .camera import Camera, CameraIntrinsics, CameraPose
+from .exceptions import BehindCameraError, HorizonError, NoRootError
 from .geometry import Pose2D
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "box_kernels", "camera", "constraints", "errors", "experiments", "field", "geometry",
-    "intervals", "localization", "logs", "particles", "percept_constraints", "percepts",
-    "reference", "robots", "roots", "simulator",
-    "Camera", "CameraIntrinsics", "CameraPose", "HorizonError", "BehindCameraError", "Pose2D",
+    "box_kernels", "camera", "constraints", "error_analysis", "exceptions", "experiments",
+    "field", "geometry", "intervals", "localization", "logs", "particles",
+    "percept_constraints", "percepts", "reference", "robots", "roots", "simulator",
+    "Camera", "CameraIntrinsics", "CameraPose", "HorizonError", "BehindCameraError",
+    "NoRootError", "Pose2D",
 ]

@@ -95,3 +95,29 @@ def ordered_pair(lo_name: str, lo: Any, hi_name: str, hi: Any) -> tuple[float, f
     if a > b:
         raise ValueError(f"{lo_name} must be <= {hi_name}, got {lo_name}={a!r}, {hi_name}={b!r}")
     return a, b
+
+
+def positive_array(name: str, value: ArrayLike, *, unit: str = "") -> NDArray[np.float64]:
+    """A finite float array whose entries are all > 0 (``unit`` is named in the message)."""
+    arr = finite_array(name, value)
+    if np.any(arr <= 0):
+        suffix = f" ({unit})" if unit else ""
+        raise ValueError(f"{name} must be > 0{suffix}, got {_show(arr)}")
+    return arr
+
+
+def broadcast(**arrays: ArrayLike) -> tuple[NDArray[np.float64], ...]:
+    """The arrays broadcast against each other; a ValueError naming them and their shapes if
+    they cannot be."""
+    try:
+        return tuple(np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in arrays.values())))
+    except ValueError:
+        shapes = ", ".join(f"{k} {np.shape(a)}" for k, a in arrays.items())
+        raise ValueError(f"{' and '.join(arrays)} must have broadcastable shapes, got "
+                         f"{shapes}") from None
+
+
+def float_or_array(x: Any) -> "float | NDArray[np.float64]":
+    """A 0-d result as a Python float, anything else as a float array."""
+    arr = np.asarray(x, dtype=float)
+    return float(arr) if arr.ndim == 0 else arr

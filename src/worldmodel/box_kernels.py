@@ -41,6 +41,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._jit import njit
+from .geometry import wrap_scalar as _wrap_scalar
 
 __all__ = [
     "constraint_step", "predict_boxes", "enlarge_boxes", "line_table", "line_cover",
@@ -102,13 +103,8 @@ N_INFO = 14          # then one "used" flag and one "consistent" flag per percep
 # ====================================================================== scalar helpers
 
 
-@njit
-def wrap_angle(a: float) -> float:
-    """``a`` mapped to (-pi, pi], the convention of :func:`worldmodel.geometry.normalize_angle`."""
-    out = PI - np.mod(PI - a, TWO_PI)
-    if out <= -PI:
-        out += TWO_PI
-    return out
+#: :func:`worldmodel.geometry.wrap_scalar`, compiled: an angle to (-pi, pi]
+wrap_angle = njit(_wrap_scalar)
 
 
 @njit

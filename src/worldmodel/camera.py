@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as v
+from .exceptions import BehindCameraError, HorizonError
 from .geometry import camera_transform, rot_x, rot_y_righthanded, rot_z, rotation_xyz
 
 __all__ = [
@@ -44,18 +45,6 @@ Array = NDArray[np.float64]
 #: as lying in the horizon plane: they meet the ground, if at all, farther than ~1e10 camera
 #: heights away.
 HORIZON_EPS = 1e-10
-
-
-class HorizonError(ValueError):
-    """A pixel on or above the horizon line: its viewing ray never meets the ground (2.14).
-
-    Raised by :meth:`Camera.ground_point` and :func:`ground_intersection`. Subclasses
-    :class:`ValueError`, so code that treats every bad input alike can catch that.
-    """
-
-
-class BehindCameraError(ValueError):
-    """A point on or behind the camera's image plane (x <= 0 in camera coordinates) has no image (2.1)."""
 
 
 # --------------------------------------------------------------------------- formulas

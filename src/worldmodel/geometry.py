@@ -30,7 +30,8 @@ from . import _validate as v
 __all__ = [
     "rot_x", "rot_y", "rot_y_righthanded", "rot_z", "rot_2d", "rotation_xyz",
     "homogeneous", "camera_transform_printed", "camera_transform", "transform_points",
-    "normalize_angle", "atan2_cases", "Pose2D", "odometry", "relative_motion",
+    "normalize_angle", "wrap_angle", "wrap_scalar", "atan2_cases", "Pose2D", "odometry",
+    "relative_motion",
 ]
 
 Array = NDArray[np.float64]
@@ -155,13 +156,35 @@ def transform_points(matrix: ArrayLike, points: ArrayLike) -> Array:
     return p @ m[:n, :n].T + m[:n, n]
 
 
-def normalize_angle(angle: ArrayLike) -> Array | float:
-    """Map angles to the half-open interval (-pi, pi], the range of :func:`atan2_cases`."""
-    a = v.finite_array("angle", angle)
+def wrap_scalar(angle: float) -> float:
+    """One angle mapped to (-pi, pi], unchecked: the formula of :func:`wrap_angle` for a float.
+
+    Plain ``math`` code, so that the compiled kernels (:mod:`worldmodel.box_kernels`,
+    :mod:`worldmodel.particle_kernels`) compile this very function instead of a copy.
+    """
+    out = math.pi - (math.pi - angle) % (2.0 * math.pi)
+    if out <= -math.pi:          # the modulo can round up to 2 pi just above pi
+        out += 2.0 * math.pi
+    return out
+
+
+def wrap_angle(angle: ArrayLike) -> Array | float:
+    """Angles mapped to (-pi, pi], unchecked and vectorised -- the package's one convention.
+
+    The hot paths call this; :func:`normalize_angle` is the same with validation. A float
+    gives a float.
+    """
+    a = np.asarray(angle, dtype=float)
     out = np.pi - np.mod(np.pi - a, 2.0 * np.pi)
     # np.mod can round up to exactly 2 pi just above pi: keep the half-open range
     out = np.where(out <= -np.pi, out + 2.0 * np.pi, out)
     return float(out) if out.ndim == 0 else out
+
+
+def normalize_angle(angle: ArrayLike) -> Array | float:
+    """Map angles to the half-open interval (-pi, pi], the range of :func:`atan2_cases`
+    (validated: ``angle`` must be finite; then :func:`wrap_angle`)."""
+    return wrap_angle(v.finite_array("angle", angle))
 
 
 def atan2_cases(y: float, x: float) -> float:

@@ -28,7 +28,7 @@ the union -- :meth:`BoxUnion.union_volume`.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator
 from typing import Any, Literal
 
 import numpy as np
@@ -37,8 +37,8 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as v
 
 __all__ = [
-    "BoxUnion", "hull_union", "soft_cut", "merge_condition", "enlargement_factor",
-    "caption_factor", "amb", "algorithm3_printed", "MERGE_RTOL",
+    "BoxUnion", "hull_union", "merge_condition", "enlargement_factor",
+    "caption_factor", "algorithm3_printed", "MERGE_RTOL",
 ]
 
 Array = NDArray[np.float64]
@@ -776,17 +776,8 @@ def hull_union(a: BoxUnion, b: BoxUnion) -> BoxUnion:
     return a.union(b).hull()
 
 
-def soft_cut(a: BoxUnion, b: BoxUnion, lam: float) -> BoxUnion:
-    """``A cap_lambda B``, (3.30)-(3.33); see :meth:`BoxUnion.soft_cut`."""
-    a, b = _pair(a, b)
-    return a.soft_cut(b, lam)
 
 
-def amb(a: BoxUnion, measure: Measure = "diameter") -> float:
-    """``Amb`` of a union: (3.14) (``"diameter"``) or its area/volume (``"area"``)."""
-    if not isinstance(a, BoxUnion):
-        raise ValueError(f"a must be a BoxUnion, got {type(a).__name__}")
-    return a.amb(measure)
 
 
 def _ambs(a: BoxUnion, b: BoxUnion, measure: Any) -> tuple[float, float]:

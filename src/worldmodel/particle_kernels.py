@@ -12,7 +12,7 @@ What is compiled:
 
 * :func:`predict` -- the motion model: the odometry increment plus the noise drawn by the
   caller is composed with every particle (``p @ o``), positions are clipped to the carpet,
-  headings wrapped into [-pi, pi);
+  headings wrapped into (-pi, pi];
 * :func:`loglik` -- the sensor model: ``sum log(floor + (1 - floor) exp(-cost / 2))`` over
   the packed percepts of a frame (:func:`worldmodel.percepts.pack_percepts`), with the line
   cost (best-fitting field segment, residuals as angles) and the landmark cost (minimum
@@ -52,6 +52,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ._jit import njit
+from .geometry import wrap_scalar as _wrap_scalar
 from .percepts import LANDMARK, LINE
 
 Array = NDArray[np.float64]
@@ -106,17 +107,8 @@ def segment_table(segments: Array) -> Array:
 # ======================================================================= scalar helpers
 
 
-@njit
-def wrap_angle(a: float) -> float:
-    """The angle ``a`` mapped to [-pi, pi) (as :func:`worldmodel.particles.wrap_angle`).
-
-    ``(a + pi) mod 2 pi - pi`` with Python's (floored) modulo; a result rounded up to pi is
-    moved to -pi so that the interval stays half-open.
-    """
-    out = (a + PI) % TWO_PI - PI
-    if out >= PI:
-        out -= TWO_PI
-    return out
+#: :func:`worldmodel.geometry.wrap_scalar`, compiled: an angle to (-pi, pi]
+wrap_angle = njit(_wrap_scalar)
 
 
 @njit
@@ -157,7 +149,7 @@ def predict(p: Array, dx: float, dy: float, da: float, uni: Array, gauss: Array,
         x' = x + cos(a) ux - sin(a) uy,   y' = y + sin(a) ux + cos(a) uy,   a' = a + ua,
 
     the composition ``Pose2D(x, y, a) @ Pose2D(ux, uy, ua)`` of (A.3); positions are clipped
-    to ``[lo, hi]`` (the carpet), headings wrapped into [-pi, pi).
+    to ``[lo, hi]`` (the carpet), headings wrapped into (-pi, pi].
 
     Parameters
     ----------

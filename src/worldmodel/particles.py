@@ -24,7 +24,7 @@ The filter, per frame (:meth:`ParticleFilter.step`)
 
    * *Landmarks* (posts, pylons): the cost is
      ``(e_bearing / sigma_bearing)^2 + (e_elevation / sigma_elevation)^2`` with the bearing
-     error wrapped to [-pi, pi) and the distance error expressed as an angle: the
+     error wrapped to (-pi, pi] and the distance error expressed as an angle: the
      difference of the angles under which the landmark's foot point is seen from a camera
      at height ``h``, ``atan2(h, d_measured) - atan2(h, d_expected)`` (a camera measures
      angles; a distance error of 10 % costs much less at 3 m than at 0.5 m). The two posts
@@ -113,12 +113,12 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as v
 from . import particle_kernels as pk
 from .field import Field
-from .geometry import Pose2D
+from .geometry import Pose2D, wrap_angle
 from .percepts import LandmarkPercept, LinePercept, pack_percepts
 
 __all__ = [
     "MotionNoise", "SensorModel", "Resampling", "ParticleFilter",
-    "systematic_resample", "effective_sample_size", "circular_mean", "wrap_angle",
+    "systematic_resample", "effective_sample_size", "circular_mean",
 ]
 
 Array = NDArray[np.float64]
@@ -128,11 +128,6 @@ TWO_PI = 2.0 * math.pi
 # ======================================================================= small helpers
 
 
-def wrap_angle(a: ArrayLike) -> Array:
-    """Angles mapped to [-pi, pi) (vectorised, no validation: internal hot path)."""
-    out = (np.asarray(a, dtype=float) + math.pi) % TWO_PI - math.pi
-    # the modulo can round up to 2 pi for tiny negative arguments: keep the half-open range
-    return np.where(out >= math.pi, out - TWO_PI, out)
 
 
 def _fold(a: Array, period: float) -> Array:
@@ -645,7 +640,7 @@ class ParticleFilter:
 
     @property
     def particles(self) -> Array:
-        """The particles ``(n, 3)``: x, y (mm), alpha (rad, in [-pi, pi)) -- a copy."""
+        """The particles ``(n, 3)``: x, y (mm), alpha (rad, in (-pi, pi]) -- a copy."""
         return self._p.copy()
 
     @property
@@ -750,7 +745,8 @@ class ParticleFilter:
         self._pending: Array = _NO_PERCEPTS
 
     def _uniform(self, m: int) -> Array:
-        """``m`` poses uniform over the carpet x [-pi, pi) (as ``rng.uniform(lo, hi)``)."""
+        """``m`` poses uniform over the carpet x [-pi, pi) (as ``rng.uniform(lo, hi)``; the
+        headings are wrapped to (-pi, pi] where the particles are stored)."""
         return self._lo + (self._hi - self._lo) * self._rng.random((m, 3))
 
     def _clip(self, p: Array) -> None:

@@ -90,6 +90,7 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as v
 from .constraints import RingConstraint, SetConstraint
 from .field import Field, LineLandmark, PointLandmark
+from .geometry import wrap_angle
 from .intervals import BoxUnion
 from .percepts import LandmarkPercept, LinePercept, Tolerances
 
@@ -115,10 +116,6 @@ _PAD_ULPS = 64.0
 # ====================================================================== helpers
 
 
-def _wrap(a: Array) -> Array:
-    """Angles (array) to (-pi, pi], as :func:`worldmodel.geometry.normalize_angle` (unchecked)."""
-    out = np.pi - np.mod(np.pi - a, _TWO_PI)
-    return np.where(out <= -np.pi, out + _TWO_PI, out)
 
 
 def _poses(name: str, poses: ArrayLike) -> tuple[Array, bool]:
@@ -149,7 +146,7 @@ def _coords(**arrays: ArrayLike) -> tuple[Array, ...]:
 
 
 def _scalar_out(arr: Array) -> Array | float:
-    return float(arr) if arr.ndim == 0 else arr
+    return float(arr) if np.ndim(arr) == 0 else arr
 
 
 def _landmark_xy(landmark: Any) -> tuple[float, float]:
@@ -249,7 +246,7 @@ def percept_residual(g: Callable[[Array], ArrayLike], measured: float, points: A
     pts2 = pts[None, :] if single else pts
     r = _eval_model(g, pts2) - w
     if angular:
-        r = _wrap(r)
+        r = wrap_angle(r)
     return float(r[0]) if single else r
 
 
@@ -286,7 +283,7 @@ def sensor_model_constraint(g: Callable[[Array], ArrayLike], measured: float, ep
     def predicate(pts: Array) -> BoolArray:
         r = _eval_model(g, pts) - w
         if ang:
-            r = _wrap(r)
+            r = wrap_angle(r)
         return np.abs(r) <= e
 
     return SetConstraint(predicate, bounds, resolution)
@@ -317,7 +314,7 @@ def landmark_bearing(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
     """
     xp, yp = _landmark_xy(landmark)
     xx, yy, aa = _coords(x=x, y=y, alpha=alpha)
-    return _scalar_out(_wrap(np.arctan2(yp - yy, xp - xx) - aa))
+    return _scalar_out(wrap_angle(np.arctan2(yp - yy, xp - xx) - aa))
 
 
 def landmark_bearing_printed(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
@@ -356,7 +353,7 @@ def bearing_residual(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
     r"""``f^P_beta(x, y, alpha) - beta^`` wrapped to (-pi, pi], the quantity bounded in (4.13)."""
     b = v.finite_scalar("bearing", bearing)
     pred = landmark_bearing(x, y, alpha, landmark)
-    return _scalar_out(_wrap(np.asarray(pred) - b))
+    return _scalar_out(wrap_angle(np.asarray(pred) - b))
 
 
 def bearing_predicate(landmark: Any, bearing: float, eps: float
@@ -369,7 +366,7 @@ def bearing_predicate(landmark: Any, bearing: float, eps: float
 
     def predicate(poses: Array) -> BoolArray:
         p, _ = _poses("poses", poses)
-        r = _wrap(np.arctan2(yp - p[:, 1], xp - p[:, 0]) - p[:, 2] - b)
+        r = wrap_angle(np.arctan2(yp - p[:, 1], xp - p[:, 0]) - p[:, 2] - b)
         return np.abs(r) <= e
 
     return predicate
@@ -399,7 +396,7 @@ def in_landmark_constraint(percept: LandmarkPercept, landmark: Any, poses: Array
     p, single = _poses("poses", poses)
     eps_d = tol.landmark_distance(percept.distance)
     dist = np.hypot(p[:, 0] - xp, p[:, 1] - yp)
-    bear = _wrap(np.arctan2(yp - p[:, 1], xp - p[:, 0]) - p[:, 2] - percept.bearing)
+    bear = wrap_angle(np.arctan2(yp - p[:, 1], xp - p[:, 0]) - p[:, 2] - percept.bearing)
     ok = (np.abs(dist - percept.distance) <= eps_d) & (np.abs(bear) <= tol.landmark_beta)
     return _out(ok, single)
 
@@ -437,7 +434,7 @@ def _landmark_cells(xp: float, yp: float, r_in: float, r_out: float, bearing: fl
     phi_c = np.arctan2(yp - 0.5 * (YL + YH), xp - 0.5 * (XL + XH))
     corners = np.stack([np.arctan2(yp - cy, xp - cx)
                         for cx in (XL, XH) for cy in (YL, YH)], axis=-1)
-    delta = _wrap(corners - phi_c[:, None])
+    delta = wrap_angle(corners - phi_c[:, None])
     pad_a = _PAD_ULPS * _EPS * math.pi
     a_lo = phi_c + delta.min(axis=1) - bearing - eps_b - pad_a
     a_hi = phi_c + delta.max(axis=1) - bearing + eps_b + pad_a
@@ -524,7 +521,7 @@ def in_line_constraint(percept: LinePercept, landmark: LineLandmark, poses: Arra
     p, single = _poses("poses", poses)
     d, b, t0, t1 = landmark.local(p[:, 0], p[:, 1], p[:, 2])
     ok = ((np.abs(d - percept.d) <= tol.line_distance(percept.d))
-          & (np.abs(_wrap(b - percept.beta)) <= tol.line_beta)
+          & (np.abs(wrap_angle(b - percept.beta)) <= tol.line_beta)
           & (t0 - tol.line_t <= percept.t_min)
           & (percept.t_max <= t1 + tol.line_t))
     return _out(ok, single)

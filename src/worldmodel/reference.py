@@ -46,6 +46,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as v
 from .camera import HORIZON_EPS, BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError
+from .exceptions import AmbiguousRootError, DegenerateCornerError
 from .geometry import rot_2d
 from .roots import NoRootError, find_root
 
@@ -64,6 +65,7 @@ __all__ = [
     # §2.2.3
     "horizon_height_intercept", "horizon_height_image", "landmark_height_image",
     "tilt_intercept_image", "tilt_intercept", "tilt_intercept_printed", "landmark_angles",
+    "landmark_angles_from_tilt",
     "landmark_distance_from_foot", "landmark_distance_from_top", "implicit_relation",
     "implicit_residual_f", "implicit_residual_g", "implicit_residual_f_signed",
     "implicit_residual_g_signed", "tilt_implicit",
@@ -81,28 +83,6 @@ HALF_PI = math.pi / 2
 #: The default admissible tilt range of the root searches: the open interval (-pi/2, pi/2) of
 #: :class:`~worldmodel.camera.CameraPose`, shrunk by 1e-6 rad.
 TILT_RANGE: tuple[float, float] = (-HALF_PI + 1e-6, HALF_PI - 1e-6)
-
-
-class DegenerateCornerError(ValueError):
-    """The projected corner angle does not depend on the tilt: the corner carries no information.
-
-    Raised by :func:`tilt_from_corner` when the oriented residual (2.27) varies by less than a
-    tolerance over the whole admissible tilt range. This happens when the robot stands on one
-    of the corner's lines and looks along it (the line passes through the point below the
-    camera, straight ahead) while the other line runs sideways -- see :func:`tilt_from_corner`.
-    """
-
-
-class AmbiguousRootError(NoRootError):
-    """Several roots in the admissible range: the data do not decide which is the true value.
-
-    ``roots`` holds them (ascending). Narrow the bracket, e.g. to the joint-based estimate plus
-    or minus its error, to select one.
-    """
-
-    def __init__(self, message: str, roots: list[float]) -> None:
-        super().__init__(message)
-        self.roots = sorted(roots)
 
 
 # =========================================================================== helpers
@@ -342,23 +322,29 @@ def ball_observation(camera: Camera, centre_robot: ArrayLike, rho: float) -> Bal
 # --------------------------------------------------------------------------- §2.3.3 roll error
 
 
-def measured_image_height(x: float, y: float, roll: float) -> float:
+def measured_image_height(x: ArrayLike, y: ArrayLike, roll: ArrayLike) -> Array | float:
     r"""The measured height :math:`\tilde y` of an image point under roll, thesis (2.49)/(2.50).
 
     .. math:: \tilde p = \begin{pmatrix}\cos(-\theta) & \sin(-\theta)\\ -\sin(-\theta) & \cos(-\theta)\end{pmatrix}
               \begin{pmatrix} x\\ y\end{pmatrix},\qquad \tilde y = x\sin\theta + y\cos\theta
 
     with ``(x, y)`` the point in the unrolled image, ``x`` to the right and ``y`` up (any unit,
-    e.g. focal-length units). **Sign:** with ``x`` to the right the thesis' :math:`\theta`
-    equals the package's ``roll`` (positive roll turns the camera's y axis towards z and the
-    image content counter-clockwise by ``roll`` about the principal point); with ``x``
-    measured to the left (the camera's y axis) it would be ``-roll``. Checked numerically
-    against :class:`~worldmodel.camera.Camera` in the tests.
+    e.g. focal-length units, or mm on the chip relative to the image centre). **Sign:** with
+    ``x`` to the right the thesis' :math:`\theta` equals the package's ``roll`` (positive roll
+    turns the camera's y axis towards z and the image content counter-clockwise by ``roll``
+    about the principal point); with ``x`` measured to the left (the camera's y axis) it would
+    be ``-roll``. Checked numerically against :class:`~worldmodel.camera.Camera` in the tests.
+
+    Vectorised: ``x``, ``y`` and ``roll`` (rad, in [-pi, pi]) broadcast against each other;
+    floats give a float. The error analysis of §2.3.3 (fig. 2.13) uses this function.
     """
-    xx = v.finite_scalar("x", x)
-    yy = v.finite_scalar("y", y)
-    th = v.in_range("roll", roll, -math.pi, math.pi)
-    return xx * math.sin(th) + yy * math.cos(th)
+    xx = v.finite_array("x", x)
+    yy = v.finite_array("y", y)
+    th = v.finite_array("roll", roll)
+    if np.any(np.abs(th) > math.pi):
+        raise ValueError(f"roll must lie in [-pi, pi], got {v._show(th[np.abs(th) > math.pi])}")
+    xx, yy, th = v.broadcast(x=xx, y=yy, roll=th)
+    return v.float_or_array(xx * np.sin(th) + yy * np.cos(th))
 
 
 def _ignoring_roll_args(alpha, x, y, roll, f, h, rho):
@@ -889,7 +875,7 @@ def tilt_intercept(gamma: float, delta: float, h: float, H: float) -> float:
     (2.42) (:func:`tilt_intercept_printed`). The intercept approximation (2.28) makes this exact
     for :math:`\beta = 0` only; §2.3.2 bounds the error (for the Aibo at most about 0.67° over
     the tilts with the landmark in view, below 0.5° from about 85 cm on; see
-    :func:`worldmodel.errors.max_intercept_deviation`).
+    :func:`worldmodel.error_analysis.max_intercept_deviation`).
 
     Parameters
     ----------
@@ -923,6 +909,61 @@ def tilt_intercept_printed(gamma: float, delta: float, h: float, H: float) -> fl
     return math.atan((hh - HH) / HH * math.tan(d) - hh / HH * math.tan(g))
 
 
+def _landmark_angles(beta: Array, d: Array, h: float, H: float) -> tuple[Array, Array]:
+    """(2.33)/(2.34) solved for the angles, unchecked (the one home of the formula)."""
+    return np.arctan((H - h) / d) + beta, np.arctan(h / d) - beta
+
+
+def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
+                              H: float) -> tuple[Array | float, Array | float]:
+    r"""The angles of a landmark's top and foot for a known tilt, (2.33)/(2.34) (= (2.43)/(2.44) corrected).
+
+    .. math:: \gamma = \arctan\frac{H-h}{d} + \beta^*,\qquad
+              \delta = \arctan\frac{h}{d} - \beta^*
+
+    :math:`\gamma` is the angle from the image centre up to the top of a landmark of height
+    :math:`H` standing straight ahead at ground distance :math:`d`, :math:`\delta` the angle
+    from the centre down to its foot, for a camera at height :math:`h` with tilt
+    :math:`\beta^*` (> 0 looks down) and no roll. Their sum (2.47) does not depend on the
+    tilt. These are (2.33)/(2.34) solved for the angles; the thesis repeats them as
+    (2.43)/(2.44) in §2.3.2, printing :math:`\tan` instead of :math:`\arctan`
+    (:func:`worldmodel.error_analysis.landmark_angles_from_tilt_printed`).
+
+    Parameters
+    ----------
+    beta_true
+        True tilt :math:`\beta^*` (rad); array-like.
+    d
+        Ground distance to the landmark (mm, > 0); array-like, broadcast against ``beta_true``.
+    h, H
+        Camera height and landmark height (mm, > 0).
+
+    Returns
+    -------
+    gamma, delta
+        In rad, floats for scalar input.
+
+    Raises
+    ------
+    ValueError
+        If the top or the foot would not lie in front of the camera
+        (:math:`|\gamma| \ge \pi/2` or :math:`|\delta| \ge \pi/2`).
+    """
+    b = v.finite_array("beta_true", beta_true)
+    dd = v.positive_array("d", unit="mm", value=d)
+    hh = v.positive_scalar("h", h)
+    HH = v.positive_scalar("H", H)
+    b, dd = v.broadcast(beta_true=b, d=dd)
+    gamma, delta = _landmark_angles(b, dd, hh, HH)
+    bad = (np.abs(gamma) >= math.pi / 2) | (np.abs(delta) >= math.pi / 2)
+    if np.any(bad):
+        raise ValueError(
+            "beta_true must lie in (arctan(h/d) - pi/2, pi/2 - arctan((H-h)/d)) so that the "
+            f"landmark's top and foot are in front of the camera, got {v._show(b[bad])} rad"
+        )
+    return v.float_or_array(gamma), v.float_or_array(delta)
+
+
 def landmark_angles(camera: Camera, d: float, H: float) -> tuple[float, float]:
     r"""The angles :math:`(\gamma, \delta)` at which an unrolled camera sees a landmark straight ahead.
 
@@ -947,8 +988,9 @@ def landmark_angles(camera: Camera, d: float, H: float) -> tuple[float, float]:
         raise ValueError(f"camera.pose.roll must be 0 (2D model of fig. 2.8), got {camera.pose.roll!r}")
     dd = v.positive_scalar("d", d)
     HH = v.positive_scalar("H", H)
-    h, beta = camera.pose.height, camera.pose.tilt
-    return math.atan((HH - h) / dd) + beta, math.atan(h / dd) - beta
+    gamma, delta = _landmark_angles(np.float64(camera.pose.tilt), np.float64(dd),
+                                    camera.pose.height, HH)
+    return float(gamma), float(delta)
 
 
 def landmark_distance_from_foot(beta: float, delta: float, h: float) -> float:

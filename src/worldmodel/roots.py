@@ -16,12 +16,9 @@ import numpy as np
 from scipy import optimize
 
 from . import _validate as v
+from .exceptions import NoRootError
 
 __all__ = ["NoRootError", "newton_iterates", "find_root"]
-
-
-class NoRootError(ValueError):
-    """No root in the admissible range, or the iteration did not converge."""
 
 
 def newton_iterates(f: Callable[[float], float], fprime: Callable[[float], float], x0: float,

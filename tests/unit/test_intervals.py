@@ -22,12 +22,10 @@ from hypothesis import strategies as st
 from worldmodel.intervals import (
     BoxUnion,
     algorithm3_printed,
-    amb,
     caption_factor,
     enlargement_factor,
     hull_union,
     merge_condition,
-    soft_cut,
 )
 
 #: example counts: the cheapest properties run 1000 examples, those with brute-force references
@@ -354,7 +352,7 @@ def test_eq_3_31_soft_cut_is_conservative(data):
     soft cut (checked on probe points and on all corners of the boxes of A n B)."""
     a, b = data.draw(union_pairs())
     lam = data.draw(lams)
-    s = soft_cut(a, b, lam)
+    s = a.soft_cut(b, lam)
     cut = a.intersect(b)
     pts = probes([a, b, cut], a.k, data.draw(seeds))
     both = np.array(ref_contains(pts, a)) & np.array(ref_contains(pts, b))
@@ -528,7 +526,7 @@ def test_eq_3_14_diameter_against_corner_brute_force(u):
     """Amb (3.14) of the union under the Euclidean metric equals the largest distance between
     two corners of its boxes; Amb(empty) = -1."""
     assert u.diameter() == pytest.approx(brute_diameter(u), rel=1e-12, abs=1e-12)
-    assert amb(u, "diameter") == u.diameter()
+    assert u.amb("diameter") == u.diameter()
     if u.is_empty:
         assert u.diameter() == -1.0 and u.amb("area") == -1.0
 

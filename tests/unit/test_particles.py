@@ -31,7 +31,7 @@ from hypothesis import strategies as st
 
 from worldmodel import particle_kernels as pk
 from worldmodel.field import AIBO_2005, SPL_2010
-from worldmodel.geometry import Pose2D, relative_motion
+from worldmodel.geometry import Pose2D, relative_motion, wrap_angle
 from worldmodel.particles import (
     MotionNoise,
     ParticleFilter,
@@ -45,7 +45,6 @@ from worldmodel.particles import (
     circular_mean,
     effective_sample_size,
     systematic_resample,
-    wrap_angle,
 )
 from worldmodel.percepts import LandmarkPercept, LinePercept, pack_percepts
 
@@ -283,7 +282,7 @@ def filter_runs(draw):
 @given(filter_runs())
 def test_weights_stay_a_distribution(run):
     """§4.3.2: after every step the weights are finite, >= 0 and sum to 1; particles finite and
-    on the carpet with headings in [-pi, pi)."""
+    on the carpet with headings in (-pi, pi] (the package's one convention)."""
     seed, n, steps, floor = run
     rng = np.random.default_rng(seed)
     pf = ParticleFilter(SPL_2010, n, rng=np.random.default_rng(seed + 1),
@@ -299,7 +298,7 @@ def test_weights_stay_a_distribution(run):
                                                                           rel_tol=1e-12)
         assert np.all(np.isfinite(p))
         assert np.all(p[:, :2] >= lo[:2]) and np.all(p[:, :2] <= hi[:2])
-        assert np.all(p[:, 2] >= -math.pi) and np.all(p[:, 2] < math.pi)
+        assert np.all(p[:, 2] > -math.pi) and np.all(p[:, 2] <= math.pi)
         assert np.all(np.isfinite(pf.estimate().as_tuple()))
 
 
@@ -841,7 +840,7 @@ def test_prediction_kernel_is_pose_composition(poses, dx, dy, da, seed):
         want = Pose2D(x, y, a) @ odo
         assert g[0] == pytest.approx(min(max(want.x, lo[0]), hi[0]), abs=1e-9)
         assert g[1] == pytest.approx(min(max(want.y, lo[1]), hi[1]), abs=1e-9)
-        assert -math.pi <= g[2] < math.pi
+        assert -math.pi < g[2] <= math.pi
         assert abs(math.remainder(g[2] - want.alpha, 2 * math.pi)) < 1e-12
     want = Pose2D(*poses[0]) @ odo
     assert track[0] == pytest.approx(want.x, abs=1e-9)
@@ -932,7 +931,7 @@ def test_sensor_resetting_candidates_see_the_landmark():
     m = 400
     uni = rng.random((6, m))
     cand = pk.reset_candidates(packed, lms, sp, uni, np.zeros(m), np.zeros(m), lo, hi)
-    assert np.all(cand >= lo) and np.all(cand <= hi) and np.all(cand[:, 2] < math.pi)
+    assert np.all(cand >= lo) and np.all(cand <= hi) and np.all(cand[:, 2] <= math.pi)
     fallback = lo + (hi - lo) * uni[3:6].T
     uniform = np.all(np.isclose(cand[:, :2], fallback[:, :2], rtol=0, atol=1e-9), axis=1)
     assert 0 < uniform.sum() < m                       # some were off the carpet

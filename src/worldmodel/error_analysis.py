@@ -6,12 +6,13 @@ Three error sources of §2.3 and one comparison the book adds:
   :func:`horizon_tilt_error`.
 * §2.3.2 -- the intercept-theorem ("Strahlensatz") approximation (2.32)/(2.42), studied as a
   function of the true tilt :math:`\beta^*` with the exact landmark angles (2.43)/(2.44)
-  (:func:`landmark_angles_from_tilt`), the deviation (2.45) (:func:`intercept_deviation`), the
+  (:func:`worldmodel.reference.landmark_angles_from_tilt`, where the thesis first states
+  the formula as (2.33)/(2.34)), the deviation (2.45) (:func:`intercept_deviation`), the
   tilts that keep the landmark in view (2.46) (:func:`visible_tilt_range`), the landmark's
   angular size (2.47) (:func:`landmark_angular_size`) and the largest deviation over the
   visible tilts, fig. 2.12 right (:func:`max_intercept_deviation`).
 * §2.3.3 -- neglecting the roll :math:`\theta` in the ball method, (2.48)-(2.52), fig. 2.13:
-  :func:`measured_height` and :func:`roll_tilt_error` (vectorised; the scalar tilts with the
+  :func:`worldmodel.reference.measured_image_height` and :func:`roll_tilt_error` (vectorised; the scalar tilts with the
   roll neglected, corrected and printed, are
   :func:`worldmodel.reference.tilt_from_ball_ignoring_roll` and ``..._printed``).
 * The book's comparison table: how much a one-pixel measurement error moves each method's tilt
@@ -57,20 +58,21 @@ from scipy import optimize
 from . import _validate as v
 from . import reference as _reference
 from .camera import Camera
+from .exceptions import NotInViewError
 from .reference import (
-    order_corner_points, tilt_from_ball, tilt_from_corner, tilt_implicit, tilt_intercept,
-    tilt_intercept_printed,
+    landmark_angles_from_tilt, measured_image_height, order_corner_points, tilt_from_ball,
+    tilt_from_corner, tilt_implicit, tilt_intercept, tilt_intercept_printed,
 )
 from .robots import RobotSpec, get_robot
 
 __all__ = [
     "horizon_tilt_error",
-    "landmark_angles_from_tilt", "landmark_angles_from_tilt_printed",
+    "landmark_angles_from_tilt_printed",
     "intercept_deviation", "intercept_deviation_printed",
     "landmark_angular_size", "landmark_fit_distance",
     "visible_tilt_range", "visible_tilt_range_printed",
     "MaxDeviation", "max_intercept_deviation",
-    "measured_height", "roll_tilt_error",
+    "roll_tilt_error",
     "NotInViewError", "BALL_RADIUS", "LANDMARK_HEIGHT", "CORNER_ARM", "PixelSensitivity",
     "pixel_sensitivity", "sensitivity_table",
 ]
@@ -83,18 +85,8 @@ Scene = tuple[Array, Callable[[Array], float], dict[str, Array]]
 # --------------------------------------------------------------------------- helpers
 
 
-def _out(x: Any) -> FloatOrArray:
-    """A 0-d result as a Python float, anything else as a float array."""
-    arr = np.asarray(x, dtype=float)
-    return float(arr) if arr.ndim == 0 else arr
 
 
-def _positive(name: str, value: ArrayLike) -> Array:
-    """A finite float array whose entries are all > 0."""
-    arr = v.finite_array(name, value)
-    if np.any(arr <= 0):
-        raise ValueError(f"{name} must be > 0 (mm), got {v._show(arr)}")
-    return arr
 
 
 def _fov(name: str, value: Any) -> float:
@@ -112,12 +104,6 @@ def _elementwise(func: Callable[..., float], *args: Any) -> Array:
     return np.asarray(ufunc(*arrays), dtype=float)
 
 
-def _broadcast(**arrays: Array) -> tuple[Array, ...]:
-    try:
-        return tuple(np.broadcast_arrays(*arrays.values()))
-    except ValueError:
-        shapes = ", ".join(f"{k} {np.shape(a)}" for k, a in arrays.items())
-        raise ValueError(f"arguments must have broadcastable shapes, got {shapes}") from None
 
 
 # =========================================================================== §2.3.1 (2.41)
@@ -152,64 +138,14 @@ def horizon_tilt_error(h_error: ArrayLike, d: ArrayLike) -> FloatOrArray:
     :math:`\arctan 0.03 = 0.029991` rad (1.718 deg).
     """
     he = v.finite_array("h_error", h_error)
-    dd = _positive("d", d)
-    he, dd = _broadcast(h_error=he, d=dd)
-    return _out(np.arctan(he / dd))
+    dd = v.positive_array("d", unit="mm", value=d)
+    he, dd = v.broadcast(h_error=he, d=dd)
+    return v.float_or_array(np.arctan(he / dd))
 
 
 # =========================================================================== §2.3.2 (2.42)-(2.47)
 
 
-def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
-                              H: float) -> tuple[FloatOrArray, FloatOrArray]:
-    r"""The angles of a landmark's top and foot for a known true tilt, (2.43)/(2.44) corrected.
-
-    .. math:: \gamma = \arctan\frac{H-h}{d} + \beta^*,\qquad
-              \delta = \arctan\frac{h}{d} - \beta^*
-
-    :math:`\gamma` is the angle from the image centre up to the top of a landmark of height
-    :math:`H` standing straight ahead at ground distance :math:`d`, :math:`\delta` the angle
-    from the centre down to its foot, for a camera at height :math:`h` with tilt
-    :math:`\beta^*` (> 0 looks down) and no roll. Their sum (2.47) does not depend on the
-    tilt. The thesis prints :math:`\tan` instead of :math:`\arctan`
-    (:func:`landmark_angles_from_tilt_printed`).
-
-    Parameters
-    ----------
-    beta_true
-        True tilt :math:`\beta^*` (rad); array-like.
-    d
-        Ground distance to the landmark (mm, > 0); array-like, broadcast against ``beta_true``.
-    h, H
-        Camera height and landmark height (mm, > 0).
-
-    Returns
-    -------
-    gamma, delta
-        In rad, floats for scalar input.
-
-    Raises
-    ------
-    ValueError
-        If the top or the foot would not lie in front of the camera
-        (:math:`|\gamma| \ge \pi/2` or :math:`|\delta| \ge \pi/2`).
-    """
-    b = v.finite_array("beta_true", beta_true)
-    dd = _positive("d", d)
-    hh = v.positive_scalar("h", h)
-    HH = v.positive_scalar("H", H)
-    b, dd = _broadcast(beta_true=b, d=dd)
-    a_top = np.arctan((HH - hh) / dd)
-    a_foot = np.arctan(hh / dd)
-    gamma = a_top + b
-    delta = a_foot - b
-    bad = (np.abs(gamma) >= math.pi / 2) | (np.abs(delta) >= math.pi / 2)
-    if np.any(bad):
-        raise ValueError(
-            "beta_true must lie in (arctan(h/d) - pi/2, pi/2 - arctan((H-h)/d)) so that the "
-            f"landmark's top and foot are in front of the camera, got {v._show(b[bad])} rad"
-        )
-    return _out(gamma), _out(delta)
 
 
 def landmark_angles_from_tilt_printed(beta_true: ArrayLike, d: ArrayLike, h: float,
@@ -218,27 +154,27 @@ def landmark_angles_from_tilt_printed(beta_true: ArrayLike, d: ArrayLike, h: flo
 
     .. math:: \gamma = \tan\frac{H-h}{d} + \beta^*,\qquad \delta = \tan\frac{h}{d} - \beta^*
 
-    Agrees with :func:`landmark_angles_from_tilt` only to first order: the difference is
+    Agrees with :func:`~worldmodel.reference.landmark_angles_from_tilt` only to first order: the difference is
     :math:`\tan x - \arctan x = \frac23 x^3 + O(x^5)` with :math:`x = (H-h)/d` resp.
     :math:`h/d`, independent of the tilt.
     """
     b = v.finite_array("beta_true", beta_true)
-    dd = _positive("d", d)
+    dd = v.positive_array("d", unit="mm", value=d)
     hh = v.positive_scalar("h", h)
     HH = v.positive_scalar("H", H)
-    b, dd = _broadcast(beta_true=b, d=dd)
-    return _out(np.tan((HH - hh) / dd) + b), _out(np.tan(hh / dd) - b)
+    b, dd = v.broadcast(beta_true=b, d=dd)
+    return v.float_or_array(np.tan((HH - hh) / dd) + b), v.float_or_array(np.tan(hh / dd) - b)
 
 
 def _deviation(estimator: Callable[..., float], beta_true: ArrayLike, d: ArrayLike, h: float,
                H: float) -> FloatOrArray:
     hh, HH = _landmark_heights(h, H)
     b = v.finite_array("beta_true", beta_true)
-    dd = _positive("d", d)
-    b, dd = _broadcast(beta_true=b, d=dd)
+    dd = v.positive_array("d", unit="mm", value=d)
+    b, dd = v.broadcast(beta_true=b, d=dd)
     gamma, delta = landmark_angles_from_tilt(b, dd, hh, HH)
     estimate = _elementwise(estimator, gamma, delta, hh, HH)
-    return _out(np.abs(b - estimate))
+    return v.float_or_array(np.abs(b - estimate))
 
 
 def intercept_deviation(beta_true: ArrayLike, d: ArrayLike, h: float, H: float) -> FloatOrArray:
@@ -249,7 +185,7 @@ def intercept_deviation(beta_true: ArrayLike, d: ArrayLike, h: float, H: float) 
 
     with :math:`\beta(\cdot)` the corrected (2.32)/(2.42)
     (:func:`worldmodel.reference.tilt_intercept`) applied to the exact angles
-    :math:`\gamma, \delta` of (2.43)/(2.44) (:func:`landmark_angles_from_tilt`). The
+    :math:`\gamma, \delta` of (2.43)/(2.44) (:func:`~worldmodel.reference.landmark_angles_from_tilt`). The
     Strahlensatz (2.28) is exact for a level camera, so the deviation vanishes at
     :math:`\beta^* = 0`.
 
@@ -293,10 +229,10 @@ def landmark_angular_size(d: ArrayLike, h: float, H: float) -> FloatOrArray:
     h, H
         Camera and landmark height (mm, > 0).
     """
-    dd = _positive("d", d)
+    dd = v.positive_array("d", unit="mm", value=d)
     hh = v.positive_scalar("h", h)
     HH = v.positive_scalar("H", H)
-    return _out(np.arctan(hh / dd) + np.arctan((HH - hh) / dd))
+    return v.float_or_array(np.arctan(hh / dd) + np.arctan((HH - hh) / dd))
 
 
 def landmark_fit_distance(h: float, H: float, fov_v: float) -> float:
@@ -378,11 +314,11 @@ def visible_tilt_range(d: ArrayLike, h: float, H: float,
     """
     hh, HH = _landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
-    dd = _positive("d", d)
+    dd = v.positive_array("d", unit="mm", value=d)
     a_top, a_foot = _check_fits(dd, hh, HH, th)
     lo = a_foot - th / 2
     hi = np.maximum(th / 2 - a_top, lo)       # equal at d_min; never an ulp-reversed interval
-    return _out(lo), _out(hi)
+    return v.float_or_array(lo), v.float_or_array(hi)
 
 
 def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
@@ -401,10 +337,10 @@ def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
     """
     hh, HH = _landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
-    dd = _positive("d", d)
+    dd = v.positive_array("d", unit="mm", value=d)
     a_top, a_foot = _check_fits(dd, hh, HH, th)
     half = np.maximum((th - (a_top + a_foot)) / 2, 0.0)
-    return _out(-half), _out(half)
+    return v.float_or_array(-half), v.float_or_array(half)
 
 
 @dataclass(frozen=True)
@@ -481,7 +417,7 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
         raise ValueError(f"tilt_range must be one of {sorted(ranges)}, got {tilt_range!r}")
     if formula not in formulas:
         raise ValueError(f"formula must be one of {sorted(formulas)}, got {formula!r}")
-    dd = _positive("d", d)
+    dd = v.positive_array("d", unit="mm", value=d)
     lo, hi = (np.asarray(x, dtype=float) for x in ranges[tilt_range](dd, h, H, fov_v))
     dev = formulas[formula]
     flat_d, flat_lo, flat_hi = dd.ravel(), lo.ravel(), hi.ravel()
@@ -513,25 +449,6 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
 # =========================================================================== §2.3.3 (2.48)-(2.52)
 
 
-def measured_height(x: ArrayLike, y: ArrayLike, roll: ArrayLike) -> FloatOrArray:
-    r"""The height of the ball centre read off the rolled image, thesis (2.49)/(2.50), vectorised.
-
-    The ball centre lies at :math:`p = (x, y)` (2.48) in the image of the unrolled camera
-    (coordinates relative to the image centre, x right, y up, e.g. mm on the chip). Rolling the
-    camera by :math:`\theta` turns the point by :math:`-\theta` (2.49); its measured height is
-
-    .. math:: \tilde y = x\sin\theta + y\cos\theta . \quad (2.50)
-
-    ``x``, ``y`` and ``roll`` (rad, in [-pi, pi]) are broadcast against each other; the
-    array twin of :func:`worldmodel.reference.measured_image_height`.
-    """
-    xx = v.finite_array("x", x)
-    yy = v.finite_array("y", y)
-    th = v.finite_array("roll", roll)
-    if np.any(np.abs(th) > math.pi):
-        raise ValueError(f"roll must lie in [-pi, pi], got {v._show(th[np.abs(th) > math.pi])}")
-    xx, yy, th = _broadcast(x=xx, y=yy, roll=th)
-    return _out(xx * np.sin(th) + yy * np.cos(th))
 
 
 def roll_tilt_error(x: ArrayLike, roll: ArrayLike, y: ArrayLike = 1.0,
@@ -574,16 +491,12 @@ def roll_tilt_error(x: ArrayLike, roll: ArrayLike, y: ArrayLike = 1.0,
     """
     ff = v.positive_scalar("f", f)
     yy = v.finite_array("y", y)
-    y_tilde = np.asarray(measured_height(x, yy, roll), dtype=float)
+    y_tilde = np.asarray(measured_image_height(x, yy, roll), dtype=float)
     y_true = np.broadcast_to(yy, y_tilde.shape)
-    return _out(np.abs(np.arctan(y_tilde / ff) - np.arctan(y_true / ff)))
+    return v.float_or_array(np.abs(np.arctan(y_tilde / ff) - np.arctan(y_true / ff)))
 
 
 # =========================================================================== pixel sensitivity
-
-
-class NotInViewError(ValueError):
-    """The reference object is not completely inside the image: the method cannot be applied."""
 
 
 #: Ball radii (mm) of the book's sensitivity table: the Aibo-league ball, the Nao's 65 mm ball.

@@ -1,4 +1,4 @@
-"""Tests of worldmodel.errors: the error analysis of thesis §2.3, eq. (2.41)-(2.52), fig. 2.12/2.13.
+"""Tests of worldmodel.error_analysis: the error analysis of thesis §2.3, eq. (2.41)-(2.52), fig. 2.12/2.13.
 
 Independent references: the pinhole camera of the package (Camera.project for the landmark's
 and the ball's image), the intercept theorem (2.28)/(2.29) evaluated directly on pixel rows,
@@ -16,7 +16,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy import optimize
 
-from worldmodel import errors as E
+from worldmodel import error_analysis as E
 from worldmodel import reference as ref
 from worldmodel import robots
 from worldmodel.camera import Camera, CameraIntrinsics, CameraPose
@@ -131,7 +131,7 @@ def test_landmark_angles_match_camera_projection_eq_2_43_eq_2_44(beta, d, h, H):
     """eq-2-43, eq-2-44 (corrected, arctan): the angles of the projected top and foot."""
     assume(in_front(beta, d, h, H))
     cam = robots.AIBO_ERS7.camera(tilt=beta, height=h)
-    gamma, delta = E.landmark_angles_from_tilt(beta, d, h, H)
+    gamma, delta = ref.landmark_angles_from_tilt(beta, d, h, H)
     g_cam, d_cam = landmark_angles_by_camera(cam, d, H)
     assert gamma == pytest.approx(g_cam, abs=1e-10)
     assert delta == pytest.approx(d_cam, abs=1e-10)
@@ -143,7 +143,7 @@ def test_landmark_angles_match_camera_projection_eq_2_43_eq_2_44(beta, d, h, H):
 def test_landmark_angles_agree_with_reference_eq_2_43_eq_2_44():
     """eq-2-43, eq-2-44: same numbers as worldmodel.reference.landmark_angles; vectorised."""
     betas = np.linspace(-0.3, 0.3, 7)
-    gamma, delta = E.landmark_angles_from_tilt(betas, 1000.0, H_AIBO, H_GOAL)
+    gamma, delta = ref.landmark_angles_from_tilt(betas, 1000.0, H_AIBO, H_GOAL)
     assert gamma.shape == delta.shape == (7,)
     for b, g, dl in zip(betas, gamma, delta):
         cam = robots.AIBO_ERS7.camera(tilt=float(b), height=H_AIBO)
@@ -173,7 +173,7 @@ def test_printed_landmark_angles_agree_only_to_first_order_eq_2_43(beta, x):
     """eq-2-43: printed - corrected = tan x - arctan x = 2/3 x^3 + O(x^5), whatever the tilt."""
     h, H = 100.0, 300.0
     d = (H - h) / x
-    g, _ = E.landmark_angles_from_tilt(beta, d, h, H)
+    g, _ = ref.landmark_angles_from_tilt(beta, d, h, H)
     g_pr, _ = E.landmark_angles_from_tilt_printed(beta, d, h, H)
     assert (g_pr - g) / x**3 == pytest.approx(2.0 / 3.0, abs=2 * x**2 + 1e-6)
 
@@ -181,11 +181,11 @@ def test_printed_landmark_angles_agree_only_to_first_order_eq_2_43(beta, x):
 def test_landmark_angles_validation_eq_2_43_eq_2_44():
     """eq-2-43, eq-2-44: a point behind the camera, d <= 0, bad heights -> ValueError."""
     with pytest.raises(ValueError, match="beta_true"):
-        E.landmark_angles_from_tilt(1.5, 1000.0, 150.0, 350.0)   # gamma > pi/2
+        ref.landmark_angles_from_tilt(1.5, 1000.0, 150.0, 350.0)   # gamma > pi/2
     with pytest.raises(ValueError, match="d must be > 0"):
-        E.landmark_angles_from_tilt(0.1, [1000.0, -1.0], 150.0, 350.0)
+        ref.landmark_angles_from_tilt(0.1, [1000.0, -1.0], 150.0, 350.0)
     with pytest.raises(ValueError, match="H must be > 0"):
-        E.landmark_angles_from_tilt(0.1, 1000.0, 150.0, 0.0)
+        ref.landmark_angles_from_tilt(0.1, 1000.0, 150.0, 0.0)
     with pytest.raises(ValueError, match="beta_true"):
         E.landmark_angles_from_tilt_printed(float("inf"), 1000.0, 150.0, 350.0)
 
@@ -331,7 +331,7 @@ def test_landmark_fit_distance_eq_2_46_eq_2_47():
 def test_angular_size_is_gamma_plus_delta_for_any_tilt_eq_2_47(beta, d, h, H):
     """eq-2-47: gamma + delta of (2.43)/(2.44) does not depend on the tilt."""
     assume(in_front(beta, d, h, H, margin=1e-6))
-    g, dl = E.landmark_angles_from_tilt(beta, d, h, H)
+    g, dl = ref.landmark_angles_from_tilt(beta, d, h, H)
     assert g + dl == pytest.approx(E.landmark_angular_size(d, h, H), abs=1e-13)
 
 
@@ -454,10 +454,13 @@ def test_measured_height_matches_a_rolled_camera_eq_2_48_eq_2_49_eq_2_50(x, y, r
     """eq-2-48, eq-2-49, eq-2-50: a point at p = (x, y) of the unrolled image is seen by the
     camera rolled by theta (= CameraPose.roll) at (cos t x - sin t y, sin t x + cos t y)."""
     xt, yt = rolled_chip_point(x, y, roll)
-    assert E.measured_height(x, y, roll) == pytest.approx(yt, abs=1e-9)
+    assert ref.measured_image_height(x, y, roll) == pytest.approx(yt, abs=1e-9)
     assert math.cos(roll) * x - math.sin(roll) * y == pytest.approx(xt, abs=1e-9)
-    assert E.measured_height(x, y, roll) == pytest.approx(ref.measured_image_height(x, y, roll),
-                                                          abs=1e-15)
+    # vectorised: arrays broadcast, each entry as the scalar call
+    xs = np.array([x, 0.5 * x, -x])
+    np.testing.assert_allclose(ref.measured_image_height(xs, y, roll),
+                               [ref.measured_image_height(float(a), y, roll) for a in xs],
+                               rtol=0, atol=1e-15)
 
 
 def test_roll_error_thesis_corner_fig_2_13_eq_2_51():
@@ -536,7 +539,7 @@ def test_roll_error_validation_eq_2_50_eq_2_51():
     with pytest.raises(ValueError, match="roll"):
         E.roll_tilt_error(1.0, 4.0)
     with pytest.raises(ValueError, match="x"):
-        E.measured_height(float("nan"), 1.0, 0.1)
+        ref.measured_image_height(float("nan"), 1.0, 0.1)
 
 
 # =========================================================================== pixel sensitivity
