@@ -64,6 +64,7 @@ bench: $(STAMP)
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/unit -q
 
+# nbval executes the chapters itself (no book build needed): for a chapter just edited
 nbval: $(STAMP)
 	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book exercises -q
 
@@ -71,13 +72,16 @@ site: $(STAMP)
 	bash tools/ensure_chromium.sh
 	$(BIN)/python -m pytest tests/site -q
 
-# Everything: the book build (-W, zero warnings), then one pytest run over the unit and property
-# tests, every chapter and exercise notebook (nbval, via conftest.py) and the built site.
+# Everything: the book build (-W, zero warnings; it executes every chapter once), then one pytest
+# run over the unit and property tests, the build's executed chapters cell by cell
+# (tests/book: no cell raised, so every assert held) and the built site. Prints its time.
 test: $(STAMP)
+	@date +%s > .test-start
 	$(MAKE) book
 	bash tools/ensure_chromium.sh
 	@if [ -x ../shared/tools/thesis-coverage ]; then ../shared/tools/thesis-coverage . ; fi
-	$(BIN)/python -m pytest tests book exercises --nbval-lax -p no:cacheprovider
+	$(BIN)/python -m pytest tests -p no:cacheprovider
+	@echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start
 
 lab: $(STAMP)
 	$(BIN)/jupyter lab --notebook-dir=book
