@@ -9,8 +9,13 @@ errors with math.hypot and math.atan2.
 
 from __future__ import annotations
 
+import dataclasses
+import io
 import json
 import math
+import os
+import stat
+import tempfile
 import time
 
 import numpy as np
@@ -110,17 +115,19 @@ def test_json_writes_floats_by_repr(x):
     assert float.hex(json.loads(json.dumps(x))) == float.hex(x)
 
 
-finite = st.floats(-1e12, 1e12, allow_nan=False, allow_infinity=False)
-tiny_or_huge = st.sampled_from([5e-324, 1e-300, 1.0 + 2**-52, 1e300, 0.1, 1 / 3])
+# the file format bounds lengths by 1e6 mm, angles by 1e3 rad, times by 1e9 s
+finite = st.floats(-1e6, 1e6, allow_nan=False, allow_infinity=False)
+tiny_or_huge = st.sampled_from([5e-324, 1e-300, 1.0 + 2**-52, 1e6, 999999.9999999999, 0.1, 1 / 3])
 
 
 @CHEAP
-@given(d=st.one_of(st.floats(0.0, 1e9), tiny_or_huge), beta=st.floats(-math.pi, math.pi),
+@given(d=st.one_of(st.floats(0.0, 1e6), tiny_or_huge), beta=st.floats(-math.pi, math.pi),
        t=st.tuples(finite, finite), pose=st.tuples(finite, finite, st.floats(-math.pi, math.pi)),
-       dist=st.one_of(st.floats(1e-3, 1e9), tiny_or_huge), bearing=st.floats(-3.14, 3.14),
+       dist=st.one_of(st.floats(1e-3, 1e6), tiny_or_huge), bearing=st.floats(-3.14, 3.14),
        time_=st.floats(0.0, 1e6), fp=st.booleans(), kid=st.booleans())
 def test_arbitrary_floats_round_trip(d, beta, t, pose, dist, bearing, time_, fp, kid):
-    """Any valid percept and pose numbers survive the text format bit for bit."""
+    """§4.3.1 (log player): any valid percept and pose numbers within the format's bounds
+    survive the text format bit for bit."""
     ps = (LinePercept(d, beta, min(t), max(t), false_positive=fp),
           LandmarkPercept("blue", dist, bearing, "post", false_positive=not fp))
     p = Pose2D(*pose)
@@ -214,6 +221,270 @@ def test_non_finite_numbers_are_refused(tmp_path):
     lines[2] = json.dumps(obj)              # writes NaN
     with pytest.raises(ValueError, match=r"line 3: .*'time' must be a finite number"):
         logs.read_log(write_lines(tmp_path, lines))
+
+
+# =========================================================================== writing
+
+
+def _listing(directory) -> list[str]:
+    return sorted(p.name for p in directory.iterdir())
+
+
+@pytest.mark.parametrize("bad", [3, 0, True, False, None, 3.5, b"run.jsonl", ["run.jsonl"],
+                                 object()], ids=repr)
+def test_write_log_refuses_what_is_not_a_path_or_text_file(tmp_path, monkeypatch, bad):
+    """§4.3.1 (log player): write_log takes a file name or an open text file; ints (file
+    descriptors), bools, None, bytes and other objects are refused, naming ``path``."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ValueError, match=r"^path must be a file name \(str or os\.PathLike\) "
+                                         r"or an open text file, got "):
+        logs.write_log(small_log(), bad)
+    with pytest.raises(ValueError, match=r"^path must be a file name"):
+        logs.read_log(bad)
+    assert _listing(tmp_path) == []
+
+
+def test_write_log_leaves_file_descriptors_alone(tmp_path):
+    """§4.3.1 (log player): an int is not written to and closed as a file descriptor (the old
+    behaviour)."""
+    fd = os.open(tmp_path / "fd.bin", os.O_RDWR | os.O_CREAT)
+    try:
+        with pytest.raises(ValueError,
+                           match=r"^path must be .*\(file descriptors are not accepted\)"):
+            logs.write_log(small_log(), fd)
+        with pytest.raises(ValueError, match="file descriptors are not accepted"):
+            logs.read_log(fd)
+        assert os.fstat(fd).st_size == 0          # nothing written, and still open
+        assert os.write(fd, b"still open") == 10
+    finally:
+        os.close(fd)
+
+
+@pytest.mark.parametrize("path, pattern", [("", "path must not be an empty string"),
+                                           ("a\x00b", "path must not contain a NUL")])
+def test_write_log_refuses_bad_names(path, pattern):
+    """§4.3.1 (log player): an empty file name or one with a NUL is refused, naming ``path``."""
+    with pytest.raises(ValueError, match=pattern):
+        logs.write_log(small_log(), path)
+
+
+def test_write_log_refuses_binary_files(tmp_path):
+    """§4.3.1 (log player): binary file objects are refused before anything is written."""
+    path = tmp_path / "bin.jsonl"
+    with open(path, "wb") as fh:
+        with pytest.raises(ValueError, match=r"^path must be a text file .*got the binary file"):
+            logs.write_log(small_log(), fh)
+    assert path.read_bytes() == b""
+    for fh in (io.BytesIO(), tempfile.TemporaryFile()):
+        with fh:
+            with pytest.raises(ValueError, match=r"^path must be a text file"):
+                logs.write_log(small_log(), fh)
+            assert fh.tell() == 0
+
+    class BytesOnly:
+        def __init__(self):
+            self.data = b""
+
+        def write(self, data):
+            if not isinstance(data, bytes):
+                raise TypeError("a bytes-like object is required, not 'str'")
+            self.data += data
+
+    sink = BytesOnly()
+    with pytest.raises(ValueError, match=r"^path must be a text file whose write\(\) takes a str"):
+        logs.write_log(small_log(), sink)
+    assert sink.data == b""
+    closed = open(tmp_path / "closed.jsonl", "w", encoding="utf-8")
+    closed.close()
+    with pytest.raises(ValueError, match=r"^path must be an open file"):
+        logs.write_log(small_log(), closed)
+
+
+def test_write_log_to_text_files(tmp_path):
+    """§4.3.1 (log player): open text files work (StringIO, open(..., "w"), a temporary
+    file, any object whose write takes a str); they are written once and left open."""
+    log = small_log()
+    want = "".join(line + "\n" for line in logs.log_to_lines(log))
+    sio = io.StringIO()
+    logs.write_log(log, sio)
+    assert sio.getvalue() == want and not sio.closed
+    assert logs.log_from_lines(sio.getvalue().split("\n")) == log
+    path = tmp_path / "text.jsonl"
+    with open(path, "w", encoding="utf-8") as fh:
+        logs.write_log(log, fh)
+        assert not fh.closed
+    assert logs.read_log(path) == log
+    with tempfile.NamedTemporaryFile("w+", encoding="utf-8", dir=tmp_path, delete=False) as fh:
+        logs.write_log(log, fh)
+        fh.seek(0)
+        assert logs.log_from_lines(fh.readlines()) == log
+
+    class Sink:
+        def __init__(self):
+            self.parts: list[str] = []
+
+        def write(self, s: str) -> int:
+            self.parts.append(s)
+            return len(s)
+
+    sink = Sink()
+    logs.write_log(log, sink)
+    assert sink.parts == [want]                 # one write: nothing partial on failure
+
+
+def test_write_log_refuses_to_overwrite_unless_asked(tmp_path):
+    """§4.3.1 (log player): an existing file is kept; overwrite=True replaces it."""
+    log = small_log()
+    path = tmp_path / "run.jsonl"
+    path.write_text("precious", encoding="utf-8")
+    for p in (path, str(path)):
+        with pytest.raises(FileExistsError) as info:
+            logs.write_log(log, p)
+        assert str(path) in str(info.value) and "pass overwrite=True" in str(info.value)
+    assert path.read_text(encoding="utf-8") == "precious"
+    assert _listing(tmp_path) == ["run.jsonl"]
+    logs.write_log(log, path, overwrite=True)
+    assert logs.read_log(path) == log
+    logs.write_log(log, str(path), overwrite=True)          # again, over the log
+    assert logs.read_log(path) == log and _listing(tmp_path) == ["run.jsonl"]
+    with pytest.raises(ValueError, match="overwrite must be True or False"):
+        logs.write_log(log, tmp_path / "other.jsonl", overwrite="yes")
+    (tmp_path / "dir.jsonl").mkdir()
+    with pytest.raises(IsADirectoryError, match="is a directory"):
+        logs.write_log(log, tmp_path / "dir.jsonl", overwrite=True)
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        logs.write_log(log, tmp_path / "no" / "such.jsonl")
+    assert _listing(tmp_path) == ["dir.jsonl", "run.jsonl"]
+
+
+def test_write_log_permissions_as_open(tmp_path):
+    """§4.3.1 (log player): the temporary file does not leave the log with mkstemp's 0600: as open()
+    would."""
+    with open(tmp_path / "plain", "w", encoding="utf-8"):
+        pass
+    logs.write_log(small_log(), tmp_path / "log.jsonl")
+    mode = lambda name: stat.S_IMODE(os.stat(tmp_path / name).st_mode)  # noqa: E731
+    assert mode("log.jsonl") == mode("plain")
+
+
+def _fail_after_first_line(monkeypatch, exc: BaseException):
+    real = logs._iter_lines
+
+    def broken(log):
+        lines = real(log)
+        yield next(lines)
+        raise exc
+
+    monkeypatch.setattr(logs, "_iter_lines", broken)
+
+
+@pytest.mark.parametrize("exc", [RuntimeError("disk on fire"), KeyboardInterrupt()],
+                         ids=["RuntimeError", "KeyboardInterrupt"])
+def test_write_log_is_atomic(tmp_path, monkeypatch, exc):
+    """§4.3.1 (log player): serialisation failing after the first line leaves no file (or
+    the old file untouched) and no temporary file behind."""
+    log = small_log()
+    old = tmp_path / "old.jsonl"
+    logs.write_log(circle_small := sim.circle_scenario(np.random.default_rng(1), n_frames=4),
+                   old)
+    before = old.read_bytes()
+    _fail_after_first_line(monkeypatch, exc)
+    with pytest.raises(type(exc)):
+        logs.write_log(log, tmp_path / "new.jsonl")
+    with pytest.raises(type(exc)):
+        logs.write_log(log, old, overwrite=True)
+    assert _listing(tmp_path) == ["old.jsonl"]
+    assert old.read_bytes() == before
+    monkeypatch.undo()
+    assert logs.read_log(old) == circle_small
+
+
+def test_write_log_is_atomic_when_the_log_cannot_be_written(tmp_path):
+    """§4.3.1 (log player): a log whose frame 2 has an odometry of 1e308 (beyond the format's 1e6
+    mm) fails at that frame, after the header and two frames went to the temporary file: no file."""
+    log = small_log()
+    frames = list(log.frames)
+    frames[2] = dataclasses.replace(frames[2], odometry=Pose2D(1e308, 0.0, 0.0))
+    bad = logs.Log(log.metadata, tuple(frames))
+    with pytest.raises(ValueError, match=r"^this log cannot be written .*line 4: frame 2 field "
+                                         r"'odometry'\[0\] \(x\) must be a finite number with "
+                                         r"\|value\| <= 1e6 mm, got 1e\+308"):
+        logs.write_log(bad, tmp_path / "bad.jsonl")
+    assert _listing(tmp_path) == []
+    with pytest.raises(ValueError, match="frame 2 field 'odometry'"):
+        logs.log_to_lines(bad)
+    with pytest.raises(ValueError, match="frame 2 field 'odometry'"):
+        logs.write_log(bad, io.StringIO())
+
+
+@pytest.mark.parametrize("change, pattern", [
+    (lambda fs: fs.__setitem__(1, dataclasses.replace(fs[1], time=fs[0].time)),
+     r"line 3: frame 1 field 'time' .*strictly increase"),
+    (lambda fs: fs.__setitem__(2, dataclasses.replace(fs[2], time=1e10)),
+     r"line 4: frame 2 field 'time' .*1e9 s"),
+    (lambda fs: fs.__setitem__(0, dataclasses.replace(fs[0], pan=2e3)),
+     r"line 2: frame 0 field 'pan' .*1e3 rad"),
+    (lambda fs: fs.__setitem__(1, dataclasses.replace(
+        fs[1], percepts=(LinePercept(2e6, 0.0, 0.0, 1.0),))), r"line 3: percept 0 field 'd'"),
+    (lambda fs: fs.__setitem__(1, dataclasses.replace(
+        fs[1], percepts=(LandmarkPercept("x\ud800", 1.0, 0.0),))),
+     r"line 3: percept 0 field 'colour' is not valid Unicode"),
+])
+def test_write_log_refuses_what_read_log_would_refuse(tmp_path, change, pattern):
+    """§4.3.1 (log player): the writer checks each line with the reader: what it writes reads back
+    equal, and what the format cannot hold is refused with the frame and field, before any file."""
+    log = small_log()
+    frames = list(log.frames)
+    change(frames)
+    bad = logs.Log(log.metadata, tuple(frames))
+    with pytest.raises(ValueError, match=pattern):
+        logs.write_log(bad, tmp_path / "bad.jsonl")
+    assert _listing(tmp_path) == []
+    with pytest.raises(ValueError, match=r"header field 'metadata'\['a'\] is not valid Unicode"):
+        logs.write_log(logs.Log({"a": "\udc80"}, ()), tmp_path / "meta.jsonl")
+    assert _listing(tmp_path) == []
+
+
+def test_write_log_no_clobber_race(tmp_path, monkeypatch):
+    """§4.3.1 (log player): without overwrite, a file that appears while the log is being written is
+    not replaced (the finished temporary file is linked, not renamed, into place)."""
+    path = tmp_path / "run.jsonl"
+    real = logs._iter_lines
+
+    def racing(log):
+        for i, line in enumerate(real(log)):
+            if i == 1:
+                path.write_text("someone else", encoding="utf-8")
+            yield line
+
+    monkeypatch.setattr(logs, "_iter_lines", racing)
+    with pytest.raises(FileExistsError, match="overwrite=True"):
+        logs.write_log(small_log(), path)
+    assert path.read_text(encoding="utf-8") == "someone else"
+    assert _listing(tmp_path) == ["run.jsonl"]
+
+
+def test_write_log_without_hard_links(tmp_path, monkeypatch):
+    """§4.3.1 (log player): on a file system without hard links the writer falls back to
+    check-then-replace; a failing rename leaves nothing behind."""
+    def no_link(src, dst, *a, **k):
+        raise PermissionError("no hard links here")
+
+    monkeypatch.setattr(os, "link", no_link)
+    path = tmp_path / "run.jsonl"
+    logs.write_log(small_log(), path)
+    assert logs.read_log(path) == small_log() and _listing(tmp_path) == ["run.jsonl"]
+
+    def no_rename(src, dst):
+        raise OSError("rename failed")
+
+    monkeypatch.setattr(os, "replace", no_rename)
+    with pytest.raises(OSError, match="rename failed"):
+        logs.write_log(small_log(), tmp_path / "second.jsonl")
+    with pytest.raises(OSError, match="rename failed"):
+        logs.write_log(sim.circle_scenario(np.random.default_rng(1), n_frames=2), path,
+                       overwrite=True)
+    assert _listing(tmp_path) == ["run.jsonl"] and logs.read_log(path) == small_log()
 
 
 # =========================================================================== the log player
