@@ -74,6 +74,7 @@ sphinx:
   local_extensions:
     thesis_numbers: book/_ext
     site_fixes: book/_ext
+    bibstyle: book/_ext
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
@@ -93,7 +94,7 @@ sphinx:
       default_mode: auto
     html_last_updated_fmt: ""
     bibtex_reference_style: author_year
-    bibtex_default_style: plain
+    bibtex_default_style: worldmodel
     nb_merge_streams: true
     nb_render_markdown_format: myst
     # offline ipywidgets: the html-manager and require.js are vendored from npm into
