@@ -45,17 +45,20 @@ parse:
 bibtex_bibfiles:
   - book/references.bib
 
-# Launch buttons (Binder, Colab) and the repository button need the published repository:
-# the URL below is a placeholder until the book is published - replace it there.
+# Launch buttons (Binder) and the repository button need the published repository:
+# PLACEHOLDER - the URL below is not yet a real repository; replace it when the book is
+# published.
 repository:
   url: https://github.com/worldmodel-book/worldmodel
   path_to_book: ""
   branch: main
 
+# Binder starts JupyterLab from the repository, whose chapters open as notebooks (jupytext).
+# No Colab button: Colab opens .ipynb only, and the chapters are MyST Markdown; the executed
+# .ipynb of each page is in the page's download menu.
 launch_buttons:
   notebook_interface: jupyterlab
   binderhub_url: "https://mybinder.org"
-  colab_url: "https://colab.research.google.com"
 
 html:
   use_repository_button: true
@@ -97,6 +100,13 @@ sphinx:
     bibtex_default_style: worldmodel
     nb_merge_streams: true
     nb_render_markdown_format: myst
+    # plotting.explorer() outputs a live ipywidgets view *and* a kernel-free text/html control
+    # (range inputs + precomputed images); without a kernel the widget would be a dead slider,
+    # so the HTML builders rank text/html (30) above the widget view (default 10).
+    nb_mime_priority_overrides:
+      - [html, application/vnd.jupyter.widget-view+json, 35]
+      - [dirhtml, application/vnd.jupyter.widget-view+json, 35]
+      - [singlehtml, application/vnd.jupyter.widget-view+json, 35]
     # offline ipywidgets: the html-manager and require.js are vendored from npm into
     # _build/vendor by `make book` (never committed) and copied to the site root.
     html_extra_path:
