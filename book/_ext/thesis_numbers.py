@@ -18,9 +18,15 @@ label              number shown       where
 C is a chapter number or an appendix letter, N the item's number (``eq-2-28`` shows (2.28),
 ``eq-A-6`` shows (A.6)).
 
-A label may carry a suffix that starts with a letter, ``eq-2-7--printed`` or
+An *equation* label may carry a suffix that starts with a letter, ``eq-2-7--printed`` or
 ``eq-2-7-corrected``: it shows the same number (2.7) and is used for "as printed" forms next to
-corrected ones on the errata page.
+corrected ones on the errata page. Figures and tables carry no suffix: a thesis figure appears
+exactly once.
+
+The book's own figures (those without a thesis label) are numbered by the book section they
+are in and a letter, so that they can never be mistaken for a thesis figure: the first one of
+chapter 4.3 is "Figure 4.3a", then "4.3b"; in chapter 3 "3a"; in the appendices "Aa", "Ba";
+on the errata page "Ea", the package page "Pa", the exercises "Xa".
 
 Reference proofs (definitions, theorems, algorithms) with ``{prf:ref}``, equations with
 ``{eq}``, figures and tables with ``{numref}``.
@@ -45,9 +51,13 @@ from sphinx.util import logging
 logger = logging.getLogger(__name__)
 
 LABEL = re.compile(
-    r"(?:^|-)(eq|fig|tab|def|thm|cor|lem|alg)-((?:[0-9]+|[A-Z])(?:-[0-9]+)*)(?:-+[a-z][a-z0-9-]*)?$",
+    r"(?:^|-)(eq|fig|tab|def|thm|cor|lem|alg)-((?:[0-9]+|[A-Z])(?:-[0-9]+)*)(-+[a-z][a-z0-9-]*)?$",
     re.IGNORECASE,
 )
+#: the section a page's own figures are numbered by: ch4_3_experiments -> 4.3, appendix_a -> A
+SECTION = [(re.compile(r"(?:^|/)ch(\d)_(\d)_[^/]*$"), r"\1.\2"), (re.compile(r"(?:^|/)ch(\d)_[^/]*$"), r"\1"),
+           (re.compile(r"(?:^|/)appendix_([a-z])$"), None), (re.compile(r"(?:^|/)errata$"), "E"),
+           (re.compile(r"(?:^|/)package$"), "P"), (re.compile(r"^exercises/"), "X")]
 #: how many parts each kind of ledger number has: (2.28), Definition 3.1.1, Algorithm 2
 PARTS = {"eq": 2, "fig": 2, "tab": 2, "def": 3, "thm": 3, "cor": 3, "lem": 3, "alg": 1}
 #: Sphinx's figure types whose numbers are replaced; sphinx-proof's directives add theirs.
@@ -59,7 +69,7 @@ def thesis_number(node_id: str) -> tuple[str, ...] | None:
     """``'equation-eq-2-28'`` -> ``('2', '28')``, ``'def-3-1-1'`` -> ``('3', '1', '1')``,
     ``'alg-2'`` -> ``('2',)``; ``None`` for ids that are not ledger labels."""
     m = LABEL.search(node_id)
-    if not m:
+    if not m or (m.group(3) and m.group(1).lower() != "eq"):
         return None
     # docutils lower-cases ids ('equation-eq-a-6'); appendix letters are capitals
     parts = tuple(part.upper() for part in m.group(2).split("-"))
@@ -84,21 +94,42 @@ def take_tags(app: Sphinx, doctree: nodes.document) -> None:
         tags[node["ids"][0]] = tuple(m.group(1).split("."))
 
 
+def book_section(docname: str) -> str | None:
+    """The section prefix of a page's own figures (``book/ch4_3_experiments`` -> ``4.3``)."""
+    for rx, repl in SECTION:
+        m = rx.search(docname)
+        if m:
+            return m.group(1).upper() if repl is None else m.expand(repl)
+    return None
+
+
 def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
-    """After Sphinx numbered everything, put the thesis numbers in place."""
+    """After Sphinx numbered everything, put the thesis numbers in place, and give the book's
+    own figures their section-and-letter numbers."""
     tags = env.domaindata.get("thesis_numbers", {}).get("tags", {})
     for docname, by_type in env.toc_fignumbers.items():
         for figtype, numbers in by_type.items():
             if figtype in SKIP_TYPES:
                 continue
+            own = []
             for node_id in list(numbers):
                 number = tags.get(node_id) or thesis_number(node_id)
                 if number is not None:
                     numbers[node_id] = number
+                elif figtype == "figure":
+                    own.append(node_id)
                 elif figtype == "displaymath":
                     logger.warning(
                         "equation %s in %s has no thesis label (eq-2-28) and no \\tag: "
                         "drop the label or give it one", node_id, docname)
+            section = book_section(docname)
+            if own and section is None:
+                logger.warning("figures %s in %s: the page has no section for the book's own "
+                               "figure numbers (see thesis_numbers.SECTION)", own, docname)
+            elif own:
+                own.sort(key=lambda i: numbers[i])           # Sphinx numbered in page order
+                for k, node_id in enumerate(own):
+                    numbers[node_id] = (f"{section}{'abcdefghijklmnopqrstuvwxyz'[k]}",)
     return []
 
 
