@@ -5,10 +5,16 @@
   de-duplication, and sphinx-thebe's inline ``const THEBE_JS_URL = ...`` then throws
   "Identifier 'THEBE_JS_URL' has already been declared" on every page. We drop exact
   duplicates from each page's script list.
+* MyST-NB adds the ipywidgets state and JavaScript (``nb_ipywidgets_js``) to every page whose
+  notebook created a widget. The book's interactive figures (``plotting.explorer``) render as
+  kernel-free HTML on the site (``nb_mime_priority_overrides``), so a page may carry widget
+  state without showing a single widget view: there the state and the widget scripts (the
+  3.6 MB html-manager bundle, which would render nothing) are dropped.
 """
 
 from __future__ import annotations
 
+import posixpath
 from typing import Any
 
 from sphinx.application import Sphinx
@@ -35,7 +41,28 @@ def dedupe_scripts(app: Sphinx, pagename: str, templatename: str, context: dict,
     context["script_files"] = unique
 
 
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+WIDGET_STATE = "application/vnd.jupyter.widget-state+json"
+
+
+def drop_unused_widget_scripts(app: Sphinx, pagename: str, templatename: str, context: dict,
+                               doctree: Any) -> None:
+    scripts = context.get("script_files")
+    if not scripts or WIDGET_VIEW in context.get("body", ""):
+        return
+    # Sphinx stores a relative script path under _static/ ("_static/../vendor/...")
+    widget_js = {f for path in getattr(app.config, "nb_ipywidgets_js", None) or {}
+                 for f in (path, posixpath.join("_static", path))}
+
+    def is_widget_script(js: Any) -> bool:
+        attributes = getattr(js, "attributes", {}) or {}
+        return attributes.get("type") == WIDGET_STATE or getattr(js, "filename", js) in widget_js
+
+    context["script_files"] = [js for js in scripts if not is_widget_script(js)]
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
     # late, after every extension has added its scripts for the page
     app.connect("html-page-context", dedupe_scripts, priority=999)
+    app.connect("html-page-context", drop_unused_widget_scripts, priority=999)
     return {"version": "1.0", "parallel_read_safe": True, "parallel_write_safe": True}

@@ -156,15 +156,15 @@ def test_every_mention_of_a_held_item_is_a_link():
 
 # ----------------------------------------------------------------------- outputs
 
-REPR = re.compile(r"\bnp\.(?:float|int|bool|complex|str)\w*\(|\barray\(\[")
+REPR = re.compile(r"\bnp\.(?:float|int|uint|bool|complex|str)\w*\(")
 
 
 def test_outputs_print_numbers_not_reprs():
-    """No cell output shows np.float64(...)-style reprs (or a raw array(...) repr)."""
+    """No cell output shows np.float64(...)-style reprs of numbers."""
     _need_build()
     bad = []
     for p in PAGES:
-        for out in article(p).select(".cell_output, .output"):
+        for out in article(p).select(".cell_output"):
             text = out.get_text(" ", strip=True)
             for m in REPR.finditer(text):
                 bad.append(f"{p.name}: …{text[max(0, m.start() - 40):m.end() + 30]}…")

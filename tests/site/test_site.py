@@ -3,9 +3,10 @@
 For every page of the book (index.html and _build/html/book/*.html): no console or page
 errors, no request to a host other than 127.0.0.1 (such requests are also blocked), no failed
 or 4xx/5xx local request, every font a stylesheet declares is served, every image loaded,
-math typeset by the site's own MathJax 3, and the ipywidgets rendered from the vendored
-html-manager. Chapter 2.1 is checked in detail (equations (2.1)-(2.14), five sliders) and
-screenshotted to _build/screenshots/ch2_1_geometry.png.
+math typeset by the site's own MathJax 3, and any ipywidgets view rendered from the vendored
+html-manager. Chapter 2.1 is checked in detail (equations (2.1)-(2.14), the five sliders of its
+camera explorer) and screenshotted to _build/screenshots/ch2_1_geometry.png. The interactive
+figures (plotting.explorer) are driven in test_explorers.py.
 
 Run `make book` first; `make site` (or `make test`) runs this after the build.
 """
@@ -243,24 +244,21 @@ def test_widgets_rendered(visit, path):
 
 
 def test_geometry_sliders(visit):
-    """The explorer of chapter 2.1: five working sliders, their output area, and the static
-    figure at the default values just before them."""
+    """The camera explorer of chapter 2.1: five visible, labelled sliders with readouts and
+    the figure at the default values, once, in its section (no second, static copy)."""
     v = visit(GEOMETRY)
-    sliders = v.page.locator(".widget-slider")
-    assert sliders.count() >= 5, f"{sliders.count()} sliders rendered on {GEOMETRY}"
+    section = v.page.locator("#explorer-camera-height-tilt-and-roll")
+    sliders = section.locator(".wm-explorer input[type=range]")
+    assert sliders.count() == 5, f"{sliders.count()} sliders on {GEOMETRY}"
+    labels = [t.strip() for t in section.locator(".wm-explorer label").all_inner_texts()]
+    assert labels == ["height [mm]", "tilt [°]", "roll [°]", "pixel u", "pixel v"], labels
+    readouts = [t.strip() for t in section.locator(".wm-explorer output").all_inner_texts()]
+    assert readouts == ["150", "20", "0", "104", "120"], readouts
     for i in range(sliders.count()):
-        slider = sliders.nth(i)
-        assert slider.is_visible(), f"slider {i} is hidden"
-        assert slider.locator(".widget-readout").inner_text().strip(), f"slider {i} has no readout"
-        handle = slider.locator(".noUi-handle, .slider-handle, [role=slider]")
-        assert handle.count(), f"slider {i} has no handle"
-    output = v.page.locator(".widget-output")
-    assert output.count() >= 1, "the explorer's output area is not rendered"
-    assert "Move a slider" in output.first.inner_text(), "the output area lost its hint"
-    # the static figure at the default values sits in the cell right before the widgets
-    static = v.page.locator("#explorer-camera-height-tilt-and-roll img")
-    assert static.count() >= 1, "no static explorer figure at the default values"
-    assert v.js("(img) => img.naturalWidth", static.first.element_handle()) > 0
+        assert sliders.nth(i).is_visible(), f"slider {i} is hidden"
+    images = section.locator("img")
+    assert images.count() == 1, f"{images.count()} images in the explorer's section"
+    assert v.js("(img) => img.naturalWidth", images.first.element_handle()) > 0
 
 
 def test_geometry_screenshot(visit):
