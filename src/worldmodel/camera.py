@@ -41,6 +41,9 @@ __all__ = [
 
 Array = NDArray[np.float64]
 
+#: The largest image side, in pixels, of :class:`CameraIntrinsics` (a gigapixel row).
+MAX_PIXELS = 1 << 30
+
 #: Rays whose downward z component is smaller than this (relative to the ray length) count
 #: as lying in the horizon plane: they meet the ground, if at all, farther than ~1e10 camera
 #: heights away.
@@ -76,7 +79,9 @@ def pinhole_project(point_camera: ArrayLike, f: float) -> Array:
         raise BehindCameraError(
             f"point_camera must lie in front of the camera (x > 0), got x = {v._show(x)}"
         )
-    return ff / x[..., None] * p
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = ff / x[..., None] * p
+    return v.finite_result(out, "the projection (2.1)", point_camera=p, f=ff)
 
 
 def pixel_to_camera(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
@@ -104,11 +109,11 @@ def pixel_to_camera(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
     ddx = v.positive_scalar("dx", dx)
     ddy = v.positive_scalar("dy", dy)
     ccx, ccy = v.finite_scalar("cx", cx), v.finite_scalar("cy", cy)
-    try:
-        uu, rr = np.broadcast_arrays(uu, rr)
-    except ValueError:
-        raise ValueError(f"u and v must have broadcastable shapes, got {uu.shape} and {rr.shape}") from None
-    return np.stack([np.full(uu.shape, ff), (ccx - uu) * ddx, (ccy - rr) * ddy], axis=-1)
+    uu, rr = v.broadcast(u=uu, v=rr)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = np.stack([np.full(uu.shape, ff), (ccx - uu) * ddx, (ccy - rr) * ddy], axis=-1)
+    return v.finite_result(out, "the camera point (2.10)", u=uu, v=rr, f=ff, cx=ccx, cy=ccy,
+                           dx=ddx, dy=ddy)
 
 
 def pixel_to_camera_printed(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
@@ -147,21 +152,26 @@ def ground_intersection(omega: ArrayLike, rotation: ArrayLike, p_tilde: ArrayLik
         raise ValueError(f"omega[2] (camera height) must be > 0, got {w[2]!r}")
     r = v.rotation_matrix("rotation", rotation)
     p = v.finite_array("p_tilde", p_tilde, ndim=(1, 2), last=3)
-    d = p @ r.T                                   # R p~ = P - omega
+    # a ray's direction is all that matters: scale each p~ to its largest component, so that
+    # neither a huge nor a tiny (subnormal) p~ overflows or underflows below
+    scale = np.max(np.abs(p), axis=-1, keepdims=True)
+    if np.any(scale == 0):
+        raise ValueError("p_tilde must be non-zero")
+    d = (p / scale) @ r.T                         # R p~ = P - omega, up to a positive factor
     dz = d[..., 2]
     length = np.linalg.norm(d, axis=-1)
-    if np.any(length == 0):
-        raise ValueError("p_tilde must be non-zero")
     bad = dz >= -HORIZON_EPS * length
     if np.any(bad):
         raise HorizonError(
             f"{int(np.count_nonzero(bad))} ray(s) lie on or above the horizon "
             f"((R p~)_z = {v._show(dz[bad])} >= 0): no ground point"
         )
-    t = -w[2] / dz
-    out = w + t[..., None] * d
+    with np.errstate(over="ignore", invalid="ignore"):
+        t = -w[2] / dz
+        out = w + t[..., None] * d
     out[..., 2] = 0.0                              # exactly on the ground, no rounding residue
-    return out
+    return v.finite_result(out, "the ground point (2.14)", omega=w, rotation=r,
+                           p_tilde=p)
 
 
 def horizon_plane(origin: ArrayLike) -> tuple[Array, Array, Array]:
@@ -194,9 +204,8 @@ class CameraIntrinsics:
 
     def __post_init__(self) -> None:
         for name in ("width", "height"):
-            val = getattr(self, name)
-            if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val <= 0:
-                raise ValueError(f"{name} must be a positive integer, got {val!r}")
+            object.__setattr__(self, name, v.integer(name, getattr(self, name), minimum=1,
+                                                     maximum=MAX_PIXELS))
         for name in ("fx", "fy"):
             object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name)))
         for name in ("cx", "cy"):
@@ -210,10 +219,17 @@ class CameraIntrinsics:
         :math:`f_x = \frac{w/2}{\tan(\mathrm{fov}_h/2)}`, likewise :math:`f_y`, and the principal
         point is the image centre ``(width/2, height/2)``.
         """
+        w = v.integer("width", width, minimum=1, maximum=MAX_PIXELS)
+        h = v.integer("height", height, minimum=1, maximum=MAX_PIXELS)
         fh = v.in_range("fov_h", fov_h, 0.0, math.pi, closed=False)
         fv = v.in_range("fov_v", fov_v, 0.0, math.pi, closed=False)
-        return cls(width, height, (width / 2) / math.tan(fh / 2), (height / 2) / math.tan(fv / 2),
-                   width / 2, height / 2)
+        # tan(fov/2) of a subnormal angle rounds to 0, a focal length of inf: refuse by name
+        for name, fov, size in (("fov_h", fh, w), ("fov_v", fv, h)):
+            t = math.tan(fov / 2)
+            if not (t > 0 and math.isfinite((size / 2) / t)):
+                raise ValueError(f"{name} = {fov!r} is too small: the focal length "
+                                 f"({size}/2)/tan({name}/2) is not a finite number of pixels")
+        return cls(w, h, (w / 2) / math.tan(fh / 2), (h / 2) / math.tan(fv / 2), w / 2, h / 2)
 
     @property
     def fov_h(self) -> float:
@@ -286,10 +302,8 @@ class Camera:
     _r: Array = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.intrinsics, CameraIntrinsics):
-            raise ValueError(f"intrinsics must be CameraIntrinsics, got {type(self.intrinsics).__name__}")
-        if not isinstance(self.pose, CameraPose):
-            raise ValueError(f"pose must be CameraPose, got {type(self.pose).__name__}")
+        v.instance("intrinsics", self.intrinsics, CameraIntrinsics, "CameraIntrinsics")
+        v.instance("pose", self.pose, CameraPose, "CameraPose")
         object.__setattr__(self, "_r", self.pose.rotation_camera_to_robot())
 
     # -- frames ------------------------------------------------------------------------
@@ -305,12 +319,16 @@ class Camera:
     def to_camera(self, points_robot: ArrayLike) -> Array:
         """Robot coordinates -> camera coordinates, (2.8): ``R^T (x - omega)``."""
         p = v.finite_array("points_robot", points_robot, ndim=(1, 2), last=3)
-        return (p - self.pose.omega) @ self._r
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = (p - self.pose.omega) @ self._r
+        return v.finite_result(out, "the camera coordinates (2.8)", points_robot=p)
 
     def to_robot(self, points_camera: ArrayLike) -> Array:
         """Camera coordinates -> robot coordinates, (2.11): ``R p~ + omega``."""
         p = v.finite_array("points_camera", points_camera, ndim=(1, 2), last=3)
-        return p @ self._r.T + self.pose.omega
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = p @ self._r.T + self.pose.omega
+        return v.finite_result(out, "the robot coordinates (2.11)", points_camera=p)
 
     # -- projection --------------------------------------------------------------------
     def project(self, points_robot: ArrayLike) -> Array:
@@ -328,9 +346,14 @@ class Camera:
                 f"points_robot must lie in front of the camera, got camera x = {v._show(x)}"
             )
         k = self.intrinsics
-        u = k.cx - k.fx * pc[..., 1] / x
-        w = k.cy - k.fy * pc[..., 2] / x
-        return np.stack([u, w], axis=-1)
+        with np.errstate(over="ignore", invalid="ignore"):
+            u = k.cx - k.fx * pc[..., 1] / x
+            w = k.cy - k.fy * pc[..., 2] / x
+            out = np.stack([u, w], axis=-1)
+            if not np.all(np.isfinite(out)):      # f y overflows where y / x does not
+                out = np.stack([k.cx - k.fx * (pc[..., 1] / x), k.cy - k.fy * (pc[..., 2] / x)],
+                               axis=-1)
+        return v.finite_result(out, "the pixel coordinates", points_robot=points_robot)
 
     def in_image(self, pixels: ArrayLike) -> NDArray[np.bool_]:
         """Whether pixels lie inside ``[0, width] x [0, height]``."""
@@ -347,7 +370,15 @@ class Camera:
     def pixel_ray(self, pixels: ArrayLike) -> Array:
         """Unit viewing-ray direction(s) in robot coordinates, ``R p~ / |R p~|`` (2.11)."""
         d = self.pixel_to_camera(pixels) @ self._r.T
-        return d / np.linalg.norm(d, axis=-1, keepdims=True)
+        with np.errstate(over="ignore", invalid="ignore"):
+            n = np.linalg.norm(d, axis=-1, keepdims=True)
+            bad = ~np.isfinite(n)
+            if np.any(bad):                       # huge pixels: normalise the scaled ray
+                big = np.max(np.abs(d), axis=-1, keepdims=True)
+                d = np.where(bad, d / big, d)
+                n = np.linalg.norm(d, axis=-1, keepdims=True)
+            out = d / n
+        return v.finite_result(out, "the viewing ray", pixels=pixels)
 
     def ground_point(self, pixels: ArrayLike) -> Array:
         """The ground point(s) ``(x, y, 0)`` seen at pixel(s), (2.12)-(2.14).

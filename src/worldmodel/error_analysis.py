@@ -58,7 +58,14 @@ from scipy import optimize
 from . import _validate as v
 from . import reference as _reference
 from .camera import Camera
-from .exceptions import NotInViewError
+from .exceptions import (
+    AmbiguousRootError, BehindCameraError, DegenerateCornerError, HorizonError, NoRootError,
+    NotInViewError,
+)
+
+#: the documented domain errors, which pass through unchanged
+DOMAIN_ERRORS = (AmbiguousRootError, BehindCameraError, DegenerateCornerError, HorizonError,
+                 NoRootError, NotInViewError)
 from .reference import (
     landmark_angles_from_tilt, measured_image_height, order_corner_points, tilt_from_ball,
     tilt_from_corner, tilt_implicit, tilt_intercept, tilt_intercept_printed,
@@ -109,6 +116,7 @@ def _elementwise(func: Callable[..., float], *args: Any) -> Array:
 # =========================================================================== §2.3.1 (2.41)
 
 
+@v.returns_finite
 def horizon_tilt_error(h_error: ArrayLike, d: ArrayLike) -> FloatOrArray:
     r"""Tilt error of the horizon method caused by a wrong camera height, thesis (2.41).
 
@@ -148,6 +156,7 @@ def horizon_tilt_error(h_error: ArrayLike, d: ArrayLike) -> FloatOrArray:
 
 
 
+@v.returns_finite
 def landmark_angles_from_tilt_printed(beta_true: ArrayLike, d: ArrayLike, h: float,
                                       H: float) -> tuple[FloatOrArray, FloatOrArray]:
     r"""(2.43)/(2.44) exactly as printed, with :math:`\tan` for :math:`\arctan` -- for the errata.
@@ -173,10 +182,15 @@ def _deviation(estimator: Callable[..., float], beta_true: ArrayLike, d: ArrayLi
     dd = v.positive_array("d", unit="mm", value=d)
     b, dd = v.broadcast(beta_true=b, d=dd)
     gamma, delta = landmark_angles_from_tilt(b, dd, hh, HH)
+    flat = np.asarray(gamma) + np.asarray(delta) <= 0
+    if np.any(flat):
+        raise ValueError(f"d must be small enough for the landmark to have an image: at d = "
+                         f"{v._show(dd[flat])} mm its angular size gamma + delta rounds to 0")
     estimate = _elementwise(estimator, gamma, delta, hh, HH)
     return v.float_or_array(np.abs(b - estimate))
 
 
+@v.returns_finite
 def intercept_deviation(beta_true: ArrayLike, d: ArrayLike, h: float, H: float) -> FloatOrArray:
     r"""Deviation of the intercept-theorem tilt from the true tilt, thesis (2.45), fig. 2.12 left.
 
@@ -205,6 +219,7 @@ def intercept_deviation(beta_true: ArrayLike, d: ArrayLike, h: float, H: float) 
     return _deviation(tilt_intercept, beta_true, d, h, H)
 
 
+@v.returns_finite
 def intercept_deviation_printed(beta_true: ArrayLike, d: ArrayLike, h: float,
                                 H: float) -> FloatOrArray:
     r"""(2.45) with the printed (2.42)/(2.32) (minus before :math:`\frac hH\tan\gamma`), for the errata.
@@ -215,6 +230,7 @@ def intercept_deviation_printed(beta_true: ArrayLike, d: ArrayLike, h: float,
     return _deviation(tilt_intercept_printed, beta_true, d, h, H)
 
 
+@v.returns_finite
 def landmark_angular_size(d: ArrayLike, h: float, H: float) -> FloatOrArray:
     r"""The angle the whole landmark subtends in the image, thesis (2.47).
 
@@ -235,6 +251,7 @@ def landmark_angular_size(d: ArrayLike, h: float, H: float) -> FloatOrArray:
     return v.float_or_array(np.arctan(hh / dd) + np.arctan((HH - hh) / dd))
 
 
+@v.returns_finite
 def landmark_fit_distance(h: float, H: float, fov_v: float) -> float:
     r"""The smallest distance at which the whole landmark fits into the vertical field of view.
 
@@ -272,12 +289,13 @@ def _check_fits(dd: Array, hh: float, HH: float, th: float) -> tuple[Array, Arra
         d_min = landmark_fit_distance(hh, HH, th)
         raise ValueError(
             f"d must be >= {d_min:.6g} mm: nearer, the landmark (H = {HH:g}, h = {hh:g}) does not "
-            f"fit into the vertical field of view {math.degrees(th):g} deg; got d = "
+            f"fit into the vertical field of view fov_v = {math.degrees(th):g} deg; got d = "
             f"{v._show(dd[too_big])}"
         )
     return a_top, a_foot
 
 
+@v.returns_finite
 def visible_tilt_range(d: ArrayLike, h: float, H: float,
                        fov_v: float) -> tuple[FloatOrArray, FloatOrArray]:
     r"""The true tilts that keep the whole landmark in view, (2.46) derived.
@@ -321,6 +339,7 @@ def visible_tilt_range(d: ArrayLike, h: float, H: float,
     return v.float_or_array(lo), v.float_or_array(hi)
 
 
+@v.returns_finite
 def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
                                fov_v: float) -> tuple[FloatOrArray, FloatOrArray]:
     r"""(2.46) as printed, read as the symmetric interval :math:`\pm\frac12(\theta - (\gamma+\delta))`.
@@ -377,6 +396,7 @@ class MaxDeviation:
         return np.degrees(self.maximum)
 
 
+@v.returns_finite
 def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
                             samples: int = 201, tilt_range: str = "derived",
                             formula: str = "corrected") -> MaxDeviation:
@@ -409,14 +429,11 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
     MaxDeviation
         The maxima, where they are attained, and whether that is an end of the range.
     """
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 3:
-        raise ValueError(f"samples must be an integer >= 3, got {samples!r}")
+    samples = v.integer("samples", samples, minimum=3, maximum=100_000)
     ranges = {"derived": visible_tilt_range, "printed": visible_tilt_range_printed}
     formulas = {"corrected": intercept_deviation, "printed": intercept_deviation_printed}
-    if tilt_range not in ranges:
-        raise ValueError(f"tilt_range must be one of {sorted(ranges)}, got {tilt_range!r}")
-    if formula not in formulas:
-        raise ValueError(f"formula must be one of {sorted(formulas)}, got {formula!r}")
+    v.choice("tilt_range", tilt_range, sorted(ranges))
+    v.choice("formula", formula, sorted(formulas))
     dd = v.positive_array("d", unit="mm", value=d)
     lo, hi = (np.asarray(x, dtype=float) for x in ranges[tilt_range](dd, h, H, fov_v))
     dev = formulas[formula]
@@ -451,6 +468,7 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
 
 
 
+@v.returns_finite
 def roll_tilt_error(x: ArrayLike, roll: ArrayLike, y: ArrayLike = 1.0,
                     f: float = 3.5) -> FloatOrArray:
     r"""Tilt error of the ball method when the roll is neglected, thesis (2.48)-(2.52), fig. 2.13 right.
@@ -571,12 +589,16 @@ def _ground_distance(cam: Camera, tilt: float, pixel: Array) -> float:
     return float(math.hypot(p[0] - cam.pose.x, p[1] - cam.pose.y))
 
 
-def _resolve_robot(robot: RobotSpec | str) -> RobotSpec:
+def _resolve_robot(robot: RobotSpec | str, name: str = "robot") -> RobotSpec:
     if isinstance(robot, RobotSpec):
         return robot
     if isinstance(robot, str):
-        return get_robot(robot)
-    raise ValueError(f"robot must be a RobotSpec or a robot key, got {type(robot).__name__}")
+        try:
+            return get_robot(robot)
+        except ValueError:
+            raise ValueError(f"{name} must be a RobotSpec or one of the keys "
+                             f"'a-series', 'aibo', 'nao', got {robot!r}") from None
+    raise ValueError(f"{name} must be a RobotSpec or a robot key, got {type(robot).__name__}")
 
 
 def _default_size(method: str, key: str) -> float:
@@ -636,6 +658,7 @@ def _corner_scene(cam: Camera, dd: float, arm: float, true_tilt: float) -> Scene
     return pixels, estimate, changes
 
 
+@v.returns_finite
 def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float | None = None,
                       tilt: float | None = None, size: float | None = None,
                       px: float = 1.0) -> list[PixelSensitivity]:
@@ -705,8 +728,7 @@ def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float
         For a bad argument. Errors of the methods themselves (e.g.
         :class:`~worldmodel.roots.NoRootError`) propagate.
     """
-    if method not in _MEASUREMENTS:
-        raise ValueError(f"method must be one of {sorted(_MEASUREMENTS)}, got {method!r}")
+    v.choice("method", method, sorted(_MEASUREMENTS))
     spec = _resolve_robot(robot)
     dd = v.positive_scalar("d", d)
     step = v.positive_scalar("px", px)
@@ -714,8 +736,21 @@ def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float
         raise ValueError(f"{spec.name}: no typical camera height known; pass h (mm, > 0)")
     hh = v.positive_scalar("h", spec.camera_height_mm if h is None else h)
     obj = v.positive_scalar("size", _default_size(method, spec.key) if size is None else size)
-    k = spec.intrinsics()
+    if tilt is not None:
+        v.in_range("tilt", tilt, -math.pi / 2, math.pi / 2, closed=False)
+    try:
+        return _pixel_sensitivity(method, spec, dd, hh, tilt, obj, step)
+    except DOMAIN_ERRORS:
+        raise
+    except ValueError as exc:       # the scene or a method breaks down (overflow, no tilt)
+        raise ValueError(f"pixel_sensitivity: the scene of method = {method!r} at d = {dd!r}, "
+                         f"h = {hh!r}, tilt = {tilt!r}, size = {obj!r}, px = {step!r} has no "
+                         f"sensitivity: {exc}") from None
 
+
+def _pixel_sensitivity(method: str, spec: RobotSpec, dd: float, hh: float, tilt: float | None,
+                       obj: float, step: float) -> list[PixelSensitivity]:
+    k = spec.intrinsics()
     if method == "ball":
         if not obj < hh:
             raise ValueError(f"size (ball radius) must be < h = {hh!r} mm, got {obj!r}")
@@ -764,6 +799,19 @@ def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float
     return out
 
 
+def _table_entries(method: str, spec: RobotSpec, dist: float, step: float
+                   ) -> list[PixelSensitivity]:
+    """:func:`pixel_sensitivity` for one cell of the table; a bad distance is named as such."""
+    try:
+        return pixel_sensitivity(method, spec, dist, px=step)
+    except DOMAIN_ERRORS:
+        raise
+    except ValueError as exc:
+        raise ValueError(f"distances entry {dist!r} (robot {spec.key!r}, method {method!r}): "
+                         f"{exc}") from None
+
+
+@v.returns_finite
 def sensitivity_table(robots: tuple[str, ...] = ("aibo", "nao"),
                       distances: tuple[float, ...] = (1000.0, 2000.0),
                       methods: tuple[str, ...] = ("ball", "intercept", "implicit", "corner"), *,
@@ -777,13 +825,19 @@ def sensitivity_table(robots: tuple[str, ...] = ("aibo", "nao"),
     34.5 deg vertical view -- each measurement's dict has ``feasible: False``, the reason in
     ``note`` and None for the numbers (no silent NaN).
     """
+    specs = [_resolve_robot(key, f"robots[{i}]")
+             for i, key in enumerate(v.sequence("robots", robots, "a sequence of robot keys"))]
+    dists = [v.positive_scalar(f"distances[{i}]", d) for i, d in
+             enumerate(v.sequence("distances", distances, "a sequence of distances (mm)"))]
+    meths = [v.choice(f"methods[{i}]", m, sorted(_MEASUREMENTS)) for i, m in
+             enumerate(v.sequence("methods", methods, "a sequence of method names"))]
+    step = v.positive_scalar("px", px)
     rows: list[dict[str, Any]] = []
-    for key in robots:
-        spec = _resolve_robot(key)
-        for dist in distances:
-            for method in methods:
+    for spec in specs:
+        for dist in dists:
+            for method in meths:
                 try:
-                    entries = pixel_sensitivity(method, spec, dist, px=px)
+                    entries = _table_entries(method, spec, dist, step)
                 except NotInViewError as exc:
                     for name in _MEASUREMENTS[method]:
                         rows.append({"robot": spec.key, "method": method, "measurement": name,

@@ -35,8 +35,9 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import NDArray
 
+from . import _validate as v
 from .geometry import Pose2D, normalize_angle
-from .logs import Frame, Log, _pose
+from .logs import MAX_TIME, Frame, Log, _pose
 from .percepts import Percept
 
 __all__ = [
@@ -73,7 +74,12 @@ class DeadReckoning:
         self.pose = self.start
 
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
-        out = self.pose @ odometry
+        _pose("odometry", odometry)
+        try:
+            out = self.pose @ odometry
+        except ValueError:
+            raise ValueError(f"odometry = {odometry!r} moves the pose {self.pose!r} beyond the "
+                             "float range") from None
         assert isinstance(out, Pose2D)
         self.pose = out
         return out
@@ -121,8 +127,7 @@ class Replay:
         step time (s) and, for a set-valued locator, the share of frames whose set contains
         the truth.
         """
-        if isinstance(skip, bool) or not isinstance(skip, (int, np.integer)) or skip < 0:
-            raise ValueError(f"skip must be an integer >= 0, got {skip!r}")
+        skip = v.integer("skip", skip, minimum=0)
         if len(self) <= skip:
             raise ValueError(f"skip must be smaller than the number of frames ({len(self)}), "
                              f"got {skip}")
@@ -187,8 +192,10 @@ def replay(log: Log, locator: Locator, *,
         If ``locator`` lacks ``reset``/``step`` or a step returns something other than a
         :class:`~worldmodel.geometry.Pose2D`.
     """
-    if not isinstance(log, Log):
-        raise ValueError(f"log must be a Log, got {type(log).__name__}")
+    v.instance("log", log, Log)
+    if name is not None:
+        v.text("name", name)
+    warm = v.flag("warm", warm)
     if not callable(getattr(locator, "reset", None)) or not callable(getattr(locator, "step", None)):
         raise ValueError(f"locator must have reset() and step(odometry, percepts), got "
                          f"{type(locator).__name__}")
@@ -228,14 +235,19 @@ def compare(log: Log, locators: Mapping[str, Locator], *, warm: bool = True
     if not isinstance(locators, Mapping) or not locators:
         raise ValueError(f"locators must be a non-empty mapping name -> locator, got "
                          f"{type(locators).__name__}")
+    warm = v.flag("warm", warm)
+    for name in locators:
+        v.text(f"locators' name {name!r}", name)
     return {name: replay(log, lc, name=name, warm=warm) for name, lc in locators.items()}
 
 
 def time_stats(step_times: Sequence[float] | Array) -> dict[str, float]:
     """Median, 90th and 99th percentile and maximum of step times, in milliseconds."""
-    t = 1000.0 * np.asarray(step_times, dtype=float).ravel()
-    if t.size == 0:
-        raise ValueError("step_times must not be empty")
+    t = v.finite_array("step_times", step_times, nonempty=True).ravel()
+    if np.any(t < 0) or np.any(t > MAX_TIME):
+        raise ValueError(f"step_times must be durations in [0, {MAX_TIME:g}] s, got "
+                         f"{v._show(t)}")
+    t = 1000.0 * t
     return {"median_ms": float(np.median(t)), "p90_ms": float(np.percentile(t, 90)),
             "p99_ms": float(np.percentile(t, 99)), "max_ms": float(t.max())}
 
@@ -244,15 +256,16 @@ def mean_ci(values: Sequence[float] | Array, level: float = 0.95) -> tuple[float
     """Mean and the half-width of its ``level`` confidence interval (Student's t over the
     values, e.g. one per seed); the half-width is 0 for a single value."""
     from scipy import stats
-    x = np.asarray(values, dtype=float).ravel()
-    if x.size == 0 or not np.all(np.isfinite(x)):
-        raise ValueError(f"values must be a non-empty array of finite numbers, got {x!r}")
-    if not 0.0 < level < 1.0:
-        raise ValueError(f"level must lie in (0, 1), got {level!r}")
+    x = v.finite_array("values", values, nonempty=True).ravel()
+    level = v.in_range("level", level, 0.0, 1.0, closed=False)
     if x.size == 1:
         return float(x[0]), 0.0
-    half = float(stats.t.ppf(0.5 + level / 2, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))
-    return float(x.mean()), half
+    # the mean and the spread of values near 1.8e308 overflow: scale to the largest first
+    scale = float(np.max(np.abs(x))) or 1.0
+    y = x / scale
+    half = float(stats.t.ppf(0.5 + level / 2, x.size - 1) * y.std(ddof=1) / math.sqrt(x.size))
+    return v.finite_result((float(y.mean()) * scale, half * scale),
+                           "the mean and its confidence interval", values=x, level=level)
 
 
 @dataclass(frozen=True)
@@ -275,9 +288,10 @@ class Summary:
 
 def summarize(runs: Sequence[Replay], skip: int = 30) -> Summary:
     """Pool replays of one locator (e.g. one per seed) into a :class:`Summary`."""
-    runs = list(runs)
+    runs = v.sequence("runs", runs, "a non-empty sequence of Replay")
     if not runs or not all(isinstance(r, Replay) for r in runs):
         raise ValueError("runs must be a non-empty sequence of Replay")
+    skip = v.integer("skip", skip, minimum=0)
     sums = [r.summary(skip) for r in runs]
     pe = mean_ci([s["mean_position_error"] for s in sums])
     he = mean_ci([math.degrees(s["mean_heading_error"]) for s in sums])
@@ -287,18 +301,26 @@ def summarize(runs: Sequence[Replay], skip: int = 30) -> Summary:
     return Summary(pe, he, cov, times, len(runs), int(skip))
 
 
+#: the most percepts per frame :func:`step_cost_scaling` looks for (a robot on the SPL field
+#: sees at most about 40 percepts over seven head pans)
+MAX_SCALING_PERCEPTS = 32
+#: the most boxes of a start belief in :func:`step_cost_scaling`
+MAX_SCALING_BOXES = 100_000
+
+
 def _frame_with(world: Any, per: Any, n: int, rng: np.random.Generator
                 ) -> tuple[Pose2D, list[Percept]]:
     """A random pose and ``n`` percepts seen from it (several head pans merged)."""
     from . import simulator
     lo, hi = world.field.domain
-    while True:
+    for _ in range(10_000):
         pose = Pose2D(*rng.uniform(0.75 * lo, 0.75 * hi))
         pool: list[Percept] = []
         for pan in np.linspace(-1.5, 1.5, 7):
             pool.extend(simulator.perceive(world, pose, float(pan), per, rng))
         if len(pool) >= n:
             return pose, [pool[i] for i in rng.choice(len(pool), n, replace=False)]
+    raise ValueError(f"percepts: no pose of 10000 random ones sees {n} percepts")
 
 
 def _best_time(locator: Any, odo: Pose2D, percepts: list[Percept], reps: int) -> float:
@@ -328,6 +350,14 @@ def step_cost_scaling(rng: np.random.Generator, *, percepts: Sequence[int] = (1,
     from .field import SPL_2010
     from .intervals import BoxUnion
     from .localization import ConstraintLocator
+    rng = v.generator("rng", rng)
+    percepts = [v.integer(f"percepts[{i}]", n, minimum=1, maximum=MAX_SCALING_PERCEPTS)
+                for i, n in enumerate(v.sequence("percepts", percepts, "a sequence of counts"))]
+    boxes = [v.integer(f"boxes[{i}]", m, minimum=1, maximum=MAX_SCALING_BOXES)
+             for i, m in enumerate(v.sequence("boxes", boxes, "a sequence of counts"))]
+    frames = v.integer("frames", frames, minimum=1, maximum=10_000)
+    max_boxes = v.integer("max_boxes", max_boxes, minimum=1, maximum=2 ** 40)
+    reps = v.integer("reps", reps, minimum=1, maximum=10_000)
     warm_up()
     world = simulator.World(SPL_2010)
     per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"))

@@ -56,21 +56,26 @@ from .geometry import normalize_angle
 
 __all__ = [
     "eta", "nu", "LineLandmark", "PointLandmark", "Field", "SPL_2010", "AIBO_2005", "FIELDS",
-    "get_field", "local_line_points",
+    "get_field", "local_line_points", "MAX_FIELD_SIZE",
 ]
 
 Array = NDArray[np.float64]
 
+#: The largest dimension, in mm, of a :class:`Field` (and how far from the centre its lines and
+#: landmarks may lie): 1 km. A field is a few metres across; the bound keeps the poses, boxes
+#: and particles of the locators far from floating-point overflow.
+MAX_FIELD_SIZE = 1e6
+
 
 def eta(beta: ArrayLike) -> Array:
     r""":math:`\eta(\beta) = (-\sin\beta, \cos\beta)^T`, the unit normal of (4.15)."""
-    b = np.asarray(beta, dtype=float)
+    b = v.finite_array("beta", beta)
     return np.stack((-np.sin(b), np.cos(b)), axis=-1)
 
 
 def nu(beta: ArrayLike) -> Array:
     r""":math:`\nu(\beta) = (\cos\beta, \sin\beta)^T`, the unit direction of (4.15)."""
-    b = np.asarray(beta, dtype=float)
+    b = v.finite_array("beta", beta)
     return np.stack((np.cos(b), np.sin(b)), axis=-1)
 
 
@@ -80,16 +85,20 @@ def local_line_points(d: ArrayLike, beta: ArrayLike, t: ArrayLike) -> Array:
     The local line is (4.14) with direction angle ``beta' - pi/2``:
     ``d' (cos beta', sin beta') + t (sin beta', -cos beta')``.
     """
-    d, b, t = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (d, beta, t)))
-    return np.stack((d * np.cos(b) + t * np.sin(b), d * np.sin(b) - t * np.cos(b)), axis=-1)
+    d, b, t = v.broadcast(d=v.finite_array("d", d), beta=v.finite_array("beta", beta),
+                          t=v.finite_array("t", t))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = np.stack((d * np.cos(b) + t * np.sin(b), d * np.sin(b) - t * np.cos(b)), axis=-1)
+    return v.finite_result(out, "the points of the line", d=d, beta=b, t=t)
 
 
 def _poses(x: ArrayLike, y: ArrayLike, alpha: ArrayLike) -> tuple[Array, Array, Array]:
-    arrs = [np.asarray(a, dtype=float) for a in (x, y, alpha)]
-    for name, a in zip(("x", "y", "alpha"), arrs):
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"{name} must be finite, got {v._show(a)}")
-    return tuple(np.broadcast_arrays(*arrs))  # type: ignore[return-value]
+    return v.broadcast(x=v.finite_array("x", x), y=v.finite_array("y", y),  # type: ignore
+                       alpha=v.finite_array("alpha", alpha))
+
+
+def _xy(x: ArrayLike, y: ArrayLike) -> tuple[Array, Array]:
+    return v.broadcast(x=v.finite_array("x", x), y=v.finite_array("y", y))  # type: ignore
 
 
 @dataclass(frozen=True)
@@ -112,8 +121,13 @@ class LineLandmark:
         object.__setattr__(self, "d", v.finite_scalar("d", self.d))
         object.__setattr__(self, "beta", v.finite_scalar("beta", self.beta))
         t0, t1 = v.ordered_pair("t_min", self.t_min, "t_max", self.t_max)
+        if not math.isfinite(t1 - t0):
+            raise ValueError(f"t_min and t_max are too far apart: t_max - t_min overflows "
+                             f"(t_min = {t0!r}, t_max = {t1!r})")
         object.__setattr__(self, "t_min", t0)
         object.__setattr__(self, "t_max", t1)
+        v.text("name", self.name)
+        v.choice("kind", self.kind, ("straight", "circle"))
 
     @classmethod
     def from_endpoints(cls, p1: ArrayLike, p2: ArrayLike, name: str = "",
@@ -123,9 +137,14 @@ class LineLandmark:
         b = v.finite_array("p2", p2, ndim=(1,), last=2)
         if np.allclose(a, b):
             raise ValueError(f"p1 and p2 must differ, got {v._show(a)} twice")
-        beta = math.atan2(b[1] - a[1], b[0] - a[0])
-        n, e = nu(beta), eta(beta)
-        return cls(float(e @ a), beta, float(n @ a), float(n @ b), name=name, kind=kind)
+        with np.errstate(over="ignore", invalid="ignore"):
+            beta = math.atan2(b[1] - a[1], b[0] - a[0])
+            n, e = nu(beta), eta(beta)
+            params = (float(e @ a), float(n @ a), float(n @ b))
+        if not (all(map(math.isfinite, params)) and math.isfinite(params[2] - params[1])):
+            raise ValueError(f"p1 and p2 are too large: the line's parameters (4.14) overflow "
+                             f"(p1 = {v._show(a)}, p2 = {v._show(b)})")
+        return cls(params[0], beta, params[1], params[2], name=name, kind=kind)
 
     @property
     def eta(self) -> Array:
@@ -146,8 +165,10 @@ class LineLandmark:
 
     def point(self, t: ArrayLike) -> Array:
         r""":math:`g_L(t) = d\eta + t\nu` (4.14), for scalar or array ``t``."""
-        tt = np.asarray(t, dtype=float)
-        return self.d * self.eta + tt[..., None] * self.nu
+        tt = v.finite_array("t", t)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = self.d * self.eta + tt[..., None] * self.nu
+        return v.finite_result(out, "g_L(t) (4.14)", t=tt)
 
     @property
     def endpoints(self) -> Array:
@@ -167,15 +188,23 @@ class LineLandmark:
 
         Positive when the robot is on the same side of the line as the origin (for d > 0).
         """
-        xx, yy, _ = _poses(x, y, 0.0)
+        xx, yy = _xy(x, y)
         e = self.eta
-        return self.d - (e[0] * xx + e[1] * yy)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = self.d - (e[0] * xx + e[1] * yy)
+        return v.finite_result(out, "g_0 (4.18)", x=xx, y=yy)
 
     def projection(self, x: ArrayLike, y: ArrayLike) -> Array:
         r"""The foot ``q = g_L(nu_L^T (x, y)^T)`` of the robot's perpendicular (4.21)."""
-        xx, yy, _ = _poses(x, y, 0.0)
+        xx, yy = _xy(x, y)
         n = self.nu
-        return self.point(n[0] * xx + n[1] * yy)
+        with np.errstate(over="ignore", invalid="ignore"):
+            u = n[0] * xx + n[1] * yy
+        try:
+            return self.point(v.finite_result(u, "nu^T p (4.21)", x=xx, y=yy))
+        except ValueError:
+            raise ValueError(f"x = {v._show(xx)}, y = {v._show(yy)} are too large: the foot "
+                             "point (4.21) overflows") from None
 
     def local(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike
               ) -> tuple[Array, Array, Array, Array]:
@@ -194,9 +223,11 @@ class LineLandmark:
         g0 = self.signed_distance(xx, yy)
         s = np.where(g0 >= 0, 1.0, -1.0)
         n = self.nu
-        u = n[0] * xx + n[1] * yy
-        t0 = s * (self.t_min - u)
-        t1 = s * (self.t_max - u)
+        with np.errstate(over="ignore", invalid="ignore"):
+            u = n[0] * xx + n[1] * yy
+            t0 = s * (self.t_min - u)
+            t1 = s * (self.t_max - u)
+        v.finite_result((t0, t1), "the seen ends t' (4.22)/(4.23)", x=xx, y=yy)
         beta_p = normalize_angle(self.beta + s * (math.pi / 2) - aa)
         return np.abs(g0), np.asarray(beta_p, dtype=float), np.minimum(t0, t1), np.maximum(t0, t1)
 
@@ -208,10 +239,12 @@ class LineLandmark:
         gd = np.abs(self.signed_distance(xx, yy))
         s = np.sign(gd)
         n = self.nu
-        u = n[0] * xx + n[1] * yy
-        t0 = s * (self.t_min - u)
-        t1 = s * (self.t_max - u)
-        beta_p = math.pi / 2 + aa - self.beta
+        with np.errstate(over="ignore", invalid="ignore"):
+            u = n[0] * xx + n[1] * yy
+            t0 = s * (self.t_min - u)
+            t1 = s * (self.t_max - u)
+            beta_p = math.pi / 2 + aa - self.beta
+        v.finite_result((t0, t1, beta_p), "(4.19)-(4.27) as printed", x=xx, y=yy, alpha=aa)
         return gd, np.asarray(beta_p, dtype=float), np.minimum(t0, t1), np.maximum(t0, t1)
 
 
@@ -230,6 +263,14 @@ class PointLandmark:
     kind: Literal["pylon", "post"]
     colour: str
     height: float
+
+    def __post_init__(self) -> None:
+        v.text("name", self.name, nonempty=True)
+        object.__setattr__(self, "x", v.finite_scalar("x", self.x))
+        object.__setattr__(self, "y", v.finite_scalar("y", self.y))
+        v.choice("kind", self.kind, ("pylon", "post"))
+        v.text("colour", self.colour, nonempty=True)
+        object.__setattr__(self, "height", v.positive_scalar("height", self.height))
 
     @property
     def position(self) -> Array:
@@ -272,6 +313,36 @@ class Field:
     penalty_width: float
     source: dict[str, str] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        v.text("name", self.name)
+        for name in ("length", "width", "carpet_length", "carpet_width", "line_width",
+                     "centre_circle_radius", "goal_width", "penalty_depth", "penalty_width"):
+            value = v.positive_scalar(name, getattr(self, name),
+                                      allow_zero=name == "centre_circle_radius")
+            if value > MAX_FIELD_SIZE:
+                raise ValueError(f"{name} must be <= MAX_FIELD_SIZE = {MAX_FIELD_SIZE:g} mm (a "
+                                 f"field is a few metres across), got {value!r}")
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "circle_segments",
+                           v.integer("circle_segments", self.circle_segments, minimum=0))
+        lines = tuple(v.sequence("lines", self.lines, "a sequence of LineLandmark"))
+        for i, ln in enumerate(lines):
+            v.instance(f"lines[{i}]", ln, LineLandmark)
+            if np.any(np.abs(ln.endpoints) > MAX_FIELD_SIZE):
+                raise ValueError(f"lines[{i}] must lie within MAX_FIELD_SIZE = "
+                                 f"{MAX_FIELD_SIZE:g} mm of the centre, got {ln!r}")
+        marks = tuple(v.sequence("landmarks", self.landmarks, "a sequence of PointLandmark"))
+        for i, lm in enumerate(marks):
+            v.instance(f"landmarks[{i}]", lm, PointLandmark)
+            if max(abs(lm.x), abs(lm.y)) > MAX_FIELD_SIZE:
+                raise ValueError(f"landmarks[{i}] must lie within MAX_FIELD_SIZE = "
+                                 f"{MAX_FIELD_SIZE:g} mm of the centre, got {lm!r}")
+        object.__setattr__(self, "lines", lines)
+        object.__setattr__(self, "landmarks", marks)
+        if not isinstance(self.source, dict) or not all(
+                isinstance(k, str) and isinstance(x, str) for k, x in self.source.items()):
+            raise ValueError(f"source must be a dict of strings, got {v._show(self.source)}")
+
     @property
     def domain(self) -> tuple[Array, Array]:
         """``(lower, upper)`` of the pose domain ``(x, y, alpha)`` (the carpet x [-pi, pi])."""
@@ -284,6 +355,7 @@ class Field:
         return np.array([ln.endpoints for ln in self.lines])
 
     def landmark(self, name: str) -> PointLandmark:
+        v.text("name", name)
         for lm in self.landmarks:
             if lm.name == name:
                 return lm
@@ -293,6 +365,7 @@ class Field:
 
     def landmarks_of_colour(self, colour: str) -> tuple[PointLandmark, ...]:
         """Every landmark a robot that sees ``colour`` might be looking at."""
+        v.text("colour", colour)
         out = tuple(lm for lm in self.landmarks if lm.colour == colour)
         if not out:
             colours = sorted({lm.colour for lm in self.landmarks})
@@ -314,7 +387,7 @@ class Field:
 
     def contains(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.bool_]:
         """Whether positions lie on the carpet."""
-        xx, yy, _ = _poses(x, y, 0.0)
+        xx, yy = _xy(x, y)
         return (np.abs(xx) <= self.carpet_length / 2) & (np.abs(yy) <= self.carpet_width / 2)
 
 
@@ -411,6 +484,7 @@ FIELDS = {"spl": SPL_2010, "aibo": AIBO_2005}
 
 def get_field(key: str) -> Field:
     """``"spl"`` (:data:`SPL_2010`) or ``"aibo"`` (:data:`AIBO_2005`)."""
+    v.text("key", key)
     try:
         return FIELDS[key]
     except KeyError:

@@ -31,10 +31,17 @@ __all__ = [
     "rot_x", "rot_y", "rot_y_righthanded", "rot_z", "rot_2d", "rotation_xyz",
     "homogeneous", "camera_transform_printed", "camera_transform", "transform_points",
     "normalize_angle", "wrap_angle", "wrap_scalar", "atan2_cases", "Pose2D", "odometry",
-    "relative_motion",
+    "relative_motion", "MAX_STEP",
 ]
 
 Array = NDArray[np.float64]
+
+#: The longest odometry increment, in mm, that the locators and the simulator take
+#: (:meth:`worldmodel.localization.ConstraintLocator.step`,
+#: :meth:`worldmodel.particles.ParticleFilter.predict`,
+#: :func:`worldmodel.simulator.measure_odometry`): 1 km. A frame's step is a few cm; the bound
+#: refuses garbage (a ``1e308`` step) before it overflows boxes or particles.
+MAX_STEP = 1e6
 
 
 def rot_z(angle: float) -> Array:
@@ -96,7 +103,9 @@ def rotation_xyz(alpha: float, beta: float, gamma: float) -> Array:
     camera coordinates (the reading under which (2.7)/(2.8) and the tilt sign of §2.2 agree);
     see :meth:`worldmodel.camera.CameraPose.rotation_robot_to_camera`.
     """
-    return rot_x(alpha) @ rot_y(beta) @ rot_z(gamma)
+    return (rot_x(v.finite_scalar("alpha (an angle)", alpha))
+            @ rot_y(v.finite_scalar("beta (an angle)", beta))
+            @ rot_z(v.finite_scalar("gamma (an angle)", gamma)))
 
 
 def homogeneous(rotation: ArrayLike, translation: ArrayLike) -> Array:
@@ -105,7 +114,11 @@ def homogeneous(rotation: ArrayLike, translation: ArrayLike) -> Array:
     n = t.shape[0]
     if n not in (2, 3):
         raise ValueError(f"translation must have length 2 or 3, got {n}")
-    r = v.rotation_matrix("rotation", rotation, dim=n)
+    r = v.finite_array("rotation", rotation, ndim=(2,))
+    if r.shape != (n, n):
+        raise ValueError(f"rotation must have shape ({n}, {n}) for a translation of length "
+                         f"{n}, got {r.shape}")
+    r = v.rotation_matrix("rotation", r, dim=n)
     out = np.eye(n + 1)
     out[:n, :n] = r
     out[:n, n] = t
@@ -153,7 +166,9 @@ def transform_points(matrix: ArrayLike, points: ArrayLike) -> Array:
     if m.shape != (n + 1, n + 1) or n not in (2, 3):
         raise ValueError(f"matrix must be 3x3 or 4x4, got shape {m.shape}")
     p = v.finite_array("points", points, ndim=(1, 2), last=n)
-    return p @ m[:n, :n].T + m[:n, n]
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = p @ m[:n, :n].T + m[:n, n]
+    return v.finite_result(out, "the transformed points", matrix=m, points=p)
 
 
 def wrap_scalar(angle: float) -> float:
@@ -251,29 +266,37 @@ class Pose2D:
     @classmethod
     def from_matrix(cls, matrix: ArrayLike) -> "Pose2D":
         """Inverse of :meth:`matrix`; the matrix must be a rigid planar transform."""
-        m = v.finite_array("matrix", matrix, ndim=(2,))
-        if m.shape != (3, 3) or not np.allclose(m[2], [0.0, 0.0, 1.0]):
+        m = v.finite_array("matrix", matrix, shape=(3, 3))
+        if not np.allclose(m[2], [0.0, 0.0, 1.0]):
             raise ValueError(f"matrix must be a 3x3 homogeneous transform, got {m}")
         v.rotation_matrix("matrix[:2, :2]", m[:2, :2], dim=2)
         return cls(m[0, 2], m[1, 2], math.atan2(m[1, 0], m[0, 0]))
 
     def inverse(self) -> "Pose2D":
         r""":math:`\hat p^{-1} = \begin{pmatrix} R(-\alpha) & -R(-\alpha)t\\ 0 & 1\end{pmatrix}`, as in (A.5)."""
-        t = -rot_2d(-self.alpha) @ self.translation
+        with np.errstate(over="ignore", invalid="ignore"):
+            t = -rot_2d(-self.alpha) @ self.translation
+        v.finite_result(t, "the inverse pose", pose=self)
         return Pose2D(t[0], t[1], -self.alpha)
 
     def __matmul__(self, other: "Pose2D | ArrayLike") -> "Pose2D | Array":
         if isinstance(other, Pose2D):
-            t = rot_2d(self.alpha) @ other.translation + self.translation
+            with np.errstate(over="ignore", invalid="ignore"):
+                t = rot_2d(self.alpha) @ other.translation + self.translation
+            v.finite_result(t, "the composed pose", self=self, other=other)
             return Pose2D(t[0], t[1], self.alpha + other.alpha)
         pts = v.finite_array("points", other, ndim=(1, 2), last=2)
-        return pts @ rot_2d(self.alpha).T + self.translation
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = pts @ rot_2d(self.alpha).T + self.translation
+        return v.finite_result(out, "the mapped points", points=pts, pose=self)
 
     def as_tuple(self) -> tuple[float, float, float]:
         return (self.x, self.y, self.alpha)
 
     def isclose(self, other: "Pose2D", atol: float = 1e-9) -> bool:
         """Equal up to ``atol`` in position and in heading (modulo 2 pi)."""
+        v.instance("other", other, Pose2D)
+        atol = v.positive_scalar("atol", atol, allow_zero=True)
         d_angle = abs(normalize_angle(self.alpha - other.alpha))
         return bool(abs(self.x - other.x) <= atol and abs(self.y - other.y) <= atol
                     and d_angle <= atol)
@@ -295,7 +318,9 @@ def odometry(p: Pose2D, q: Pose2D) -> Pose2D:
     if not isinstance(p, Pose2D) or not isinstance(q, Pose2D):
         raise ValueError(f"p and q must be Pose2D, got {type(p).__name__}, {type(q).__name__}")
     r = rot_2d(q.alpha - p.alpha)
-    t = q.translation - r @ p.translation
+    with np.errstate(over="ignore", invalid="ignore"):
+        t = q.translation - r @ p.translation
+    v.finite_result(t, "the odometry", p=p, q=q)
     return Pose2D(t[0], t[1], q.alpha - p.alpha)
 
 
@@ -303,6 +328,9 @@ def relative_motion(p: Pose2D, q: Pose2D) -> Pose2D:
     r"""The motion from ``p`` to ``q`` in the robot frame at ``p``: :math:`p^{-1}q`, so ``p @ result == q``."""
     if not isinstance(p, Pose2D) or not isinstance(q, Pose2D):
         raise ValueError(f"p and q must be Pose2D, got {type(p).__name__}, {type(q).__name__}")
+    with np.errstate(over="ignore", invalid="ignore"):
+        t = rot_2d(-p.alpha) @ (q.translation - p.translation)
+    v.finite_result(t, "the relative motion", p=p, q=q)
     out = p.inverse() @ q
     assert isinstance(out, Pose2D)
     return out

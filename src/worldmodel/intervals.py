@@ -49,6 +49,9 @@ Measure = Literal["area", "diameter"]
 #: aligned boxes merge with ``delta = 1`` although their areas are computed in floating point.
 MERGE_RTOL = 1e-12
 
+#: largest dimension k of a box (a union of boxes of dimension 10**6 is not a thing)
+MAX_DIM = 1_000_000
+
 #: largest number of cells of the coordinate-compression grid of :meth:`BoxUnion.union_volume`
 MAX_GRID_CELLS = 50_000_000
 
@@ -57,9 +60,7 @@ _CHUNK = 1 << 22
 
 
 def _check_measure(measure: Any) -> str:
-    if measure not in ("area", "diameter"):
-        raise ValueError(f"measure must be 'area' or 'diameter', got {measure!r}")
-    return str(measure)
+    return v.choice("measure", measure, ("area", "diameter"))
 
 
 def _box_volumes(lower: Array, upper: Array) -> Array:
@@ -100,11 +101,8 @@ class BoxUnion:
     __slots__ = ("_bounds", "_axes")
 
     def __init__(self, bounds: ArrayLike, *, allow_unbounded: bool = False) -> None:
-        try:
-            arr = np.array(bounds, dtype=float)
-        except (TypeError, ValueError):
-            raise ValueError(f"bounds must be an array of real numbers, got {v._show(bounds)}") \
-                from None
+        arr = np.array(v._real_array("bounds", bounds), dtype=float)     # a copy
+        allow_unbounded = v.flag("allow_unbounded", allow_unbounded)
         if arr.ndim != 3 or arr.shape[2] != 2 or arr.shape[1] < 1:
             raise ValueError(f"bounds must have shape (n, k, 2) with k >= 1, got {arr.shape}")
         if np.isnan(arr).any():
@@ -154,8 +152,8 @@ class BoxUnion:
         lower, upper
             Length-k vectors ``a`` and ``b`` with ``a <= b`` (scalars give k = 1).
         """
-        a = v.finite_array("lower", np.atleast_1d(lower), ndim=(1,))
-        b = v.finite_array("upper", np.atleast_1d(upper), ndim=(1,))
+        a = np.atleast_1d(v.finite_array("lower", lower, ndim=(0, 1)))
+        b = np.atleast_1d(v.finite_array("upper", upper, ndim=(0, 1)))
         if a.shape != b.shape:
             raise ValueError(f"lower and upper must have the same length, got k = {a.size} "
                              f"and k = {b.size}")
@@ -171,9 +169,7 @@ class BoxUnion:
     @classmethod
     def empty(cls, k: int) -> BoxUnion:
         """The empty union (n = 0) in k dimensions."""
-        if isinstance(k, bool) or not isinstance(k, (int, np.integer)) or k < 1:
-            raise ValueError(f"k must be an integer >= 1, got {k!r}")
-        return cls._trusted(np.zeros((0, int(k), 2)))
+        return cls._trusted(np.zeros((0, v.integer("k", k, minimum=1, maximum=MAX_DIM), 2)))
 
     @classmethod
     def from_boxes(cls, boxes: Iterable[Any], k: int | None = None) -> BoxUnion:
@@ -188,7 +184,7 @@ class BoxUnion:
             Dimension; required if ``boxes`` is empty, checked otherwise.
         """
         parts: list[Array] = []
-        for idx, item in enumerate(boxes):
+        for idx, item in enumerate(v.sequence("boxes", boxes, "an iterable of boxes")):
             if isinstance(item, BoxUnion):
                 parts.append(item.bounds)
                 continue
@@ -220,8 +216,12 @@ class BoxUnion:
         ``BoxUnion.universe([-np.inf] * 3, [np.inf] * 3)`` is all of R^3; finite bounds give a
         bounded universe (e.g. the field). This is the start value ``D <- U`` of Algorithm 2.
         """
-        a = np.atleast_1d(np.asarray(lower, dtype=float))
-        b = np.atleast_1d(np.asarray(upper, dtype=float))
+        a = np.atleast_1d(v._real_array("lower", lower))
+        b = np.atleast_1d(v._real_array("upper", upper))
+        for name, arr in (("lower", a), ("upper", b)):
+            if np.isnan(arr).any():
+                raise ValueError(f"{name} must not contain NaN (infinite bounds are allowed), "
+                                 f"got {v._show(arr)}")
         if a.ndim != 1 or b.ndim != 1 or a.shape != b.shape or a.size < 1:
             raise ValueError(f"lower and upper must be vectors of the same length k >= 1, got "
                              f"shapes {a.shape} and {b.shape}")
@@ -416,10 +416,7 @@ class BoxUnion:
         max pi_v(M)]``, i.e. the smallest lower and the largest upper bound of the boxes on
         that axis. ``None`` for the empty union (the projection of the empty set is empty).
         """
-        if isinstance(var, bool) or not isinstance(var, (int, np.integer)) \
-                or not 0 <= var < self.k:
-            raise ValueError(f"var must be an integer axis index in [0, {self.k - 1}], "
-                             f"got {var!r}")
+        var = v.integer("var", var, minimum=0, maximum=self.k - 1)
         if self.is_empty:
             return None
         return float(self.lower[:, var].min()), float(self.upper[:, var].max())
@@ -497,11 +494,12 @@ class BoxUnion:
             ``"sum"``: sum of the box volumes (overlaps counted repeatedly; depends on the
             cover). ``"union"``: the measure of the point set, :meth:`union_volume`.
         """
-        if kind == "sum":
-            return float(_box_volumes(self.lower, self.upper).sum()) if self.n else 0.0
+        kind = v.choice("kind", kind, ("sum", "union"))
         if kind == "union":
             return self.union_volume()
-        raise ValueError(f"kind must be 'sum' or 'union', got {kind!r}")
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = float(_box_volumes(self.lower, self.upper).sum()) if self.n else 0.0
+        return self._bounded_result(out, "sum of the box volumes")
 
     def union_volume(self) -> float:
         r"""Exact Lebesgue measure of the union (overlaps counted once), any k.
@@ -520,16 +518,17 @@ class BoxUnion:
         """
         if self.is_empty:
             return 0.0
-        vols = _box_volumes(self.lower, self.upper)
+        with np.errstate(over="ignore", invalid="ignore"):
+            vols = _box_volumes(self.lower, self.upper)
         if np.isinf(vols).any():
-            return float("inf")
+            return self._bounded_result(float("inf"), "volume of the union")
         pos = vols > 0
         if not pos.any():
             return 0.0
         lo, hi = self.lower[pos], self.upper[pos]
         n, k = lo.shape
         if n == 1:
-            return float(vols[pos][0])
+            return self._bounded_result(float(vols[pos][0]), "volume of the union")
         edges = [np.unique(np.concatenate((lo[:, j], hi[:, j]))) for j in range(k)]
         shape = tuple(e.size - 1 for e in edges)
         cells = int(np.prod(np.array(shape, dtype=np.int64)))
@@ -551,9 +550,10 @@ class BoxUnion:
         for j in range(k):
             np.cumsum(diff, axis=j, out=diff)
         covered = (diff[tuple(slice(0, s) for s in shape)] > 0.5).astype(float)
-        for e in reversed(edges):                          # contract with the cell widths
-            covered = covered @ np.diff(e)
-        return float(covered)
+        with np.errstate(over="ignore", invalid="ignore"):
+            for e in reversed(edges):                      # contract with the cell widths
+                covered = covered @ np.diff(e)
+        return self._bounded_result(float(covered), "volume of the union")
 
     def diameter(self) -> float:
         r"""Ambiguity ``Amb`` (3.14) of the union under the Euclidean metric.
@@ -570,11 +570,12 @@ class BoxUnion:
         lo, hi = self.lower, self.upper
         best = 0.0
         step = max(1, _CHUNK // max(1, self.n * self.k))
-        for s in range(0, self.n, step):
-            d = np.maximum(np.abs(hi[s:s + step, None, :] - lo[None, :, :]),
-                           np.abs(hi[None, :, :] - lo[s:s + step, None, :]))
-            best = max(best, float(np.sqrt(np.einsum("ijk,ijk->ij", d, d).max())))
-        return best
+        with np.errstate(over="ignore", invalid="ignore"):
+            for s in range(0, self.n, step):
+                d = np.maximum(np.abs(hi[s:s + step, None, :] - lo[None, :, :]),
+                               np.abs(hi[None, :, :] - lo[s:s + step, None, :]))
+                best = max(best, float(np.sqrt(np.einsum("ijk,ijk->ij", d, d).max())))
+        return self._bounded_result(best, "diameter")
 
     def amb(self, measure: Measure = "diameter") -> float:
         """The ambiguity of the union: :meth:`diameter` (3.14) or, with ``measure="area"``,
@@ -586,6 +587,23 @@ class BoxUnion:
 
     # ------------------------------------------------------------------ transformations
 
+    def _bounded_result(self, value: float, what: str) -> float:
+        """A measure of a bounded union, which must be finite: the boxes' extent beyond
+        about 1e154 per side (or their volume beyond 1.8e308) overflows it."""
+        if self.is_bounded and not np.isfinite(value):
+            raise ValueError(f"the {what} of {self!r} is not finite: its boxes are too large "
+                             "for floating point (the measure overflows)")
+        return value
+
+    def _finite(self, bounds: Array, what: str, **argument: Any) -> Array:
+        """The bounds of a transformed union, checked: a ValueError naming the argument if
+        they overflowed (a union with infinite bounds is not a valid BoxUnion)."""
+        if self.is_bounded and not np.all(np.isfinite(bounds)):
+            (name, value), = argument.items()
+            raise ValueError(f"{name} = {v._show(value)} is too large: the {what} boxes would "
+                             f"have bounds beyond the float range (|x| < 1.8e308)")
+        return bounds
+
     def _vector(self, name: str, value: ArrayLike) -> Array:
         arr = v.finite_array(name, value, ndim=(0, 1))
         if arr.ndim == 1 and arr.size != self.k:
@@ -596,7 +614,9 @@ class BoxUnion:
     def translate(self, offset: ArrayLike) -> BoxUnion:
         """Shift every box by ``offset`` (scalar or length-k vector)."""
         d = self._vector("offset", offset)
-        return BoxUnion._trusted(self._bounds + d[..., None] if d.ndim else self._bounds + d)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = self._bounds + d[..., None] if d.ndim else self._bounds + d
+        return BoxUnion._trusted(self._finite(out, "translated", offset=d))
 
     def scale_about_centre(self, factor: ArrayLike) -> BoxUnion:
         """Scale each box about its own centre by ``factor`` (scalar or per-axis, ``>= 0``).
@@ -609,8 +629,10 @@ class BoxUnion:
         if np.any(f < 0):
             raise ValueError(f"factor must be >= 0, got {v._show(f)}")
         c = self.centres
-        half = 0.5 * self.widths * f
-        return BoxUnion._from_lu(c - half, c + half)
+        with np.errstate(over="ignore", invalid="ignore"):
+            half = 0.5 * self.widths * f
+            out = np.stack((c - half, c + half), axis=-1)
+        return BoxUnion._trusted(self._finite(out, "scaled", factor=f))
 
     def enlarge(self, margin: ArrayLike) -> BoxUnion:
         """Move every face outwards by ``margin`` (scalar or per-axis; may be negative).
@@ -621,7 +643,9 @@ class BoxUnion:
             Naming ``margin`` if a negative margin would turn a box inside out.
         """
         m = self._vector("margin", margin)
-        lo, hi = self.lower - m, self.upper + m
+        with np.errstate(over="ignore", invalid="ignore"):
+            lo, hi = self.lower - m, self.upper + m
+        self._finite(np.stack((lo, hi), axis=-1), "enlarged", margin=m)
         bad = lo > hi
         if bad.any():
             i, j = np.argwhere(bad)[0]
@@ -681,6 +705,9 @@ class BoxUnion:
             raise ValueError(f"delta must be >= 1, got {delta!r}")
         measure = _check_measure(measure)
         rtol = v.positive_scalar("rtol", rtol, allow_zero=True)
+        if log is not None and not isinstance(log, list):
+            raise ValueError(f"log must be a list (to append the merges to) or None, got "
+                             f"{type(log).__name__}")
         if self.n <= 1:
             return self
         if not self.is_bounded:
@@ -757,12 +784,10 @@ def _merge_ok(c_lo: Array, c_hi: Array, d_lo: Array, d_hi: Array, delta: float,
 
 
 def _pair(a: Any, b: Any) -> tuple[BoxUnion, BoxUnion]:
-    if not isinstance(a, BoxUnion):
-        raise ValueError(f"A must be a BoxUnion, got {type(a).__name__}")
-    if not isinstance(b, BoxUnion):
-        raise ValueError(f"B must be a BoxUnion, got {type(b).__name__}")
+    v.instance("a", a, BoxUnion, "a BoxUnion (the set A)")
+    v.instance("b", b, BoxUnion, "a BoxUnion (the set B)")
     if a.k != b.k:
-        raise ValueError(f"dimension mismatch: A has k = {a.k}, B has k = {b.k}")
+        raise ValueError(f"dimension mismatch: a (A) has k = {a.k}, b (B) has k = {b.k}")
     return a, b
 
 
@@ -854,12 +879,13 @@ def algorithm3_printed(boxes: BoxUnion, delta: float, measure: Measure = "area",
     box that absorbs nothing -- possibly while other pairs could still merge, which is why
     :meth:`BoxUnion.merge` repeats full passes instead.
     """
-    if not isinstance(boxes, BoxUnion):
-        raise ValueError(f"boxes must be a BoxUnion, got {type(boxes).__name__}")
+    v.instance("boxes", boxes, BoxUnion)
     delta = v.finite_scalar("delta", delta)
     if delta < 1:
         raise ValueError(f"delta must be >= 1, got {delta!r}")
     measure = _check_measure(measure)
+    changed_init = v.flag("changed_init", changed_init)
+    max_iter = v.integer("max_iter", max_iter, minimum=0)
     lo = [row.copy() for row in boxes.lower]
     hi = [row.copy() for row in boxes.upper]
     changed = bool(changed_init)

@@ -48,7 +48,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -56,10 +56,10 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as v
 from . import box_kernels as bk
 from .field import Field
-from .geometry import Pose2D, normalize_angle
+from .geometry import MAX_STEP, Pose2D, normalize_angle
 from .intervals import BoxUnion
 from .particles import MotionNoise
-from .percept_constraints import percept_boxes, wrap_alpha_boxes
+from .percept_constraints import MAX_PIECES, percept_boxes, wrap_alpha_boxes
 from .percepts import Percept, Tolerances, pack_percepts
 
 __all__ = [
@@ -73,18 +73,39 @@ __all__ = [
 Array = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
 
+#: The largest count (box budget, window, pieces) the locator takes: 2**40. The compiled
+#: kernels read the counts as int64 and multiply some by a few; "no budget" is 10**9.
+MAX_COUNT = 2 ** 40
+#: The longest IDR window (frames) of the locator (its history is an array of that length).
+MAX_WINDOW = 1_000_000
+
 
 def _check_boxes(name: str, boxes: object) -> BoxUnion:
     if not isinstance(boxes, BoxUnion) or boxes.k != 3:
         raise ValueError(f"{name} must be a BoxUnion over (x, y, alpha) (k = 3), got "
-                         f"{boxes!r}")
+                         f"{v._show(boxes)}")
     return boxes
 
 
 def _check_pose(name: str, pose: object) -> Pose2D:
-    if not isinstance(pose, Pose2D):
-        raise ValueError(f"{name} must be a Pose2D, got {type(pose).__name__}")
-    return pose
+    return v.instance(name, pose, Pose2D)
+
+
+def _check_motion(name: str, o: Pose2D) -> Pose2D:
+    """An odometry increment: a Pose2D whose step is at most
+    :data:`worldmodel.geometry.MAX_STEP` (1 km) long."""
+    o = _check_pose(name, o)
+    if not math.hypot(o.x, o.y) <= MAX_STEP:
+        raise ValueError(f"{name} must be a step of at most MAX_STEP = {MAX_STEP:g} mm, got "
+                         f"{o!r}")
+    return o
+
+
+def _domain(name: str, domain: Any) -> tuple[Array, Array]:
+    lower, upper = v.pair(name, domain, "a pair (lower, upper) of (x, y, alpha) bounds, e.g. "
+                                        "Field.domain")
+    return (v.finite_array(f"{name}[0]", lower, ndim=(1,), last=3),
+            v.finite_array(f"{name}[1]", upper, ndim=(1,), last=3))
 
 
 def _cos_range(lo: Array, hi: Array) -> tuple[Array, Array]:
@@ -129,7 +150,7 @@ def move_boxes(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     [-pi, pi] (a box crossing +-pi is split).
     """
     boxes = _check_boxes("boxes", boxes)
-    o = _check_pose("odometry", odometry)
+    o = _check_motion("odometry", odometry)
     if boxes.is_empty:
         return boxes
     return wrap_alpha_boxes(_moved_bounds(boxes, o))
@@ -143,7 +164,7 @@ def move_boxes_printed(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     heading interval (see the module docstring); kept for the errata page.
     """
     boxes = _check_boxes("boxes", boxes)
-    o = _check_pose("odometry", odometry)
+    o = _check_motion("odometry", odometry)
     if boxes.is_empty:
         return boxes
     corners = []
@@ -202,10 +223,9 @@ def clip_to_domain(boxes: BoxUnion, domain: tuple[ArrayLike, ArrayLike]) -> BoxU
     """Intersect with the domain box (carpet x [-pi, pi]); headings wider than 2 pi become the
     full circle."""
     boxes = _check_boxes("boxes", boxes)
+    dlo, dhi = _domain("domain", domain)
     if boxes.is_empty:
         return boxes
-    dlo = v.finite_array("domain[0]", domain[0], ndim=(1,), last=3)
-    dhi = v.finite_array("domain[1]", domain[1], ndim=(1,), last=3)
     b = wrap_alpha_boxes(boxes.bounds.copy()).bounds.copy()
     b[:, :2, 0] = np.maximum(b[:, :2, 0], dlo[:2])
     b[:, :2, 1] = np.minimum(b[:, :2, 1], dhi[:2])
@@ -224,9 +244,15 @@ def enlarge_boxes(boxes: BoxUnion, lam: ArrayLike, margin: ArrayLike = 0.0,
     """
     boxes = _check_boxes("boxes", boxes)
     f, m = _lam("lam", lam), _margin("margin", margin)
+    if domain is not None:
+        _domain("domain", domain)
     if boxes.is_empty:
         return boxes
-    out = boxes.scale_about_centre(f).enlarge(m)
+    try:
+        out = boxes.scale_about_centre(f).enlarge(m)
+    except ValueError:
+        raise ValueError(f"lam = {v._show(f)}, margin = {v._show(m)} enlarge the boxes beyond "
+                         "the float range") from None
     if domain is not None:
         return clip_to_domain(out, domain)
     return wrap_alpha_boxes(out.bounds.copy())
@@ -239,7 +265,9 @@ def enlarge_boxes_printed(boxes: BoxUnion, lam: float) -> BoxUnion:
     f = v.finite_scalar("lam", lam)
     if f < 1:
         raise ValueError(f"lam must be >= 1, got {f!r}")
-    return BoxUnion(boxes.bounds * f)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = boxes.bounds * f
+    return BoxUnion(v.finite_result(out, "the scaled boxes", lam=f))
 
 
 def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
@@ -253,18 +281,20 @@ def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
     :func:`worldmodel.box_kernels.predict_boxes`, which computes the same boxes.
     """
     boxes = _check_boxes("boxes", boxes)
-    o = _check_pose("odometry", odometry)
+    o = _check_motion("odometry", odometry)
     f, m = _lam("lam", lam), _margin("margin", margin)
+    if domain is not None:
+        dlo, dhi = _domain("domain", domain)
     if boxes.is_empty:
         return boxes
     b = _moved_bounds(boxes, o)
-    c = 0.5 * (b[..., 0] + b[..., 1])
-    h = 0.5 * (b[..., 1] - b[..., 0]) * f
-    b[..., 0] = np.minimum(b[..., 0], c - h) - m
-    b[..., 1] = np.maximum(b[..., 1], c + h) + m
+    with np.errstate(over="ignore", invalid="ignore"):
+        c = 0.5 * (b[..., 0] + b[..., 1])
+        h = 0.5 * (b[..., 1] - b[..., 0]) * f
+        b[..., 0] = np.minimum(b[..., 0], c - h) - m
+        b[..., 1] = np.maximum(b[..., 1], c + h) + m
+    v.finite_result(b, "the enlarged prediction (4.33)", lam=f, margin=m)
     if domain is not None:
-        dlo = v.finite_array("domain[0]", domain[0], ndim=(1,), last=3)
-        dhi = v.finite_array("domain[1]", domain[1], ndim=(1,), last=3)
         b[:, :2, 0] = np.maximum(b[:, :2, 0], dlo[:2])
         b[:, :2, 1] = np.minimum(b[:, :2, 1], dhi[:2])
         b = b[np.all(b[:, :2, 0] <= b[:, :2, 1], axis=1)]
@@ -287,7 +317,7 @@ def greedy_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
     """
     cb = _check_boxes("prediction", prediction)
     used = []
-    for i, c in enumerate(constraints):
+    for i, c in enumerate(v.sequence("constraints", constraints, "a sequence of BoxUnion")):
         s = cb.intersect(_check_boxes(f"constraints[{i}]", c))
         ok = not s.is_empty
         if ok:
@@ -324,7 +354,15 @@ def increase_boundaries(boxes: BoxUnion, factor: ArrayLike = 1.2, margin: ArrayL
     r"""``increaseBoundaries`` of Algorithm 5 (not defined in the thesis): enlarge every box
     about its centre by ``factor >= 1`` plus ``margin``, clipped to ``domain``. Repeated
     rejections therefore grow the belief geometrically until the data fit again."""
-    return enlarge_boxes(boxes, factor, margin, domain)
+    f = _per_axis("factor", factor, 1.0, " (an enlargement)")
+    m = _margin("margin", margin)
+    try:
+        return enlarge_boxes(boxes, f, m, domain)
+    except ValueError as exc:
+        if "lam" not in str(exc):
+            raise
+        raise ValueError(f"factor = {v._show(f)}, margin = {v._show(m)} enlarge the boxes "
+                         "beyond the float range") from None
 
 
 def _max_consistent_subset(prediction: BoxUnion, constraints: Sequence[BoxUnion],
@@ -383,9 +421,14 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
     ``S`` first, but the box counts stay small).
     """
     pred = _check_boxes("prediction", prediction)
-    if subset not in ("all", "maximal"):
-        raise ValueError(f"subset must be 'all' or 'maximal', got {subset!r}")
-    cons = [_check_boxes(f"constraints[{i}]", c) for i, c in enumerate(constraints)]
+    v.choice("subset", subset, ("all", "maximal"))
+    cons = [_check_boxes(f"constraints[{i}]", c)
+            for i, c in enumerate(v.sequence("constraints", constraints, "a sequence of BoxUnion"))]
+    budget = v.integer("budget", budget, minimum=0)
+    _lam("factor", factor)
+    _margin("margin", margin)
+    if domain is not None:
+        _domain("domain", domain)
     consistent = tuple(not pred.intersect(c).is_empty for c in cons)
     n = len(cons)
     if n == 0:
@@ -402,7 +445,10 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
         found = _max_consistent_subset(pred, cons, consistent, budget)
         if found is not None:
             return IntegrationResult(found[0], found[1], consistent, True)
-    grown = increase_boundaries(pred, factor, margin, domain)
+    try:
+        grown = increase_boundaries(pred, factor, margin, domain)
+    except ValueError as exc:
+        raise ValueError(f"factor and margin: {exc}") from None
     return IntegrationResult(grown, (False,) * n, consistent, False)
 
 
@@ -413,12 +459,15 @@ def idr(n_inconsistent: int, n_consistent: int) -> float:
     inconsistent and none consistent, ``0`` if there are no percepts at all (no evidence of
     inconsistency).
     """
-    for name, val in (("n_inconsistent", n_inconsistent), ("n_consistent", n_consistent)):
-        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 0:
-            raise ValueError(f"{name} must be an integer >= 0, got {val!r}")
+    n_inconsistent = v.integer("n_inconsistent", n_inconsistent, minimum=0)
+    n_consistent = v.integer("n_consistent", n_consistent, minimum=0)
     if n_consistent == 0:
         return math.inf if n_inconsistent > 0 else 0.0
-    return n_inconsistent / n_consistent
+    try:
+        return n_inconsistent / n_consistent
+    except OverflowError:                       # 10**400 / 1: beyond the float range
+        raise ValueError(f"n_inconsistent / n_consistent = {v._show(n_inconsistent)} / "
+                         f"{n_consistent} is beyond the float range") from None
 
 
 # ------------------------------------------------------------------ §4.2.4 the estimate
@@ -526,13 +575,11 @@ def reduce_boxes(boxes: BoxUnion, max_boxes: int) -> tuple[BoxUnion, float]:
         The volume the merges added (mm^2 rad), an upper bound of the growth of the union.
     """
     boxes = _check_boxes("boxes", boxes)
-    if isinstance(max_boxes, bool) or not isinstance(max_boxes, (int, np.integer)) \
-            or max_boxes < 1:
-        raise ValueError(f"max_boxes must be an integer >= 1, got {max_boxes!r}")
+    max_boxes = v.integer("max_boxes", max_boxes, minimum=1, maximum=MAX_COUNT)
     if boxes.n == 0:
         return boxes, 0.0
     b = np.ascontiguousarray(boxes.bounds, dtype=float).copy()
-    out, n, added = bk.reduce_boxes(b, boxes.n, int(max_boxes))
+    out, n, added = bk.reduce_boxes(b, boxes.n, max_boxes)
     return BoxUnion._trusted(out[:n].copy()), float(added)
 
 
@@ -619,12 +666,6 @@ _MODES = {"greedy": 0, "all": 1, "maximal": 2}
 _ESTIMATORS = ("centre", "point")
 
 
-def _count(name: str, value: object, lo: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
-    return int(value)
-
-
 class ConstraintLocator:
     r"""Constraint-based localization on a field (thesis §4.2; the "MCI" locator of §4.3).
 
@@ -685,13 +726,9 @@ class ConstraintLocator:
                  estimator: Literal["centre", "point"] = "centre",
                  motion: MotionNoise | None = None,
                  initial: BoxUnion | Pose2D | None = None) -> None:
-        if not isinstance(field, Field):
-            raise ValueError(f"field must be a worldmodel.field.Field, got {type(field).__name__}")
-        if integration not in _MODES:
-            raise ValueError(f"integration must be 'maximal', 'all' or 'greedy', got "
-                             f"{integration!r}")
-        if estimator not in _ESTIMATORS:
-            raise ValueError(f"estimator must be 'centre' or 'point', got {estimator!r}")
+        v.instance("field", field, Field, "a worldmodel.field.Field")
+        v.choice("integration", integration, ("maximal", "all", "greedy"))
+        v.choice("estimator", estimator, _ESTIMATORS)
         self.field = field
         self.tol = tol if tol is not None else Tolerances()
         if not isinstance(self.tol, Tolerances):
@@ -702,12 +739,12 @@ class ConstraintLocator:
         self.grow = _lam("grow", grow)
         self.grow_margin = _margin("grow_margin", grow_margin)
         self.idr_threshold = v.positive_scalar("idr_threshold", idr_threshold)
-        self.idr_window = _count("idr_window", idr_window, 1)
-        self.max_boxes = _count("max_boxes", max_boxes, 1)
+        self.idr_window = v.integer("idr_window", idr_window, minimum=1, maximum=MAX_WINDOW)
+        self.max_boxes = v.integer("max_boxes", max_boxes, minimum=1, maximum=MAX_COUNT)
         self.chain_cap = (4 * self.max_boxes if chain_cap is None
-                          else _count("chain_cap", chain_cap, 2))
-        self.subset_budget = _count("subset_budget", subset_budget, 1)
-        self.line_pieces = _count("line_pieces", line_pieces, 1)
+                          else v.integer("chain_cap", chain_cap, minimum=2, maximum=MAX_COUNT))
+        self.subset_budget = v.integer("subset_budget", subset_budget, minimum=1, maximum=MAX_COUNT)
+        self.line_pieces = v.integer("line_pieces", line_pieces, minimum=1, maximum=MAX_PIECES)
         self.cell = v.positive_scalar("cell", cell)
         self.estimator = estimator
         self.motion = motion if motion is not None else MotionNoise()
@@ -813,7 +850,7 @@ class ConstraintLocator:
 
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
         """One prediction + correction step; returns the estimate (:attr:`estimator`)."""
-        o = odometry if type(odometry) is Pose2D else _check_pose("odometry", odometry)
+        o = _check_motion("odometry", odometry)
         if isinstance(percepts, (str, bytes)) or not isinstance(percepts, Sequence):
             raise ValueError("percepts must be a sequence of LinePercept/LandmarkPercept, got "
                              f"{type(percepts).__name__}")

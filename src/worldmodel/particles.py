@@ -112,8 +112,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as v
 from . import particle_kernels as pk
-from .field import Field
-from .geometry import Pose2D, wrap_angle
+from .field import MAX_FIELD_SIZE, Field
+from .geometry import MAX_STEP, Pose2D, wrap_angle
 from .percepts import LandmarkPercept, LinePercept, pack_percepts
 
 __all__ = [
@@ -142,9 +142,8 @@ def circular_mean(angles: ArrayLike, weights: ArrayLike | None = None) -> float:
     Raises ``ValueError`` if the weights are negative or the resultant vanishes (no mean).
     """
     a = v.finite_array("angles", angles, ndim=(1,))
-    w = np.ones_like(a) if weights is None else v.finite_array("weights", weights, ndim=(1,))
-    if w.shape != a.shape:
-        raise ValueError(f"weights must have the shape of angles {a.shape}, got {w.shape}")
+    w = np.ones_like(a) if weights is None else v.finite_array("weights", weights,
+                                                                 shape=a.shape)
     if np.any(w < 0):
         raise ValueError(f"weights must be >= 0, got {v._show(w)}")
     s, c = float(w @ np.sin(a)), float(w @ np.cos(a))
@@ -175,8 +174,8 @@ def systematic_resample(weights: ArrayLike, rng: np.random.Generator,
     w = v.finite_array("weights", weights, ndim=(1,))
     if w.size == 0 or np.any(w < 0) or not w.sum() > 0:
         raise ValueError(f"weights must be >= 0 with a positive sum, got {v._show(w)}")
-    _check_rng(rng)
-    m = w.size if n is None else _count("n", n, 1)
+    v.generator("rng", rng)
+    m = w.size if n is None else v.integer("n", n, minimum=1, maximum=MAX_PARTICLES)
     # cumulative weights scaled to [0, m]; the last one is m exactly, so no pointer falls off
     w = w / w.max()                            # no overflow for tiny (subnormal) weights
     c = np.cumsum(w) * (m / w.sum())
@@ -186,28 +185,8 @@ def systematic_resample(weights: ArrayLike, rng: np.random.Generator,
     return np.minimum(idx, w.size - 1)
 
 
-def _check_rng(rng: Any) -> np.random.Generator:
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError("rng must be a numpy.random.Generator (e.g. "
-                         f"numpy.random.default_rng(seed)), got {type(rng).__name__}")
-    return rng
-
-
-def _as_rng(rng: Any) -> np.random.Generator:
-    """A Generator, or an ``int`` seed turned into ``numpy.random.default_rng(seed)``."""
-    if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
-        if rng < 0:
-            raise ValueError(f"rng must be a Generator or a seed >= 0, got {int(rng)!r}")
-        return np.random.default_rng(int(rng))
-    return _check_rng(rng)
-
-
-def _count(name: str, value: Any, lo: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} must be an integer >= {lo}, got {v._show(value)}")
-    if value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}, got {int(value)!r}")
-    return int(value)
+#: The largest particle count (and resampling size) the filter takes.
+MAX_PARTICLES = 1_000_000
 
 
 # ======================================================================= parameters
@@ -368,7 +347,7 @@ class Resampling:
                              f"alpha_fast <= 1, got alpha_slow={self.alpha_slow!r}, "
                              f"alpha_fast={self.alpha_fast!r}")
         object.__setattr__(self, "candidate_factor",
-                           _count("candidate_factor", self.candidate_factor, 1))
+                           v.integer("candidate_factor", self.candidate_factor, minimum=1, maximum=MAX_PARTICLES))
         j = v.finite_array("jitter", self.jitter, ndim=(1,), last=3)
         if np.any(j < 0):
             raise ValueError(f"jitter must be >= 0 (mm, mm, rad), got {v._show(j)}")
@@ -534,6 +513,31 @@ _NO_PERCEPTS = np.zeros((0, 5))
 _NO_TRACK = np.zeros(3)
 
 
+def _motion(odometry: Any) -> Pose2D:
+    """An odometry increment: a Pose2D whose step is at most ``MAX_STEP`` mm (1 km)."""
+    if not isinstance(odometry, Pose2D):
+        raise ValueError("odometry must be a Pose2D (the increment in the robot frame, "
+                         f"relative_motion(p, q)), got {type(odometry).__name__}")
+    if not math.hypot(odometry.x, odometry.y) <= MAX_STEP:
+        raise ValueError(f"odometry must be a step of at most MAX_STEP = {MAX_STEP:g} mm, got "
+                         f"{odometry!r}")
+    return odometry
+
+
+def _spread(name: str, value: Any) -> Array:
+    """``(sigma_x, sigma_y, sigma_alpha)`` of a Gaussian start: each in [0, MAX_SPREAD] (mm,
+    mm, rad; far wider than the field, and small enough that no draw overflows)."""
+    s = v.finite_array(name, value, ndim=(1,), last=3)
+    if np.any(s < 0) or np.any(s > MAX_SPREAD):
+        raise ValueError(f"{name} must be >= 0 and <= {MAX_SPREAD:g} (mm, mm, rad), got "
+                         f"{v._show(s)}")
+    return s
+
+
+#: The largest standard deviation of :meth:`ParticleFilter.reset`'s Gaussian start.
+MAX_SPREAD = 1e12
+
+
 def _pose(x: float, y: float, alpha: float) -> Pose2D:
     """A :class:`Pose2D` from trusted finite floats without the validating constructor (the
     estimate of every step, :meth:`Pose2D._unchecked`); ``alpha`` in [-pi, pi], -pi is moved
@@ -551,7 +555,9 @@ class ParticleFilter:
     n_particles
         Number of particles (100, as the MCPF of the thesis' §4.3.2).
     rng
-        The :class:`numpy.random.Generator` of every random draw (or an ``int`` seed).
+        The :class:`numpy.random.Generator` of every random draw (required: an ``int`` seed
+        is refused, as by every random function of the package -- pass
+        ``numpy.random.default_rng(seed)``).
     motion, sensor, resampling
         :class:`MotionNoise`, :class:`SensorModel`, :class:`Resampling` (defaults documented
         there).
@@ -571,7 +577,7 @@ class ParticleFilter:
     """
 
     def __init__(self, field: Field, n_particles: int = 100, *,
-                 rng: np.random.Generator | int, motion: MotionNoise | None = None,
+                 rng: np.random.Generator, motion: MotionNoise | None = None,
                  sensor: SensorModel | None = None, resampling: Resampling | None = None,
                  bandwidth: tuple[float, float] = (300.0, 0.4),
                  switch_ratio: float = 2.0, initial: Pose2D | None = None,
@@ -580,13 +586,14 @@ class ParticleFilter:
             raise ValueError(f"initial must be a Pose2D or None, got {type(initial).__name__}")
         if initial is None and initial_spread is not None:
             raise ValueError("initial_spread needs an initial pose")
+        if initial_spread is not None:
+            initial_spread = _spread("initial_spread", initial_spread)
         self._initial = initial
         self._initial_spread = initial_spread
-        if not isinstance(field, Field):
-            raise ValueError(f"field must be a worldmodel.field.Field, got {type(field).__name__}")
+        v.instance("field", field, Field, "a worldmodel.field.Field")
         self.field = field
-        self.n = _count("n_particles", n_particles, 1)
-        self._rng = _as_rng(rng)
+        self.n = v.integer("n_particles", n_particles, minimum=1, maximum=MAX_PARTICLES)
+        self._rng = v.generator("rng", rng)
         self.motion = self._param("motion", motion, MotionNoise)
         self.sensor = self._param("sensor", sensor, SensorModel)
         self.resampling = self._param("resampling", resampling, Resampling)
@@ -595,6 +602,10 @@ class ParticleFilter:
             raise ValueError(f"bandwidth must be two positive numbers (mm, rad), got {v._show(bw)}")
         self.bandwidth = (float(bw[0]), float(bw[1]))
         self.switch_ratio = v.finite_scalar("switch_ratio", switch_ratio)
+        bw2 = np.array(self.bandwidth) ** 2
+        if not (np.all(np.isfinite(bw2)) and np.all(bw2 > 0)):
+            raise ValueError(f"bandwidth must be two positive numbers whose squares are finite "
+                             f"and non-zero (mm, rad), got {v._show(bw)}")
         if self.switch_ratio < 1.0:
             raise ValueError(f"switch_ratio must be >= 1, got {self.switch_ratio!r}")
 
@@ -685,12 +696,14 @@ class ParticleFilter:
         p = v.finite_array("particles", particles, ndim=(2,), last=3)
         if p.shape[0] < 1:
             raise ValueError(f"particles must hold at least one particle, got shape {p.shape}")
+        v.integer("particles' count", p.shape[0], minimum=1, maximum=MAX_PARTICLES)
+        if np.any(np.abs(p[:, :2]) > MAX_FIELD_SIZE):
+            raise ValueError(f"particles must lie within MAX_FIELD_SIZE = {MAX_FIELD_SIZE:g} mm "
+                             f"of the field's centre, got {v._show(p)}")
         if weights is None:
             w = np.full(p.shape[0], 1.0 / p.shape[0])
         else:
-            w = v.finite_array("weights", weights, ndim=(1,))
-            if w.shape != (p.shape[0],):
-                raise ValueError(f"weights must have shape ({p.shape[0]},), got {w.shape}")
+            w = v.finite_array("weights", weights, shape=(p.shape[0],))
             if np.any(w < 0):
                 raise ValueError(f"weights must be >= 0, got {v._show(w)}")
             s = w.sum()
@@ -702,20 +715,20 @@ class ParticleFilter:
         self._estimate = None
         self._track = None
 
-    def reset(self, rng: np.random.Generator | int | None = None, pose: Pose2D | None = None,
+    def reset(self, rng: np.random.Generator | None = None, pose: Pose2D | None = None,
               spread: ArrayLike | None = None) -> None:
         """Re-initialise: uniform over the carpet x [-pi, pi], or around ``pose`` (default: the
         constructor's ``initial`` pose with ``initial_spread``, if given -- so that a log
         player's plain ``reset()`` starts a tracking run there).
 
-        ``rng`` (a Generator or an ``int`` seed) replaces the filter's generator (to replay a
-        run); ``spread = (sigma_x, sigma_y, sigma_alpha)`` (mm, mm, rad, each >= 0; default
+        ``rng`` (a :class:`numpy.random.Generator`; an ``int`` seed is refused) replaces the
+        filter's generator (to replay a run); ``spread = (sigma_x, sigma_y, sigma_alpha)`` (mm, mm, rad, each >= 0; default
         (200, 200, 0.2)) are the standard deviations of a Gaussian around ``pose`` (positions
         clipped to the carpet). The averages ``w_slow``, ``w_fast`` and the tracked estimate
         are forgotten.
         """
         if rng is not None:
-            self._rng = _as_rng(rng)
+            self._rng = v.generator("rng", rng)
         if pose is None and spread is None and self._initial is not None:
             pose, spread = self._initial, self._initial_spread       # the constructor's start
         if pose is None:
@@ -726,10 +739,7 @@ class ParticleFilter:
         else:
             if not isinstance(pose, Pose2D):
                 raise ValueError(f"pose must be a Pose2D or None, got {type(pose).__name__}")
-            s = np.array([200.0, 200.0, 0.2]) if spread is None else \
-                v.finite_array("spread", spread, ndim=(1,), last=3)
-            if np.any(s < 0):
-                raise ValueError(f"spread must be >= 0 (mm, mm, rad), got {v._show(s)}")
+            s = np.array([200.0, 200.0, 0.2]) if spread is None else _spread("spread", spread)
             p = np.array(pose.as_tuple()) + self._rng.normal(size=(self.n, 3)) * s
             self._clip(p)
         self._p = p
@@ -758,10 +768,8 @@ class ParticleFilter:
 
     def predict(self, odometry: Pose2D) -> None:
         """Move every particle by the robot-frame increment ``odometry`` plus noise."""
-        if not isinstance(odometry, Pose2D):
-            raise ValueError("odometry must be a Pose2D (the increment in the robot frame, "
-                             f"relative_motion(p, q)), got {type(odometry).__name__}")
-        self._predict(odometry.x, odometry.y, odometry.alpha)
+        o = _motion(odometry)
+        self._predict(o.x, o.y, o.alpha)
 
     def _predict(self, dx: float, dy: float, da: float) -> None:
         """:meth:`predict` of a validated increment: noise drawn here, composed in
@@ -810,7 +818,7 @@ class ParticleFilter:
         else:
             arr = np.ascontiguousarray(
                 v.finite_array("poses", poses, ndim=(1, 2), last=3).reshape(-1, 3))
-        return self._loglik(arr, packed)
+        return v.finite_result(self._loglik(arr, packed), "the log-likelihood", poses=poses)
 
     # ------------------------------------------------------------------ update
 
@@ -883,6 +891,7 @@ class ParticleFilter:
         by the new ones at weight ``1/n`` each and the weights renormalised -- resampling
         only when needed keeps the diversity of 100 particles. Returns whether it resampled.
         """
+        force = v.flag("force", force)
         r, n, pending = self.resampling, self.n, self._pending
         p_inj = self.injection_probability if pending.shape[0] else 0.0
         k = int(self._rng.binomial(n, p_inj)) if p_inj > 0 else 0
@@ -940,11 +949,9 @@ class ParticleFilter:
              percepts: Sequence[LinePercept | LandmarkPercept] = ()) -> Pose2D:
         """One frame: :meth:`predict`, :meth:`update`, :meth:`resample`, :meth:`estimate`
         (inputs validated once, then the array paths)."""
-        if not isinstance(odometry, Pose2D):
-            raise ValueError("odometry must be a Pose2D (the increment in the robot frame, "
-                             f"relative_motion(p, q)), got {type(odometry).__name__}")
+        o = _motion(odometry)
         packed = self._pack(percepts)
-        self._predict(odometry.x, odometry.y, odometry.alpha)
+        self._predict(o.x, o.y, o.alpha)
         self._update(packed)
         self.resample()
         return self.estimate()

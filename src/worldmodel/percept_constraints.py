@@ -161,37 +161,32 @@ def _landmark_xy(landmark: Any) -> tuple[float, float]:
     return float(arr[0]), float(arr[1])
 
 
-def _check_type(name: str, value: Any, cls: type | tuple[type, ...]) -> None:
-    if not isinstance(value, cls):
-        want = cls.__name__ if isinstance(cls, type) else " or ".join(c.__name__ for c in cls)
-        raise ValueError(f"{name} must be a {want}, got {type(value).__name__}")
-
-
-def _check_callable(name: str, g: Any) -> None:
-    if not callable(g):
-        raise ValueError(f"{name} must be callable, got {type(g).__name__}")
+_check_type = v.instance
+_check_callable = v.function
 
 
 def _eval_model(g: Callable[[Array], ArrayLike], pts: Array) -> Array:
     """``g(points)`` checked: shape ``(m,)`` and finite (never a silent NaN)."""
-    out = np.asarray(g(pts), dtype=float)
+    try:
+        raw = g(pts)
+    except Exception as exc:          # the model cannot take these points: say which, by name
+        raise ValueError(f"g failed on points of shape {pts.shape} ({type(exc).__name__}: "
+                         f"{exc}); points must be what g takes") from None
+    out = v._real_array("g(points)", raw)
     if out.shape != (pts.shape[0],):
         raise ValueError(f"g must map an (m, k) array to shape (m,); for m = {pts.shape[0]} "
                          f"it returned shape {out.shape}")
     if not np.all(np.isfinite(out)):
         bad = int(np.flatnonzero(~np.isfinite(out))[0])
-        raise ValueError(f"g must return finite values, got {out[bad]!r} at point "
+        raise ValueError(f"g must return finite values, got {out[bad]!r} at points[{bad}] = "
                          f"{v._show(pts[bad])}")
     return out
 
 
 def _domain(name: str, domain: Any) -> tuple[Array, Array]:
     """``(lower, upper)`` of the pose domain, two length-3 vectors with lower <= upper."""
-    try:
-        lower, upper = domain
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a pair (lower, upper) of (x, y, alpha) bounds, e.g. "
-                         f"Field.domain, got {v._show(domain)}") from None
+    lower, upper = v.pair(name, domain, "a pair (lower, upper) of (x, y, alpha) bounds, e.g. "
+                                        "Field.domain")
     lo = v.finite_array(f"{name}[0]", lower, ndim=(1,), last=3)
     hi = v.finite_array(f"{name}[1]", upper, ndim=(1,), last=3)
     if np.any(lo > hi):
@@ -200,10 +195,12 @@ def _domain(name: str, domain: Any) -> tuple[Array, Array]:
     return lo, hi
 
 
+#: the largest number of parts of an oblique line's cover (:func:`line_boxes`)
+MAX_PIECES = 10_000
+
+
 def _pieces(pieces: Any) -> int:
-    if isinstance(pieces, bool) or not isinstance(pieces, (int, np.integer)) or pieces < 1:
-        raise ValueError(f"pieces must be an integer >= 1, got {pieces!r}")
-    return int(pieces)
+    return v.integer("pieces", pieces, minimum=1, maximum=MAX_PIECES)
 
 
 def _clip_boxes(bounds: Array, lo: Array, hi: Array) -> Array:
@@ -244,8 +241,10 @@ def percept_residual(g: Callable[[Array], ArrayLike], measured: float, points: A
     pts = v.finite_array("points", points, ndim=(1, 2))
     single = pts.ndim == 1
     pts2 = pts[None, :] if single else pts
-    r = _eval_model(g, pts2) - w
-    if angular:
+    with np.errstate(over="ignore", invalid="ignore"):
+        r = _eval_model(g, pts2) - w
+    v.finite_result(r, "the residual g(beta) - measured", measured=w, points=pts)
+    if v.flag("angular", angular):
         r = wrap_angle(r)
     return float(r[0]) if single else r
 
@@ -278,15 +277,23 @@ def sensor_model_constraint(g: Callable[[Array], ArrayLike], measured: float, ep
     _check_callable("g", g)
     w = v.finite_scalar("measured", measured)
     e = v.positive_scalar("eps", eps)
-    ang = bool(angular)
+    ang = v.flag("angular", angular)
 
     def predicate(pts: Array) -> BoolArray:
-        r = _eval_model(g, pts) - w
+        with np.errstate(over="ignore", invalid="ignore"):
+            r = _eval_model(g, pts) - w
         if ang:
             r = wrap_angle(r)
         return np.abs(r) <= e
 
-    return SetConstraint(predicate, bounds, resolution)
+    try:
+        return SetConstraint(predicate, bounds, resolution)
+    except ValueError as exc:
+        if "holds on no grid node" not in str(exc):
+            raise
+        raise ValueError(f"no grid node of bounds has |g - measured| <= eps (measured = {w!r}, "
+                         f"eps = {e!r}, resolution = {resolution!r}): the constraint would be "
+                         "empty") from None
 
 
 # ====================================================================== (4.10)-(4.13)
@@ -301,7 +308,9 @@ def landmark_distance(x: ArrayLike, y: ArrayLike, landmark: Any) -> Array | floa
     """
     xp, yp = _landmark_xy(landmark)
     xx, yy = _coords(x=x, y=y)
-    return _scalar_out(np.hypot(xx - xp, yy - yp))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = np.hypot(xx - xp, yy - yp)
+    return _scalar_out(v.finite_result(out, "the distance (4.10)", x=xx, y=yy))
 
 
 def landmark_bearing(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
@@ -314,7 +323,9 @@ def landmark_bearing(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
     """
     xp, yp = _landmark_xy(landmark)
     xx, yy, aa = _coords(x=x, y=y, alpha=alpha)
-    return _scalar_out(wrap_angle(np.arctan2(yp - yy, xp - xx) - aa))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = wrap_angle(np.arctan2(yp - yy, xp - xx) - aa)
+    return _scalar_out(v.finite_result(out, "the bearing (4.11)", x=xx, y=yy, alpha=aa))
 
 
 def landmark_bearing_printed(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
@@ -326,7 +337,10 @@ def landmark_bearing_printed(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landm
     """
     xp, yp = _landmark_xy(landmark)
     xx, yy, aa = _coords(x=x, y=y, alpha=alpha)
-    return _scalar_out(np.arctan2(yy - yp, xx - xp) - aa)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = np.arctan2(yy - yp, xx - xp) - aa
+    return _scalar_out(v.finite_result(out, "the printed bearing (4.11)", x=xx, y=yy,
+                                       alpha=aa))
 
 
 def distance_constraint(landmark: Any, distance: float, eps: float) -> RingConstraint:
@@ -345,6 +359,7 @@ def distance_constraint(landmark: Any, distance: float, eps: float) -> RingConst
     xp, yp = _landmark_xy(landmark)
     d = v.positive_scalar("distance", distance, allow_zero=True)
     e = v.positive_scalar("eps", eps)
+    v.finite_result(d + e, "the outer radius distance + eps", distance=d, eps=e)
     return RingConstraint((xp, yp), max(0.0, d - e), d + e)
 
 
@@ -775,6 +790,8 @@ def line_position_region(percept: LinePercept, landmark: LineLandmark, tol: Tole
     reach = percept.d + tol.line_distance(percept.d)
     m = (0.25 * (landmark.length + reach) if margin is None
          else v.positive_scalar("margin", margin, allow_zero=True))
+    if not math.isfinite(reach + m + landmark.length):
+        raise ValueError(f"margin = {m!r} is too large: the drawn bands overflow")
     out = []
     for s in (1, -1):
         g, u = _side_ranges(percept, landmark, tol, s)
@@ -798,6 +815,8 @@ def percept_boxes(percept: LinePercept | LandmarkPercept, field: Field, tol: Tol
     """Box cover of a percept's constraint: :func:`line_percept_boxes` (with ``pieces``) for a
     :class:`~worldmodel.percepts.LinePercept`, :func:`landmark_boxes` (with ``cell``) for a
     :class:`~worldmodel.percepts.LandmarkPercept`; the other keyword is ignored."""
+    _pieces(pieces)
+    v.positive_scalar("cell", cell)
     if isinstance(percept, LinePercept):
         return line_percept_boxes(percept, field, tol, pieces=pieces)
     if isinstance(percept, LandmarkPercept):
@@ -819,9 +838,7 @@ def wrap_alpha_boxes(bounds: ArrayLike) -> BoxUnion:
     bounds
         ``(n, 3, 2)`` array of (lower, upper) per box and axis, finite, lower <= upper.
     """
-    arr = v.finite_array("bounds", bounds, ndim=(3,))
-    if arr.shape[1:] != (3, 2):
-        raise ValueError(f"bounds must have shape (n, 3, 2), got shape {arr.shape}")
+    arr = v.finite_array("bounds", bounds, shape=(None, 3, 2))
     bad = arr[..., 0] > arr[..., 1]
     if bad.any():
         i, j = np.argwhere(bad)[0]

@@ -31,9 +31,24 @@ from .field import local_line_points
 from .geometry import normalize_angle
 
 __all__ = ["LinePercept", "LandmarkPercept", "Percept", "Tolerances", "pack_percepts",
-           "LINE", "LANDMARK", "DEFAULT_K_SIGMA"]
+           "LINE", "LANDMARK", "DEFAULT_K_SIGMA", "MAX_PERCEPT_DISTANCE"]
 
 Array = NDArray[np.float64]
+
+#: The largest length, in mm, in a percept: a line's distance ``d`` and ends ``t_min``,
+#: ``t_max``, a landmark's ``distance`` -- 100 km. A robot's camera sees a few metres; the
+#: bound only refuses garbage (``1e155``, whose square overflows in every sensor model) and
+#: keeps the locators' arithmetic far from floating-point overflow.
+MAX_PERCEPT_DISTANCE = 1e8
+
+
+def _length(name: str, value: object, *, lo: float) -> float:
+    """A percept length in ``[lo, MAX_PERCEPT_DISTANCE]`` (``lo`` = -MAX for the ends)."""
+    x = v.finite_scalar(name, value)
+    if not lo <= x <= MAX_PERCEPT_DISTANCE:
+        raise ValueError(f"{name} must lie in [{lo:g}, {MAX_PERCEPT_DISTANCE:g}] mm "
+                         f"(MAX_PERCEPT_DISTANCE), got {x!r}")
+    return x
 
 
 @dataclass(frozen=True)
@@ -54,13 +69,13 @@ class LinePercept:
         d = v.finite_scalar("d", self.d)
         if d < 0:
             raise ValueError(f"d must be >= 0 (a distance), got {d!r}")
-        object.__setattr__(self, "d", d)
+        object.__setattr__(self, "d", _length("d", d, lo=0.0))
         object.__setattr__(self, "beta",
                            float(normalize_angle(v.finite_scalar("beta", self.beta))))
         t0, t1 = v.ordered_pair("t_min", self.t_min, "t_max", self.t_max)
-        object.__setattr__(self, "t_min", t0)
-        object.__setattr__(self, "t_max", t1)
-        object.__setattr__(self, "false_positive", bool(self.false_positive))
+        object.__setattr__(self, "t_min", _length("t_min", t0, lo=-MAX_PERCEPT_DISTANCE))
+        object.__setattr__(self, "t_max", _length("t_max", t1, lo=-MAX_PERCEPT_DISTANCE))
+        object.__setattr__(self, "false_positive", v.flag("false_positive", self.false_positive))
 
     @classmethod
     def from_points(cls, q1: ArrayLike, q2: ArrayLike, false_positive: bool = False
@@ -70,6 +85,10 @@ class LinePercept:
         b = v.finite_array("q2", q2, ndim=(1,), last=2)
         if np.allclose(a, b):
             raise ValueError(f"q1 and q2 must differ, got {v._show(a)} twice")
+        if max(np.max(np.abs(a)), np.max(np.abs(b))) > MAX_PERCEPT_DISTANCE:
+            raise ValueError(f"q1 and q2 must lie within MAX_PERCEPT_DISTANCE = "
+                             f"{MAX_PERCEPT_DISTANCE:g} mm of the robot, got q1 = {v._show(a)}, "
+                             f"q2 = {v._show(b)}")
         direction = math.atan2(b[1] - a[1], b[0] - a[0])
         n_dir = np.array([math.cos(direction), math.sin(direction)])
         normal = np.array([-n_dir[1], n_dir[0]])
@@ -110,14 +129,13 @@ class LandmarkPercept:
     false_positive: bool = False
 
     def __post_init__(self) -> None:
-        if not isinstance(self.colour, str) or not self.colour:
-            raise ValueError(f"colour must be a non-empty string, got {self.colour!r}")
-        if self.kind not in ("pylon", "post"):
-            raise ValueError(f"kind must be 'pylon' or 'post', got {self.kind!r}")
-        object.__setattr__(self, "distance", v.positive_scalar("distance", self.distance))
+        v.text("colour", self.colour, nonempty=True)
+        v.choice("kind", self.kind, ("pylon", "post"))
+        object.__setattr__(self, "distance", _length(
+            "distance", v.positive_scalar("distance", self.distance), lo=0.0))
         object.__setattr__(self, "bearing",
                            float(normalize_angle(v.finite_scalar("bearing", self.bearing))))
-        object.__setattr__(self, "false_positive", bool(self.false_positive))
+        object.__setattr__(self, "false_positive", v.flag("false_positive", self.false_positive))
 
     @property
     def point(self) -> Array:
@@ -197,25 +215,36 @@ class Tolerances:
         except (AttributeError, TypeError, ValueError):
             raise ValueError("noise must have the attributes of simulator.SensorNoise, got "
                              f"{type(noise).__name__}") from None
-        ld, ldr, lb, lt, md, mdr, mb = (k * x for x in vals)
+        ld, ldr, lb, lt, md, mdr, mb = scaled = [k * x for x in vals]
+        if not all(math.isfinite(x) for x in scaled):
+            raise ValueError(f"k_sigma = {k!r} is too large (or noise's sigmas are not finite): "
+                             f"k_sigma times the sigmas {vals!r} overflows")
         tiny = 1e-9
         return cls(max(ld, tiny), ldr, max(lb, tiny), max(lt, tiny), max(md, tiny), mdr,
                    max(mb, tiny), k)
 
     def line_distance(self, d: float) -> float:
         """The distance tolerance ``eps_d`` for a line seen at distance ``d``."""
-        return self.line_d + self.line_d_relative * float(d)
+        return v.finite_result(self.line_d + self.line_d_relative
+                               * v.positive_scalar("d", d, allow_zero=True),
+                               "the tolerance eps_d", d=d)
 
     def landmark_distance(self, distance: float) -> float:
         """The distance tolerance for a landmark seen at ``distance``."""
-        return self.landmark_d + self.landmark_d_relative * float(distance)
+        return v.finite_result(self.landmark_d + self.landmark_d_relative
+                               * v.positive_scalar("distance", distance, allow_zero=True),
+                               "the tolerance eps_d", distance=distance)
 
     def scaled(self, factor: float) -> "Tolerances":
         """All tolerances times ``factor > 0`` (they then span ``factor * k_sigma`` sigmas)."""
         f = v.positive_scalar("factor", factor)
-        return Tolerances(self.line_d * f, self.line_d_relative * f, self.line_beta * f,
-                          self.line_t * f, self.landmark_d * f, self.landmark_d_relative * f,
-                          self.landmark_beta * f, self.k_sigma * f)
+        try:
+            return Tolerances(self.line_d * f, self.line_d_relative * f, self.line_beta * f,
+                              self.line_t * f, self.landmark_d * f, self.landmark_d_relative * f,
+                              self.landmark_beta * f, self.k_sigma * f)
+        except ValueError as exc:             # overflow to inf, or underflow to 0
+            raise ValueError(f"factor = {f!r} scales the tolerances out of the float range: "
+                             f"{exc}") from None
 
     def as_array(self) -> Array:
         """``(line_d, line_d_relative, line_beta, line_t, landmark_d, landmark_d_relative,
@@ -247,7 +276,13 @@ def pack_percepts(percepts: "Sequence[Percept]",
     ValueError
         Naming ``percepts[i]`` if an item is not a percept or its colour is not in ``colours``.
     """
-    index = colours if isinstance(colours, Mapping) else {c: i for i, c in enumerate(colours)}
+    if isinstance(colours, Mapping):
+        index = colours
+    else:
+        index = {v.text(f"colours[{i}]", c): i for i, c in enumerate(
+            v.sequence("colours", colours, "a sequence of colour names"))}
+    if type(percepts) is not list and type(percepts) is not tuple:
+        percepts = v.sequence("percepts", percepts, "a sequence of percepts")
     rows: list[float] = []
     for i, p in enumerate(percepts):
         t = p.__class__
@@ -256,8 +291,10 @@ def pack_percepts(percepts: "Sequence[Percept]",
         elif t is LandmarkPercept or isinstance(p, LandmarkPercept):
             c = index.get(p.colour)
             if c is None:
-                raise ValueError(f"percepts[{i}].colour must be one of {list(index)}, got "
-                                 f"{p.colour!r}")
+                raise ValueError(f"percepts[{i}].colour must be one of colours {list(index)}, "
+                                 f"got {p.colour!r}")
+            if type(c) is not int:
+                c = v.integer(f"colours[{p.colour!r}]", c, minimum=0)
             rows.extend((1.0, p.distance, p.bearing, float(c), 0.0))
         else:
             raise ValueError(f"percepts[{i}] must be a LinePercept or a LandmarkPercept, got "

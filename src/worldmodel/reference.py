@@ -80,6 +80,10 @@ Array = NDArray[np.float64]
 
 HALF_PI = math.pi / 2
 
+#: The largest number of samples of the root searches' grids (:func:`tilt_from_corner`,
+#: :func:`tilt_from_neck`).
+MAX_GRID = 1_000_000
+
 #: The default admissible tilt range of the root searches: the open interval (-pi/2, pi/2) of
 #: :class:`~worldmodel.camera.CameraPose`, shrunk by 1e-6 rad.
 TILT_RANGE: tuple[float, float] = (-HALF_PI + 1e-6, HALF_PI - 1e-6)
@@ -120,6 +124,7 @@ def _ball_cosine(alpha: float, h: float, rho: float) -> float:
 # =========================================================================== §2.2.1 known size
 
 
+@v.returns_finite
 def distance_from_angular_radius(alpha: float, rho: float) -> float:
     r"""Distance from the optical centre to the centre of a ball, thesis (2.17).
 
@@ -139,7 +144,8 @@ def distance_from_angular_radius(alpha: float, rho: float) -> float:
     """
     a = _angular_radius(alpha)
     r = v.positive_scalar("rho", rho)
-    return r / math.sin(a)
+    return v.finite_result(r / math.sin(a), "the distance q = rho/sin(alpha) (2.17)", alpha=a,
+                           rho=r)
 
 
 def _check_distance_cosine(q: float, h: float, h_object: float) -> float:
@@ -152,6 +158,7 @@ def _check_distance_cosine(q: float, h: float, h_object: float) -> float:
     return c
 
 
+@v.returns_finite
 def tilt_from_distance(q: float, gamma: float, h: float, h_object: float) -> float:
     r"""Camera tilt from the distance to an object of known height, thesis (2.16) corrected.
 
@@ -189,6 +196,7 @@ def tilt_from_distance(q: float, gamma: float, h: float, h_object: float) -> flo
     return HALF_PI + g - math.acos(_check_distance_cosine(qq, hh, ho))
 
 
+@v.returns_finite
 def tilt_from_distance_printed(q: float, gamma: float, h: float, h_object: float) -> float:
     r"""Thesis (2.16) exactly as printed: :math:`\beta = \arccos\bigl(\frac{h-h_{object}}{q}\bigr) - \gamma + \frac{\pi}{2}`.
 
@@ -203,6 +211,7 @@ def tilt_from_distance_printed(q: float, gamma: float, h: float, h_object: float
     return math.acos(_check_distance_cosine(qq, hh, ho)) - g + HALF_PI
 
 
+@v.returns_finite
 def tilt_from_ball(alpha: float, gamma: float, h: float, rho: float) -> float:
     r"""Camera tilt from a ball of known radius, thesis (2.18) corrected.
 
@@ -244,6 +253,7 @@ def tilt_from_ball(alpha: float, gamma: float, h: float, rho: float) -> float:
     return HALF_PI + g - math.acos(_ball_cosine(a, hh, r))
 
 
+@v.returns_finite
 def tilt_from_ball_printed(alpha: float, gamma: float, h: float, rho: float) -> float:
     r"""Thesis (2.18) exactly as printed: :math:`\arccos\bigl(\frac{h-\rho}{\rho}\sin\alpha\bigr) - \gamma + \frac{\pi}{2}`.
 
@@ -278,6 +288,7 @@ class BallObservation(NamedTuple):
     y: float
 
 
+@v.returns_finite
 def ball_observation(camera: Camera, centre_robot: ArrayLike, rho: float) -> BallObservation:
     r"""Synthesize the measurement of a ball of radius ``rho`` centred at ``centre_robot``.
 
@@ -304,24 +315,32 @@ def ball_observation(camera: Camera, centre_robot: ArrayLike, rho: float) -> Bal
     BehindCameraError
         If the ball centre is not in front of the camera (``x_C <= 0``).
     """
-    if not isinstance(camera, Camera):
-        raise ValueError(f"camera must be a worldmodel Camera, got {type(camera).__name__}")
+    v.instance("camera", camera, Camera, "a worldmodel Camera")
     c = v.finite_array("centre_robot", centre_robot, ndim=(1,), last=3)
     r = v.positive_scalar("rho", rho)
-    dist = float(np.linalg.norm(c - camera.pose.omega))
+    try:
+        pc = camera.to_camera(c)
+    except ValueError:
+        raise ValueError(f"centre_robot = {v._show(c)} is too large: its camera coordinates "
+                         "overflow") from None
+    with np.errstate(over="ignore"):
+        dist = float(np.linalg.norm(c - camera.pose.omega))
+    if not math.isfinite(dist):                # the squares overflow; |c - omega| = |pc|
+        dist = math.hypot(*pc)
     if dist <= r:
         raise ValueError(f"rho = {r!r} must be smaller than the distance {dist!r} from the "
                          "optical centre to centre_robot (the camera would be inside the ball)")
-    pc = camera.to_camera(c)
     if pc[0] <= 0:
         raise BehindCameraError(f"centre_robot must lie in front of the camera, got camera x = {pc[0]!r}")
-    return BallObservation(alpha=math.asin(r / dist), gamma=math.atan2(pc[2], pc[0]),
-                           x=float(-pc[1] / pc[0]), y=float(pc[2] / pc[0]))
+    out = BallObservation(alpha=math.asin(r / dist), gamma=math.atan2(pc[2], pc[0]),
+                          x=float(-pc[1] / pc[0]), y=float(pc[2] / pc[0]))
+    return v.finite_result(out, "the ball's image coordinates", centre_robot=c, rho=r)
 
 
 # --------------------------------------------------------------------------- §2.3.3 roll error
 
 
+@v.returns_finite
 def measured_image_height(x: ArrayLike, y: ArrayLike, roll: ArrayLike) -> Array | float:
     r"""The measured height :math:`\tilde y` of an image point under roll, thesis (2.49)/(2.50).
 
@@ -344,11 +363,16 @@ def measured_image_height(x: ArrayLike, y: ArrayLike, roll: ArrayLike) -> Array 
     if np.any(np.abs(th) > math.pi):
         raise ValueError(f"roll must lie in [-pi, pi], got {v._show(th[np.abs(th) > math.pi])}")
     xx, yy, th = v.broadcast(x=xx, y=yy, roll=th)
-    return v.float_or_array(xx * np.sin(th) + yy * np.cos(th))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = xx * np.sin(th) + yy * np.cos(th)
+    return v.float_or_array(v.finite_result(out, "the measured height (2.50)", x=xx, y=yy,
+                                            roll=th))
 
 
 def _ignoring_roll_args(alpha, x, y, roll, f, h, rho):
     a = _angular_radius(alpha)
+    for name, val in (("x", x), ("y", y), ("roll", roll)):
+        v.finite_scalar(name, val)
     yt = measured_image_height(x, y, roll)
     ff = v.positive_scalar("f", f)
     hh = v.positive_scalar("h", h)
@@ -356,6 +380,7 @@ def _ignoring_roll_args(alpha, x, y, roll, f, h, rho):
     return a, math.atan(yt / ff), hh, r
 
 
+@v.returns_finite
 def tilt_from_ball_ignoring_roll(alpha: float, x: float, y: float, roll: float, f: float,
                                  h: float, rho: float) -> float:
     r"""The tilt computed from a ball when the camera's roll is ignored, thesis (2.48)-(2.52) corrected.
@@ -376,6 +401,7 @@ def tilt_from_ball_ignoring_roll(alpha: float, x: float, y: float, roll: float, 
     return HALF_PI + g - math.acos(_ball_cosine(a, hh, r))
 
 
+@v.returns_finite
 def tilt_from_ball_ignoring_roll_printed(alpha: float, x: float, y: float, roll: float, f: float,
                                          h: float, rho: float) -> float:
     r"""Thesis (2.52) exactly as printed: :math:`\beta = \arccos\bigl(\frac{h-\rho}{\rho}\sin\alpha\bigr) + \arctan\frac{\tilde y}{f}`.
@@ -390,17 +416,14 @@ def tilt_from_ball_ignoring_roll_printed(alpha: float, x: float, y: float, roll:
 
 
 def _pixels3(pixels: ArrayLike) -> Array:
-    p = v.finite_array("pixels", pixels, ndim=(2,))
-    if p.shape != (3, 2):
-        raise ValueError(f"pixels must have shape (3, 2) (p1 = corner point, p2, p3), got {p.shape}")
+    p = v.finite_array("pixels", pixels, shape=(3, 2))    # p1 = the corner point, p2, p3
     if (np.allclose(p[0], p[1]) or np.allclose(p[0], p[2]) or np.allclose(p[1], p[2])):
         raise ValueError(f"pixels must be three distinct points, got {v._show(p)}")
     return p
 
 
 def _corner_camera(intrinsics: CameraIntrinsics, tilt: float, height: float, roll: float) -> Camera:
-    if not isinstance(intrinsics, CameraIntrinsics):
-        raise ValueError(f"intrinsics must be CameraIntrinsics, got {type(intrinsics).__name__}")
+    v.instance("intrinsics", intrinsics, CameraIntrinsics, "CameraIntrinsics")
     return Camera(intrinsics, CameraPose(height=height, tilt=tilt, roll=roll))
 
 
@@ -417,6 +440,7 @@ def _project_literal(omega: Array, d: Array) -> Array:
     return out
 
 
+@v.returns_finite
 def corner_vectors(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float, height: float,
                    *, roll: float = 0.0, allow_behind: bool = False) -> tuple[Array, Array]:
     r"""The ground vectors of a corner seen at three pixels, thesis (2.19)/(2.20).
@@ -452,21 +476,62 @@ def corner_vectors(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
     """
     p = _pixels3(pixels)
     h = v.positive_scalar("height", height)
-    cam = _corner_camera(intrinsics, tilt, h, v.in_range("roll", roll, -math.pi, math.pi))
-    if allow_behind:
-        pts = _project_literal(cam.pose.omega, cam.pixel_to_camera(p) @ cam.rotation.T)
-    else:
-        pts = cam.ground_point(p)
-    return pts[1, :2] - pts[0, :2], pts[2, :2] - pts[0, :2]
+    rl = v.in_range("roll", roll, -math.pi, math.pi)
+    out = _corner_vectors(intrinsics, p, tilt, h, rl, v.flag("allow_behind", allow_behind))
+    return v.finite_result(out, "the corner vectors (2.19)/(2.20)", pixels=p, tilt=tilt,
+                           height=h)
 
 
+def _corner_vectors(intrinsics: CameraIntrinsics, p: Array, tilt: float, h: float, roll: float,
+                    allow_behind: bool) -> tuple[Array, Array]:
+    """(2.19)/(2.20) for validated pixels, height and roll (may overflow for extreme h)."""
+    cam = _corner_camera(intrinsics, tilt, h, roll)
+    with np.errstate(over="ignore", invalid="ignore"):
+        if allow_behind:
+            pts = _project_literal(cam.pose.omega, cam.pixel_to_camera(p) @ cam.rotation.T)
+        else:
+            pts = _ground_points_raw(cam, p)
+        return pts[1, :2] - pts[0, :2], pts[2, :2] - pts[0, :2]
+
+
+def _ground_points_raw(cam: Camera, p: Array) -> Array:
+    """:meth:`Camera.ground_point` without the final overflow check (the caller decides)."""
+    try:
+        return cam.ground_point(p)
+    except HorizonError:
+        raise
+    except ValueError:                      # the points overflow (a huge height): inf/NaN
+        d = cam.pixel_to_camera(p) @ cam.rotation.T
+        with np.errstate(over="ignore", invalid="ignore"):
+            return cam.pose.omega - (cam.pose.omega[2] / d[:, 2])[:, None] * d
+
+
+def _shape_vectors(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
+                   height: float, roll: float, allow_behind: bool) -> tuple[Array, Array, float]:
+    """The corner vectors for the scale-free measures (cosine, oriented angle): the ground
+    points scale with the height, the angle does not -- where the vectors overflow or
+    underflow at ``height`` they are taken at height 1 mm. Also returns the height used."""
+    p = _pixels3(pixels)
+    h = v.positive_scalar("height", height)
+    rl = v.in_range("roll", roll, -math.pi, math.pi)
+    ab = v.flag("allow_behind", allow_behind)
+    h = _scale_free_height(h)
+    a, b = _corner_vectors(intrinsics, p, tilt, h, rl, ab)
+    return a, b, h
+
+
+@v.returns_finite
 def corner_dot(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float, height: float,
                *, roll: float = 0.0, allow_behind: bool = False) -> float:
     r""":math:`\langle v, w\rangle` of the projected corner, thesis (2.22) (zero for a right angle), mm²."""
-    a, b = corner_vectors(intrinsics, pixels, tilt, height, roll=roll, allow_behind=allow_behind)
-    return float(a @ b)
+    a, b, h_used = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
+    hh = v.positive_scalar("height", height)
+    with np.errstate(over="ignore", invalid="ignore"):
+        dot = float(a @ b) * (hh / h_used) ** 2 if h_used != hh else float(a @ b)
+    return v.finite_result(dot, "<v, w> (2.22)", pixels=pixels, tilt=tilt, height=hh)
 
 
+@v.returns_finite
 def corner_cosine(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float, height: float,
                   *, roll: float = 0.0, allow_behind: bool = False) -> float:
     r"""The cosine of the projected corner's angle, thesis (2.21): :math:`\cos\varphi = \frac{\langle v, w\rangle}{\|v\|\,\|w\|}`.
@@ -474,10 +539,13 @@ def corner_cosine(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float, 
     The function of fig. 2.6 (left): it ignores the corner's orientation, so the mirrored
     corner behind the robot (``allow_behind=True``, negative tilts) is a second root.
     """
-    a, b = corner_vectors(intrinsics, pixels, tilt, height, roll=roll, allow_behind=allow_behind)
-    return float(np.clip(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)), -1.0, 1.0))
+    a, b, _ = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
+    cos = float(np.clip(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)), -1.0, 1.0))
+    return v.finite_result(cos, "the corner's cosine (2.21)", pixels=pixels, tilt=tilt,
+                           height=height)
 
 
+@v.returns_finite
 def corner_decomposition(vv: ArrayLike, w: ArrayLike) -> tuple[float, float]:
     r"""The components ``(a, b)`` of ``v`` orthogonal and parallel to ``w``, thesis (2.23)/(2.24).
 
@@ -494,12 +562,24 @@ def corner_decomposition(vv: ArrayLike, w: ArrayLike) -> tuple[float, float]:
     """
     a_ = v.finite_array("v", vv, ndim=(1,), last=2)
     b_ = v.finite_array("w", w, ndim=(1,), last=2)
-    nw = float(np.linalg.norm(b_))
-    if nw == 0.0 or not np.any(a_):
+    if not np.any(b_) or not np.any(a_):
         raise ValueError(f"v and w must be non-zero, got v = {v._show(a_)}, w = {v._show(b_)}")
-    return float(a_ @ (rot_2d(HALF_PI) @ b_)) / nw, float(a_ @ b_) / nw
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
+        nw = float(np.linalg.norm(b_))
+        out = (float(a_ @ (rot_2d(HALF_PI) @ b_)) / nw, float(a_ @ b_) / nw) if nw > 0 \
+            else (math.nan, math.nan)
+        if not (nw > 0 and math.isfinite(out[0]) and math.isfinite(out[1])):
+            # huge or tiny vectors: the same from w's unit direction and v scaled to ~1,
+            # so that the products neither overflow nor underflow
+            wn = b_ / float(np.max(np.abs(b_)))
+            wn = wn / math.hypot(wn[0], wn[1])
+            sv = float(np.max(np.abs(a_)))
+            vn = a_ / sv
+            out = (float(vn @ (rot_2d(HALF_PI) @ wn)) * sv, float(vn @ wn) * sv)
+    return v.finite_result(out, "the components (a, b) (2.23)/(2.24)", v=a_, w=b_)
 
 
+@v.returns_finite
 def order_corner_points(p1: ArrayLike, p2: ArrayLike, p3: ArrayLike, *,
                         frame: str = "ground") -> tuple[Array, Array, Array]:
     r"""Label the outer points of a corner as the thesis does (fig. 2.5, top right).
@@ -534,8 +614,7 @@ def order_corner_points(p1: ArrayLike, p2: ArrayLike, p3: ArrayLike, *,
     ValueError
         If the three points are collinear (no bisector side can be told) or coincide.
     """
-    if frame not in ("ground", "pixel"):
-        raise ValueError(f"frame must be 'ground' or 'pixel', got {frame!r}")
+    v.choice("frame", frame, ("ground", "pixel"))
     a = v.finite_array("p1", p1, ndim=(1,), last=2)
     b = v.finite_array("p2", p2, ndim=(1,), last=2)
     c = v.finite_array("p3", p3, ndim=(1,), last=2)
@@ -553,6 +632,7 @@ def order_corner_points(p1: ArrayLike, p2: ArrayLike, p3: ArrayLike, *,
     return (a, b, c) if cross > 0 else (a, c, b)
 
 
+@v.returns_finite
 def corner_angle_oriented(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
                           height: float, *, roll: float = 0.0, allow_behind: bool = False) -> float:
     r""":math:`\varphi = \pi - \operatorname{atan2}(a, b)`, thesis (2.26), with ``a``, ``b`` of (2.23)/(2.24).
@@ -561,11 +641,12 @@ def corner_angle_oriented(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt:
     supplement -- for a 60° corner it returns 120°. It equals the corner's angle only for the
     right angle the method looks for, so (2.27) is unaffected. Result in [0, 2 pi).
     """
-    vv, w = corner_vectors(intrinsics, pixels, tilt, height, roll=roll, allow_behind=allow_behind)
+    vv, w, _ = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
     a, b = corner_decomposition(vv, w)
     return math.pi - math.atan2(a, b)
 
 
+@v.returns_finite
 def corner_residual_oriented(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
                              height: float, *, roll: float = 0.0,
                              allow_behind: bool = False) -> float:
@@ -576,7 +657,7 @@ def corner_residual_oriented(intrinsics: CameraIntrinsics, pixels: ArrayLike, ti
     :math:`\pi`, not 0 (fig. 2.6 right). Values in [-pi/2, 3 pi/2); the jump from -pi/2 to
     3 pi/2 (``v`` anti-parallel to ``w``) is not a root.
     """
-    vv, w = corner_vectors(intrinsics, pixels, tilt, height, roll=roll, allow_behind=allow_behind)
+    vv, w, _ = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
     a, b = corner_decomposition(vv, w)
     return HALF_PI - math.atan2(a, b)
 
@@ -608,6 +689,7 @@ def _profile(rays: Array, tilts: Array, height: float) -> tuple[Array, Array, Ar
     return dz, cos, res
 
 
+@v.returns_finite
 def corner_profile(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilts: ArrayLike, height: float,
                    *, roll: float = 0.0, allow_behind: bool = False) -> tuple[Array, Array]:
     r"""(2.21) and (2.27) over many tilts at once -- the two curves of fig. 2.6.
@@ -624,22 +706,31 @@ def corner_profile(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilts: Array
         If for some tilt a pixel's ray lies on (without ``allow_behind``: or above) the horizon.
     """
     p = _pixels3(pixels)
-    if not isinstance(intrinsics, CameraIntrinsics):
-        raise ValueError(f"intrinsics must be CameraIntrinsics, got {type(intrinsics).__name__}")
+    v.instance("intrinsics", intrinsics, CameraIntrinsics, "CameraIntrinsics")
     tt = v.finite_array("tilts", tilts, ndim=(0, 1))
     if np.any(np.abs(tt) >= HALF_PI):
         raise ValueError(f"tilts must lie in (-pi/2, pi/2), got {v._show(tt)}")
     h = v.positive_scalar("height", height)
+    behind = v.flag("allow_behind", allow_behind)
     rays = _camera_rays(intrinsics, p, v.in_range("roll", roll, -math.pi, math.pi))
-    dz, cos, res = _profile(rays, np.atleast_1d(tt), h)
+    dz, cos, res = _profile(rays, np.atleast_1d(tt), _scale_free_height(h))
     length = np.linalg.norm(rays, axis=1)
-    bad = np.abs(dz) <= HORIZON_EPS * length if allow_behind else dz >= -HORIZON_EPS * length
+    bad = np.abs(dz) <= HORIZON_EPS * length if behind else dz >= -HORIZON_EPS * length
     if np.any(bad):
         raise HorizonError(f"for {int(np.count_nonzero(np.any(bad, axis=1)))} tilt(s) a pixel lies "
-                           f"{'on' if allow_behind else 'on or above'} the horizon")
-    return (cos.reshape(tt.shape), res.reshape(tt.shape))
+                           f"{'on' if behind else 'on or above'} the horizon")
+    return v.finite_result((cos.reshape(tt.shape), res.reshape(tt.shape)),
+                           "the corner profile (2.21)/(2.27)", pixels=p, tilts=tt, height=h)
 
 
+def _scale_free_height(h: float) -> float:
+    """The height to evaluate the scale-free (2.21)/(2.27) with: ``h`` itself, or 1 mm where
+    an extreme ``h`` would overflow or underflow the ground points (the angle of the
+    projected corner does not depend on the height: the ground points scale with it)."""
+    return h if 1e-100 <= h <= 1e100 else 1.0
+
+
+@v.returns_finite
 def corner_admissible_tilts(intrinsics: CameraIntrinsics, pixels: ArrayLike, *, roll: float = 0.0,
                             bracket: tuple[float, float] = TILT_RANGE,
                             horizon_margin: float = 1e-4) -> tuple[float, float]:
@@ -655,10 +746,10 @@ def corner_admissible_tilts(intrinsics: CameraIntrinsics, pixels: ArrayLike, *, 
         If the range is empty: a pixel stays on or above the horizon for every tilt in the bracket.
     """
     p = _pixels3(pixels)
-    if not isinstance(intrinsics, CameraIntrinsics):
-        raise ValueError(f"intrinsics must be CameraIntrinsics, got {type(intrinsics).__name__}")
-    lo_b = v.in_range("bracket[0]", bracket[0], -HALF_PI, HALF_PI)
-    hi_b = v.in_range("bracket[1]", bracket[1], -HALF_PI, HALF_PI)
+    v.instance("intrinsics", intrinsics, CameraIntrinsics, "CameraIntrinsics")
+    b0, b1 = v.pair("bracket", bracket, "a pair (lo, hi) of tilts")
+    lo_b = v.in_range("bracket[0]", b0, -HALF_PI, HALF_PI)
+    hi_b = v.in_range("bracket[1]", b1, -HALF_PI, HALF_PI)
     if not lo_b < hi_b:
         raise ValueError(f"bracket must satisfy bracket[0] < bracket[1], got {bracket!r}")
     margin = v.positive_scalar("horizon_margin", horizon_margin)
@@ -674,6 +765,7 @@ def corner_admissible_tilts(intrinsics: CameraIntrinsics, pixels: ArrayLike, *, 
     return lo, hi
 
 
+@v.returns_finite
 def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: float, *,
                      tilt0: float, roll: float = 0.0,
                      bracket: tuple[float, float] = TILT_RANGE,
@@ -746,15 +838,14 @@ def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: fl
     t0 = v.in_range("tilt0", tilt0, -HALF_PI, HALF_PI)
     rl = v.in_range("roll", roll, -math.pi, math.pi)
     tol = v.positive_scalar("degenerate_tol", degenerate_tol)
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 10:
-        raise ValueError(f"samples must be an integer >= 10, got {samples!r}")
+    samples = v.integer("samples", samples, minimum=10, maximum=MAX_GRID)
     lo, hi = corner_admissible_tilts(intrinsics, p, roll=rl, bracket=bracket,
                                      horizon_margin=horizon_margin)
     rays = _camera_rays(intrinsics, p, rl)
-    grid = np.linspace(lo, hi, int(samples))
+    grid = np.linspace(lo, hi, samples)
+    h = _scale_free_height(h)
     _, _, res = _profile(rays, grid, h)
-    if not np.all(np.isfinite(res)):
-        raise HorizonError("a pixel reached the horizon inside the admissible range")  # pragma: no cover
+    v.finite_result(res, "the corner residual (2.27)", pixels=p, height=h)
     if float(np.max(res) - np.min(res)) < tol:
         raise DegenerateCornerError(
             f"the corner's residual (2.27) varies by only {float(np.max(res) - np.min(res)):.3g} rad "
@@ -807,6 +898,7 @@ def _landmark_heights(h: float, H: float) -> tuple[float, float]:
     return hh, HH
 
 
+@v.returns_finite
 def horizon_height_intercept(h: float, h_image: float, H: float) -> float:
     r"""The horizon's height on a landmark in the image by the intercept theorem, thesis (2.28).
 
@@ -832,18 +924,21 @@ def horizon_height_intercept(h: float, h_image: float, H: float) -> float:
     return hh * v.finite_scalar("h_image", h_image) / HH
 
 
+@v.returns_finite
 def horizon_height_image(f: float, beta: float, delta: float) -> float:
     r"""Height of the horizon above the landmark's foot in the image, thesis (2.29): :math:`h_H = f(\tan\beta + \tan\delta)`."""
     ff = v.positive_scalar("f", f)
     return ff * (math.tan(_elevation("beta", beta)) + math.tan(_elevation("delta", delta)))
 
 
+@v.returns_finite
 def landmark_height_image(f: float, delta: float, gamma: float) -> float:
     r"""The landmark's height in the image, thesis (2.30): :math:`h_I = f(\tan\delta + \tan\gamma)`."""
     ff = v.positive_scalar("f", f)
     return ff * (math.tan(_elevation("delta", delta)) + math.tan(_elevation("gamma", gamma)))
 
 
+@v.returns_finite
 def tilt_intercept_image(h_image: float, f: float, delta: float, h: float, H: float) -> float:
     r"""Tilt from the landmark's image height, thesis (2.31): :math:`\beta = \arctan\bigl(\frac{h\,h_I}{f\,h_R} - \tan\delta\bigr)`.
 
@@ -864,6 +959,7 @@ def _landmark_measurement(gamma: float, delta: float) -> tuple[float, float]:
     return g, d
 
 
+@v.returns_finite
 def tilt_intercept(gamma: float, delta: float, h: float, H: float) -> float:
     r"""Camera tilt from a landmark higher than the camera, thesis (2.31)/(2.32) corrected.
 
@@ -899,6 +995,7 @@ def tilt_intercept(gamma: float, delta: float, h: float, H: float) -> float:
     return math.atan((hh - HH) / HH * math.tan(d) + hh / HH * math.tan(g))
 
 
+@v.returns_finite
 def tilt_intercept_printed(gamma: float, delta: float, h: float, H: float) -> float:
     r"""Thesis (2.32) exactly as printed: :math:`\beta = \arctan\bigl(\frac{h-H}{H}\tan\delta - \frac{h}{H}\tan\gamma\bigr)`.
 
@@ -914,6 +1011,7 @@ def _landmark_angles(beta: Array, d: Array, h: float, H: float) -> tuple[Array, 
     return np.arctan((H - h) / d) + beta, np.arctan(h / d) - beta
 
 
+@v.returns_finite
 def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
                               H: float) -> tuple[Array | float, Array | float]:
     r"""The angles of a landmark's top and foot for a known tilt, (2.33)/(2.34) (= (2.43)/(2.44) corrected).
@@ -964,6 +1062,7 @@ def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
     return v.float_or_array(gamma), v.float_or_array(delta)
 
 
+@v.returns_finite
 def landmark_angles(camera: Camera, d: float, H: float) -> tuple[float, float]:
     r"""The angles :math:`(\gamma, \delta)` at which an unrolled camera sees a landmark straight ahead.
 
@@ -993,6 +1092,7 @@ def landmark_angles(camera: Camera, d: float, H: float) -> tuple[float, float]:
     return float(gamma), float(delta)
 
 
+@v.returns_finite
 def landmark_distance_from_foot(beta: float, delta: float, h: float) -> float:
     r"""Distance to a landmark from its foot, thesis (2.33): :math:`\tan(\beta + \delta) = h/d`.
 
@@ -1010,6 +1110,7 @@ def landmark_distance_from_foot(beta: float, delta: float, h: float) -> float:
     return hh / math.tan(b + dl)
 
 
+@v.returns_finite
 def landmark_distance_from_top(beta: float, gamma: float, h: float, H: float) -> float:
     r"""Distance to a landmark from its top, thesis (2.34): :math:`\tan(\gamma - \beta) = (h_R - h)/d`.
 
@@ -1027,6 +1128,7 @@ def landmark_distance_from_top(beta: float, gamma: float, h: float, H: float) ->
     return (HH - hh) / math.tan(g - b)
 
 
+@v.returns_finite
 def implicit_relation(beta: ArrayLike, gamma: float, delta: float, h: float, H: float) -> Array | float:
     r"""Thesis (2.35) as a residual: :math:`\tan(\gamma - \beta) - \frac{h_R - h}{h}\tan(\beta + \delta)`.
 
@@ -1038,6 +1140,7 @@ def implicit_relation(beta: ArrayLike, gamma: float, delta: float, h: float, H: 
     return _out(np.tan(g - b) - (HH - hh) / hh * np.tan(b + d), scalar)
 
 
+@v.returns_finite
 def implicit_residual_f_signed(beta: ArrayLike, gamma: float, delta: float, h: float,
                                H: float) -> Array | float:
     r"""The expression squared in (2.36): :math:`\gamma - \beta - \arctan\bigl(\frac{h_R-h}{h}\tan(\beta+\delta)\bigr)`.
@@ -1051,6 +1154,7 @@ def implicit_residual_f_signed(beta: ArrayLike, gamma: float, delta: float, h: f
     return _out(g - b - np.arctan((HH - hh) / hh * np.tan(b + d)), scalar)
 
 
+@v.returns_finite
 def implicit_residual_g_signed(beta: ArrayLike, gamma: float, delta: float, h: float,
                                H: float) -> Array | float:
     r"""The expression squared in (2.37): :math:`h\tan(\gamma - \beta) - (h_R - h)\tan(\beta + \delta)`."""
@@ -1060,6 +1164,7 @@ def implicit_residual_g_signed(beta: ArrayLike, gamma: float, delta: float, h: f
     return _out(hh * np.tan(g - b) - (HH - hh) * np.tan(b + d), scalar)
 
 
+@v.returns_finite
 def implicit_residual_f(beta: ArrayLike, gamma: float, delta: float, h: float,
                         H: float) -> Array | float:
     r"""Thesis (2.36): :math:`f(\beta) = \bigl[\gamma - \beta - \arctan\bigl(\frac{h_R-h}{h}\tan(\beta+\delta)\bigr)\bigr]^2`.
@@ -1071,6 +1176,7 @@ def implicit_residual_f(beta: ArrayLike, gamma: float, delta: float, h: float,
     return _out(out, out.ndim == 0)
 
 
+@v.returns_finite
 def implicit_residual_g(beta: ArrayLike, gamma: float, delta: float, h: float,
                         H: float) -> Array | float:
     r"""Thesis (2.37): :math:`g(\beta) = \bigl(h\tan(\gamma - \beta) - (h_R - h)\tan(\beta + \delta)\bigr)^2`.
@@ -1082,6 +1188,7 @@ def implicit_residual_g(beta: ArrayLike, gamma: float, delta: float, h: float,
     return _out(out, out.ndim == 0)
 
 
+@v.returns_finite
 def tilt_implicit(gamma: float, delta: float, h: float, H: float, *, tilt0: float | None = None,
                   residual: str = "f") -> float:
     r"""The tilt from a landmark by the implicit method, the root of (2.36) or (2.37).
@@ -1113,8 +1220,7 @@ def tilt_implicit(gamma: float, delta: float, h: float, H: float, *, tilt0: floa
         If no tilt puts the foot below and the top above the horizon (impossible for a real
         landmark) or the root lies outside (-pi/2, pi/2).
     """
-    if residual not in ("f", "g"):
-        raise ValueError(f"residual must be 'f' or 'g', got {residual!r}")
+    v.choice("residual", residual, ("f", "g"))
     g, d = _landmark_measurement(gamma, delta)
     hh, HH = _landmark_heights(h, H)
     x0 = None if tilt0 is None else v.in_range("tilt0", tilt0, -HALF_PI, HALF_PI)
@@ -1142,6 +1248,7 @@ def tilt_implicit(gamma: float, delta: float, h: float, H: float, *, tilt0: floa
 # =========================================================================== §2.2.4 roll
 
 
+@v.returns_finite
 def horizon_point_on_post(pixels_top: ArrayLike, pixels_foot: ArrayLike, h: float, H: float) -> Array:
     r"""Where the horizon crosses a post in the image, by the intercept theorem (2.28).
 
@@ -1164,6 +1271,7 @@ def horizon_point_on_post(pixels_top: ArrayLike, pixels_foot: ArrayLike, h: floa
     return foot + hh / HH * (top - foot)
 
 
+@v.returns_finite
 def roll_from_horizon_points(p_left: ArrayLike, p_right: ArrayLike, fx: float, fy: float) -> float:
     r"""The camera's roll from two points of the horizon line in the image (§2.2.4).
 
@@ -1203,6 +1311,7 @@ def roll_from_horizon_points(p_left: ArrayLike, p_right: ArrayLike, fx: float, f
 # =========================================================================== §2.2.5 Aibo neck
 
 
+@v.returns_finite
 def aibo_camera_height(phi: ArrayLike, H: float, l1: float, l2: float, theta: float) -> Array | float:
     r"""The Aibo's camera height from its neck angle, thesis (2.38) and fig. 2.10.
 
@@ -1227,6 +1336,7 @@ def aibo_camera_height(phi: ArrayLike, H: float, l1: float, l2: float, theta: fl
     return _out(HH + a * np.cos(p) - b * np.sin(HALF_PI - th - p), scalar)
 
 
+@v.returns_finite
 def aibo_tilt(phi: ArrayLike, theta: float) -> Array | float:
     r"""The Aibo's camera tilt from its neck angle, thesis (2.39): :math:`\beta = \pi - \theta + \varphi`."""
     p, scalar = _scalar_or_array("phi", phi)
@@ -1238,9 +1348,14 @@ def _neck_args(alpha, gamma, H, l1, l2, theta, rho):
     a = _angular_radius(alpha)
     g = _elevation("gamma", gamma)
     r = v.positive_scalar("rho", rho)
-    return a, g, H, l1, l2, theta, r
+    HH = v.positive_scalar("H", H)
+    a1 = v.positive_scalar("l1", l1, allow_zero=True)
+    a2 = v.positive_scalar("l2", l2, allow_zero=True)
+    th = v.finite_scalar("theta", theta)
+    return a, g, HH, a1, a2, th, r
 
 
+@v.returns_finite
 def neck_residual(beta: ArrayLike, alpha: float, gamma: float, H: float, l1: float, l2: float,
                   theta: float, rho: float) -> Array | float:
     r"""The neck residual of thesis (2.40), with the sign of :math:`\gamma` made consistent with (2.15).
@@ -1257,10 +1372,13 @@ def neck_residual(beta: ArrayLike, alpha: float, gamma: float, H: float, l1: flo
     """
     b, scalar = _scalar_or_array("beta", beta)
     a, g, HH, a1, a2, th, r = _neck_args(alpha, gamma, H, l1, l2, theta, rho)
-    hb = np.asarray(aibo_camera_height(th + b - math.pi, HH, a1, a2, th))
+    phi = v.finite_result(th + b - math.pi, "the neck angle theta + beta - pi (2.39)",
+                          beta=b, theta=th)
+    hb = np.asarray(aibo_camera_height(phi, HH, a1, a2, th))
     return _out((hb - r) / r * math.sin(a) - np.cos(HALF_PI - b + g), scalar)
 
 
+@v.returns_finite
 def neck_residual_printed(beta: ArrayLike, alpha: float, gamma: float, H: float, l1: float,
                           l2: float, theta: float, rho: float) -> Array | float:
     r"""Thesis (2.40) exactly as printed: :math:`\frac{h(\theta+\beta-\pi)-\rho}{\rho}\sin\alpha - \cos(\beta + \gamma - \frac{\pi}{2})`.
@@ -1269,7 +1387,9 @@ def neck_residual_printed(beta: ArrayLike, alpha: float, gamma: float, H: float,
     """
     b, scalar = _scalar_or_array("beta", beta)
     a, g, HH, a1, a2, th, r = _neck_args(alpha, gamma, H, l1, l2, theta, rho)
-    hb = np.asarray(aibo_camera_height(th + b - math.pi, HH, a1, a2, th))
+    phi = v.finite_result(th + b - math.pi, "the neck angle theta + beta - pi (2.39)",
+                          beta=b, theta=th)
+    hb = np.asarray(aibo_camera_height(phi, HH, a1, a2, th))
     return _out((hb - r) / r * math.sin(a) - np.cos(b + g - HALF_PI), scalar)
 
 
@@ -1280,6 +1400,7 @@ class NeckSolution(NamedTuple):
     phi: float
 
 
+@v.returns_finite
 def tilt_from_neck(alpha: float, gamma: float, H: float, l1: float, l2: float, theta: float,
                    rho: float, *, bracket: tuple[float, float] = (-HALF_PI, HALF_PI),
                    samples: int = 721) -> NeckSolution:
@@ -1298,7 +1419,7 @@ def tilt_from_neck(alpha: float, gamma: float, H: float, l1: float, l2: float, t
     H, l1, l2, theta
         The neck geometry of (2.38).
     bracket
-        Admissible tilts (default [-pi/2, pi/2], the range of fig. 2.11).
+        Admissible tilts (default [-pi/2, pi/2], the range of fig. 2.11; within [-pi, pi]).
 
     Returns
     -------
@@ -1312,19 +1433,18 @@ def tilt_from_neck(alpha: float, gamma: float, H: float, l1: float, l2: float, t
         Several roots in the bracket.
     """
     a, g, HH, a1, a2, th, r = _neck_args(alpha, gamma, H, l1, l2, theta, rho)
-    lo = v.finite_scalar("bracket[0]", bracket[0])
-    hi = v.finite_scalar("bracket[1]", bracket[1])
+    b0, b1 = v.pair("bracket", bracket, "a pair (lo, hi) of tilts")
+    lo = v.in_range("bracket[0]", b0, -math.pi, math.pi)
+    hi = v.in_range("bracket[1]", b1, -math.pi, math.pi)
     if not lo < hi:
         raise ValueError(f"bracket must satisfy bracket[0] < bracket[1], got {bracket!r}")
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 10:
-        raise ValueError(f"samples must be an integer >= 10, got {samples!r}")
-    aibo_camera_height(0.0, HH, a1, a2, th)                    # validates H, l1, l2, theta
+    samples = v.integer("samples", samples, minimum=10, maximum=MAX_GRID)
 
     def fun(b: float) -> float:
         return float(neck_residual(b, a, g, HH, a1, a2, th, r))
 
-    grid = np.linspace(lo, hi, int(samples))
-    res = np.asarray(neck_residual(grid, a, g, HH, a1, a2, th, r))
+    grid = np.linspace(lo, hi, samples)
+    res = np.asarray(neck_residual(grid, a, g, HH, a1, a2, th, r))   # finite, or a ValueError
     roots: list[float] = []
     for i in range(len(grid) - 1):
         if res[i] == 0.0:

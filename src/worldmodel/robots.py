@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass, field
 
 from . import _validate as v
-from .camera import Camera, CameraIntrinsics, CameraPose
+from .camera import MAX_PIXELS, Camera, CameraIntrinsics, CameraPose
 
 __all__ = ["RobotSpec", "AIBO_ERS7", "NAO_V3", "A_SERIES", "ROBOTS", "get_robot"]
 
@@ -49,6 +49,27 @@ class RobotSpec:
     table: str
     notes: dict[str, str] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        for name in ("key", "name", "maker", "system", "cpu", "ram", "table"):
+            v.text(name, getattr(self, name), nonempty=name == "key")
+        w, h = v.pair("resolution", self.resolution, "a pair (width, height) of pixels")
+        object.__setattr__(self, "resolution",
+                           (v.integer("resolution[0]", w, minimum=1, maximum=MAX_PIXELS),
+                            v.integer("resolution[1]", h, minimum=1, maximum=MAX_PIXELS)))
+        object.__setattr__(self, "fps", v.positive_scalar("fps", self.fps))
+        for name in ("fov_h_deg", "fov_v_deg"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, v.in_range(name, getattr(self, name), 0.0, 180.0,
+                                                          closed=False))
+        object.__setattr__(self, "dof", v.integer("dof", self.dof, minimum=0))
+        for name in ("size_cm", "camera_height_mm"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name)))
+        object.__setattr__(self, "weight_kg", v.positive_scalar("weight_kg", self.weight_kg))
+        if not isinstance(self.notes, dict) or not all(
+                isinstance(k, str) and isinstance(x, str) for k, x in self.notes.items()):
+            raise ValueError(f"notes must be a dict of strings, got {v._show(self.notes)}")
+
     @property
     def width(self) -> int:
         return self.resolution[0]
@@ -76,7 +97,12 @@ class RobotSpec:
             )
         fh = v.in_range("fov_h_deg", fh, 0.0, 180.0, closed=False)
         fv = v.in_range("fov_v_deg", fv, 0.0, 180.0, closed=False)
-        return CameraIntrinsics.from_fov(self.width, self.height, math.radians(fh), math.radians(fv))
+        try:
+            return CameraIntrinsics.from_fov(self.width, self.height, math.radians(fh),
+                                             math.radians(fv))
+        except ValueError as exc:            # a subnormal angle: tan(fov/2) rounds to 0
+            raise ValueError(f"fov_h_deg = {fh!r}, fov_v_deg = {fv!r} give no camera: "
+                             f"{exc}") from None
 
     def camera(self, tilt: float = 0.0, roll: float = 0.0, pan: float = 0.0,
                height: float | None = None, **fov: float) -> Camera:
@@ -127,6 +153,7 @@ ROBOTS: dict[str, RobotSpec] = {r.key: r for r in (AIBO_ERS7, NAO_V3, A_SERIES)}
 
 def get_robot(key: str) -> RobotSpec:
     """Look a robot up by key: ``'aibo'``, ``'nao'`` or ``'a-series'``."""
+    v.text("key", key)
     try:
         return ROBOTS[key]
     except KeyError:

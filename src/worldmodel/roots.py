@@ -10,6 +10,7 @@ convergence table.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -19,6 +20,9 @@ from . import _validate as v
 from .exceptions import NoRootError
 
 __all__ = ["NoRootError", "newton_iterates", "find_root"]
+
+#: The largest number of iterations of :func:`newton_iterates` and :func:`find_root`.
+MAX_ITER = 1_000_000
 
 
 def newton_iterates(f: Callable[[float], float], fprime: Callable[[float], float], x0: float,
@@ -45,15 +49,19 @@ def newton_iterates(f: Callable[[float], float], fprime: Callable[[float], float
     NoRootError
         If the derivative vanishes at an iterate (the step is undefined).
     """
+    v.function("f", f)
+    v.function("fprime", fprime)
     x = v.finite_scalar("x0", x0)
-    if not isinstance(steps, (int, np.integer)) or steps < 0:
-        raise ValueError(f"steps must be a non-negative integer, got {steps!r}")
+    steps = v.integer("steps", steps, minimum=0, maximum=MAX_ITER)
     out = [x]
-    for j in range(int(steps)):
+    for j in range(steps):
         d = float(fprime(x))
         if d == 0.0 or not np.isfinite(d):
             raise NoRootError(f"f'(x_{j}) = {d!r} at x_{j} = {x!r}: the Newton step is undefined")
         x = x + (-float(f(x)) / d)
+        if not math.isfinite(x):
+            raise NoRootError(f"the Newton iteration diverged: x_{j + 1} = {x!r} (from x_{j} = "
+                              f"{out[-1]!r})")
         out.append(x)
     return out
 
@@ -75,12 +83,23 @@ def find_root(f: Callable[[float], float], *, x0: float | None = None,
         If the bracket does not change sign and no ``x0`` is given, or Newton does not converge,
         or it converges outside the bracket.
     """
+    v.function("f", f)
+    if fprime is not None:
+        v.function("fprime", fprime)
+    xtol = v.positive_scalar("xtol", xtol)
+    maxiter = v.integer("maxiter", maxiter, minimum=1, maximum=MAX_ITER)
+    if x0 is not None:
+        v.finite_scalar("x0", x0)
     if bracket is not None:
-        a = v.finite_scalar("bracket[0]", bracket[0])
-        b = v.finite_scalar("bracket[1]", bracket[1])
+        b0, b1 = v.pair("bracket", bracket, "a pair (a, b) or None")
+        a = v.finite_scalar("bracket[0]", b0)
+        b = v.finite_scalar("bracket[1]", b1)
         if not a < b:
             raise ValueError(f"bracket must satisfy bracket[0] < bracket[1], got {bracket!r}")
         fa, fb = float(f(a)), float(f(b))
+        if not (math.isfinite(fa) and math.isfinite(fb)):
+            raise NoRootError(f"f is not finite at the ends of the bracket [{a!r}, {b!r}] "
+                              f"(f = {fa!r}, {fb!r})")
         if fa == 0.0:
             return a
         if fb == 0.0:
@@ -95,13 +114,20 @@ def find_root(f: Callable[[float], float], *, x0: float | None = None,
     if x0 is None:
         raise ValueError("find_root needs a bracket with a sign change or a start value x0")
     start = v.finite_scalar("x0", x0)
-    res = optimize.root_scalar(f, x0=start, fprime=fprime,
-                               method="newton" if fprime is not None else "secant",
-                               x1=None if fprime is not None else start + 1e-3,
-                               xtol=xtol, maxiter=maxiter)
+    x1 = start + 1e-3
+    if x1 == start or not math.isfinite(x1):      # a huge start: a relative second point
+        x1 = start - math.copysign(abs(start) * 1e-8, start)
+    try:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            res = optimize.root_scalar(f, x0=start, fprime=fprime,
+                                       method="newton" if fprime is not None else "secant",
+                                       x1=None if fprime is not None else x1,
+                                       xtol=xtol, maxiter=maxiter)
+    except (ArithmeticError, RuntimeError) as exc:
+        raise NoRootError(f"no convergence from x0 = {start!r}: {exc}") from None
     if not res.converged or not np.isfinite(res.root):
         raise NoRootError(f"no convergence from x0 = {start!r}: {res.flag}")
     root = float(res.root)
-    if bracket is not None and not (bracket[0] <= root <= bracket[1]):
+    if bracket is not None and not (a <= root <= b):
         raise NoRootError(f"the root found from x0 = {start!r}, {root!r}, lies outside {bracket!r}")
     return root

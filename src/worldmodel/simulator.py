@@ -67,9 +67,9 @@ from numpy.typing import ArrayLike, NDArray
 
 from . import _validate as v
 from .camera import Camera, HorizonError
-from .field import FIELDS, SPL_2010, AIBO_2005, Field, LineLandmark
-from .geometry import Pose2D, normalize_angle, relative_motion, rot_2d
-from .logs import LOG_VERSION, Frame, Log
+from .field import FIELDS, MAX_FIELD_SIZE, SPL_2010, AIBO_2005, Field, LineLandmark
+from .geometry import MAX_STEP, Pose2D, normalize_angle, relative_motion, rot_2d
+from .logs import LOG_VERSION, MAX_TIME, Frame, Log
 from .percepts import LandmarkPercept, LinePercept, Percept
 from .robots import AIBO_ERS7, NAO_V3, RobotSpec
 
@@ -94,6 +94,15 @@ DEFAULT_TILT: dict[str, float] = {"nao": 0.3, "aibo": 0.2}
 #: strongly (§4.3.3), hence the shorter range.
 DEFAULT_MAX_RANGE: dict[str, float] = {"nao": 4500.0, "aibo": 2500.0}
 
+#: The most frames (and samples) a path or a simulation may have: 10**6 (9 hours at 30 fps).
+MAX_FRAMES = 1_000_000
+
+#: The most false percepts a frame may expect (:class:`Perception`'s rates).
+MAX_RATE = 1000.0
+
+#: The highest camera of a simulated robot, mm (10 m; a Nao's is 460 mm).
+MAX_CAMERA_HEIGHT = 1e4
+
 
 def _key_of(obj: object, table: Mapping[str, object]) -> str | None:
     for key, val in table.items():
@@ -103,10 +112,7 @@ def _key_of(obj: object, table: Mapping[str, object]) -> str | None:
 
 
 def _rng(rng: Any) -> np.random.Generator:
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f"rng must be a numpy.random.Generator (e.g. numpy.random.default_rng"
-                         f"(seed)), got {type(rng).__name__}")
-    return rng
+    return v.generator("rng", rng)
 
 
 def _jsonable(obj: Any) -> Any:
@@ -167,11 +173,8 @@ class World:
     _view0: "ViewModel" = dc_field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.field, Field):
-            raise ValueError(f"field must be a worldmodel.field.Field, got {type(self.field).__name__}")
-        if not isinstance(self.robot, RobotSpec):
-            raise ValueError(f"robot must be a worldmodel.robots.RobotSpec, got "
-                             f"{type(self.robot).__name__}")
+        v.instance("field", self.field, Field, "a worldmodel.field.Field")
+        v.instance("robot", self.robot, RobotSpec, "a worldmodel.robots.RobotSpec")
         key = self.robot.key
         if self.robot.fov_h_deg is None or self.robot.fov_v_deg is None:
             raise ValueError(f"robot must have opening angles (the Nao or the Aibo), got "
@@ -184,7 +187,11 @@ class World:
         height = self.camera_height if self.camera_height is not None else self.robot.camera_height_mm
         if height is None:
             raise ValueError(f"camera_height must be given for robot {key!r} (no default)")
-        object.__setattr__(self, "camera_height", v.positive_scalar("camera_height", height))
+        height = v.positive_scalar("camera_height", height)
+        if height > MAX_CAMERA_HEIGHT:
+            raise ValueError(f"camera_height must be <= {MAX_CAMERA_HEIGHT:g} mm (a robot on the "
+                             f"field), got {height!r}")
+        object.__setattr__(self, "camera_height", height)
         rng_ = self.max_range if self.max_range is not None else DEFAULT_MAX_RANGE.get(key)
         if rng_ is None:
             raise ValueError(f"max_range must be given for robot {key!r} (no default)")
@@ -192,13 +199,20 @@ class World:
         if self.ball is not None:
             b = v.finite_array("ball", self.ball, ndim=(1,), last=2)
             object.__setattr__(self, "ball", (float(b[0]), float(b[1])))
-        others = v.finite_array("others", self.others if len(self.others) else np.empty((0, 2)),
-                                ndim=(2,), last=2)
+        others = v.sequence("others", self.others, "a sequence of positions (x, y)")
+        others = v.finite_array("others", others if others else np.empty((0, 2)), ndim=(2,),
+                                last=2)
         object.__setattr__(self, "others", tuple((float(a), float(b)) for a, b in others))
         object.__setattr__(self, "other_radius", v.positive_scalar("other_radius", self.other_radius))
         # fails early if the camera sees no ground; the pan only turns the view about the
         # vertical, so the view at pan 0 is kept and turned (see view())
-        object.__setattr__(self, "_view0", ViewModel.from_camera(self.camera(0.0), self.max_range))
+        try:
+            view0 = ViewModel.from_camera(self.camera(0.0), self.max_range)
+        except ValueError as exc:
+            raise ValueError(f"camera_tilt = {self.camera_tilt!r}, camera_height = "
+                             f"{self.camera_height!r}, max_range = {self.max_range!r}: {exc}") \
+                from None
+        object.__setattr__(self, "_view0", view0)
 
     def __repr__(self) -> str:
         return (f"World(field={self.field_key!r}, robot={self.robot_key!r}, "
@@ -234,6 +248,7 @@ class World:
         A point is hidden if the segment from the robot to it passes within ``other_radius``
         of another robot's position (discs containing the observer are ignored).
         """
+        v.instance("pose", pose, Pose2D)
         p = v.finite_array("points_world", points_world, ndim=(2,), last=2)
         hidden = np.zeros(len(p), dtype=bool)
         o = np.array([pose.x, pose.y])
@@ -304,8 +319,7 @@ class ViewModel:
             If the bottom image row lies above the horizon (the camera sees no ground) or
             ``max_range`` is not beyond the nearest visible distance.
         """
-        if not isinstance(camera, Camera):
-            raise ValueError(f"camera must be a worldmodel.camera.Camera, got {type(camera).__name__}")
+        v.instance("camera", camera, Camera, "a worldmodel.camera.Camera")
         mr = v.positive_scalar("max_range", max_range)
         k = camera.intrinsics
         try:
@@ -341,8 +355,7 @@ class ViewModel:
 
     def footprint(self, n: int = 24) -> Array:
         """The sector's outline as a closed polygon ``(2n + 3, 2)`` in robot coordinates."""
-        if not isinstance(n, (int, np.integer)) or n < 1:
-            raise ValueError(f"n must be a positive integer, got {n!r}")
+        n = v.integer("n", n, minimum=1, maximum=MAX_FRAMES)
         a = self.pan + np.linspace(-self.fov_h / 2, self.fov_h / 2, n + 1)
         outer = self.far * np.stack((np.cos(a), np.sin(a)), axis=-1)
         inner = self.near * np.stack((np.cos(a[::-1]), np.sin(a[::-1])), axis=-1)
@@ -351,6 +364,7 @@ class ViewModel:
     def sample(self, rng: np.random.Generator, n: int = 1) -> Array:
         """``n`` points uniformly distributed (by area) in the view, robot coordinates."""
         g = _rng(rng)
+        n = v.integer("n", n, minimum=0, maximum=MAX_FRAMES)
         r = np.sqrt(g.uniform(self.near ** 2, self.far ** 2, n))
         a = self.pan + g.uniform(-self.fov_h / 2, self.fov_h / 2, n)
         return np.stack((r * np.cos(a), r * np.sin(a)), axis=-1)
@@ -377,17 +391,27 @@ def head_scan(n_frames: int, amplitude: float, period: float, phase: float = 0.0
 
     ``amplitude`` in [0, pi] rad, ``period`` > 0 frames.
     """
-    n = _count("n_frames", n_frames)
+    n = v.integer("n_frames", n_frames, minimum=1, maximum=MAX_FRAMES)
     amp = v.in_range("amplitude", amplitude, 0.0, math.pi)
     per = v.positive_scalar("period", period)
     ph = v.finite_scalar("phase", phase)
-    return amp * np.sin(2 * math.pi * np.arange(n) / per + ph)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = amp * np.sin(2 * math.pi * np.arange(n) / per + ph)
+    return v.finite_result(out, "the head pans", period=per, phase=ph)
 
 
-def _count(name: str, n: Any, minimum: int = 1) -> int:
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < minimum:
-        raise ValueError(f"{name} must be an integer >= {minimum}, got {n!r}")
-    return int(n)
+def _pans(n: int, pan_amplitude: Any, pan_period: Any, phase: float = 0.0,
+          period_name: str = "pan_period") -> Array:
+    """:func:`head_scan` for a path, its arguments named as the path's parameters."""
+    amp = v.in_range("pan_amplitude", pan_amplitude, 0.0, math.pi)
+    per = v.positive_scalar(period_name, pan_period)
+    if not amp:
+        return np.zeros(n)
+    try:
+        return head_scan(n, amp, per, phase)
+    except ValueError:
+        raise ValueError(f"{period_name} = {per!r} is too small: the head pans are not "
+                         "finite") from None
 
 
 def circle_path(centre: ArrayLike, radius: float, n_frames: int, speed: float | None = None,
@@ -414,14 +438,21 @@ def circle_path(centre: ArrayLike, radius: float, n_frames: int, speed: float | 
     """
     c = v.finite_array("centre", centre, ndim=(1,), last=2)
     r = v.positive_scalar("radius", radius)
-    n = _count("n_frames", n_frames)
+    n = v.integer("n_frames", n_frames, minimum=1, maximum=MAX_FRAMES)
     step = 2 * math.pi * r / n if speed is None else v.positive_scalar("speed", speed)
-    sign = -1.0 if clockwise else 1.0
-    phi = v.finite_scalar("start_angle", start_angle) + sign * np.arange(n) * step / r
-    pans = head_scan(n, pan_amplitude, pan_period) if pan_amplitude else np.zeros(n)
-    return tuple(PathFrame(Pose2D(c[0] + r * math.cos(p), c[1] + r * math.sin(p),
-                                  p + sign * math.pi / 2), float(pan))
-                 for p, pan in zip(phi, pans))
+    sign = -1.0 if v.flag("clockwise", clockwise) else 1.0
+    a0 = v.finite_scalar("start_angle", start_angle)
+    pans = _pans(n, pan_amplitude, pan_period)
+    with np.errstate(over="ignore", invalid="ignore"):
+        phi = a0 + sign * np.arange(n) * step / r
+    v.finite_result(phi, "the polar angles of the circle", radius=r, speed=speed)
+    try:
+        return tuple(PathFrame(Pose2D(c[0] + r * math.cos(p), c[1] + r * math.sin(p),
+                                      p + sign * math.pi / 2), float(pan))
+                     for p, pan in zip(phi, pans))
+    except ValueError:                   # a position beyond the float range
+        raise ValueError(f"centre = {v._show(c)} and radius = {r!r}: the circle's poses are "
+                         "not finite (floating-point overflow)") from None
 
 
 def waypoint_path(waypoints: ArrayLike, step: float, *, pan_amplitude: float = 0.0,
@@ -442,8 +473,15 @@ def waypoint_path(waypoints: ArrayLike, step: float, *, pan_amplitude: float = 0
     if len(w) < 2:
         raise ValueError(f"waypoints must hold at least 2 points, got {len(w)}")
     st = v.positive_scalar("step", step)
-    seg = np.diff(w, axis=0)
-    lengths = np.hypot(seg[:, 0], seg[:, 1])
+    with np.errstate(over="ignore", invalid="ignore"):
+        seg = np.diff(w, axis=0)
+        lengths = np.hypot(seg[:, 0], seg[:, 1])
+    if not math.isfinite(float(np.sum(lengths))):
+        raise ValueError(f"waypoints are too far apart: the path's length overflows, got "
+                         f"{v._show(w)}")
+    if float(np.sum(lengths)) / st >= MAX_FRAMES:
+        raise ValueError(f"step = {st!r} gives more than MAX_FRAMES = {MAX_FRAMES} frames along "
+                         f"the waypoints (a path of {float(np.sum(lengths)):.3g} mm)")
     if np.any(lengths == 0):
         i = int(np.flatnonzero(lengths == 0)[0])
         raise ValueError(f"waypoints must be distinct in sequence, got waypoints[{i}] == "
@@ -459,7 +497,7 @@ def waypoint_path(waypoints: ArrayLike, step: float, *, pan_amplitude: float = 0
     pts[-1] = w[-1]
     heads = np.arctan2(seg[idx, 1], seg[idx, 0])
     n = len(s)
-    pans = head_scan(n, pan_amplitude, pan_period) if pan_amplitude else np.zeros(n)
+    pans = _pans(n, pan_amplitude, pan_period)
     return tuple(PathFrame(Pose2D(p[0], p[1], a), float(pan)) for p, a, pan in zip(pts, heads, pans))
 
 
@@ -467,9 +505,11 @@ def scan_on_the_spot(pose: Pose2D, n_frames: int, pan_amplitude: float = 1.0,
                      period: float = 60.0, phase: float = 0.0) -> tuple[PathFrame, ...]:
     """Walking on the spot with the head scanning (figure 4.11): a fixed pose, pans of
     :func:`head_scan` (``pan_amplitude`` rad, ``period`` frames)."""
-    if not isinstance(pose, Pose2D):
-        raise ValueError(f"pose must be a Pose2D, got {type(pose).__name__}")
-    pans = head_scan(n_frames, pan_amplitude, period, phase)
+    v.instance("pose", pose, Pose2D)
+    n = v.integer("n_frames", n_frames, minimum=1, maximum=MAX_FRAMES)
+    ph = v.finite_scalar("phase", phase)
+    v.positive_scalar("period", period)
+    pans = _pans(n, pan_amplitude, period, ph, "period")
     return tuple(PathFrame(pose, float(p)) for p in pans)
 
 
@@ -518,8 +558,7 @@ class SensorNoise:
     landmark_bearing: float = 0.03
 
     def __post_init__(self) -> None:
-        if self.model not in ("none", "gaussian", "uniform"):
-            raise ValueError(f"model must be 'none', 'gaussian' or 'uniform', got {self.model!r}")
+        v.choice("model", self.model, ("none", "gaussian", "uniform"))
         for name in ("line_d", "line_d_relative", "line_beta", "line_t", "landmark_distance",
                      "landmark_distance_relative", "landmark_bearing"):
             object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name),
@@ -527,11 +566,14 @@ class SensorNoise:
 
     def line_d_scale(self, d: float) -> float:
         """The sigma (or bound) of the distance of a line at distance ``d``."""
-        return self.line_d + self.line_d_relative * d
+        dd = v.positive_scalar("d", d, allow_zero=True)
+        return v.finite_result(self.line_d + self.line_d_relative * dd, "the sigma", d=dd)
 
     def landmark_distance_scale(self, distance: float) -> float:
         """The sigma (or bound) of a landmark distance ``distance``."""
-        return self.landmark_distance + self.landmark_distance_relative * distance
+        dd = v.positive_scalar("distance", distance, allow_zero=True)
+        return v.finite_result(self.landmark_distance + self.landmark_distance_relative * dd,
+                               "the sigma", distance=dd)
 
     def _draw(self, rng: np.random.Generator, scales: ArrayLike) -> Array:
         s = np.asarray(scales, dtype=float)
@@ -543,6 +585,8 @@ class SensorNoise:
 
     def apply_line(self, p: LinePercept, rng: np.random.Generator) -> LinePercept:
         """A noisy copy of a line percept."""
+        v.instance("p", p, LinePercept)
+        _rng(rng)
         if self.model == "none":
             return p
         e = self._draw(rng, [self.line_d_scale(p.d), self.line_beta, self.line_t, self.line_t])
@@ -551,6 +595,8 @@ class SensorNoise:
 
     def apply_landmark(self, p: LandmarkPercept, rng: np.random.Generator) -> LandmarkPercept:
         """A noisy copy of a landmark percept."""
+        v.instance("p", p, LandmarkPercept)
+        _rng(rng)
         if self.model == "none":
             return p
         e = self._draw(rng, [self.landmark_distance_scale(p.distance), self.landmark_bearing])
@@ -604,12 +650,15 @@ class Perception:
         object.__setattr__(self, "sample_step", v.positive_scalar("sample_step", self.sample_step))
         object.__setattr__(self, "min_line_length",
                            v.positive_scalar("min_line_length", self.min_line_length, allow_zero=True))
-        object.__setattr__(self, "include_circle", bool(self.include_circle))
+        object.__setattr__(self, "include_circle", v.flag("include_circle", self.include_circle))
         for name in ("line_detection", "landmark_detection"):
             object.__setattr__(self, name, v.in_range(name, getattr(self, name), 0.0, 1.0))
         for name in ("false_line_rate", "false_landmark_rate"):
-            object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name),
-                                                             allow_zero=True))
+            rate = v.positive_scalar(name, getattr(self, name), allow_zero=True)
+            if rate > MAX_RATE:
+                raise ValueError(f"{name} must be <= {MAX_RATE:g} (expected false percepts per "
+                                 f"frame), got {rate!r}")
+            object.__setattr__(self, name, rate)
         lo_hi = v.finite_array("false_line_length", self.false_line_length, ndim=(1,), last=2)
         if not 0 < lo_hi[0] <= lo_hi[1]:
             raise ValueError(f"false_line_length must be (min, max) with 0 < min <= max, got "
@@ -853,12 +902,13 @@ def measure_odometry(true_increment: Pose2D, noise: OdometryNoise,
     Draws four standard normals from ``rng`` unless the model has no slip; an exact model
     returns ``true_increment`` itself.
     """
-    if not isinstance(true_increment, Pose2D):
-        raise ValueError(f"true_increment must be a Pose2D, got {type(true_increment).__name__}")
-    if not isinstance(noise, OdometryNoise):
-        raise ValueError(f"noise must be an OdometryNoise, got {type(noise).__name__}")
+    v.instance("true_increment", true_increment, Pose2D)
+    v.instance("noise", noise, OdometryNoise, "an OdometryNoise")
     if noise.is_exact:
         return true_increment
+    if not math.hypot(true_increment.x, true_increment.y) <= MAX_STEP:
+        raise ValueError(f"true_increment must be a step of at most MAX_STEP = {MAX_STEP:g} mm, "
+                         f"got {true_increment!r}")
     dx, dy, da = true_increment.x, true_increment.y, true_increment.alpha
     length = math.hypot(dx, dy)
     if noise.slip_translation or noise.slip_rotation or noise.slip_turn:
@@ -887,12 +937,21 @@ class Kidnap:
     pose: Pose2D | None = None
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "frame", _count("frame", self.frame, minimum=1))
+        object.__setattr__(self, "frame", v.integer("frame", self.frame, minimum=1, maximum=MAX_FRAMES))
         if self.pose is not None and not isinstance(self.pose, Pose2D):
             raise ValueError(f"pose must be a Pose2D or None, got {type(self.pose).__name__}")
 
 
 def _kidnaps(kidnap: Any, n: int) -> dict[int, Kidnap]:
+    try:
+        return _kidnaps_unchecked(kidnap, n)
+    except ValueError as exc:
+        if str(exc).startswith("kidnap"):
+            raise
+        raise ValueError(f"kidnap: {exc}") from None
+
+
+def _kidnaps_unchecked(kidnap: Any, n: int) -> dict[int, Kidnap]:
     if kidnap is None:
         return {}
     items: list[Kidnap] = []
@@ -950,9 +1009,8 @@ def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
         frame 0), the percepts at frame ``k``, the true pose and head pan, and whether the
         robot was kidnapped at ``k``.
     """
-    if not isinstance(world, World):
-        raise ValueError(f"world must be a World, got {type(world).__name__}")
-    frames_in = tuple(path)
+    v.instance("world", world, World)
+    frames_in = tuple(v.sequence("path", path, "a sequence of PathFrame"))
     if not frames_in:
         raise ValueError("path must hold at least one PathFrame, got an empty sequence")
     for i, f in enumerate(frames_in):
@@ -965,6 +1023,12 @@ def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
                          f"{type(odometry_noise).__name__}")
     g = _rng(rng)
     dt = 1.0 / world.robot.fps if frame_time is None else v.positive_scalar("frame_time", frame_time)
+    if len(frames_in) * dt > MAX_TIME:
+        raise ValueError(f"frame_time = {dt!r} makes the run longer than {MAX_TIME:g} s (the "
+                         f"log format's MAX_TIME)")
+    v.text("description", description)
+    if metadata is not None and not isinstance(metadata, Mapping):
+        raise ValueError(f"metadata must be a mapping or None, got {type(metadata).__name__}")
     kid = _kidnaps(kidnap, len(frames_in))
     state = _jsonable(g.bit_generator.state)
     seeds = g.integers(0, 2**63 - 1, size=3)
@@ -993,7 +1057,11 @@ def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
         if prev is None:
             odo = Pose2D(0.0, 0.0, 0.0)
         else:
-            odo = measure_odometry(relative_motion(prev.pose, pf.pose), odometry_noise, g_odo)
+            try:
+                odo = measure_odometry(relative_motion(prev.pose, pf.pose), odometry_noise, g_odo)
+            except ValueError as exc:
+                raise ValueError(f"path[{k}]: the step from path[{k - 1}] cannot be measured: "
+                                 f"{exc}") from None
         percepts = perceive(world, truth, pf.pan, perception, g_sense)   # type: ignore[arg-type]
         frames.append(Frame(k, k * dt, odo, percepts, truth, pf.pan, kidnapped))  # type: ignore[arg-type]
         prev = pf
@@ -1021,6 +1089,18 @@ AIBO_PYLON_LINE_POSE = Pose2D(1000.0, 1200.0, math.atan2(800.0, 350.0))
 NAO_GOAL_SCAN_POSE = Pose2D(1800.0, -1300.0, math.atan2(1300.0, 1200.0))
 
 
+def _perception(perception: Any) -> Perception:
+    if perception is None:
+        return Perception()
+    return v.instance("perception", perception, Perception, "a Perception or None")
+
+
+def _odometry_noise(odometry_noise: Any) -> OdometryNoise:
+    if odometry_noise is None:
+        return OdometryNoise()
+    return v.instance("odometry_noise", odometry_noise, OdometryNoise, "an OdometryNoise or None")
+
+
 def circle_scenario(rng: np.random.Generator, n_frames: int = 300, *,
                     centre: ArrayLike = (-1500.0, 0.0), radius: float = 1000.0,
                     pan_amplitude: float = 0.5, pan_period: float = 60.0,
@@ -1034,7 +1114,12 @@ def circle_scenario(rng: np.random.Generator, n_frames: int = 300, *,
     world = World(SPL_2010, NAO_V3)
     path = circle_path(centre, radius, n_frames, pan_amplitude=pan_amplitude,
                        pan_period=pan_period)
-    return simulate(world, path, perception or Perception(), odometry_noise or OdometryNoise(),
+    xy = np.array([(f.pose.x, f.pose.y) for f in path])
+    if np.any(np.abs(xy) > MAX_FIELD_SIZE):
+        raise ValueError(f"centre = {v._show(np.asarray(centre))} and radius = {radius!r}: the "
+                         f"circle must lie within MAX_FIELD_SIZE = {MAX_FIELD_SIZE:g} mm of the "
+                         "field's centre")
+    return simulate(world, path, _perception(perception), _odometry_noise(odometry_noise),
                     rng, description="fig-4-9: Nao walking a circle on the SPL field",
                     metadata={"scenario": "circle", "centre": list(np.asarray(centre, float)),
                               "radius": float(radius), "n_frames": n_frames})
@@ -1052,7 +1137,7 @@ def aibo_pylon_line_scenario(rng: np.random.Generator, n_frames: int = 1, *,
     """
     world = World(AIBO_2005, AIBO_ERS7)
     path = scan_on_the_spot(pose, n_frames, pan_amplitude=0.0)
-    return simulate(world, path, perception or Perception(), odometry_noise or OdometryNoise(),
+    return simulate(world, path, _perception(perception), _odometry_noise(odometry_noise),
                     rng, description="fig-4-10: Aibo seeing one pylon and one line",
                     metadata={"scenario": "aibo_pylon_line", "n_frames": n_frames})
 
@@ -1070,9 +1155,9 @@ def nao_goal_scan_scenario(rng: np.random.Generator, n_frames: int = 200, *,
     """
     world = World(SPL_2010, NAO_V3)
     path = scan_on_the_spot(pose, n_frames, pan_amplitude=pan_amplitude, period=period)
-    base = perception or Perception()
+    base = _perception(perception)
     per = replace(base, false_line_rate=false_line_rate)
-    return simulate(world, path, per, odometry_noise or OdometryNoise(), rng,
+    return simulate(world, path, per, _odometry_noise(odometry_noise), rng,
                     description="fig-4-11: Nao beside the yellow goal, head scanning, false lines",
                     metadata={"scenario": "nao_goal_scan", "n_frames": n_frames})
 
@@ -1088,8 +1173,14 @@ def kidnap_scenario(rng: np.random.Generator, n_frames: int = 300, *, kidnap_fra
     image in the other half -- where the lines look alike.
     """
     world = World(SPL_2010, NAO_V3)
+    kf = v.integer("kidnap_frame", kidnap_frame, minimum=1, maximum=MAX_FRAMES)
+    n = v.integer("n_frames", n_frames, minimum=1, maximum=MAX_FRAMES)
+    if kf >= n:
+        raise ValueError(f"kidnap_frame must lie in [1, {n - 1}] (n_frames = {n}), got {kf}")
+    if target is not None:
+        v.instance("target", target, Pose2D, "a Pose2D or None")
     path = circle_path((-1500.0, 0.0), 1000.0, n_frames, pan_amplitude=0.5)
-    return simulate(world, path, perception or Perception(), odometry_noise or OdometryNoise(),
+    return simulate(world, path, _perception(perception), _odometry_noise(odometry_noise),
                     rng, kidnap=[Kidnap(kidnap_frame, target)],
                     description="§4.2.3: kidnapped robot on the circle path",
                     metadata={"scenario": "kidnap", "n_frames": n_frames,

@@ -53,8 +53,7 @@ def _vector(name: str, value: ArrayLike, k: int | None = None) -> Array:
 
 
 def _check_box(name: str, box: Any, k: int) -> BoxUnion:
-    if not isinstance(box, BoxUnion):
-        raise ValueError(f"{name} must be a BoxUnion, got {type(box).__name__}")
+    v.instance(name, box, BoxUnion)
     if box.k != k:
         raise ValueError(f"{name} must have dimension k = {k}, got k = {box.k}")
     return box
@@ -114,21 +113,24 @@ def _grid_nodes(lo: Array, hi: Array, counts: Sequence[int]) -> Array:
 
 def _grid_by_spacing(lo: Array, hi: Array, h: float, what: str = "spacing") -> Array:
     """Grid nodes over ``[lo, hi]`` (faces included) with spacing at most ``h`` per axis."""
-    w = hi - lo
-    counts = np.where(w > 0, np.ceil(w / h).astype(np.int64) + 1, 1)
-    total = float(np.prod(counts.astype(float)))
-    if total > MAX_SAMPLES:
-        raise ValueError(f"{what} = {h!r} gives {total:.3g} grid nodes, more than MAX_SAMPLES = "
-                         f"{MAX_SAMPLES}; use a larger {what}")
-    return _grid_nodes(lo, hi, counts.tolist())
+    with np.errstate(over="ignore", invalid="ignore"):
+        w = hi - lo
+        counts_f = np.where(w > 0, np.ceil(w / h) + 1.0, 1.0)
+        total = float(np.prod(counts_f))
+    if not total <= MAX_SAMPLES:                     # also for inf (a huge region, a tiny h)
+        raise ValueError(f"{what} = {h!r} gives {total:.3g} grid nodes over the region "
+                         f"{v._show(np.stack((lo, hi), -1))} (the set within bounds), more than "
+                         f"MAX_SAMPLES = {MAX_SAMPLES}; use a larger {what}")
+    return _grid_nodes(lo, hi, counts_f.astype(np.int64).tolist())
 
 
 def _circle_points(c: Array, r: float, h: float) -> Array:
     if r <= 0:
         return c[None, :].copy()
-    n = max(8, int(math.ceil(2 * math.pi * r / h)))
-    if n > MAX_SAMPLES:
-        raise ValueError(f"spacing = {h!r} gives {n} circle samples; use a larger spacing")
+    nf = 2 * math.pi * r / h
+    if not nf <= MAX_SAMPLES:                        # also for inf
+        raise ValueError(f"spacing = {h!r} gives {nf:.3g} circle samples; use a larger spacing")
+    n = max(8, int(math.ceil(nf)))
     t = np.linspace(0.0, 2 * math.pi, n, endpoint=False)
     return c + r * np.stack((np.cos(t), np.sin(t)), axis=-1)
 
@@ -158,8 +160,3 @@ def _pairwise_box_gap(lo1: Array, hi1: Array, lo2: Array, hi2: Array) -> Array:
     """``(n1, n2)`` Euclidean distances between the boxes of two unions."""
     g = np.maximum(np.maximum(lo2[None] - hi1[:, None], lo1[:, None] - hi2[None]), 0.0)
     return _rownorm(g)
-
-def _int_arg(name: str, value: Any, lo: int) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
-    return int(value)

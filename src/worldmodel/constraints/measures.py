@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 from .. import _validate as v
 from ..intervals import BoxUnion
 from ._common import (
-    Array, MAX_SAMPLES, _CHUNK, _box_bounds, _grid_nodes, _int_arg, _pairwise_box_gap, _points,
+    Array, MAX_SAMPLES, _CHUNK, _box_bounds, _grid_nodes, _pairwise_box_gap, _points,
     _rownorm,
 )
 from .sets import (
@@ -107,21 +107,18 @@ def _exact_set_distance(c: Constraint, d: Constraint) -> float | None:
     return None
 
 
-def _samples_arg(samples: int) -> int:
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-        raise ValueError(f"samples must be an integer >= 1, got {samples!r}")
-    return int(samples)
+#: the largest number of random starts of :func:`inconsistency` (each is a local search)
+MAX_STARTS = 10_000
 
 
 def _check_pair(c: Any, d: Any) -> None:
-    if not isinstance(c, Constraint):
-        raise ValueError(f"C must be a Constraint, got {type(c).__name__}")
-    if not isinstance(d, Constraint):
-        raise ValueError(f"D must be a Constraint, got {type(d).__name__}")
+    v.instance("C", c, Constraint)
+    v.instance("D", d, Constraint)
     if c.k != d.k:
         raise ValueError(f"dimension mismatch: C has k = {c.k}, D has k = {d.k}")
 
 
+@v.returns_finite
 def set_distance(C: Constraint, D: Constraint, *, samples: int = 4096,
                  spacing: float | None = None, bounds: Any = None,
                  method: str = "auto") -> float:
@@ -152,9 +149,10 @@ def set_distance(C: Constraint, D: Constraint, *, samples: int = 4096,
         ``"auto"`` or ``"numeric"``.
     """
     _check_pair(C, D)
-    if method not in ("auto", "numeric"):
-        raise ValueError(f"method must be 'auto' or 'numeric', got {method!r}")
-    samples = _samples_arg(samples)
+    v.choice("method", method, ("auto", "numeric"))
+    samples = v.integer("samples", samples, minimum=1, maximum=MAX_SAMPLES)
+    if spacing is not None:
+        v.positive_scalar("spacing", spacing)
     if method == "auto":
         exact = _exact_set_distance(C, D)
         if exact is not None:
@@ -188,6 +186,7 @@ def _as_sampled(name: str, x: Any, k: int | None, h: float | None, samples: int,
     return pts, (lambda q: _min_dist_to_points(q, pts)), pts.shape[1]
 
 
+@v.returns_finite
 def hausdorff(C: Constraint | ArrayLike, D: Constraint | ArrayLike, *, samples: int = 4096,
               spacing: float | None = None, bounds: Any = None, method: str = "auto") -> float:
     r"""Hausdorff distance (3.6)
@@ -203,9 +202,8 @@ def hausdorff(C: Constraint | ArrayLike, D: Constraint | ArrayLike, *, samples: 
     bound that misses the true value by at most the covering radius of the samples (``d(., D)`` is
     1-Lipschitz). For finite point sets it is exact.
     """
-    if method not in ("auto", "numeric"):
-        raise ValueError(f"method must be 'auto' or 'numeric', got {method!r}")
-    samples = _samples_arg(samples)
+    v.choice("method", method, ("auto", "numeric"))
+    samples = v.integer("samples", samples, minimum=1, maximum=MAX_SAMPLES)
     h = v.positive_scalar("spacing", spacing) if spacing is not None else None
     if isinstance(C, Constraint) and isinstance(D, Constraint):
         _check_pair(C, D)
@@ -243,6 +241,7 @@ class IKResult(NamedTuple):
 
 
 
+@v.returns_finite
 def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None, *,
                   rng: np.random.Generator, starts: int = 4, grid: int | None = None,
                   x0: ArrayLike | None = None, xatol: float | None = None) -> IKResult:
@@ -293,16 +292,18 @@ def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None,
         ``(value, point)``: ``IK(C)`` and an arg-min ``p`` (``p ∈ P_C(IK(C))``).
     """
     net = _as_net(net)
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
-    starts = _int_arg("starts", starts, 0)
+    rng = v.generator("rng", rng)
+    starts = v.integer("starts", starts, minimum=0, maximum=MAX_STARTS)
     k = net.k
     lo, hi = _net_bounds(net, bounds)
     w = hi - lo
     size = float(w.max()) if w.max() > 0 else 1.0
     if grid is None:
         grid = max(3, int(round(4096 ** (1.0 / k))))
-    grid = _int_arg("grid", grid, 0)
+    grid = v.integer("grid", grid, minimum=0, maximum=MAX_SAMPLES)
+    if grid ** k > MAX_SAMPLES:
+        raise ValueError(f"grid = {grid} gives {grid}^{k} nodes, more than MAX_SAMPLES = "
+                         f"{MAX_SAMPLES}")
     extra = np.empty((0, k)) if x0 is None else np.atleast_2d(_points("x0", x0, k)[0])
     if grid == 0 and starts == 0 and len(extra) == 0:
         raise ValueError("no start: grid = 0, starts = 0 and no x0")
@@ -414,6 +415,7 @@ def _diameter(pts: Array, hull_threshold: int) -> float:
     return _max_pairwise(pts)
 
 
+@v.returns_finite
 def ambiguity(P: ArrayLike | BoxUnion, *, hull_threshold: int = 3000) -> float:
     r"""Ambiguity ``Amb(P) = max{d(p, p') | p, p' ∈ P}`` (3.14), Def. 3.2.3; ``Amb(∅) = -1``.
 
@@ -431,9 +433,9 @@ def ambiguity(P: ArrayLike | BoxUnion, *, hull_threshold: int = 3000) -> float:
     -------
     ``-1`` for the empty set, ``0`` iff ``P`` is a single point, else the diameter.
     """
+    hull_threshold = v.integer("hull_threshold", hull_threshold, minimum=1)
     if isinstance(P, BoxUnion):
         return float(P.diameter())
-    hull_threshold = _int_arg("hull_threshold", hull_threshold, 1)
     pts = v.finite_array("P", P, ndim=(1, 2))
     if pts.size == 0:
         return -1.0
@@ -444,6 +446,7 @@ def ambiguity(P: ArrayLike | BoxUnion, *, hull_threshold: int = 3000) -> float:
     return _diameter(pts, hull_threshold)
 
 
+@v.returns_finite
 def solution_sample(net: ConstraintNet | Sequence[Constraint], s: float, bounds: Any, n: int,
                     rng: np.random.Generator, *, method: str = "grid", tol: float = 0.0) -> Array:
     r"""A finite sample of ``P_C(s) = {p | d^(p, C) <= s}`` (3.10) inside ``bounds``.
@@ -470,13 +473,9 @@ def solution_sample(net: ConstraintNet | Sequence[Constraint], s: float, bounds:
     net = _as_net(net)
     s = v.finite_scalar("s", s)
     tol = v.positive_scalar("tol", tol, allow_zero=True)
-    n = _int_arg("n", n, 1)
-    if n > MAX_SAMPLES:
-        raise ValueError(f"n must be <= MAX_SAMPLES = {MAX_SAMPLES}, got {n}")
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
-    if method not in ("grid", "random"):
-        raise ValueError(f"method must be 'grid' or 'random', got {method!r}")
+    n = v.integer("n", n, minimum=1, maximum=MAX_SAMPLES)
+    rng = v.generator("rng", rng)
+    v.choice("method", method, ("grid", "random"))
     lo, hi = _box_bounds("bounds", bounds, net.k)
     if method == "grid":
         g = max(2, int(math.ceil(n ** (1.0 / net.k) - 1e-9)))

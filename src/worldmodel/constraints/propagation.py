@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike
 
 from .. import _validate as v
 from ..intervals import BoxUnion
-from ._common import MAX_SAMPLES, _CHUNK, _check_box, _grid_nodes, _int_arg, _points
+from ._common import MAX_SAMPLES, _CHUNK, _check_box, _grid_nodes, _points
 from .sets import (
     Constraint, ConstraintNet, HyperplaneConstraint, PointConstraint, UnionConstraint, _as_net,
 )
@@ -67,14 +67,19 @@ def bscp(D0: Any, net: ConstraintNet | Sequence[Constraint], select: Select,
     """
     net = _as_net(net)
     for name, fn in (("select", select), ("propagate", propagate), ("stop", stop)):
-        if not callable(fn):
-            raise ValueError(f"{name} must be callable, got {type(fn).__name__}")
-    max_steps = _int_arg("max_steps", max_steps, 1)
+        v.function(name, fn)
+    max_steps = v.integer("max_steps", max_steps, minimum=1, maximum=MAX_SAMPLES)
     history = [D0]
     i = 1
     while True:
         c = select(i, net)
-        history.append(propagate(history[-1], c))
+        if i == 1:
+            try:
+                history.append(propagate(D0, c))
+            except ValueError as exc:
+                raise ValueError(f"D0 = {v._show(D0)} is refused by propagate: {exc}") from None
+        else:
+            history.append(propagate(history[-1], c))
         if stop(i, history) or i >= max_steps:
             return history
         i += 1
@@ -87,8 +92,7 @@ def select_round_robin(i: int, net: ConstraintNet) -> Constraint:
 
 def select_random(rng: np.random.Generator) -> Select:
     """``c(i)`` drawn uniformly from the net with ``rng`` (independently in every step)."""
-    if not isinstance(rng, np.random.Generator):
-        raise ValueError(f"rng must be a numpy.random.Generator, got {type(rng).__name__}")
+    rng = v.generator("rng", rng)
 
     def select(i: int, net: ConstraintNet) -> Constraint:
         return net[int(rng.integers(len(net)))]
@@ -110,8 +114,7 @@ def propagate_intersection(D: BoxUnion, C: Constraint) -> BoxUnion:
 
     Other constraints have no exact box representation: use :func:`propagate_minc`.
     """
-    if not isinstance(C, Constraint):
-        raise ValueError(f"C must be a Constraint, got {type(C).__name__}")
+    v.instance("C", C, Constraint)
     D = _check_box("D", D, C.k)
     rep = _box_representation(C)
     if rep is None:
@@ -123,8 +126,7 @@ def propagate_intersection(D: BoxUnion, C: Constraint) -> BoxUnion:
 def propagate_minc(D: BoxUnion, C: Constraint) -> BoxUnion:
     r"""``d(D, C) = d_minc(D, C)`` (Def. 3.4.1), i.e. :meth:`Constraint.propagate_box`: per box
     of ``D`` the product of the projection intervals of ``D ∩ C`` (Satz 3.4.1); conservative."""
-    if not isinstance(C, Constraint):
-        raise ValueError(f"C must be a Constraint, got {type(C).__name__}")
+    v.instance("C", C, Constraint)
     return C.propagate_box(_check_box("D", D, C.k))
 
 
@@ -139,8 +141,7 @@ def propagate_soft(lam: float) -> Propagate:
     lam = v.in_range("lam", lam, 0.0, 1.0)
 
     def propagate(D: BoxUnion, C: Constraint) -> BoxUnion:
-        if not isinstance(C, Constraint):
-            raise ValueError(f"C must be a Constraint, got {type(C).__name__}")
+        v.instance("C", C, Constraint)
         D = _check_box("D", D, C.k)
         rep = _box_representation(C)
         if rep is None:
@@ -153,7 +154,7 @@ def propagate_soft(lam: float) -> Propagate:
 
 def stop_after(n: int) -> Stop:
     """``t(i) = (i >= n)``: exactly ``n`` steps."""
-    n = _int_arg("n", n, 1)
+    n = v.integer("n", n, minimum=1, maximum=MAX_SAMPLES)
     return lambda i, history: i >= n
 
 
@@ -175,7 +176,7 @@ def stop_when_unchanged(i: int, history: list) -> bool:
 
 def stop_when_stationary(steps: int) -> Stop:
     """Stop when the last ``steps`` steps changed nothing (``D_i = ... = D_{i-steps}``)."""
-    steps = _int_arg("steps", steps, 1)
+    steps = v.integer("steps", steps, minimum=1, maximum=MAX_SAMPLES)
 
     def stop(i: int, history: list) -> bool:
         if len(history) < steps + 1:
@@ -192,8 +193,7 @@ def stop_when_stationary(steps: int) -> Stop:
 def simplify(D: BoxUnion) -> BoxUnion:
     """Drop boxes of a union that are contained in another box (and exact duplicates but the
     first); the point set is unchanged, the order of the kept boxes too. O(n^2 k)."""
-    if not isinstance(D, BoxUnion):
-        raise ValueError(f"D must be a BoxUnion, got {type(D).__name__}")
+    v.instance("D", D, BoxUnion)
     n = D.n
     if n <= 1:
         return D
@@ -258,9 +258,10 @@ def mci(net: ConstraintNet | Sequence[Constraint], domain: BoxUnion, *,
     """
     net = _as_net(net)
     domain = _check_box("domain", domain, net.k)
-    max_sweeps = _int_arg("max_sweeps", max_sweeps, 1)
+    max_sweeps = v.integer("max_sweeps", max_sweeps, minimum=1, maximum=MAX_SAMPLES)
     if time_limit is not None:
         time_limit = v.positive_scalar("time_limit", time_limit)
+    prune = v.flag("prune", prune)
     start = time.perf_counter()
     D = domain
     D_old = BoxUnion.empty(net.k)
@@ -296,15 +297,14 @@ def is_locally_consistent(D: BoxUnion, C: Constraint, *, samples: int = 33,
     radius of the slice grid, plus rounding) a truly completable value always passes, while a
     value whose slice misses ``C`` by less than ``tol`` passes too (one-sided).
     """
-    if not isinstance(C, Constraint):
-        raise ValueError(f"C must be a Constraint, got {type(C).__name__}")
+    v.instance("C", C, Constraint)
     D = _check_box("D", D, C.k)
     if D.n != 1:
         raise ValueError(f"D must be a single box (n = 1), got n = {D.n}")
     if not D.is_bounded:
         raise ValueError("D must be bounded")
-    samples = _int_arg("samples", samples, 1)
-    slice_samples = _int_arg("slice_samples", slice_samples, 1)
+    samples = v.integer("samples", samples, minimum=1, maximum=MAX_SAMPLES)
+    slice_samples = v.integer("slice_samples", slice_samples, minimum=1, maximum=MAX_SAMPLES)
     lo, hi = D.lower[0], D.upper[0]
     k = C.k
     w = hi - lo
@@ -336,10 +336,8 @@ def is_conservative(propagate: Propagate, D: BoxUnion, C: Constraint, points: Ar
                     tol: float = 0.0) -> bool:
     r"""Check Def. 3.3.3, ``D ∩ C ⊆ d(D, C)``, on the given points: every point that lies in
     ``D`` and in ``C`` (``C.contains(p, tol=tol)``) must lie in ``propagate(D, C)``."""
-    if not callable(propagate):
-        raise ValueError(f"propagate must be callable, got {type(propagate).__name__}")
-    if not isinstance(C, Constraint):
-        raise ValueError(f"C must be a Constraint, got {type(C).__name__}")
+    v.function("propagate", propagate)
+    v.instance("C", C, Constraint)
     D = _check_box("D", D, C.k)
     pts, _ = _points("points", points, C.k)
     tol = v.positive_scalar("tol", tol, allow_zero=True)

@@ -82,7 +82,9 @@ class Constraint(ABC):
         ``(m,)`` float array, ``>= 0``.
         """
         pts, single = _points("points", points, self._k)
-        return _out(self._distance_raw(pts), single)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = self._distance_raw(pts)
+        return _out(v.finite_result(out, "the distance d(p, C) (3.5)", points=pts), single)
 
     def propagate_box(self, box: BoxUnion) -> BoxUnion:
         r"""Minimal conservative interval propagation ``d_minc(D, C)`` (Def. 3.4.1), per box.
@@ -225,7 +227,8 @@ class UnionConstraint(Constraint):
                 sq += g * g
             best = sq.min(axis=1)
             res = np.sqrt(best)
-            redo = (best < 1e-290) & ~inside.any(axis=1)        # underflow: recompute robustly
+            # underflow or overflow of the squares: recompute robustly
+            redo = ((best < 1e-290) & ~inside.any(axis=1)) | ~(best <= 1e290)
             if redo.any():
                 q = p[redo][:, None, :]
                 g3 = np.maximum(np.maximum(self._lo - q, q - self._hi), 0.0)
@@ -270,7 +273,7 @@ class UnionConstraint(Constraint):
         Satz 3.4.1).
         """
         box = _check_box("box", box, self._k)
-        if distributive:
+        if v.flag("distributive", distributive):
             return box.intersect(self._boxes)
         return super().propagate_box(box)
 
@@ -484,6 +487,18 @@ class DiscConstraint(RingConstraint):
 # ====================================================================== linear constraints
 
 
+def _normal_norm(n: Array) -> float:
+    """``|n|`` of a normal vector: non-zero, and finite (so that ``|n|^2`` is a float too)."""
+    with np.errstate(over="ignore"):
+        norm = float(np.linalg.norm(n))
+    if norm == 0:
+        raise ValueError(f"normal must be non-zero, got {v._show(n)}")
+    if not norm ** 2 < math.inf:
+        raise ValueError(f"normal is too large: |normal|^2 overflows, got {v._show(n)} (scale "
+                         "the normal and the offset down together)")
+    return norm
+
+
 def _linear_terms(n: Array, lo: Array, hi: Array) -> tuple[Array, Array]:
     """Per box and axis ``min`` and ``max`` of ``n_j x_j`` over ``[lo_j, hi_j]`` (0 if n_j = 0)."""
     with np.errstate(invalid="ignore"):
@@ -521,9 +536,7 @@ class HalfPlaneConstraint(Constraint):
 
     def __init__(self, normal: ArrayLike, offset: float) -> None:
         self._n = _vector("normal", normal)
-        self._norm = float(np.linalg.norm(self._n))
-        if self._norm == 0:
-            raise ValueError(f"normal must be non-zero, got {v._show(self._n)}")
+        self._norm = _normal_norm(self._n)
         self._c = v.finite_scalar("offset", offset)
         self._k = self._n.size
 
@@ -627,9 +640,7 @@ class HyperplaneConstraint(Constraint):
     def __init__(self, normal: ArrayLike, offset: float, bounds: Any = None, *,
                  _check: bool = True) -> None:
         self._n = _vector("normal", normal)
-        self._norm = float(np.linalg.norm(self._n))
-        if self._norm == 0:
-            raise ValueError(f"normal must be non-zero, got {v._show(self._n)}")
+        self._norm = _normal_norm(self._n)
         self._c = v.finite_scalar("offset", offset)
         self._k = self._n.size
         if bounds is None:
@@ -771,9 +782,16 @@ class SegmentConstraint(Constraint):
 
     def __init__(self, a: ArrayLike, b: ArrayLike) -> None:
         self._a = _vector("a", a)
-        self._b = _vector("b", b, self._a.size)
-        self._d = self._b - self._a
-        self._l2 = float(self._d @ self._d)
+        self._b = _vector("b", b)
+        if self._b.size != self._a.size:
+            raise ValueError(f"b must have length {self._a.size} (the length of a), got length "
+                             f"{self._b.size}")
+        with np.errstate(over="ignore", invalid="ignore"):
+            self._d = self._b - self._a
+            self._l2 = float(self._d @ self._d)
+        if not math.isfinite(self._l2):
+            raise ValueError(f"a and b are too far apart: |b - a|^2 overflows (a = "
+                             f"{v._show(self._a)}, b = {v._show(self._b)})")
         self._k = self._a.size
 
     @property
@@ -828,9 +846,11 @@ class SegmentConstraint(Constraint):
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
         L = math.sqrt(self._l2)
+        cnt_f = L / h + 1
+        if not cnt_f <= MAX_SAMPLES:                      # also for inf
+            raise ValueError(f"spacing = {h!r} gives {cnt_f:.3g} segment samples; use a larger "
+                             "spacing")
         cnt = max(2, int(math.ceil(L / h)) + 1)
-        if cnt > MAX_SAMPLES:
-            raise ValueError(f"spacing = {h!r} gives {cnt} segment samples; use a larger spacing")
         t = np.linspace(0.0, 1.0, cnt)
         pts = self._a + t[:, None] * self._d
         return pts[np.all((pts >= lo) & (pts <= hi), axis=1)]
@@ -903,8 +923,7 @@ class SetConstraint(Constraint):
 
     def __init__(self, predicate: Callable[[Array], ArrayLike], bounds: Any,
                  resolution: float) -> None:
-        if not callable(predicate):
-            raise ValueError(f"predicate must be callable, got {type(predicate).__name__}")
+        v.function("predicate", predicate)
         self._pred = predicate
         self._blo, self._bhi = _box_bounds("bounds", bounds)
         self._k = self._blo.size
@@ -1041,11 +1060,11 @@ class ConstraintNet:
 
     def subnet(self, indices: Iterable[int]) -> ConstraintNet:
         """The net of the constraints with the given indices (a subset ``C ⊆ C'``)."""
-        idx = list(indices)
-        for i in idx:
-            if isinstance(i, bool) or not isinstance(i, (int, np.integer)) \
-                    or not -len(self._cs) <= i < len(self._cs):
-                raise ValueError(f"indices must be integers in [0, {len(self._cs) - 1}], got {i!r}")
+        idx = v.sequence("indices", indices, "an iterable of constraint indices")
+        if not idx:
+            raise ValueError("indices must select at least one constraint, got none")
+        n = len(self._cs)
+        idx = [v.integer("indices", i, minimum=-n, maximum=n - 1) for i in idx]
         return ConstraintNet([self._cs[i] for i in idx])
 
     def contains(self, points: ArrayLike, *, tol: float = 0.0) -> Any:
@@ -1067,7 +1086,9 @@ class ConstraintNet:
     def distance(self, points: ArrayLike) -> Any:
         r"""``d^(p, C) = sum_i d(p, C_i)`` (3.9), Def. 3.2.1."""
         pts, single = _points("points", points, self._k)
-        return _out(self._distance_raw(pts), single)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = self._distance_raw(pts)
+        return _out(v.finite_result(out, "the distance d^(p, C) (3.9)", points=pts), single)
 
     def in_P(self, points: ArrayLike, s: float, *, tol: float = 0.0) -> Any:
         r"""Membership in ``P_C(s) = {p | d^(p, C) <= s}`` (3.10) (with ``d^`` of (3.9); the

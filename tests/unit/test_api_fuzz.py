@@ -1,0 +1,1076 @@
+"""The public API refuses what is not valid input, by name (issue 10) -- a walk over ``__all__``.
+
+For every module of :mod:`worldmodel` (the subpackage :mod:`worldmodel.constraints` and its
+modules included; the exempt modules are listed in :data:`EXEMPT_MODULES` with the reason)
+every callable of ``__all__`` -- functions, classes' constructors, their class methods, and
+the public methods and properties of instances built from examples -- is first called
+*validly*, with example arguments from the registry below (looked up by the callable, then by
+the parameter's name; parameters with a default keep it). That call must not raise, except a
+documented domain error of :mod:`worldmodel.exceptions`, and every float in its result must
+be finite.
+
+Then, one parameter at a time, the example is replaced by a bad value: NaN, +-inf, the
+largest and the smallest floats, bools, numeric strings, bytes, integers beyond the float
+range, complex numbers, None, ragged, empty, wrongly shaped arrays and arrays holding NaN,
+bools or strings, negative and zero sizes, the example with one entry too few, an extra axis,
+or scaled to 1.7e308 -- an exhaustive sweep over :data:`BAD` -- and, drawn by hypothesis, any
+float (NaN and infinities included) and integers up to 10**400. Each call must
+
+* raise a ``ValueError`` or ``TypeError`` whose message names the parameter (as a word;
+  :data:`ALIASES` lists the few names a message spells differently), or
+* raise a documented domain error (a class of :mod:`worldmodel.exceptions`), or
+* return a result in which every float is finite (:data:`ALLOW_INF` lists the callables
+  whose documented result may be infinite, e.g. the universe box);
+
+never an error from inside numpy or Python (``IndexError``, ``ZeroDivisionError``,
+``OverflowError``, numpy's "inhomogeneous shape", ...), a NaN, or a hang (each call runs
+under a ``signal`` timer of :data:`TIMEOUT` seconds).
+
+New public functions are covered automatically: a parameter without a default that the
+registry cannot fill makes :func:`test_registry_covers_every_callable` fail until it gets an
+example or an entry in the exemption table :data:`EXEMPT` (with the reason).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import copy
+import dataclasses
+import functools
+import importlib
+import inspect
+import math
+import pkgutil
+import re
+import signal
+import typing
+import warnings
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import worldmodel
+from worldmodel import exceptions
+
+# =========================================================================== what is walked
+
+#: modules not walked, and why
+EXEMPT_MODULES = {
+    "worldmodel.box_kernels": "compiled numba kernels validate nothing by design; the public "
+                              "functions that call them (localization) validate first",
+    "worldmodel.particle_kernels": "compiled numba kernels validate nothing by design; "
+                                   "particles.ParticleFilter validates first",
+    "worldmodel.plotting": "drawing helpers for the book's figures (matplotlib); not a "
+                           "computational API",
+    "worldmodel.logs": "covered by its own tests (test_logs.py, test_logs_corrupt.py)",
+}
+
+#: callables (``module.qualname`` without ``worldmodel.``) not called, and why
+EXEMPT = {
+    # abstract or structural types
+    "constraints.sets.Constraint": "abstract base class; its methods are walked on every "
+                                   "concrete subclass",
+    "experiments.Locator": "a typing.Protocol (what replay() drives); no behaviour",
+    "percepts.Percept": "a typing.Union alias of LinePercept and LandmarkPercept",
+    # result records: built by the package from validated values and returned; their
+    # methods and properties are walked on real results (see INSTANCES)
+    "reference.BallObservation": "result record (NamedTuple) of ball_observation",
+    "reference.NeckSolution": "result record (NamedTuple) of tilt_from_neck",
+    "constraints.measures.IKResult": "result record (NamedTuple) of inconsistency",
+    "constraints.propagation.MCIResult": "result record (tuple) of mci",
+    "error_analysis.MaxDeviation": "result record of max_intercept_deviation",
+    "error_analysis.PixelSensitivity": "result record of pixel_sensitivity",
+    "experiments.Replay": "result record of replay",
+    "experiments.Summary": "result record of summarize",
+    "localization.IntegrationResult": "result record of consistent_integration",
+    "localization.StepInfo": "result record of ConstraintLocator.step (locator.info)",
+    "percept_constraints.LineRegionSide": "result record of line_position_region",
+    # unchecked by design: the one angle wrap of the compiled kernels and of the hot paths
+    "geometry.wrap_scalar": "plain math code that box_kernels and particle_kernels compile "
+                            "(numba): no checks inside; geometry.normalize_angle is the checked "
+                            "form",
+    "geometry.wrap_angle": "the unchecked vectorised wrap of the hot paths (documented so); "
+                           "geometry.normalize_angle is the checked form",
+    # callables that take callables: their arguments are functions of the caller's; the
+    # registry gives valid ones, but a bad *function* cannot be told from a good one before
+    # it is called -- the returned closures are walked through the functions that use them
+    "constraints.propagation.select_round_robin": "a selection function handed to bscp "
+                                                  "(walked through bscp)",
+    "constraints.propagation.stop_when_unchanged": "a stop function handed to bscp (walked "
+                                                   "through bscp)",
+}
+
+#: callables whose documented result may hold +-inf (never NaN), and why
+ALLOW_INF = {
+    "intervals.BoxUnion.universe": "the universe U may be unbounded (Algorithm 2's D <- U)",
+    "localization.idr": "(4.35) with no consistent percept: inf by definition",
+}
+for _c in ("HalfPlaneConstraint", "HyperplaneConstraint"):
+    ALLOW_INF[f"constraints.sets.{_c}.bounding_box"] = "an unbounded set's bounding box"
+
+#: (callable, parameter) -> the names its messages use for the parameter
+ALIASES = {
+    ("camera.pixel_to_camera", "vv"): ("v",),
+    ("camera.pixel_to_camera_printed", "vv"): ("v",),
+    ("reference.corner_decomposition", "vv"): ("v",),
+}
+
+#: seconds a single call may take before it counts as a hang
+TIMEOUT = 20.0
+
+
+def _public_modules() -> list[str]:
+    names = []
+    for info in pkgutil.walk_packages(worldmodel.__path__, "worldmodel."):
+        if any(part.startswith("_") for part in info.name.split(".")):
+            continue
+        if info.name not in EXEMPT_MODULES:
+            names.append(info.name)
+    return sorted(names)
+
+
+def _short(obj: Any) -> str:
+    return f"{obj.__module__}.{obj.__qualname__}".removeprefix("worldmodel.")
+
+
+@dataclasses.dataclass
+class Target:
+    """One callable to walk: ``key`` names it, ``make`` returns the callable itself (a fresh
+    bound method for instance methods), ``sig`` its signature (``self`` dropped)."""
+
+    key: str
+    make: Callable[[], Callable[..., Any]]
+    sig: inspect.Signature | None
+    kind: str                      # "function", "class", "classmethod", "method", "property"
+    owner: str | None = None       # the class key of methods and properties
+
+
+def _is_package_class(obj: Any) -> bool:
+    return inspect.isclass(obj) and obj.__module__.startswith("worldmodel.")
+
+
+def _class_members(cls: type) -> Iterator[tuple[str, Any, type]]:
+    """Public members defined by ``cls`` or its package base classes (not object's)."""
+    seen: set[str] = set()
+    for base in cls.__mro__:
+        if not base.__module__.startswith("worldmodel."):
+            continue
+        for name, attr in vars(base).items():
+            if name.startswith("_") or name in seen:
+                continue
+            seen.add(name)
+            yield name, attr, base
+
+
+@functools.cache
+def targets() -> tuple[Target, ...]:
+    out: list[Target] = []
+    seen: set[str] = set()
+    for modname in _public_modules():
+        mod = importlib.import_module(modname)
+        assert hasattr(mod, "__all__"), f"{modname} has no __all__"
+        for name in mod.__all__:
+            obj = getattr(mod, name)
+            if isinstance(obj, type(typing.Union[int, str])) or typing.get_origin(obj) is not None:
+                key = f"{modname.removeprefix('worldmodel.')}.{name}"
+                if key not in seen:
+                    seen.add(key)
+                    out.append(Target(key, lambda: None, None, "alias"))
+                continue
+            if not callable(obj) or not hasattr(obj, "__qualname__"):
+                continue                                  # constants, data
+            key = _short(obj)
+            if key in seen:
+                continue                                  # re-exported elsewhere
+            seen.add(key)
+            if inspect.isclass(obj):
+                if issubclass(obj, BaseException):
+                    continue                              # the documented errors themselves
+                out.append(Target(key, lambda obj=obj: obj, _signature(obj), "class"))
+                for mname, attr, base in _class_members(obj):
+                    mkey = f"{key}.{mname}"
+                    if isinstance(attr, (classmethod, staticmethod)):
+                        out.append(Target(mkey, lambda obj=obj, m=mname: getattr(obj, m),
+                                          _signature(getattr(obj, mname)), "classmethod", key))
+                    elif inspect.isfunction(attr):
+                        out.append(Target(mkey, lambda key=key, m=mname: getattr(instance(key), m),
+                                          _signature(attr, drop_self=True), "method", key))
+                    elif isinstance(attr, property):
+                        out.append(Target(mkey, lambda key=key, m=mname:
+                                          (lambda: getattr(instance(key), m)),
+                                          inspect.Signature(), "property", key))
+            else:
+                out.append(Target(key, lambda obj=obj: obj, _signature(obj), "function"))
+    return tuple(out)
+
+
+def _signature(obj: Any, drop_self: bool = False) -> inspect.Signature | None:
+    try:
+        sig = inspect.signature(obj)
+    except (TypeError, ValueError):
+        return None
+    if drop_self:
+        params = list(sig.parameters.values())[1:]
+        sig = sig.replace(parameters=params)
+    return sig
+
+
+# =========================================================================== the registry
+
+from worldmodel import (  # noqa: E402  (after the walker, which needs nothing of them)
+    _validate, camera as cam_mod, constraints as cs, error_analysis as ea, experiments as ex,
+    field as fld, geometry as geo, localization as loc, particles as pt,
+    percept_constraints as pc, percepts as pp, reference as ref, robots, simulator as sim,
+)
+from worldmodel.intervals import BoxUnion  # noqa: E402
+
+SPL = fld.SPL_2010
+NAO = robots.NAO_V3
+
+
+def _camera() -> Any:
+    return NAO.camera(tilt=0.3)
+
+
+def _box3() -> BoxUnion:
+    return BoxUnion.box([-500.0, -400.0, -0.5], [500.0, 400.0, 0.5])
+
+
+def _box2() -> BoxUnion:
+    return BoxUnion(np.array([[[0.0, 1.0], [0.0, 1.0]], [[0.5, 2.0], [0.25, 1.5]]]))
+
+
+def _line_percept() -> Any:
+    return pp.LinePercept(800.0, 0.3, -400.0, 300.0)
+
+
+def _landmark_percept() -> Any:
+    return pp.LandmarkPercept("yellow", 2500.0, 0.2)
+
+
+def _percepts() -> list[Any]:
+    return [_line_percept(), _landmark_percept()]
+
+
+def _corner_pixels() -> np.ndarray:
+    """A right-angled corner at (1000, 0) seen by the Nao at tilt 0.4 (the book's example)."""
+    cam = NAO.camera(tilt=0.4)
+    p1, p2, p3 = ref.order_corner_points([1000.0, 0.0], [800.0, 200.0], [800.0, -200.0])
+    return cam.project(np.array([[*p1, 0.0], [*p2, 0.0], [*p3, 0.0]]))
+
+
+def _log() -> Any:
+    return sim.circle_scenario(np.random.default_rng(1), 3)
+
+
+def _replay() -> Any:
+    return ex.replay(_log(), ex.DeadReckoning(geo.Pose2D(-1500.0, -1000.0, 0.0)))
+
+
+def _net() -> Any:
+    return cs.ConstraintNet([cs.DiscConstraint((0.0, 0.0), 1.0),
+                             cs.BoxConstraint([0.0, -0.5], [2.0, 0.5])])
+
+
+def _locator() -> Any:
+    return loc.ConstraintLocator(SPL)
+
+
+def _filter() -> Any:
+    return pt.ParticleFilter(SPL, 30, rng=np.random.default_rng(2))
+
+
+def _world() -> Any:
+    return sim.World()
+
+
+#: examples by parameter name (a factory each: mutable arguments are made afresh)
+EXAMPLES: dict[str, Callable[[], Any]] = {
+    "rng": lambda: np.random.default_rng(0),
+    "camera": _camera,
+    "intrinsics": lambda: NAO.intrinsics(),
+    "field": lambda: SPL,
+    "tol": lambda: pp.Tolerances(),
+    "world": _world,
+    "perception": lambda: sim.Perception(),
+    "odometry": lambda: geo.Pose2D(50.0, 5.0, 0.05),
+    "odometry_noise": lambda: sim.OdometryNoise(),
+    "noise": lambda: sim.OdometryNoise(),
+    "true_increment": lambda: geo.Pose2D(50.0, 5.0, 0.05),
+    "percepts": _percepts,
+    "percept": _line_percept,
+    "pose": lambda: geo.Pose2D(100.0, -200.0, 0.3),
+    "p": lambda: geo.Pose2D(100.0, -200.0, 0.3),
+    "q": lambda: geo.Pose2D(150.0, -180.0, 0.4),
+    "boxes": _box3,
+    "prediction": _box3,
+    "constraints": lambda: [BoxUnion.box([-100.0, -100.0, -0.2], [100.0, 100.0, 0.2])],
+    "domain": lambda: SPL.domain,
+    "angle": lambda: 0.3,
+    "alpha": lambda: 0.3,
+    "beta": lambda: 0.2,
+    "gamma": lambda: 0.1,
+    "delta": lambda: 0.2,
+    "x": lambda: 1.0,
+    "y": lambda: 2.0,
+    "h": lambda: 460.0,
+    "H": lambda: 800.0,
+    "d": lambda: 2000.0,
+    "f": lambda: 3.5,
+    "fx": lambda: 500.0,
+    "fy": lambda: 500.0,
+    "rho": lambda: 32.5,
+    "height": lambda: 460.0,
+    "tilt": lambda: 0.3,
+    "roll": lambda: 0.05,
+    "pixels": lambda: np.array([[320.0, 400.0], [100.0, 300.0]]),
+    "points": lambda: np.array([[1.0, 2.0], [3.0, 4.0]]),
+    "points_robot": lambda: np.array([[1000.0, 100.0, 0.0], [2000.0, -300.0, 50.0]]),
+    "points_camera": lambda: np.array([[1.0, 0.1, -0.2], [2.0, 0.0, 0.3]]),
+    "weights": lambda: np.array([0.2, 0.3, 0.5]),
+    "angles": lambda: np.array([0.1, 0.2, -0.1]),
+    "net": _net,
+    "log": _log,
+    "locator": lambda: ex.DeadReckoning(geo.Pose2D(-1500.0, -1000.0, 0.0)),
+    "n_frames": lambda: 3,
+    "key": lambda: "nao",
+    "measure": lambda: "area",
+}
+
+#: examples for one callable, by parameter (override EXAMPLES)
+OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
+    # camera
+    "camera.CameraIntrinsics": {"width": lambda: 640, "height": lambda: 480, "fx": lambda: 500.0,
+                                "fy": lambda: 500.0, "cx": lambda: 320.0, "cy": lambda: 240.0},
+    "camera.CameraIntrinsics.from_fov": {"width": lambda: 640, "height": lambda: 480,
+                                         "fov_h": lambda: 0.8, "fov_v": lambda: 0.6},
+    "camera.Camera": {"pose": lambda: cam_mod.CameraPose(460.0, 0.3)},
+    "camera.Camera.with_pose": {"**": lambda: {"tilt": 0.2, "height": 400.0}},
+    "camera.pinhole_project": {"point_camera": lambda: np.array([[1.0, 0.2, -0.1]])},
+    "camera.pixel_to_camera": {"u": lambda: 100.0, "vv": lambda: 200.0, "cx": lambda: 320.0,
+                               "cy": lambda: 240.0, "dx": lambda: 0.002, "dy": lambda: 0.002},
+    "camera.pixel_to_camera_printed": {"u": lambda: 100.0, "vv": lambda: 200.0,
+                                       "cx": lambda: 320.0, "cy": lambda: 240.0,
+                                       "dx": lambda: 0.002, "dy": lambda: 0.002},
+    "camera.ground_intersection": {"omega": lambda: np.array([0.0, 0.0, 460.0]),
+                                   "rotation": lambda: _camera().rotation,
+                                   "p_tilde": lambda: np.array([[1.0, 0.0, -0.3]])},
+    "camera.horizon_plane": {"origin": lambda: np.array([0.0, 0.0, 460.0])},
+    # geometry
+    "geometry.rotation_xyz": {"alpha": lambda: 0.1, "beta": lambda: 0.2, "gamma": lambda: 0.3},
+    "geometry.homogeneous": {"rotation": lambda: np.eye(3),
+                             "translation": lambda: np.array([1.0, 2.0, 3.0])},
+    "geometry.camera_transform_printed": {"rotation": lambda: np.eye(3),
+                                          "omega": lambda: np.array([0.0, 0.0, 460.0])},
+    "geometry.camera_transform": {"rotation_camera_to_robot": lambda: np.eye(3),
+                                  "omega": lambda: np.array([0.0, 0.0, 460.0])},
+    "geometry.transform_points": {"matrix": lambda: np.eye(4),
+                                  "points": lambda: np.array([[1.0, 2.0, 3.0]])},
+    "geometry.Pose2D": {"x": lambda: 1.0, "y": lambda: 2.0, "alpha": lambda: 0.3},
+    "geometry.Pose2D.from_matrix": {"matrix": lambda: geo.Pose2D(1.0, 2.0, 0.3).matrix()},
+    "geometry.Pose2D.isclose": {"other": lambda: geo.Pose2D(1.0, 2.0, 0.3)},
+    # intervals
+    "intervals.BoxUnion": {"bounds": lambda: _box2().bounds.copy()},
+    "intervals.BoxUnion.box": {"lower": lambda: [0.0, 0.0], "upper": lambda: [1.0, 2.0]},
+    "intervals.BoxUnion.universe": {"lower": lambda: [-np.inf, 0.0], "upper": lambda: [np.inf, 1.0]},
+    "intervals.BoxUnion.empty": {"k": lambda: 2},
+    "intervals.BoxUnion.from_boxes": {"boxes": lambda: [([0.0, 0.0], [1.0, 1.0]), _box2()]},
+    "intervals.BoxUnion.contains": {"points": lambda: np.array([[0.5, 0.5], [3.0, 3.0]])},
+    "intervals.BoxUnion.intersect": {"other": _box2},
+    "intervals.BoxUnion.union": {"other": _box2},
+    "intervals.BoxUnion.soft_cut": {"other": _box2, "lam": lambda: 0.3},
+    "intervals.BoxUnion.project": {"var": lambda: 1},
+    "intervals.BoxUnion.translate": {"offset": lambda: [1.0, -2.0]},
+    "intervals.BoxUnion.scale_about_centre": {"factor": lambda: 1.5},
+    "intervals.BoxUnion.enlarge": {"margin": lambda: 0.1},
+    "intervals.BoxUnion.merge": {"delta": lambda: 1.2},
+    "intervals.hull_union": {"a": _box2, "b": _box2},
+    "intervals.merge_condition": {"a": _box2, "b": _box2, "delta": lambda: 1.2},
+    "intervals.enlargement_factor": {"a": _box2, "b": _box2},
+    "intervals.caption_factor": {"a": _box2, "b": _box2},
+    "intervals.algorithm3_printed": {"boxes": _box2, "delta": lambda: 1.2},
+    # constraints
+    "constraints.sets.UnionConstraint": {"boxes": _box2},
+    "constraints.sets.BoxConstraint": {"lower": lambda: [0.0, 0.0], "upper": lambda: [1.0, 2.0]},
+    "constraints.sets.RingConstraint": {"centre": lambda: [0.0, 0.0], "r_in": lambda: 1.0,
+                                        "r_out": lambda: 2.0},
+    "constraints.sets.DiscConstraint": {"centre": lambda: [0.0, 0.0], "radius": lambda: 1.0},
+    "constraints.sets.HalfPlaneConstraint": {"normal": lambda: [1.0, 1.0], "offset": lambda: 1.0},
+    "constraints.sets.HyperplaneConstraint": {"normal": lambda: [1.0, 2.0], "offset": lambda: 1.0},
+    "constraints.sets.SegmentConstraint": {"a": lambda: [0.0, 0.0], "b": lambda: [1.0, 2.0]},
+    "constraints.sets.PointConstraint": {"p": lambda: [1.0, 2.0]},
+    "constraints.sets.SetConstraint": {
+        "predicate": lambda: (lambda x: np.hypot(x[:, 0], x[:, 1]) <= 1.0),
+        "bounds": lambda: [[-1.5, 1.5], [-1.5, 1.5]], "resolution": lambda: 0.25},
+    "constraints.sets.ConstraintNet": {"constraints": lambda: list(_net())},
+    "constraints.sets.ConstraintNet.in_P": {"s": lambda: 0.5},
+    "constraints.sets.ConstraintNet.subnet": {"indices": lambda: [1]},
+    "constraints.measures.set_distance": {"C": lambda: cs.DiscConstraint((0.0, 0.0), 1.0),
+                                          "D": lambda: cs.PointConstraint([3.0, 0.0])},
+    "constraints.measures.hausdorff": {"C": lambda: cs.DiscConstraint((0.0, 0.0), 1.0),
+                                       "D": lambda: cs.PointConstraint([3.0, 0.0])},
+    "constraints.measures.ambiguity": {"P": _box2},
+    "constraints.measures.solution_sample": {"s": lambda: 0.5, "bounds": lambda: [[-2, 3], [-2, 2]],
+                                             "n": lambda: 50},
+    "constraints.propagation.bscp": {
+        "D0": lambda: BoxUnion.box([-2.0, -2.0], [2.0, 2.0]),
+        "select": lambda: cs.select_round_robin, "propagate": lambda: cs.propagate_minc,
+        "stop": lambda: cs.stop_when_unchanged, "max_steps": lambda: 50},
+    "constraints.propagation.propagate_intersection": {
+        "D": lambda: BoxUnion.box([-2.0, -2.0], [2.0, 2.0]),
+        "C": lambda: cs.BoxConstraint([0.0, -0.5], [2.0, 0.5])},
+    "constraints.propagation.propagate_minc": {
+        "D": lambda: BoxUnion.box([-2.0, -2.0], [2.0, 2.0]),
+        "C": lambda: cs.DiscConstraint((0.0, 0.0), 1.0)},
+    "constraints.propagation.propagate_soft": {"lam": lambda: 0.5},
+    "constraints.propagation.stop_after": {"n": lambda: 3},
+    "constraints.propagation.stop_when_stationary": {"steps": lambda: 2},
+    "constraints.propagation.mci": {"domain": lambda: BoxUnion.box([-2.0, -2.0], [2.0, 2.0])},
+    "constraints.propagation.simplify": {"D": _box2},
+    "constraints.propagation.is_locally_consistent": {
+        "D": lambda: BoxUnion.box([-1.0, -1.0], [1.0, 1.0]),
+        "C": lambda: cs.DiscConstraint((0.0, 0.0), 1.0), "samples": lambda: 9,
+        "slice_samples": lambda: 33},
+    "constraints.propagation.is_conservative": {
+        "propagate": lambda: cs.propagate_minc,
+        "D": lambda: BoxUnion.box([-2.0, -2.0], [2.0, 2.0]),
+        "C": lambda: cs.DiscConstraint((0.0, 0.0), 1.0),
+        "points": lambda: np.array([[0.0, 0.5], [1.5, 1.5]])},
+    # reference
+    "reference.distance_from_angular_radius": {"alpha": lambda: 0.05},
+    "reference.tilt_from_distance": {"q": lambda: 1000.0, "h_object": lambda: 32.5},
+    "reference.tilt_from_distance_printed": {"q": lambda: 1000.0, "h_object": lambda: 32.5},
+    "reference.tilt_from_ball": {"alpha": lambda: 0.03},
+    "reference.tilt_from_ball_printed": {"alpha": lambda: 0.03},
+    "reference.ball_observation": {"centre_robot": lambda: np.array([1500.0, 0.0, 32.5])},
+    "reference.measured_image_height": {"x": lambda: 0.1, "y": lambda: 0.2},
+    "reference.tilt_from_ball_ignoring_roll": {"alpha": lambda: 0.03, "x": lambda: 0.1,
+                                               "y": lambda: -0.2},
+    "reference.tilt_from_ball_ignoring_roll_printed": {"alpha": lambda: 0.03, "x": lambda: 0.1,
+                                                       "y": lambda: -0.2},
+    **{f"reference.{n}": {"pixels": _corner_pixels, "tilt": lambda: 0.4}
+       for n in ("corner_vectors", "corner_cosine", "corner_dot", "corner_angle_oriented",
+                 "corner_residual_oriented")},
+    "reference.corner_profile": {"pixels": _corner_pixels, "tilts": lambda: np.array([0.3, 0.4])},
+    "reference.corner_admissible_tilts": {"pixels": _corner_pixels},
+    "reference.tilt_from_corner": {"pixels": _corner_pixels, "tilt0": lambda: 0.4,
+                                   "bracket": lambda: (0.3, 0.5), "samples": lambda: 40},
+    "reference.corner_decomposition": {"vv": lambda: [1.0, 2.0], "w": lambda: [2.0, -1.0]},
+    "reference.order_corner_points": {"p1": lambda: [0.0, 0.0], "p2": lambda: [1.0, 0.2],
+                                      "p3": lambda: [0.1, 1.0]},
+    "reference.horizon_height_intercept": {"h_image": lambda: 100.0},
+    "reference.tilt_intercept_image": {"h_image": lambda: 100.0, "delta": lambda: 0.2},
+    "reference.landmark_angles": {"d": lambda: 2000.0},
+    "reference.landmark_angles_from_tilt": {"beta_true": lambda: 0.1},
+    "reference.landmark_distance_from_top": {"beta": lambda: 0.1, "gamma": lambda: 0.2},
+    "reference.horizon_point_on_post": {"pixels_top": lambda: [320.0, 100.0],
+                                        "pixels_foot": lambda: [322.0, 300.0]},
+    "reference.roll_from_horizon_points": {"p_left": lambda: [10.0, 200.0],
+                                           "p_right": lambda: [600.0, 190.0]},
+    "reference.aibo_camera_height": {"phi": lambda: -0.3, "H": lambda: 200.0,
+                                     "l1": lambda: 80.0, "l2": lambda: 50.0, "theta": lambda: 1.0},
+    "reference.aibo_tilt": {"phi": lambda: -0.3, "theta": lambda: 1.0},
+    **{f"reference.{n}": {"beta": lambda: 0.4, "alpha": lambda: 0.05, "gamma": lambda: 0.0,
+                          "H": lambda: 200.0, "l1": lambda: 80.0, "l2": lambda: 50.0,
+                          "theta": lambda: 1.0, "rho": lambda: 45.0}
+       for n in ("neck_residual", "neck_residual_printed", "tilt_from_neck")},
+    # error analysis
+    "error_analysis.horizon_tilt_error": {"h_error": lambda: np.array([10.0, -30.0]),
+                                          "d": lambda: 1000.0},
+    **{f"error_analysis.{n}": {"beta_true": lambda: np.array([0.0, 0.1]), "d": lambda: 2000.0,
+                               "h": lambda: 150.0, "H": lambda: 350.0}
+       for n in ("landmark_angles_from_tilt_printed", "intercept_deviation",
+                 "intercept_deviation_printed")},
+    **{f"error_analysis.{n}": {"d": lambda: np.array([1500.0, 2500.0]), "h": lambda: 150.0,
+                               "H": lambda: 350.0, "fov_v": lambda: 0.77}
+       for n in ("landmark_angular_size", "landmark_fit_distance", "visible_tilt_range",
+                 "visible_tilt_range_printed", "max_intercept_deviation")},
+    "error_analysis.max_intercept_deviation": {
+        "d": lambda: np.array([1500.0, 2500.0]), "h": lambda: 150.0, "H": lambda: 350.0,
+        "fov_v": lambda: 0.77, "samples": lambda: 21},
+    "error_analysis.roll_tilt_error": {"x": lambda: np.array([-1.0, 1.0]), "roll": lambda: 0.1},
+    "error_analysis.pixel_sensitivity": {"method": lambda: "ball", "robot": lambda: "nao",
+                                         "d": lambda: 2000.0},
+    "error_analysis.sensitivity_table": {"robots": lambda: ("aibo",),
+                                         "distances": lambda: (2000.0,),
+                                         "methods": lambda: ("ball", "intercept")},
+    # field, percepts, percept constraints
+    "field.eta": {"beta": lambda: 0.3},
+    "field.nu": {"beta": lambda: 0.3},
+    "field.local_line_points": {"d": lambda: 500.0, "beta": lambda: 0.3,
+                                "t": lambda: np.array([-100.0, 100.0])},
+    "field.LineLandmark": {"d": lambda: 100.0, "beta": lambda: 0.3, "t_min": lambda: -50.0,
+                           "t_max": lambda: 50.0},
+    "field.LineLandmark.from_endpoints": {"p1": lambda: [0.0, 0.0], "p2": lambda: [100.0, 50.0]},
+    "field.LineLandmark.point": {"t": lambda: np.array([-10.0, 0.0, 10.0])},
+    "field.PointLandmark": {"name": lambda: "pylon", "x": lambda: 100.0, "y": lambda: 200.0,
+                            "kind": lambda: "pylon", "colour": lambda: "pink",
+                            "height": lambda: 400.0},
+    "field.Field": {f.name: (lambda f=f: getattr(SPL, f.name)) for f in dataclasses.fields(fld.Field)},
+    "field.Field.landmark": {"name": lambda: "blue post left"},
+    "field.Field.landmarks_of_colour": {"colour": lambda: "blue"},
+    "field.get_field": {"key": lambda: "spl"},
+    "percepts.LinePercept": {"d": lambda: 800.0, "beta": lambda: 0.3, "t_min": lambda: -400.0,
+                             "t_max": lambda: 300.0},
+    "percepts.LinePercept.from_points": {"q1": lambda: [1000.0, -200.0],
+                                         "q2": lambda: [900.0, 400.0]},
+    "percepts.LandmarkPercept": {"colour": lambda: "yellow", "distance": lambda: 2500.0,
+                                 "bearing": lambda: 0.2},
+    "percepts.Tolerances.for_noise": {"noise": lambda: sim.SensorNoise()},
+    "percepts.Tolerances.landmark_distance": {"distance": lambda: 2000.0},
+    "percepts.Tolerances.line_distance": {"d": lambda: 1000.0},
+    "percepts.Tolerances.scaled": {"factor": lambda: 2.0},
+    "percepts.pack_percepts": {"colours": lambda: SPL.colours},
+    "percept_constraints.percept_residual": {
+        "g": lambda: (lambda x: np.hypot(x[:, 0], x[:, 1])), "measured": lambda: 1.0,
+        "points": lambda: np.array([[1.0, 2.0], [0.5, 0.5]])},
+    "percept_constraints.sensor_model_constraint": {
+        "g": lambda: (lambda x: np.hypot(x[:, 0], x[:, 1])), "measured": lambda: 1.0,
+        "eps": lambda: 0.2, "bounds": lambda: [[-2.0, 2.0], [-2.0, 2.0]],
+        "resolution": lambda: 0.25},
+    **{f"percept_constraints.{n}": {"x": lambda: 0.0, "y": lambda: 0.0, "alpha": lambda: 0.1,
+                                    "landmark": lambda: SPL.landmarks[2], "bearing": lambda: 0.2}
+       for n in ("landmark_distance", "landmark_bearing", "landmark_bearing_printed",
+                 "bearing_residual")},
+    "percept_constraints.distance_constraint": {"landmark": lambda: SPL.landmarks[2],
+                                                "distance": lambda: 2500.0, "eps": lambda: 100.0},
+    "percept_constraints.bearing_predicate": {"landmark": lambda: SPL.landmarks[2],
+                                              "bearing": lambda: 0.2, "eps": lambda: 0.1},
+    "percept_constraints.in_landmark_constraint": {
+        "percept": _landmark_percept, "landmark": lambda: SPL.landmarks[2],
+        "poses": lambda: np.array([[500.0, 0.0, 0.0], [0.0, 0.0, 0.1]])},
+    "percept_constraints.landmark_boxes": {"percept": _landmark_percept, "cell": lambda: 500.0},
+    "percept_constraints.in_line_constraint": {
+        "landmark": lambda: SPL.lines[0],
+        "poses": lambda: np.array([[500.0, 0.0, 0.0], [0.0, -1200.0, -1.3]])},
+    "percept_constraints.line_boxes": {"landmark": lambda: SPL.lines[0]},
+    "percept_constraints.line_position_region": {"landmark": lambda: SPL.lines[0]},
+    "percept_constraints.wrap_alpha_boxes": {
+        "bounds": lambda: np.array([[[0.0, 1.0], [0.0, 1.0], [3.0, 3.5]]])},
+    # localization
+    "localization.enlarge_boxes": {"lam": lambda: 1.2},
+    "localization.enlarge_boxes_printed": {"lam": lambda: 1.2},
+    "localization.idr": {"n_inconsistent": lambda: 1, "n_consistent": lambda: 2},
+    "localization.reduce_boxes": {"boxes": lambda: loc.predict(_box3(), geo.Pose2D(0, 0, 0)),
+                                  "max_boxes": lambda: 1},
+    "localization.ConstraintLocator.contains": {"pose": lambda: geo.Pose2D(0.0, 0.0, 0.0)},
+    "localization.ConstraintLocator.percept_constraint": {"percept": _landmark_percept},
+    # particles
+    "particles.systematic_resample": {"n": lambda: 5},
+    "particles.ParticleFilter": {"n_particles": lambda: 30},
+    "particles.ParticleFilter.log_likelihood": {"poses": lambda: np.array([[0.0, 0.0, 0.0]])},
+    "particles.ParticleFilter.set_state": {
+        "particles": lambda: np.array([[0.0, 0.0, 0.0], [100.0, 200.0, 1.0]]),
+        "weights": lambda: np.array([0.5, 0.5])},
+    "particles.ParticleFilter.reset": {"pose": lambda: geo.Pose2D(0.0, 0.0, 0.0),
+                                       "spread": lambda: [100.0, 100.0, 0.1]},
+    # simulator
+    "simulator.World.occluded": {"points_world": lambda: np.array([[1000.0, 0.0], [0.0, 500.0]])},
+    "simulator.PathFrame": {"pan": lambda: 0.1},
+    "simulator.head_scan": {"amplitude": lambda: 0.5, "period": lambda: 10.0},
+    "simulator.circle_path": {"centre": lambda: (-1500.0, 0.0), "radius": lambda: 1000.0},
+    "simulator.waypoint_path": {"waypoints": lambda: np.array([[0.0, 0.0], [500.0, 0.0]]),
+                                "step": lambda: 100.0},
+    "simulator.scan_on_the_spot": {"pan_amplitude": lambda: 0.5},
+    "simulator.ViewModel": {"fov_h": lambda: 0.8, "near": lambda: 200.0, "far": lambda: 3000.0},
+    "simulator.ViewModel.from_camera": {"max_range": lambda: 4000.0},
+    "simulator.ViewModel.relative_bearing": {"points": lambda: np.array([[1000.0, 100.0]])},
+    "simulator.ViewModel.visible": {"points": lambda: np.array([[1000.0, 100.0]])},
+    "simulator.ViewModel.with_pan": {"pan": lambda: 0.2},
+    "simulator.SensorNoise.apply_landmark": {"p": _landmark_percept},
+    "simulator.SensorNoise.apply_line": {"p": _line_percept},
+    "simulator.SensorNoise.landmark_distance_scale": {"distance": lambda: 2000.0},
+    "simulator.SensorNoise.line_d_scale": {"d": lambda: 1000.0},
+    "simulator.Perception.exact": {"**": lambda: {"sample_step": 40.0}},
+    "simulator.OdometryNoise.exact": {"**": lambda: {"drift_scale": 0.01}},
+    "simulator.Kidnap": {"frame": lambda: 2},
+    "simulator.perceive": {"pose": lambda: geo.Pose2D(-1500.0, -1000.0, 0.0), "pan": lambda: 0.2},
+    "simulator.simulate": {
+        "path": lambda: sim.circle_path((-1500.0, 0.0), 1000.0, 3)},
+    "simulator.circle_scenario": {"n_frames": lambda: 3},
+    "simulator.nao_goal_scan_scenario": {"n_frames": lambda: 3},
+    "simulator.kidnap_scenario": {"n_frames": lambda: 4, "kidnap_frame": lambda: 2},
+    # robots
+    "robots.RobotSpec": {f.name: (lambda f=f: getattr(NAO, f.name))
+                         for f in dataclasses.fields(robots.RobotSpec)},
+    "robots.RobotSpec.camera": {"**": lambda: {"fov_h_deg": 40.0}},
+    # experiments
+    "experiments.DeadReckoning": {"start": lambda: geo.Pose2D(0.0, 0.0, 0.0)},
+    "experiments.compare": {"locators": lambda: {"dr": ex.DeadReckoning(geo.Pose2D(0, 0, 0))}},
+    "experiments.time_stats": {"step_times": lambda: np.array([0.001, 0.002, 0.004])},
+    "experiments.mean_ci": {"values": lambda: np.array([1.0, 2.0, 4.0])},
+    "experiments.summarize": {"runs": lambda: [_replay(), _replay()], "skip": lambda: 1},
+    "experiments.Replay.summary": {"skip": lambda: 1},
+    "experiments.step_cost_scaling": {"percepts": lambda: (1,), "boxes": lambda: (2,),
+                                      "frames": lambda: 1, "reps": lambda: 1},
+    # roots
+    "roots.newton_iterates": {"f": lambda: (lambda x: x * x - 2.0),
+                              "fprime": lambda: (lambda x: 2.0 * x), "x0": lambda: 1.0,
+                              "steps": lambda: 4},
+    "roots.find_root": {"f": lambda: (lambda x: x * x - 2.0), "bracket": lambda: (0.0, 2.0)},
+}
+
+#: a valid instance of a class, for its methods and properties (default: the constructor
+#: called with the registry's arguments)
+INSTANCES: dict[str, Callable[[], Any]] = {
+    "field.Field": lambda: SPL,
+    "robots.RobotSpec": lambda: NAO,
+    "localization.ConstraintLocator": _locator,
+    "particles.ParticleFilter": _filter,
+    "reference.BallObservation": lambda: ref.ball_observation(_camera(), [1500.0, 0.0, 32.5], 32.5),
+    "reference.NeckSolution": lambda: ref.tilt_from_neck(0.05, 0.0, 200.0, 80.0, 50.0, 1.0, 45.0),
+    "constraints.measures.IKResult": lambda: cs.inconsistency(_net(), rng=np.random.default_rng(0)),
+    "constraints.propagation.MCIResult": lambda: cs.mci(_net(), BoxUnion.box([-2, -2], [2, 2])),
+    "error_analysis.MaxDeviation": lambda: ea.max_intercept_deviation(
+        [1500.0, 2500.0], 150.0, 350.0, 0.77, samples=21),
+    "error_analysis.PixelSensitivity": lambda: ea.pixel_sensitivity("ball", "nao", 2000.0)[0],
+    "experiments.Replay": _replay,
+    "experiments.Summary": lambda: ex.summarize([_replay(), _replay()], skip=1),
+    "localization.IntegrationResult": lambda: loc.consistent_integration(
+        _box3(), [BoxUnion.box([-100.0, -100.0, -0.2], [100.0, 100.0, 0.2])]),
+    "localization.StepInfo": lambda: _stepped_locator().info,
+    "percept_constraints.LineRegionSide": lambda: pc.line_position_region(
+        _line_percept(), SPL.lines[0], pp.Tolerances())[0],
+    "constraints.sets.SetConstraint": lambda: cs.SetConstraint(
+        lambda x: np.hypot(x[:, 0], x[:, 1]) <= 1.0, [[-1.5, 1.5], [-1.5, 1.5]], 0.25),
+}
+
+
+def _stepped_locator() -> Any:
+    lc = _locator()
+    lc.step(geo.Pose2D(50.0, 0.0, 0.0), _percepts())
+    return lc
+
+
+#: per-class examples of the method arguments of its instances
+CLASS_OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
+    "constraints.sets": {"points": lambda: np.array([[0.5, 0.5], [3.0, -1.0]]),
+                         "box": lambda: BoxUnion.box([-2.0, -2.0], [2.0, 2.0]),
+                         "spacing": lambda: 0.5, "bounds": lambda: [[-3.0, 3.0], [-3.0, 3.0]]},
+    "field.LineLandmark": {"x": lambda: np.array([0.0, 100.0]), "y": lambda: 200.0,
+                           "alpha": lambda: 0.1},
+    "field.Field": {"x": lambda: np.array([0.0, 5000.0]), "y": lambda: 100.0},
+    "camera.Camera": {"pixels": lambda: np.array([[320.0, 400.0], [100.0, 300.0]])},
+    "intervals.BoxUnion": {"points": lambda: np.array([[0.5, 0.5]])},
+}
+
+
+def _example(t: Target, name: str) -> Any:
+    """A valid value for parameter ``name`` of ``t`` (KeyError if the registry has none)."""
+    for table in (OVERRIDES.get(t.key, {}),):
+        if name in table:
+            return table[name]()
+    if t.owner is not None:
+        for prefix, table in CLASS_OVERRIDES.items():
+            if (t.owner == prefix or t.owner.startswith(prefix + ".")) and name in table:
+                return table[name]()
+    return EXAMPLES[name]()
+
+
+def _class_instance_factory(key: str) -> Callable[[], Any]:
+    if key in INSTANCES:
+        return INSTANCES[key]
+    t = next(x for x in targets() if x.key == key)
+    return lambda: t.make()(**valid_kwargs(t))
+
+
+def instance(key: str) -> Any:
+    return _class_instance_factory(key)()
+
+
+def fuzzable(t: Target) -> list[inspect.Parameter]:
+    if t.sig is None:
+        return []
+    return [p for p in t.sig.parameters.values()
+            if not p.name.startswith("_") and p.kind is not p.VAR_POSITIONAL]
+
+
+def valid_kwargs(t: Target) -> dict[str, Any]:
+    """The registry's valid call: required parameters from the registry, parameters with a
+    default keep it unless the callable's overrides name them."""
+    kwargs: dict[str, Any] = {}
+    for p in fuzzable(t):
+        if p.kind is p.VAR_KEYWORD:
+            kwargs.update(OVERRIDES.get(t.key, {}).get("**", dict)())
+        elif p.default is p.empty or p.name in OVERRIDES.get(t.key, {}) or (
+                t.owner is not None and any(
+                    (t.owner == pre or t.owner.startswith(pre + ".")) and p.name in table
+                    for pre, table in CLASS_OVERRIDES.items())):
+            kwargs[p.name] = _example(t, p.name)
+    return kwargs
+
+
+def walked() -> list[Target]:
+    """The targets not exempt (methods of an exempt abstract class or protocol are walked on
+    the concrete classes that inherit them)."""
+    return [t for t in targets() if t.key not in EXEMPT and t.kind != "alias"
+            and not (t.owner in EXEMPT and t.owner in ("constraints.sets.Constraint",
+                                                        "experiments.Locator"))]
+
+
+# =========================================================================== the bad values
+
+HUGE = 1.7e308
+BAD: list[tuple[str, Any]] = [
+    ("nan", math.nan), ("inf", math.inf), ("-inf", -math.inf),
+    ("1.7e308", HUGE), ("-1.7e308", -HUGE), ("5e-324", 5e-324), ("1e155", 1e155),
+    ("True", True), ("np.True_", np.True_), ("numeric str", "1.5"), ("bytes", b"2"),
+    ("10**400", 10**400), ("-10**400", -(10**400)), ("2**64", 2**64),
+    ("-1", -1), ("0", 0), ("-1.0", -1.0), ("None", None), ("object()", object()),
+    ("complex", 1 + 2j), ("ragged", [[1.0, 2.0, 3.0], [4.0, 5.0]]), ("[]", []),
+    ("empty array", np.empty((0,))), ("empty (0, 3)", np.empty((0, 3))),
+    ("4-d", np.zeros((2, 2, 2, 2))), ("nan array", np.array([np.nan, 1.0, 2.0])),
+    ("mixed list", [1.0, "2", 3.0]), ("bool array", np.array([True, False, True])),
+    ("str array", np.array(["1", "2", "3"])), ("{}", {}),
+]
+
+
+def derived_bad(example: Any) -> list[tuple[str, Any]]:
+    """Bad values made from a valid example: wrong shapes, a NaN entry, huge entries."""
+    try:
+        arr = np.asarray(example, dtype=float)
+    except (TypeError, ValueError):
+        return []
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _derived(arr)
+
+
+def _derived(arr: np.ndarray) -> list[tuple[str, Any]]:
+    if arr.ndim == 0:
+        x = float(arr)
+        return [("example scaled to 1.7e308", math.copysign(HUGE, x) if x else HUGE),
+                ("example * 1e-300", x * 1e-300 if x else 5e-324)]
+    big = float(np.max(np.abs(arr))) if arr.size else 0.0
+    out = [("extra axis", arr[None]),
+           ("example scaled to 1.7e308", arr * (HUGE / big) if big else arr + HUGE),
+           ("example scaled to 1e155", arr * (1e155 / big) if big else arr + 1e155),
+           ("every entry +-1.7e308", np.where(np.indices(arr.shape).sum(axis=0) % 2, -HUGE,
+                                              HUGE))]
+    if arr.shape[-1] > 1:
+        out.append(("one entry short", arr[..., :-1]))
+    if arr.size:
+        nan = arr.copy()
+        nan.flat[-1] = math.nan
+        out.append(("NaN entry", nan))
+        out.append(("-1e308 entry", np.where(np.arange(arr.size).reshape(arr.shape) == 0,
+                                             -HUGE, arr)))
+    return out
+
+
+# =========================================================================== the checks
+
+#: the documented domain errors (all subclass ValueError; they need not name an argument)
+DOMAIN_ERRORS = tuple(getattr(exceptions, n) for n in exceptions.__all__)
+
+
+class Hang(Exception):
+    pass
+
+
+@contextlib.contextmanager
+def time_limit(seconds: float) -> Iterator[None]:
+    def handler(signum: int, frame: Any) -> None:
+        raise Hang(f"no answer within {seconds} s")
+
+    old = signal.signal(signal.SIGALRM, handler)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+
+
+def non_finite(value: Any, depth: int = 0, seen: set[int] | None = None,
+               allow_inf: bool = False) -> str | None:
+    """Where ``value`` holds a non-finite float (a path), or None."""
+    seen = set() if seen is None else seen
+    if depth > 6 or id(value) in seen:
+        return None
+    bad = (lambda x: math.isnan(x)) if allow_inf else (lambda x: not math.isfinite(x))
+    if isinstance(value, (bool, np.bool_, int, np.integer, str, bytes)) or value is None:
+        return None
+    if isinstance(value, (float, np.floating)):
+        return repr(value) if bad(float(value)) else None
+    if isinstance(value, (complex, np.complexfloating)):
+        return repr(value) if bad(abs(value)) else None
+    seen.add(id(value))
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind in "fc":
+            flat = np.abs(value).ravel()
+            hit = np.isnan(flat) if allow_inf else ~np.isfinite(flat)
+            return f"array entry {value.ravel()[np.flatnonzero(hit)[0]]!r}" if hit.any() else None
+        if value.dtype == object:
+            value = value.tolist()
+        else:
+            return None
+    if isinstance(value, dict):
+        items = list(value.items())
+    elif isinstance(value, (list, tuple, set, frozenset)):
+        items = list(enumerate(value))
+    elif isinstance(value, BoxUnion):
+        items = [("bounds", value.bounds)]
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        items = [(f.name, getattr(value, f.name)) for f in dataclasses.fields(value)]
+    elif type(value).__module__.startswith("worldmodel.") and hasattr(value, "__dict__"):
+        # the public state of a package object (private attributes may hold e.g. -inf for
+        # "unbounded", or scratch buffers)
+        items = [(k, x) for k, x in vars(value).items()
+                 if not k.startswith("_") and not callable(x)]
+    else:
+        return None
+    for k, x in items:
+        where = non_finite(x, depth + 1, seen, allow_inf)
+        if where is not None:
+            return f"[{k!r}] {where}"
+    return None
+
+
+def names(message: str, name: str, aliases: tuple[str, ...] = ()) -> bool:
+    for n in (name, *aliases):
+        if re.search(rf"(?<![A-Za-z0-9_]){re.escape(n)}(?![A-Za-z0-9_])", message):
+            return True
+    return False
+
+
+def kind_of(example: Any, annotation: Any) -> str | None:
+    """What a parameter takes, judged from its valid example (or, for a default of None, its
+    annotation): ``"generator"`` (a numpy Generator: the one rng policy), ``"object"`` (an
+    instance of one package class), ``"number"`` (real numbers or arrays of them), ``"flag"``,
+    ``"text"``, or None (unions, sequences of objects: no judgement)."""
+    if isinstance(example, np.random.Generator):
+        return "generator"
+    if type(example).__module__.startswith("worldmodel.") and isinstance(annotation, str) \
+            and re.fullmatch(r"'?[A-Za-z_][A-Za-z_.]*'?", annotation):
+        return "object"                       # one package type, nothing else
+    if isinstance(example, (bool, np.bool_)):
+        return "flag"
+    if isinstance(example, str):
+        return "text"
+    if isinstance(example, (int, float, np.integer, np.floating)):
+        return "number"
+    if isinstance(example, (list, tuple, np.ndarray)):
+        try:
+            arr = np.asarray(example)
+        except ValueError:
+            return None
+        return "number" if arr.dtype.kind in "iuf" and arr.size else None
+    if example is None and isinstance(annotation, str):
+        words = set(re.findall(r"[A-Za-z_]+", annotation))
+        if words & {"float", "int", "ArrayLike"} and not words & {"bool", "str", "Any"}:
+            return "number"
+    return None
+
+
+def never_valid(kind: str | None, bad: Any, label: str) -> bool:
+    """Bad values that a parameter of this kind must refuse (returning a result is a failure):
+    a number never takes a bool, a string, bytes, a complex number or NaN; a flag never takes
+    a number or a string; a text never takes a bool or a number."""
+    if kind == "number":
+        if isinstance(bad, (bool, np.bool_, str, bytes, complex)):
+            return True
+        if isinstance(bad, float) and math.isnan(bad):
+            return True
+        return label in ("nan array", "NaN entry", "bool array", "str array", "mixed list")
+    if kind == "flag":
+        return isinstance(bad, (int, float, str, bytes, np.ndarray)) and not isinstance(
+            bad, (bool, np.bool_))
+    if kind == "text":
+        return isinstance(bad, (bool, np.bool_, int, float))
+    return kind in ("generator", "object")     # no bad value is a Generator or such an object
+
+
+def outcome(t: Target, kwargs: dict[str, Any], param: str | None, label: str,
+            refuse: bool = False) -> str | None:
+    """None if the call behaves (see the module docs), else what went wrong; ``refuse``:
+    the value must be refused (a result is wrong even if finite)."""
+    func = t.make()
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            with time_limit(TIMEOUT):
+                result = func(**kwargs)
+        except Hang as exc:
+            return f"{label}: hangs ({exc})"
+        except DOMAIN_ERRORS:
+            return None                                      # a documented domain error
+        except ValueError as exc:
+            if param is None:
+                return f"{label}: the valid call raises {type(exc).__name__}: {exc}"
+            if names(str(exc), param, ALIASES.get((t.key, param), ())):
+                return None
+            return f"{label}: ValueError does not name {param!r}: {exc}"
+        except TypeError as exc:
+            if param is not None and names(str(exc), param, ALIASES.get((t.key, param), ())):
+                return None
+            return f"{label}: TypeError{'' if param else ' (valid call)'}: {exc}"
+        except Exception as exc:                             # noqa: BLE001
+            return f"{label}: {type(exc).__name__}: {exc}"
+    if refuse:
+        return f"{label}: accepted (returned {type(result).__name__}), but it is no valid value"
+    where = non_finite(result, allow_inf=t.key in ALLOW_INF)
+    if where is not None:
+        return f"{label}: returns a non-finite float {where}"
+    return None
+
+
+# =========================================================================== the tests
+
+PARAM_IDS = [t.key for t in walked()]
+
+
+def test_registry_covers_every_callable():
+    """Every public callable gets a valid call from the registry (or is exempt, with the
+    reason) -- so that a new public function is walked as soon as it is added."""
+    missing = []
+    for t in walked():
+        if t.sig is None and t.kind != "property":
+            missing.append(f"{t.key}: no signature")
+            continue
+        try:
+            valid_kwargs(t)
+            if t.owner is not None:
+                _class_instance_factory(t.owner)
+        except KeyError as exc:
+            missing.append(f"{t.key}: no example for parameter {exc}")
+    assert not missing, "add examples to the registry or exempt:\n" + "\n".join(missing)
+    stale = [k for k in (*EXEMPT, *OVERRIDES, *INSTANCES)
+             if k not in {t.key for t in targets()}]
+    assert not stale, f"registry entries for callables that do not exist (any more): {stale}"
+
+
+FLOATS = st.floats(allow_nan=True, allow_infinity=True) | st.integers(-(10**400), 10**400)
+#: for a count (an integer example): floats, and integers that are no count (<= 0) or beyond
+#: every cap (>= 10**7) -- a valid count such as 267 frames of a benchmark is slow, not wrong
+COUNTS = (st.floats(allow_nan=True, allow_infinity=True) | st.integers(-(10**400), 0)
+          | st.integers(10**7, 10**400))
+
+
+@pytest.mark.parametrize("key", PARAM_IDS)
+def test_bad_input_is_refused_by_name(key):
+    t = next(x for x in targets() if x.key == key)
+    try:
+        base = valid_kwargs(t)
+    except KeyError as exc:
+        pytest.fail(f"no example for {exc} (see test_registry_covers_every_callable)")
+    problems = []
+    err = outcome(t, base, None, "valid call")
+    if err is not None:
+        pytest.fail(err)
+    params = fuzzable(t)
+    slots: list[tuple[str, str | None]] = []           # (parameter, **-key)
+    for p in params:
+        if p.kind is p.VAR_KEYWORD:
+            slots.extend((k, k) for k in OVERRIDES.get(t.key, {}).get("**", dict)())
+        else:
+            slots.append((p.name, None))
+    for name, _ in slots:
+        example = base[name] if name in base else next(
+            p.default for p in params if p.name == name)
+        ann = next((p.annotation for p in params if p.name == name), None)
+        kind = kind_of(example, ann)
+        for label, bad in BAD + derived_bad(example):
+            kwargs = dict(base)
+            kwargs[name] = copy.deepcopy(bad)           # a callee may append to a list
+            err = outcome(t, kwargs, name, f"{name} = {label}", never_valid(kind, bad, label))
+            if err is not None:
+                problems.append(err)
+        base = valid_kwargs(t)                          # fresh mutable examples
+    assert not problems, f"{key}:\n" + "\n".join(problems[:25])
+    if not slots:
+        return
+
+    def example_of(n: str) -> Any:
+        return base[n] if n in base else next((p.default for p in params if p.name == n), None)
+
+    counts = {n for n, _ in slots if isinstance(example_of(n), (int, np.integer))
+              and not isinstance(example_of(n), (bool, np.bool_))}
+
+    @settings(max_examples=min(40, 10 * len(slots)), deadline=None, database=None,
+              suppress_health_check=list(HealthCheck))
+    @given(st.sampled_from([s for s, _ in slots]), st.data())
+    def fuzz(name: str, data: Any) -> None:
+        x = data.draw(COUNTS if name in counts else FLOATS, label="x")
+        kwargs = valid_kwargs(t)
+        kwargs[name] = x
+        err = outcome(t, kwargs, name, f"{name} = {x!r}")
+        assert err is None, err
+
+    fuzz()
+
+
+# =========================================================================== issue 10's cases
+#
+# The cases the issue lists, each once by hand (the walk above finds them too, among many).
+
+_CAM = NAO.camera(tilt=0.3)
+_PIXELS = [[320.0, 400.0], [200.0, 450.0], [440.0, 450.0]]
+_B3 = BoxUnion.box([0.0, 0.0, 0.0], [1.0, 1.0, 1.0])
+_B10 = BoxUnion.box([0.0, 0.0], [10.0, 10.0])
+
+
+@pytest.mark.parametrize("call, name", [
+    # 3. not numbers: bools, numeric strings, huge ints, ragged input
+    (lambda: cam_mod.CameraPose("460", True), "height"),
+    (lambda: cam_mod.CameraPose(460.0, True), "tilt"),
+    (lambda: cam_mod.CameraPose(10**400), "height"),
+    (lambda: _CAM.project([[1, 2, 3], [4, 5]]), "points_robot"),
+    # 4. no silent non-finite results from finite input
+    (lambda: _CAM.project([[1.7e308, 0.0, -1.7e308]]), "points_robot"),
+    (lambda: _B10.scale_about_centre(1e308), "factor"),
+    (lambda: _B10.translate(1.7e308).translate(1.7e308), "offset"),
+    (lambda: _B10.enlarge(1.7e308).enlarge(1.7e308), "margin"),
+    (lambda: ref.distance_from_angular_radius(5e-324, 32.5), "alpha"),
+    (lambda: cam_mod.pixel_to_camera(1e300, 0.0, 1.0, 0.0, 0.0, 1e308, 1.0), "dx"),
+    (lambda: pp.LinePercept(1e155, 0.1, -10.0, 10.0), "d"),
+    # 5. unnamed errors to name
+    (lambda: loc.clip_to_domain(_B3, ()), "domain"),
+    (lambda: loc.predict(_B3, geo.Pose2D(0, 0, 0), domain=()), "domain"),
+    (lambda: loc.consistent_integration(_B3, [BoxUnion.box([2, 2, 2], [3, 3, 3])], budget="x"),
+     "budget"),
+    (lambda: sim.World(others=None), "others"),
+    (lambda: loc.ConstraintLocator(SPL).step(geo.Pose2D(0, 0, 0), None), "percepts"),
+    (lambda: pt.ParticleFilter(SPL, 20, rng=np.random.default_rng(0)).step(
+        geo.Pose2D(0, 0, 0), None), "percepts"),
+    (lambda: cam_mod.CameraIntrinsics.from_fov("640", 480, 1.0, 0.8), "width"),
+    (lambda: cam_mod.CameraIntrinsics.from_fov(640, 480, 5e-324, 0.8), "fov_h"),
+    # 2. one rng policy: a Generator, never an int seed
+    (lambda: pt.ParticleFilter(SPL, 20, rng=7), "rng"),
+    (lambda: pt.ParticleFilter(SPL, 20, rng=np.random.default_rng(0)).reset(rng=7), "rng"),
+])
+def test_issue_10_cases_raise_a_named_value_error(call, name):
+    with pytest.raises(ValueError, match=rf"(?<![A-Za-z0-9_]){name}(?![A-Za-z0-9_])"):
+        call()
+
+
+def test_issue_10_finite_where_the_maths_allows():
+    """The corner's angle does not depend on the camera height (the ground points scale with
+    it): a height of 1e308 mm gives the angle of 460 mm, not NaN. numpy scalars and 0-d
+    arrays stay numbers."""
+    at = ref.corner_cosine(NAO.intrinsics(), _PIXELS, 0.3, 460.0)
+    for h in (1e308, 1e155, 5e-324):
+        assert math.isclose(ref.corner_cosine(NAO.intrinsics(), _PIXELS, 0.3, h), at,
+                            rel_tol=1e-9)
+    pose = cam_mod.CameraPose(np.float32(460.0), np.array(0.3), np.int64(0))
+    assert (pose.height, pose.tilt, pose.roll) == (460.0, 0.3, 0.0)
+
+
+class _BrokenRepr:
+    def __repr__(self) -> str:
+        raise RuntimeError("no repr")
+
+
+@pytest.mark.parametrize("make", [
+    lambda: [[1, 2, 3], [4, 5]], lambda: 10**5000, lambda: -(10**400), _BrokenRepr,
+    lambda: np.array([[1.0, 2.0], [3.0, 4.0]]) * 1e300, lambda: np.array(["a", "b"]),
+    lambda: {"a": [1, 2]}, lambda: b"\xff", object, lambda: np.array(5),
+    lambda: [np.nan] * 1000, lambda: np.empty((0, 3)),
+], ids=["ragged", "10**5000", "-10**400", "broken repr", "array", "str array", "dict", "bytes",
+        "object", "0-d", "long list", "empty"])
+def test_show_never_raises(make):
+    text = _validate._show(make())
+    assert isinstance(text, str) and 0 < len(text) <= 120
