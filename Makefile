@@ -16,10 +16,15 @@ export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 # NB: never export MPLBACKEND here - the kernels inherit it and figures vanish.
 
 JB_FLAGS := -W -n --keep-going
-# CI executes every chapter afresh (execute_notebooks: force, in a generated _config.ci.yml
-# beside _config.yml so that its relative paths still hold); locally jupyter-cache skips
-# unchanged chapters.
+# CI and `make test` execute every chapter afresh (execute_notebooks: force, in a generated
+# _config.ci.yml beside _config.yml so that its relative paths still hold); a plain `make book`
+# lets jupyter-cache skip unchanged chapters.
+# `make test` sets FORCE=1 too: the chapters it checks (tests/book) must have been executed by
+# this very build, not restored from jupyter-cache (whose restored notebooks carry no outputs).
 ifeq ($(CI),true)
+FORCE := 1
+endif
+ifeq ($(FORCE),1)
 JB_CONFIG := --config _config.ci.yml
 endif
 
@@ -50,7 +55,7 @@ book: $(STAMP) vendor
 	@if [ -f _build/.src-stamp ] && [ -n "$$(find src book/_ext -name '*.py' -newer _build/.src-stamp | head -1)" ]; then \
 		echo "src/ changed since the last build: re-executing every chapter"; \
 		rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute; fi
-ifeq ($(CI),true)
+ifeq ($(FORCE),1)
 	sed 's/^  execute_notebooks: cache/  execute_notebooks: force/' _config.yml > _config.ci.yml
 endif
 	$(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
@@ -77,7 +82,7 @@ site: $(STAMP)
 # (tests/book: no cell raised, so every assert held) and the built site. Prints its time.
 test: $(STAMP)
 	@date +%s > .test-start
-	$(MAKE) book
+	$(MAKE) book FORCE=1
 	bash tools/ensure_chromium.sh
 	@if [ -x ../shared/tools/thesis-coverage ]; then ../shared/tools/thesis-coverage . ; fi
 	$(BIN)/python -m pytest tests -p no:cacheprovider

@@ -5,6 +5,8 @@
   de-duplication, and sphinx-thebe's inline ``const THEBE_JS_URL = ...`` then throws
   "Identifier 'THEBE_JS_URL' has already been declared" on every page. We drop exact
   duplicates from each page's script list.
+* The book's own style sheet, ``book/_web/static/worldmodel.css`` (wide displayed equations
+  scroll instead of being cut off under their number), is added to every page.
 * MyST-NB adds the ipywidgets state and JavaScript (``nb_ipywidgets_js``) to every page whose
   notebook created a widget. The book's interactive figures (``plotting.explorer``) render as
   kernel-free HTML on the site (``nb_mime_priority_overrides``), so a page may carry widget
@@ -14,6 +16,7 @@
 
 from __future__ import annotations
 
+import pathlib
 import posixpath
 from typing import Any
 
@@ -61,7 +64,18 @@ def drop_unused_widget_scripts(app: Sphinx, pagename: str, templatename: str, co
     context["script_files"] = [js for js in scripts if not is_widget_script(js)]
 
 
+#: the book's own style sheet (book/_web/worldmodel.css)
+WEB = pathlib.Path(__file__).resolve().parents[1] / "_web"
+
+
+def add_style(app: Sphinx) -> None:
+    """Serve book/_web/worldmodel.css as _static/worldmodel.css on every page."""
+    app.config.html_static_path.append(str(WEB / "static"))
+
+
 def setup(app: Sphinx) -> dict[str, Any]:
+    app.connect("builder-inited", add_style)
+    app.add_css_file("worldmodel.css")
     # late, after every extension has added its scripts for the page
     app.connect("html-page-context", dedupe_scripts, priority=999)
     app.connect("html-page-context", drop_unused_widget_scripts, priority=999)

@@ -108,7 +108,7 @@ def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
     own figures their section-and-letter numbers."""
     tags = env.domaindata.get("thesis_numbers", {}).get("tags", {})
     for docname, by_type in env.toc_fignumbers.items():
-        for figtype, numbers in by_type.items():
+        for figtype, numbers in list(by_type.items()):
             if figtype in SKIP_TYPES:
                 continue
             own = []
@@ -116,6 +116,10 @@ def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
                 number = tags.get(node_id) or thesis_number(node_id)
                 if number is not None:
                     numbers[node_id] = number
+                    if figtype == "figure" and LABEL.search(node_id).group(1).lower() == "tab":
+                        # a glued table shown in a figure: numbered as a table as well
+                        # (tables_as_tables turns the figure into a table when writing)
+                        by_type.setdefault("table", {})[node_id] = number
                 elif figtype == "figure":
                     own.append(node_id)
                 elif figtype == "displaymath":
@@ -133,6 +137,26 @@ def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
     return []
 
 
+def tables_as_tables(app: Sphinx, doctree: nodes.document, docname: str) -> None:
+    """A thesis table (``tab-B-1``) glued as a figure (``{glue:figure}`` of a Markdown table)
+    becomes a table whose title is the caption, so that it reads "Table B.1", not "Figure B.1"."""
+    for fig in list(doctree.findall(nodes.figure)):
+        ids = fig.get("ids", [])
+        if not any((m := LABEL.search(i)) and m.group(1).lower() == "tab" for i in ids):
+            continue
+        table = next(iter(fig.findall(nodes.table)), None)
+        caption = next(iter(fig.findall(nodes.caption)), None)
+        if table is None:
+            continue
+        new = table.deepcopy()
+        new["ids"] = list(ids) + [i for i in new.get("ids", []) if i not in ids]
+        new["classes"] = list(new.get("classes", [])) + ["thesis-table"]
+        if caption is not None:
+            title = nodes.title("", "", *[c.deepcopy() for c in caption.children])
+            new.insert(0, title)
+        fig.replace_self(new)
+
+
 def check_config(app: Sphinx, config: Any) -> None:
     if not (config.numfig and config.math_numfig):
         logger.warning("thesis_numbers needs numfig and math_numfig enabled")
@@ -143,5 +167,6 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("doctree-read", take_tags)
     # after TocTreeCollector.assign_figure_numbers (connected at the default priority 500)
     app.connect("env-get-updated", override_numbers, priority=900)
+    app.connect("doctree-resolved", tables_as_tables)
     return {"version": "1.0", "parallel_read_safe": False, "parallel_write_safe": True,
             "env_version": 1}

@@ -7,12 +7,13 @@ Static checks on the HTML of every chapter (no browser):
   number ("Figure 4.8") only on the figure labelled with it (``fig-4-8``), the book's own
   figures carry the book's scheme (section and a letter, "Figure 4.3a");
 * **links** -- every mention in the prose of a thesis figure, equation, table, definition,
-  theorem, corollary or algorithm that the book holds is a link (not counted: headings, code,
-  math, captions' own numbers, the equation numbers themselves);
+  theorem, corollary or algorithm that the book holds is a link (not counted: headings and
+  the titles of admonition boxes, code, math, captions' own numbers, the equation numbers
+  themselves);
 * **outputs** -- no cell output prints a numpy repr such as ``np.float64(6.14)``.
 
-In the browser (Chromium, 1280 px): no displayed equation is wider than its box without a
-visible scroll bar (test_no_clipped_equation).
+In the browser (Chromium, 1280 px): no displayed equation is wider than its box
+(test_no_clipped_equation); on narrower screens they scroll (book/_web/static/worldmodel.css).
 """
 
 from __future__ import annotations
@@ -102,6 +103,7 @@ def test_figure_numbers_are_unique_and_thesis_numbers_only_on_thesis_figures():
 
 SKIP = {"a", "code", "pre", "script", "style", "h1", "h2", "h3", "h4", "h5", "h6", "title"}
 SKIP_CLASSES = {"math", "eqno", "caption-number", "headerlink", "highlight", "cell_output",
+                "admonition-title",
                 "output", "toctree-wrapper", "prev-next-area", "bd-toc", "footnote", "citation"}
 NUM = r"(?:[1-4]|A|B)\.\d+"
 MENTIONS = [
@@ -181,16 +183,15 @@ def _math_pages() -> list[str]:
 
 @pytest.mark.parametrize("path", _math_pages() or ["book/index.html"])
 def test_no_clipped_equation(visit, path):
-    """At 1280 px, every displayed equation fits its box or scrolls visibly (a scroll bar)."""
+    """At 1280 px, every displayed equation fits its box (long ones are broken over lines)."""
     v = visit(path)
     clipped = v.js(
-        """() => [...document.querySelectorAll('div.math, mjx-container[display="true"]')]
-            .map((el) => {
-                const box = el.closest('div.math') || el;
-                const style = getComputedStyle(box);
-                const scrolls = ['auto', 'scroll'].includes(style.overflowX);
-                const wide = box.scrollWidth > box.clientWidth + 2;
-                return wide && !scrolls ? (box.id || box.textContent.slice(0, 60)) : null;
+        """() => [...document.querySelectorAll('div.math mjx-container[display="true"]')]
+            .map((c) => {
+                // wider than its box: cut off, or at best hidden behind a scroll bar that a
+                // reader may never see (the page's CSS lets it scroll on narrow screens)
+                const wide = c.scrollWidth > c.clientWidth + 2;
+                return wide ? (c.closest('div.math').id || c.textContent.slice(0, 60)) : null;
             }).filter((x) => x)"""
     )
-    assert not clipped, f"{path}: equations cut off without a scroll bar: {clipped}"
+    assert not clipped, f"{path}: equations wider than the column: {clipped}"
