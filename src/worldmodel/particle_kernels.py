@@ -519,23 +519,14 @@ def reset_candidates(packed: Array, lms: Array, sp: Array, uni: Array, gauss_e: 
 
 
 @njit
-def draw_distinct(w: Array, race: Array, k: int) -> NDArray[np.int64]:
-    """``k`` distinct indices drawn with probability proportional to ``w`` without
-    replacement (successive sampling), as ``rng.choice(m, k, replace=False, p=w / w.sum())``
-    -- used by sensor resetting (§4.3.2) to pick candidates.
-
-    Efraimidis-Spirakis: with ``race[i] ~ Exp(1)`` independent, the keys ``race[i] / w[i]``
-    are exponential with rates ``w[i]``; the smallest is index ``i`` with probability
-    ``w[i] / sum w`` and, by memorylessness, the order of the keys is the order of
-    successive sampling. The ``k`` smallest keys are returned in increasing order (the draw
-    order). ``w > 0``, ``1 <= k <= len(w)``; equal keys keep the index order.
-    """
-    m = w.shape[0]
+def k_smallest(keys: Array, k: int) -> NDArray[np.int64]:
+    """The indices of the ``k`` smallest ``keys`` in increasing order of the key (equal keys
+    in index order), by insertion into a sorted list of ``k``: O(n k), fast for small ``k``."""
     idx = np.empty(k, dtype=np.int64)
     key = np.empty(k)
     cnt = 0
-    for i in range(m):
-        kv = race[i] / w[i]
+    for i in range(keys.shape[0]):
+        kv = keys[i]
         if cnt < k:
             j = cnt
             cnt += 1
@@ -550,6 +541,24 @@ def draw_distinct(w: Array, race: Array, k: int) -> NDArray[np.int64]:
         key[j] = kv
         idx[j] = i
     return idx
+
+
+@njit
+def draw_distinct(w: Array, race: Array, k: int) -> NDArray[np.int64]:
+    """``k`` distinct indices drawn with probability proportional to ``w`` without
+    replacement (successive sampling), as ``rng.choice(m, k, replace=False, p=w / w.sum())``
+    -- used by sensor resetting (§4.3.2) to pick candidates.
+
+    Efraimidis-Spirakis: with ``race[i] ~ Exp(1)`` independent, the keys ``race[i] / w[i]``
+    are exponential with rates ``w[i]``; the smallest is index ``i`` with probability
+    ``w[i] / sum w`` and, by memorylessness, the order of the keys is the order of
+    successive sampling. The ``k`` smallest keys are returned in increasing order (the draw
+    order). ``w > 0``, ``1 <= k <= len(w)``; equal keys keep the index order.
+    """
+    keys = np.empty(w.shape[0])
+    for i in range(w.shape[0]):
+        keys[i] = race[i] / w[i]
+    return k_smallest(keys, k)
 
 
 @njit
@@ -633,24 +642,7 @@ def replace_lightest(p: Array, w: Array, new: Array, w_new: float) -> None:
     """
     n = w.shape[0]
     k = new.shape[0]
-    idx = np.empty(k, dtype=np.int64)
-    key = np.empty(k)
-    cnt = 0
-    for i in range(n):                        # the k smallest, ties in index order
-        kv = w[i]
-        if cnt < k:
-            j = cnt
-            cnt += 1
-        elif kv < key[k - 1]:
-            j = k - 1
-        else:
-            continue
-        while j > 0 and key[j - 1] > kv:
-            key[j] = key[j - 1]
-            idx[j] = idx[j - 1]
-            j -= 1
-        key[j] = kv
-        idx[j] = i
+    idx = k_smallest(w, k)
     for r in range(k):
         i = idx[r]
         p[i, 0] = new[r, 0]
