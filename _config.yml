@@ -64,7 +64,7 @@ html:
   use_repository_button: true
   use_issues_button: false
   use_edit_page_button: false
-  home_page_in_navbar: true
+  home_page_in_navbar: false
   extra_footer: >-
     Built from the tested package <code>worldmodel</code>; every figure is computed when the
     book is built.
