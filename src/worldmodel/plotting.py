@@ -16,6 +16,7 @@ import io
 import itertools
 import json
 import math
+import re
 import time
 from collections.abc import Callable, Iterable
 
@@ -36,7 +37,8 @@ __all__ = [
     "draw_line_local_view", "draw_line_boxes_figure", "draw_line_constraint_region",
     "draw_odometry_figure", "draw_error_traces", "draw_simulator_view", "draw_step_times",
     "draw_traces", "draw_aibo_figure", "draw_area_timeline", "draw_coverage_vs_tolerance",
-    "draw_scaling",
+    "draw_scaling", "COLUMN_PX", "MIN_TEXT_PX", "UNITS", "Readability", "readability",
+    "check_figure", "glue_figure", "mark_diagram",
 ]
 
 Array = NDArray[np.float64]
@@ -87,8 +89,8 @@ def draw_image_frame(ax: Axes, cam: Camera, *, sky: bool = True) -> None:
     ax.set_xlim(0, k.width)
     ax.set_ylim(k.height, 0)
     ax.set_aspect("equal")
-    ax.set_xlabel("u [px]")
-    ax.set_ylabel("v [px]")
+    ax.set_xlabel("u (px)")
+    ax.set_ylabel("v (px)")
     ax.set_facecolor(GROUND)
     if sky:
         a, b, c = cam.horizon_line()
@@ -106,7 +108,7 @@ def draw_camera_view(ax: Axes, cam: Camera, *, grid: list[Array] | None = None,
     seg = cam.horizon_segment()
     if seg is not None:
         ax.plot(seg[:, 0], seg[:, 1], color=HORIZON, lw=2, label="horizon line")
-        ax.legend(loc="lower right", fontsize="small")
+        ax.legend(loc="lower right")
     if pixel is not None:
         ax.plot(*pixel, marker="x", color="k", ms=10, mew=2)
     if title:
@@ -146,10 +148,12 @@ def draw_ground_view(ax: Axes, cam: Camera, *, pixel: tuple[float, float] | None
             g = cam.ground_point(np.asarray(pixel, dtype=float))
             ax.plot(g[0], g[1], "x", color="k", ms=10, mew=2, label="ground point")
             text = f"pixel ({pixel[0]:.0f}, {pixel[1]:.0f}) -> ground ({g[0]:.0f}, {g[1]:.0f}) mm"
+            title = f"ground point ({g[0]:.0f}, {g[1]:.0f}) mm"
         except HorizonError:
             text = f"pixel ({pixel[0]:.0f}, {pixel[1]:.0f}) is on or above the horizon: no ground point"
-        ax.set_title(text, fontsize="small")
-    ax.legend(loc="upper right", fontsize="small")
+            title = "above the horizon: no ground point"
+        ax.set_title(title)
+    ax.legend(loc="upper right")
     return text
 
 
@@ -175,8 +179,9 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
     p = np.asarray(point, dtype=float)
     p_img = pinhole_project(p, f)
     w, h = size
-    fig = plt.figure(figsize=(10, 4.2))
-    ax0 = fig.add_subplot(1, 2, 1)
+    fig = plt.figure(figsize=(7.0, 3.3))
+    grid = fig.add_gridspec(1, 2, width_ratios=[1.0, 1.1])
+    ax0 = fig.add_subplot(grid[0, 0])
     # image as seen from behind the camera: camera y (left) -> image left, z up -> image up.
     ax0.add_patch(plt.Rectangle((-w / 2, -h / 2), w, h, fill=False, lw=1.5))
     ax0.annotate("", xy=(-w / 2 + 0.18, h / 2), xytext=(-w / 2, h / 2),
@@ -197,10 +202,10 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
     ax0.set_ylim(-h / 2 - 0.05, h / 2 + 0.08)
     ax0.set_aspect("equal")
     ax0.axis("off")
-    ax0.set_title("image plane, seen from behind the camera")
+    ax0.set_title("image plane, seen from behind")
 
-    ax = fig.add_subplot(1, 2, 2, projection="3d")
-    draw_frame_3d(ax, (0, 0, 0), np.eye(3), 0.35, ("$x_C$", "$y_C$", "$z_C$"))
+    ax = fig.add_subplot(grid[0, 1], projection="3d")
+    draw_frame_3d(ax, (0, 0, 0), np.eye(3), 0.3, ("$x_C$", "$y_C$", "$z_C$"))
     corners = np.array([[f, w / 2, h / 2], [f, -w / 2, h / 2], [f, -w / 2, -h / 2],
                         [f, w / 2, -h / 2], [f, w / 2, h / 2]])
     ax.plot(*corners.T, color="k", lw=1)
@@ -210,7 +215,7 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
     ax.scatter(*p_img, color="C1")
     ax.text(*p_img, " $p_I$", color="C1")
     ax.scatter(f, 0, 0, color="k")
-    ax.text(f, 0, -0.06, "$C_I$")
+    ax.text(f, 0, -0.1, "$C_I$")
     ax.scatter(0, 0, 0, color="k")
     ax.text(0, 0, -0.08, "$C$")
     ax.plot([0, f], [0, 0], [0, 0], color="k", lw=0.8)
@@ -218,7 +223,7 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
     ax.set_xlim(0, 1.05)
     ax.set_ylim(-0.5, 0.5)
     ax.set_zlim(-0.4, 0.4)
-    ax.set_box_aspect((1.05, 1.0, 0.8))
+    ax.set_box_aspect((1.05, 1.0, 0.8), zoom=1.3)
     ax.view_init(elev=18, azim=-130)
     ax.set_axis_off()
     ax.set_title("central projection at C, (2.1)")
@@ -227,9 +232,13 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
 
 
 def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.Figure:
-    """Figure 2.3: robot and camera frames with the horizon plane (left), and the image (right)."""
-    fig = plt.figure(figsize=(11, 4.6))
-    ax = fig.add_subplot(1, 2, 1, projection="3d")
+    """Figure 2.3: robot and camera frames with the horizon plane (left), and the image (right).
+
+    Drawn for the book's column: the 3-D panel has three ticks per axis (no colliding tick
+    labels) and gets the wider share of the figure."""
+    fig = plt.figure(figsize=(7.0, 3.6))
+    grid = fig.add_gridspec(1, 2, width_ratios=[1.2, 1.0])
+    ax = fig.add_subplot(grid[0, 0], projection="3d")
     o = cam.pose.omega
     draw_frame_3d(ax, (0, 0, 0), np.eye(3), axis_length, ("$x_R$", "$y_R$", "$z_R$"))
     draw_frame_3d(ax, o, cam.rotation, axis_length, ("$x_C$", "$y_C$", "$z_C$"))
@@ -239,7 +248,7 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
     gx, gy = np.meshgrid(s, np.linspace(-300, 300, 5))
     ax.plot_surface(gx, gy, np.zeros_like(gx), color=GROUND, alpha=0.5, edgecolor=GRID, lw=0.3)
     ax.plot_surface(gx, gy, np.full_like(gx, o[2]), color=HORIZON, alpha=0.12, edgecolor="none")
-    ax.text(700, 300, o[2], "horizon plane $H$ (2.2)", color=HORIZON)
+    ax.text(700, 300, o[2] * 1.15, "horizon plane $H$", color=HORIZON)
     # the optical axis down to the ground, and the field of view's central ray
     try:
         g = cam.ground_point(np.array([cam.intrinsics.cx, cam.intrinsics.cy]))
@@ -247,17 +256,24 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
         ax.scatter(*g, color="C1")
     except HorizonError:
         pass
+    z_top = max(300.0, o[2] * 1.4)
     ax.set_xlim(-100, 700)
     ax.set_ylim(-300, 300)
-    ax.set_zlim(0, max(300.0, o[2] * 1.4))
-    ax.set_box_aspect((800, 600, max(300.0, o[2] * 1.4)))
+    ax.set_zlim(0, z_top)
+    ax.set_box_aspect((800, 600, z_top), zoom=1.1)
     ax.view_init(elev=16, azim=-120)
-    ax.set_xlabel("x [mm]")
-    ax.set_ylabel("y [mm]")
-    ax.set_zlabel("z [mm]")
-    ax.set_title("robot frame R, camera frame C")
-    ax2 = fig.add_subplot(1, 2, 2)
-    draw_camera_view(ax2, cam, title="camera image: ground grid and horizon line")
+    # three ticks an axis, off the box's corners: at the column's width more would collide
+    ax.set_xticks([0, 300, 600])
+    ax.set_yticks([-200, 0, 200])
+    step = 50 * math.floor(z_top / 100)
+    ax.set_zticks([0, step, 2 * step])
+    ax.tick_params(pad=0)
+    ax.set_xlabel("x (mm)", labelpad=2)
+    ax.set_ylabel("y (mm)", labelpad=0)
+    ax.set_zlabel("z (mm)", labelpad=-2)
+    ax.set_title("frames R and C, horizon plane")
+    ax2 = fig.add_subplot(grid[0, 1])
+    draw_camera_view(ax2, cam, title="camera image")
     fig.tight_layout()
     return fig
 
@@ -266,14 +282,15 @@ def camera_explorer_figure(cam: Camera, pixel: tuple[float, float], *,
                            fig: plt.Figure | None = None) -> plt.Figure:
     """The explorer of §2.1: the image of a ground grid and the horizon, and a pixel's ground point.
 
-    Draws into ``fig`` when given (e.g. by :func:`explorer`), else into a new 11 x 4.2 in figure.
+    Draws into ``fig`` when given (e.g. by :func:`explorer`), else into a new 7 x 3.6 in figure
+    (the book's column width).
     """
     if fig is None:
-        fig = plt.figure(figsize=(11, 4.2))
+        fig = plt.figure(figsize=(7.0, 3.6))
     ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.1, 1.0]})
     draw_camera_view(ax0, cam, pixel=pixel,
-                     title=(f"h = {cam.pose.height:.0f} mm, tilt = {math.degrees(cam.pose.tilt):.1f}°, "
-                            f"roll = {math.degrees(cam.pose.roll):.1f}°"))
+                     title=(f"h = {cam.pose.height:.0f} mm, tilt {math.degrees(cam.pose.tilt):.0f}°, "
+                            f"roll {math.degrees(cam.pose.roll):.0f}°"))
     draw_ground_view(ax1, cam, pixel=pixel)
     fig.tight_layout()
     return fig
@@ -286,7 +303,7 @@ def _side_view_axes(ax: Axes, xmax: float, zmax: float) -> None:
     ax.set_aspect("equal")
     ax.axhline(0, color="0.3", lw=1.5)
     ax.set_xlim(-0.08 * xmax, xmax)
-    ax.set_ylim(-0.08 * zmax, zmax)
+    ax.set_ylim(-0.18 * zmax, zmax)
     ax.set_xlabel("x (forward) [mm]")
     ax.set_ylabel("z (up) [mm]")
 
@@ -324,7 +341,7 @@ def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Fig
     gamma = math.atan((k.cy - v) / k.fy)                 # above the optical axis, as measured
     q = float(np.linalg.norm(centre - cam.pose.omega))
     alpha = math.asin(rho / q)
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 3.8), gridspec_kw={"width_ratios": [1.6, 1]})
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.4), gridspec_kw={"width_ratios": [1.6, 1]})
     _side_view_axes(ax, 1.1 * ball_distance, 2.2 * h)
     c = np.array([0.0, h])
     ax.plot(*c, "ko")
@@ -339,9 +356,10 @@ def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Fig
     _arc(ax, c, r, -beta, 0.0, "β", color="C0")
     _arc(ax, c, 0.8 * r, -beta, -(beta - gamma), "γ", color="C1")
     _arc(ax, c, 0.18 * ball_distance, -math.pi / 2, -(beta - gamma), "π/2−β+γ", color="C2")
-    ax.annotate("", xy=(ball_distance, -0.04 * h), xytext=(0, -0.04 * h),
+    ax.annotate("", xy=(ball_distance, -0.08 * h), xytext=(0, -0.08 * h),
                 arrowprops=dict(arrowstyle="<->", color="0.3"))
-    ax.text(ball_distance / 2, -0.07 * h, "d", ha="center", va="top")
+    ax.annotate("d", (ball_distance / 2, -0.08 * h), textcoords="offset points", xytext=(0, -1),
+                ha="center", va="top")
     ax.text(0.55 * ball_distance, h - 0.55 * (h - rho) + 0.05 * h, "q", color="C1")
     ax.set_title(f"tilt β = {math.degrees(beta):.0f}°, γ = {math.degrees(gamma):.1f}°")
     # right: angular radius
@@ -362,7 +380,7 @@ def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Fig
     _arc(ax2, (0, 0), 0.3, 0, a_draw, "α", color="k")
     ax2.set_xlim(-0.15, 1.4)
     ax2.set_ylim(-0.6, 0.6)
-    ax2.set_title(f"angular radius α = {math.degrees(alpha):.2f}° (drawn enlarged)")
+    ax2.set_title(f"angular radius α = {math.degrees(alpha):.2f}°\n(drawn enlarged)")
     fig.tight_layout()
     return fig
 
@@ -379,7 +397,7 @@ def draw_landmark_geometry(cam: Camera, distance: float, landmark_height: float)
     foot = np.array([distance, 0.0, 0.0])
     gamma = math.atan((k.cy - cam.project(top)[1]) / k.fy)
     delta = math.atan((cam.project(foot)[1] - k.cy) / k.fy)
-    fig, ax = plt.subplots(figsize=(9, 4.2))
+    fig, ax = plt.subplots(figsize=(7.0, 3.6))
     _side_view_axes(ax, 1.15 * distance, 1.35 * landmark_height)
     c = np.array([0.0, h])
     ax.plot(*c, "ko")
@@ -399,9 +417,10 @@ def draw_landmark_geometry(cam: Camera, distance: float, landmark_height: float)
     _arc(ax, c, r, -beta, 0.0, "β", color="C0")
     _arc(ax, c, 0.55 * r, -beta, math.atan2(landmark_height - h, distance), "γ", color="C1")
     _arc(ax, c, 0.8 * r, -math.atan2(h, distance), -beta, "δ", color="C2")
-    ax.annotate("", xy=(distance, -0.05 * h), xytext=(0, -0.05 * h),
+    ax.annotate("", xy=(distance, -0.06 * landmark_height), xytext=(0, -0.06 * landmark_height),
                 arrowprops=dict(arrowstyle="<->", color="0.3"))
-    ax.text(distance / 2, -0.08 * h, "d", ha="center", va="top")
+    ax.annotate("d", (distance / 2, -0.06 * landmark_height), textcoords="offset points",
+                xytext=(0, -1), ha="center", va="top")
     ax.set_title(f"β = {math.degrees(beta):.0f}°: γ = {math.degrees(gamma):.1f}° above, "
                  f"δ = {math.degrees(delta):.1f}° below the image centre")
     fig.tight_layout()
@@ -426,18 +445,20 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     # p2: the end counter-clockwise of the bisector
     ccw = [math.sin(a - bis) > 0 for a in d]
     p2, p3 = (ends[0], ends[1]) if ccw[0] else (ends[1], ends[0])
-    fig = plt.figure(figsize=(11, 7.5))
-    ax0 = fig.add_subplot(2, 2, 1)
+    fig = plt.figure(figsize=(7.0, 7.0))
+    grid = fig.add_gridspec(2, 2, height_ratios=[1.0, 1.3], width_ratios=[1.0, 1.0])
+    ax0 = fig.add_subplot(grid[0, 0])
     draw_image_frame(ax0, cam)
-    for p, name in ((p1, "$p_1$"), (p2, "$p_2$"), (p3, "$p_3$")):
-        u, v = cam.project(p)
-        ax0.plot(u, v, "o", color="k")
-        ax0.text(u + 2, v - 2, name)
     for e in (p2, p3):
         seg = np.array([cam.project(p1 + t * (e - p1)) for t in np.linspace(0, 1, 30)])
         ax0.plot(seg[:, 0], seg[:, 1], color="0.25", lw=3)
+    for p, name in ((p1, "$p_1$"), (p2, "$p_2$"), (p3, "$p_3$")):
+        u, v = cam.project(p)
+        ax0.plot(u, v, "o", color="k")
+        ax0.annotate(name, (u, v), textcoords="offset points", xytext=(0, 6), ha="center",
+                     va="bottom")
     ax0.set_title("the corner in the image")
-    ax1 = fig.add_subplot(2, 2, 2)
+    ax1 = fig.add_subplot(grid[0, 1])
     ax1.set_aspect("equal")
     for e in (p2, p3):
         ax1.plot([p1[0], e[0]], [p1[1], e[1]], color="0.2", lw=3)
@@ -445,14 +466,21 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     ax1.plot([p1[0], b_end[0]], [p1[1], b_end[1]], "k:", label="bisector")
     for p, name in ((p1, "$P_1$"), (p2, "$P_2$"), (p3, "$P_3$")):
         ax1.plot(p[0], p[1], "o", color="k")
-        ax1.text(p[0] + 15, p[1] + 15, name)
+        ax1.annotate(name, (p[0], p[1]), textcoords="offset points", xytext=(6, 0),
+                     va="center")
     ax1.plot(0, 0, marker=(3, 0, -90), ms=12, color="k")
-    ax1.text(0, -60, "robot", ha="center", va="top")
-    ax1.set_xlabel("x [mm]")
-    ax1.set_ylabel("y [mm]")
-    ax1.legend(loc="lower right", fontsize="small")
-    ax1.set_title("on the ground: $p_2$ counter-clockwise of the bisector")
-    ax2 = fig.add_subplot(2, 1, 2)
+    ax1.annotate("robot", (0, 0), textcoords="offset points", xytext=(0, -10), ha="center",
+                 va="top")
+    pts = np.array([[0.0, 0.0], p1[:2], p2[:2], p3[:2]])
+    pad = 0.18 * np.ptp(pts[:, 0])
+    ax1.set_xlim(pts[:, 0].min() - pad, pts[:, 0].max() + 1.6 * pad)
+    ax1.set_ylim(pts[:, 1].min() - 1.2 * pad, pts[:, 1].max() + 0.6 * pad)
+    ax1.xaxis.set_major_locator(plt.MaxNLocator(4))
+    ax1.set_xlabel("x (mm)")
+    ax1.set_ylabel("y (mm)")
+    ax1.legend(loc="upper left")
+    ax1.set_title("on the ground: $P_2$ is\ncounter-clockwise of the bisector")
+    ax2 = fig.add_subplot(grid[1, 0])
     ax2.set_aspect("equal")
     wrong = cam.with_pose(tilt=cam.pose.tilt + math.radians(5) if wrong_tilt is None else wrong_tilt)
     q1, q2, q3 = wrong.ground_point(cam.project(np.array([p1, p2, p3])))
@@ -461,24 +489,47 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     b = vv @ ww / np.linalg.norm(ww)
     a = vv @ nw / np.linalg.norm(ww)
     o = np.zeros(2)
-    for vec, col, name in ((vv, "C0", "v"), (ww, "C1", "w")):
-        ax2.annotate("", xy=vec, xytext=o, arrowprops=dict(arrowstyle="->", color=col, lw=2))
-        ax2.text(*(1.05 * vec), name, color=col)
     bw = b * ww / np.linalg.norm(ww)
-    ax2.annotate("", xy=bw, xytext=o, arrowprops=dict(arrowstyle="->", color="C2", lw=1.5, ls="--"))
-    ax2.text(*(0.5 * bw - 0.08 * nw / np.linalg.norm(nw) * length), "b", color="C2")
-    ax2.annotate("", xy=vv, xytext=bw, arrowprops=dict(arrowstyle="->", color="C3", lw=1.5, ls="--"))
-    ax2.text(*(bw + 0.5 * (vv - bw) + 0.05 * length * ww / np.linalg.norm(ww)), "a", color="C3")
+    corners = np.array([o, vv, ww, bw])
+    centre = corners.mean(axis=0)
+
+    def vector(start, end, name, colour, **kw):
+        ax2.annotate("", xy=end, xytext=start, arrowprops=dict(arrowstyle="->", color=colour, **kw))
+        # the name beside the middle of the arrow, on the side away from the drawing's centre
+        mid = (np.asarray(start) + np.asarray(end)) / 2
+        d = np.asarray(end) - np.asarray(start)
+        n = np.array([-d[1], d[0]]) / max(float(np.linalg.norm(d)), 1e-12)
+        if n @ (mid - centre) < 0:
+            n = -n
+        ax2.annotate(name, mid, textcoords="offset points", xytext=tuple(12 * n), color=colour,
+                     ha="center", va="center", fontsize="large")
+
+    vector(o, vv, "$v$", "C0", lw=2)
+    vector(o, ww, "$w$", "C1", lw=2)
+    vector(o, bw, "$b$", "C2", lw=1.5, ls="--")
+    vector(bw, vv, "$a$", "C3", lw=1.5, ls="--")
     ax2.plot(*o, "ko")
-    ax2.text(-0.06 * length, -0.06 * length, "$P_1$")
-    lim = 1.25 * max(np.linalg.norm(vv), np.linalg.norm(ww))
-    ax2.set_xlim(-lim, lim)
-    ax2.set_ylim(-lim, lim)
-    ax2.axis("off")
-    ax2.set_title(f"projected with tilt {math.degrees(wrong.pose.tilt):.0f}° instead of "
-                  f"{math.degrees(cam.pose.tilt):.0f}°:  v = b·w/|w| + a·Rz(π/2)w/|w|,  "
-                  f"b = {b:.0f} mm, a = {a:.0f} mm,  "
-                  f"φ = π − atan2(a, b) = {math.degrees(math.pi - math.atan2(a, b)):.1f}°")
+    away = -centre / max(float(np.linalg.norm(centre)), 1e-12)     # P1's name off the arrows
+    ax2.annotate("$P_1$", (0, 0), textcoords="offset points", xytext=tuple(12 * away),
+                 ha="center", va="center")
+    lo, hi = corners.min(axis=0), corners.max(axis=0)
+    pad = 0.15 * float(np.max(hi - lo))
+    ax2.set_xlim(lo[0] - pad, hi[0] + pad)
+    ax2.set_ylim(lo[1] - pad, hi[1] + pad)
+    ax2.grid(alpha=0.3)
+    ax2.set_xlabel("x from $P_1$ (mm)")
+    ax2.set_ylabel("y from $P_1$ (mm)")
+    ax2.set_title("v decomposed along w")
+    ax3 = fig.add_subplot(grid[1, 1])
+    ax3.set_axis_off()
+    phi = math.degrees(math.pi - math.atan2(a, b))
+    ax3.text(0.02, 0.92,
+             f"projected back with tilt {math.degrees(wrong.pose.tilt):.0f}°\n"
+             f"instead of {math.degrees(cam.pose.tilt):.0f}°:\n\n"
+             "$v = b\\,w/|w| + a\\,R_z(\\pi/2)\\,w/|w|$ (2.25)\n\n"
+             f"b = {b:.0f} mm (2.23)\na = {a:.0f} mm (2.24)\n\n".replace("-", "−")
+             + f"φ = π − atan2(a, b) = {phi:.1f}° (2.26)",
+             transform=ax3.transAxes, va="top", ha="left", fontsize="large", linespacing=1.5)
     fig.tight_layout()
     return fig
 
@@ -508,7 +559,9 @@ def draw_neck_geometry(phi: float, H: float, l1: float, l2: float, theta: float)
     ax.plot([n[0], a[0], c[0]], [n[1], a[1], c[1]], color="k", lw=2.5)
     ax.plot(*n, "o", color="C0", ms=9)
     ax.text(n[0] - 8, n[1], "N", ha="right", color="C0")
-    ax.text(*((n + a) / 2 + [-4, 6]), "$l_1$", ha="right")
+    down = np.array([a[1] - n[1], n[0] - a[0]]) / l1           # the normal below the link l1
+    ax.annotate("$l_1$", (n + a) / 2, textcoords="offset points", xytext=tuple(9 * down),
+                ha="center", va="center")
     ax.text(*((a + c) / 2 + [5, 0]), "$l_2$")
     ax.plot(*c, "o", color="C1", ms=9)
     ax.text(c[0] + 6, c[1] + 6, "C", color="C1")
@@ -521,9 +574,9 @@ def draw_neck_geometry(phi: float, H: float, l1: float, l2: float, theta: float)
     ax.annotate("", xy=(-span / 3 + 10, H), xytext=(-span / 3 + 10, 0),
                 arrowprops=dict(arrowstyle="<->", color="0.3"))
     ax.text(-span / 3 + 14, H / 2, "H")
-    ax.annotate("", xy=(c[0] + 0.35 * span, h), xytext=(c[0] + 0.35 * span, 0),
-                arrowprops=dict(arrowstyle="<->", color="C1"))
-    ax.text(c[0] + 0.36 * span, h / 2, "h(φ)", color="C1")
+    ax.annotate("", xy=(c[0], h), xytext=(c[0], 0), arrowprops=dict(arrowstyle="<->", color="C1"))
+    ax.annotate("h(φ)", (c[0], h / 2), textcoords="offset points", xytext=(4, 0), color="C1",
+                va="center")
     ax.set_title(f"φ = {math.degrees(phi):.0f}°, θ = {math.degrees(theta):.0f}°: "
                  f"h = {h:.1f} mm, β = {math.degrees(beta):.0f}°")
     fig.tight_layout()
@@ -1026,6 +1079,313 @@ def explorer(draw: Callable[..., object], *, figsize: tuple[float, float] = (8.0
     return Explorer(draw, specs, given, figsize=(w, h), dpi=float(dpi), static=static, alt=alt)
 
 
+# --------------------------------------------------------------------------- readability check
+
+#: Display geometry of the book's HTML pages, measured with Chromium at a 1280 px wide viewport
+#: (pydata/sphinx-book theme of jupyter-book 1.x): the content column is 688 px wide and the
+#: ``<img>`` of a figure wider than the column is shown 672 px wide (``max-width: 100%`` of
+#: the figure); narrower images are shown at their natural size, never enlarged.
+COLUMN_PX = 672.0
+#: The smallest text a figure may have at display size (CSS px, the font's em size as for
+#: CSS ``font-size``). Measured on the same pages: body text 16 px; the theme's small print
+#: (``<small>``, the navigation and table of contents, the explorers' slider labels) 14.4 px;
+#: code and the footer 14 px; the smallest text the pages set in the content column is the
+#: explorers' note (``.wm-explorer-note``, 0.8 em) at 12.8 px. A figure's text may not be
+#: smaller than that: in matplotlib's DejaVu Sans, whose x-height (0.55 em) is larger than
+#: the theme's sans-serif (about 0.5 em), 12.8 px reads about as large as 14 px of the page.
+MIN_TEXT_PX = 12.8
+#: Two texts whose boxes overlap by more than this (display px) collide.
+OVERLAP_TOLERANCE_PX = 1.0
+
+#: The units an axis label may end with, in brackets or parentheses: ``x (mm)``,
+#: ``tilt β [°]``, ``time per step (ms)``, ``area (m²)``, ``speed (mm/s)``; a dimensionless
+#: quantity says so: ``[–]``, ``(–)``, ``(dimensionless)``, ``(1)``; an index or a count
+#: names what it counts: ``(frame)``, ``(count)``. A unit may carry a power of ten
+#: (``(10³ mm)``, ``(1e3 mm)``). See :func:`readability`.
+UNITS = frozenset({
+    "mm", "cm", "m", "km", "µm", "μm", "px", "pixel", "pixels", "°", "deg", "degree", "degrees",
+    "rad", "arcmin", "arcsec", "ns", "µs", "μs", "us", "ms", "s", "min", "h", "hz", "khz",
+    "%", "‰", "ppm", "–", "-", "—", "1", "dimensionless", "count", "counts", "frame",
+    "frames", "index", "step", "steps", "db", "mm²", "m²", "m^2", "mm^2", "cm²", "px²",
+})
+_UNIT_GROUP = re.compile(r"[\(\[]([^\(\)\[\]]+)[\)\]]\s*$")
+_UNIT_TERM = re.compile(r"^(?:10(?:\^\{?-?\d+\}?|[⁻¹²³⁴⁵⁶⁷⁸⁹⁰]+)|1e-?\d+|\d+(?:\.\d+)?)?"
+                        r"\s*([^\d\s⁻¹²³⁴⁵⁶⁷⁸⁹⁰^]+?)(?:\^?\{?-?\d\}?|[⁻¹²³]{1,2})?$")
+
+
+def _unit_of(label: str) -> str | None:
+    """The unit a label ends with, or None: the bracketed group at its end, if every term of
+    it (split at ``/``, ``·`` and ``*``) is one of :data:`UNITS`, optionally with a power."""
+    text = re.sub(r"\\mathrm\{([^}]*)\}", r"\1", label).replace("$", "").strip()
+    match = _UNIT_GROUP.search(text)
+    if not match:
+        return None
+    unit = match.group(1).strip()
+    for term in re.split(r"\s*(?:/|·|⋅|\*|\bper\b)\s*", unit):
+        term = term.strip()
+        if term.lower() in UNITS:
+            continue
+        m = _UNIT_TERM.match(term)
+        if not m or m.group(1).strip().lower() not in UNITS:
+            return None
+    return unit
+
+
+def _is_categorical(tick_texts: list[str]) -> bool:
+    """True if the tick labels name categories (words), not numbers."""
+    for s in tick_texts:
+        s = re.sub(r"\\[A-Za-z]+", "", s)
+        if re.search(r"[^\W\d_]{2,}", s):
+            return True
+    return False
+
+
+def mark_diagram(ax: Axes) -> Axes:
+    """Mark ``ax`` as a drawing whose axes carry no quantity (e.g. a sketch with tick marks for
+    orientation): :func:`readability` then does not ask its axes for labels and units. Its
+    text must still be large enough. An axes drawn with ``ax.set_axis_off()`` needs no mark."""
+    ax._worldmodel_diagram = True
+    return ax
+
+
+@dataclasses.dataclass
+class Readability:
+    """What :func:`readability` found: the display scale, the smallest text and the problems."""
+
+    png_width: float            #: width of the figure's PNG (px), as the book saves it
+    scale: float                #: display width / PNG width (at most 1)
+    min_text_px: float          #: the smallest text at display size (px); inf without text
+    smallest: str               #: which text that is
+    problems: list[str]         #: empty if the figure is readable
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+def _text_kinds(fig: plt.Figure) -> dict[int, str]:
+    """id(text) -> what the text is (title, axis label, tick label, legend, ...)."""
+    kinds: dict[int, str] = {}
+    for t in (getattr(fig, "_suptitle", None), getattr(fig, "_supxlabel", None),
+              getattr(fig, "_supylabel", None)):
+        if t is not None:
+            kinds[id(t)] = "figure title"
+    for i, ax in enumerate(fig.axes):
+        for t in (ax.title, getattr(ax, "_left_title", None), getattr(ax, "_right_title", None)):
+            if t is not None:
+                kinds[id(t)] = "title"
+        for name in ("xaxis", "yaxis", "zaxis"):
+            axis = getattr(ax, name, None)
+            if axis is None:
+                continue
+            kinds[id(axis.label)] = f"{name[0]} label"
+            kinds[id(axis.get_offset_text())] = f"{name[0]} offset"
+            for tick in [*axis.majorTicks, *axis.minorTicks]:
+                kinds[id(tick.label1)] = kinds[id(tick.label2)] = f"{name[0]} tick label"
+        legend = ax.get_legend()
+        if legend is not None:
+            for t in [*legend.get_texts(), legend.get_title()]:
+                kinds[id(t)] = "legend"
+    for legend in fig.legends:
+        for t in [*legend.get_texts(), legend.get_title()]:
+            kinds[id(t)] = "legend"
+    return kinds
+
+
+def _drawn_texts(fig: plt.Figure):
+    """Draw ``fig`` with Agg and return the renderer and, for every text that was drawn (visible,
+    not empty), ``(text, centre (x, y), width, height, rotation)`` in figure pixels: the text's
+    rotated box, measured while it is drawn (3-D texts are placed only then)."""
+    from matplotlib import text as mtext
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = fig.canvas if hasattr(fig.canvas, "get_renderer") else FigureCanvasAgg(fig)
+    drawn: dict[int, tuple] = {}
+    original = mtext.Text.draw
+
+    def draw(self, renderer):
+        original(self, renderer)
+        if not self.get_visible() or not self.get_text().strip() or renderer is not current[0]:
+            return
+        bb = self.get_window_extent(renderer)
+        rot = self.get_rotation() % 180.0
+        if rot in (0.0, 90.0):
+            w, h = (bb.width, bb.height) if rot == 0.0 else (bb.height, bb.width)
+        else:
+            with _attr(self, "_rotation", 0.0):
+                flat = self.get_window_extent(renderer)
+            w, h = flat.width, flat.height
+        drawn[id(self)] = (self, ((bb.x0 + bb.x1) / 2, (bb.y0 + bb.y1) / 2), w, h, rot)
+
+    current = [canvas.get_renderer()]
+    mtext.Text.draw = draw
+    try:
+        canvas.draw()
+    finally:
+        mtext.Text.draw = original
+    return canvas.get_renderer(), list(drawn.values())
+
+
+class _attr:
+    """Set an attribute for a ``with`` block (restores it after)."""
+
+    def __init__(self, obj, name, value):
+        self.obj, self.name, self.value = obj, name, value
+
+    def __enter__(self):
+        self.old = getattr(self.obj, self.name)
+        setattr(self.obj, self.name, self.value)
+
+    def __exit__(self, *exc):
+        setattr(self.obj, self.name, self.old)
+
+
+def _overlap(a, b) -> float:
+    """How deep two rotated text boxes overlap (px, <= 0: apart): separating axis test."""
+    (_, ca, wa, ha, ra), (_, cb, wb, hb, rb) = a, b
+    axes = []
+    for r in (ra, rb):
+        t = math.radians(r)
+        axes += [(math.cos(t), math.sin(t)), (-math.sin(t), math.cos(t))]
+    depth = math.inf
+    for ux, uy in axes:
+        def radius(w, h, r):
+            t = math.radians(r)
+            return (w / 2 * abs(math.cos(t) * ux + math.sin(t) * uy)
+                    + h / 2 * abs(-math.sin(t) * ux + math.cos(t) * uy))
+        gap = abs((ca[0] - cb[0]) * ux + (ca[1] - cb[1]) * uy)
+        depth = min(depth, radius(wa, ha, ra) + radius(wb, hb, rb) - gap)
+    return depth
+
+
+def _short(text: str, n: int = 40) -> str:
+    s = " ".join(text.split())
+    return s if len(s) <= n else s[: n - 1] + "…"
+
+
+def readability(fig: plt.Figure, *, png_width: float | None = None,
+                column_px: float = COLUMN_PX, min_text_px: float = MIN_TEXT_PX) -> Readability:
+    """Check that ``fig`` is readable when the book shows it in its content column.
+
+    The figure is drawn once (Agg). Its PNG is as wide as the book saves it -- the tight
+    bounding box plus ``savefig.pad_inches`` at the figure's dpi, or ``png_width`` (px) for an
+    image cropped otherwise (an :class:`Explorer`'s) -- and is shown
+    ``scale = min(1, column_px / png_width)`` of that (:data:`COLUMN_PX`). The rules:
+
+    1. **Text size.** Every drawn text -- titles, axis and tick labels, legends, annotations,
+       texts -- is at least ``min_text_px`` (:data:`MIN_TEXT_PX`) at display size: a text of
+       ``s`` pt is ``s * dpi / 72 * scale`` px.
+    2. **Axis labels.** Every axis (x, y, and z of a 3-D axes) that shows tick labels has a
+       label. Axes drawn with ``set_axis_off()`` and axes marked with :func:`mark_diagram`
+       are drawings and exempt; an axis without tick labels (a shared axis, ticks removed)
+       needs none.
+    3. **Units.** The label of a numeric axis ends with its unit in parentheses or brackets,
+       one of :data:`UNITS` or a product/quotient/power of them: ``x (mm)``, ``tilt β [°]``,
+       ``time (ms)``, ``share of frames (%)``, ``area (m²)``; a dimensionless quantity is
+       marked ``[–]`` or ``(dimensionless)``; an index names what it counts, ``(frame)``.
+       An axis whose tick labels are words (categories) needs a label but no unit.
+    4. **Collisions.** No two drawn texts overlap by more than
+       :data:`OVERLAP_TOLERANCE_PX` display px (rotated boxes; e.g. crowded tick labels).
+
+    Returns a :class:`Readability`; :func:`check_figure` raises on its problems.
+    """
+    renderer, drawn = _drawn_texts(fig)
+    dpi = fig.dpi
+    if png_width is None:
+        bb = fig.get_tightbbox(renderer)
+        png_width = (bb.width + 2 * float(plt.rcParams["savefig.pad_inches"])) * dpi
+    scale = min(1.0, column_px / png_width)
+    kinds = _text_kinds(fig)
+    problems: list[str] = []
+
+    def kind(t) -> str:
+        return kinds.get(id(t), "annotation" if hasattr(t, "xyann") else "text")
+
+    # 1. text size
+    small: dict[tuple[str, float], list[str]] = {}
+    min_px, smallest = math.inf, ""
+    for t, *_ in drawn:
+        px = t.get_fontsize() * dpi / 72.0 * scale
+        if px < min_px:
+            min_px, smallest = px, f"{kind(t)} {_short(t.get_text(), 30)!r}"
+        if px < min_text_px - 1e-6:
+            small.setdefault((kind(t), round(px, 1)), []).append(_short(t.get_text(), 24))
+    for (k, px), texts in sorted(small.items(), key=lambda kv: kv[0][1]):
+        more = f" and {len(texts) - 2} more" if len(texts) > 2 else ""
+        problems.append(f"{k} {', '.join(repr(s) for s in texts[:2])}{more} is {px:.1f} px "
+                        f"at display size (< {min_text_px:g} px)")
+    # 2./3. labels and units
+    drawn_ids = {id(t) for t, *_ in drawn}
+    for i, ax in enumerate(fig.axes):
+        # an axis needs a label where it shows tick labels: axes drawn with set_axis_off()
+        # (2-D or 3-D) draw none, and neither do shared axes with their tick labels hidden
+        if not ax.get_visible() or getattr(ax, "_worldmodel_diagram", False):
+            continue
+        where = f"axes {i + 1}" + (f" ({_short(ax.get_title(), 30)!r})" if ax.get_title() else "")
+        for name in ("xaxis", "yaxis", "zaxis"):
+            axis = getattr(ax, name, None)
+            if axis is None or not axis.get_visible():
+                continue
+            ticks = [tk for tick in [*axis.majorTicks, *axis.minorTicks]
+                     for tk in (tick.label1, tick.label2) if id(tk) in drawn_ids]
+            if not ticks:
+                continue
+            label = axis.label.get_text().strip() if id(axis.label) in drawn_ids else ""
+            if not label:
+                problems.append(f"{where}: the {name[0]} axis has no label")
+            elif not _is_categorical([tk.get_text() for tk in ticks]) and _unit_of(label) is None:
+                problems.append(f"{where}: the {name[0]} label {label!r} names no unit: end it "
+                                f"with one in brackets, e.g. '(mm)', '(°)', '(ms)', '(%)', '[–]'")
+    # 4. collisions
+    for a, b in itertools.combinations(drawn, 2):
+        depth = _overlap(a, b) * scale
+        if depth > OVERLAP_TOLERANCE_PX:
+            problems.append(f"{kind(a[0])} {_short(a[0].get_text(), 24)!r} and {kind(b[0])} "
+                            f"{_short(b[0].get_text(), 24)!r} overlap ({depth:.0f} px)")
+    return Readability(png_width=float(png_width), scale=scale, min_text_px=min_px,
+                       smallest=smallest, problems=problems)
+
+
+def _explorer_readability(e: Explorer) -> Readability:
+    """:func:`readability` of an explorer's default image (drawn anew, cropped like the
+    precomputed images)."""
+    fig = plt.figure(figsize=e.figsize, dpi=e.dpi)
+    try:
+        e.draw(fig, **e.values_at(e.default_key))
+        return readability(fig, png_width=e.box[2] - e.box[0])
+    finally:
+        plt.close(fig)
+
+
+def check_figure(figure, name: str):
+    """Raise a ValueError naming ``name`` unless ``figure`` (a matplotlib figure, or an
+    :class:`Explorer`, whose default image is checked) passes :func:`readability`; return
+    ``figure`` (so that ``check_figure(explorer(...), "name")`` can end a cell)."""
+    if isinstance(figure, Explorer):
+        report = _explorer_readability(figure)
+    elif isinstance(figure, plt.Figure):
+        report = readability(figure)
+    else:
+        raise ValueError(f"check_figure({name!r}): not a matplotlib figure or an explorer: "
+                         f"{type(figure).__name__}")
+    if report.problems:
+        raise ValueError(
+            f"figure {name!r} is not readable at the book's column width ({COLUMN_PX:g} px; "
+            f"its {report.png_width:.0f} px PNG is shown at {report.scale:.2f}): "
+            + "; ".join(report.problems))
+    return figure
+
+
+def glue_figure(name: str, figure) -> None:
+    """``myst_nb.glue(name, figure, display=False)`` after :func:`check_figure`: every figure
+    of the book is glued through this, so the build fails on an unreadable one."""
+    from myst_nb import glue
+
+    check_figure(figure, name)
+    glue(name, figure, display=False)
+
+
+
 # --------------------------------------------------------------------------- chapter 3
 
 
@@ -1078,12 +1438,14 @@ def draw_field(ax: Axes, field, *, carpet: bool = True, labels: bool = False) ->
             ax.plot(lm.x, lm.y, "o", ms=10, color=pal.get(top, "k"), mec="k", zorder=5)
             ax.plot(lm.x, lm.y, "o", ms=5, color=pal.get(bottom, "k"), mec="none", zorder=6)
         if labels:
-            ax.annotate(lm.name, (lm.x, lm.y), textcoords="offset points", xytext=(4, 4),
-                        fontsize=7)
+            ax.annotate(lm.name, (lm.x, lm.y), textcoords="offset points", xytext=(4, 4))
     hx, hy = field.carpet_length / 2, field.carpet_width / 2
     ax.set_xlim(-hx - 100, hx + 100)
     ax.set_ylim(-hy - 100, hy + 100)
     ax.set_aspect("equal")
+    # at most about five ticks: a field map is often a third or half of the column wide
+    ax.xaxis.set_major_locator(plt.MaxNLocator(5, steps=[1, 2, 2.5, 5, 10]))
+    ax.yaxis.set_major_locator(plt.MaxNLocator(5, steps=[1, 2, 2.5, 5, 10]))
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
 
@@ -1141,14 +1503,14 @@ def draw_particles(ax: Axes, particles: ArrayLike, weights: ArrayLike | None = N
 
 
 def _label(ax: Axes, xy, text: str, offset=(4, 4), **kw) -> None:
-    ax.annotate(text, xy, textcoords="offset points", xytext=offset, fontsize=9, **kw)
+    ax.annotate(text, xy, textcoords="offset points", xytext=offset, **kw)
 
 
 def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
     """Figure 4.1: (a) a robot on the field measuring distance and bearing to goal posts;
     (b) the same geometry close up with ``d`` and ``beta`` marked. ``percepts`` are the
     :class:`~worldmodel.percepts.LandmarkPercept` of ``posts`` (same order)."""
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.2))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.4))
     draw_field(ax1, field)
     draw_robot(ax1, pose)
     for lm, p in zip(posts, percepts):
@@ -1165,14 +1527,16 @@ def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
         ax2.plot([pose.x, lm.x], [pose.y, lm.y], "-", color=c, lw=1.2)
         ax2.plot(lm.x, lm.y, "o", color=c, mec="k", ms=8)
         mid = (0.5 * (pose.x + lm.x), 0.5 * (pose.y + lm.y))
-        _label(ax2, mid, f"d{k + 1} = {p.distance:.0f} mm", offset=(4, -12 if k else 6))
+        # above the first ray, below the others: off the rays and inside the axes
+        _label(ax2, mid, f"d{k + 1} = {p.distance:.0f} mm", offset=(0, -6) if k else (-4, 4),
+               ha="center" if k else "right", va="top" if k else "bottom")
         r = 300 + 120 * k
         th = np.linspace(a, a + p.bearing, 40)
         ax2.plot(pose.x + r * np.cos(th), pose.y + r * np.sin(th), color=c, lw=1)
         _label(ax2, (pose.x + r * math.cos(th[-1]), pose.y + r * math.sin(th[-1])),
                f"β{k + 1} = {math.degrees(p.bearing):.1f}°")
     ax2.set_aspect("equal")
-    ax2.set_title("b) distance d and bearing β to each post")
+    ax2.set_title("b) distance d and bearing β")
     ax2.set_xlabel("x (mm)")
     ax2.set_ylabel("y (mm)")
     fig.tight_layout()
@@ -1191,24 +1555,28 @@ def draw_line_landmark_geometry(landmark, pose) -> plt.Figure:
             label="segment L")
     p0 = landmark.p0
     ax.plot([0, p0[0]], [0, p0[1]], color="C2", lw=1)
-    for name, pt in (("$p_0 = d\\eta$", p0), ("$p_1$", p1), ("$p_2$", p2), ("origin", (0, 0))):
+    # names beside the segment, not on it: above-left of p0 and p1, below-right of p2 and q
+    for name, pt, offset, ha, va in (("$p_0 = d\\eta$", p0, (-6, 6), "right", "bottom"),
+                                     ("$p_1$", p1, (-6, 6), "right", "bottom"),
+                                     ("$p_2$", p2, (6, -6), "left", "top"),
+                                     ("origin", (0, 0), (4, 4), "left", "bottom")):
         ax.plot(*pt, "o", color="k", ms=4)
-        _label(ax, pt, name)
+        _label(ax, pt, name, offset=offset, ha=ha, va=va)
     q = landmark.projection(pose.x, pose.y)
     ax.plot([pose.x, q[0]], [pose.y, q[1]], color="C3", lw=1.2)
     ax.plot(*q, "o", color="C3", ms=5)
-    _label(ax, q, "q")
+    _label(ax, q, "q", offset=(6, -6), va="top", color="C3")
     d_loc, b_loc, _, _ = landmark.local(pose.x, pose.y, pose.alpha)
     _label(ax, (0.5 * (pose.x + q[0]), 0.5 * (pose.y + q[1])), f"d' = {float(d_loc):.0f}",
            color="C3")
     draw_robot(ax, pose, size=160)
     _label(ax, (pose.x, pose.y), f"p, β' = {math.degrees(float(b_loc)):.0f}°", offset=(6, -14))
     e, n = landmark.eta, landmark.nu
-    for vec, name, c in ((e, "η", "C0"), (n, "ν", "C1")):
+    for vec, name, c, offset in ((e, "η", "C0", (4, 4)), (n, "ν", "C1", (4, -14))):
         ax.annotate("", p0 + 500 * vec, p0, arrowprops=dict(arrowstyle="-|>", color=c))
-        _label(ax, p0 + 500 * vec, name, color=c)
+        _label(ax, p0 + 500 * vec, name, offset=offset, color=c)
     ax.set_aspect("equal")
-    ax.legend(loc="lower right", fontsize=8)
+    ax.legend(loc="lower right")
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("y (mm)")
     fig.tight_layout()
@@ -1222,18 +1590,20 @@ def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figur
     from .field import local_line_points
     from .percepts import LinePercept
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 4.5))
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.8))
     p1, p2 = landmark.endpoints
     ax1.plot([p1[0], p2[0]], [p1[1], p2[1]], color="0.6", lw=4, solid_capstyle="butt")
     q12 = landmark.point(np.array(seen))
     ax1.plot(q12[:, 0], q12[:, 1], color="k", lw=4, solid_capstyle="butt")
     for name, pt in (("$q_1$", q12[0]), ("$q_2$", q12[1])):
-        _label(ax1, pt, name)
+        _label(ax1, pt, name, offset=(6, -6), va="top")
     draw_robot(ax1, pose, size=160)
     q = landmark.projection(pose.x, pose.y)
     ax1.plot([pose.x, q[0]], [pose.y, q[1]], color="C3", lw=1)
     _label(ax1, q, "q", color="C3")
     ax1.set_aspect("equal")
+    ax1.set_xlabel("x (mm)")
+    ax1.set_ylabel("y (mm)")
     ax1.set_title("field")
     local = pose.inverse() @ q12
     perc = LinePercept.from_points(local[0], local[1])
@@ -1247,16 +1617,18 @@ def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figur
     ax2.annotate("", (0, 250), (0, 0), arrowprops=dict(arrowstyle="-|>", color="k"))
     _label(ax2, (250, 0), "x (ahead)")
     _label(ax2, (0, 250), "y (left)")
-    ax2.set_title(f"robot: d' = {perc.d:.0f}, β' = {math.degrees(perc.beta):.0f}°, "
-                  f"t' = [{perc.t_min:.0f}, {perc.t_max:.0f}]", fontsize=9)
+    ax2.set_title(f"robot: d' = {perc.d:.0f}, β' = {math.degrees(perc.beta):.0f}°,\n"
+                  f"t' = [{perc.t_min:.0f}, {perc.t_max:.0f}]")
     ax2.set_aspect("equal")
+    ax2.set_xlabel("$x_R$ (mm)")
+    ax2.set_ylabel("$y_R$ (mm)")
     fig.tight_layout()
     return fig
 
 
 def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.Figure:
     """Figure 4.6: a) the boxes of the first seen segment, b) the propagation of two."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 2.9), sharey=True)
     for ax, boxes, title, fc in ((axes[0], boxes_one, "a) one seen segment", "0.55"),
                                  (axes[1], boxes_two, "b) two segments propagated", "k")):
         draw_field(ax, field)
@@ -1264,6 +1636,7 @@ def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.F
         draw_percepts(ax, pose, percepts[:1] if ax is axes[0] else percepts)
         draw_robot(ax, pose, color="C3")
         ax.set_title(title)
+    axes[1].set_ylabel("")
     fig.tight_layout()
     return fig
 
@@ -1314,10 +1687,11 @@ def draw_error_traces(runs: dict, *, marks=(), ax: Axes | None = None,
     return fig
 
 
-def draw_line_constraint_region(landmark, regions) -> plt.Figure:
+def draw_line_constraint_region(landmark, regions, *, unit: str = "–") -> plt.Figure:
     """Figure 4.4: the position part of a line constraint -- distance band (light), shift band
     (darker) and their intersection (darkest) on each side of the landmark; ``regions`` is
-    :func:`worldmodel.percept_constraints.line_position_region`'s output."""
+    :func:`worldmodel.percept_constraints.line_position_region`'s output. ``unit`` labels the
+    axes (the thesis' example is in plain numbers: "–")."""
     fig, ax = plt.subplots(figsize=(6.5, 6))
     for side in regions:
         ax.add_patch(plt.Polygon(side.distance_band, closed=True, facecolor="0.85",
@@ -1334,8 +1708,8 @@ def draw_line_constraint_region(landmark, regions) -> plt.Figure:
     _label(ax, (0, 0), "origin")
     ax.autoscale_view()
     ax.set_aspect("equal")
-    ax.set_xlabel("x")
-    ax.set_ylabel("y")
+    ax.set_xlabel(f"x [{unit}]")
+    ax.set_ylabel(f"y [{unit}]")
     fig.tight_layout()
     return fig
 
