@@ -29,7 +29,9 @@ exclude_patterns:
 execute:
   # `make book` passes --config with `force` on CI (CI=true); a cache is fine locally.
   execute_notebooks: cache
-  timeout: 900
+  # per cell (s): the slowest cell takes ~40 s; a lost kernel message fails the build here,
+  # naming the chapter and the cell, instead of waiting 15 minutes
+  timeout: 300
   allow_errors: false
   run_in_temp: false
 

@@ -164,7 +164,8 @@ def ground_intersection(omega: ArrayLike, rotation: ArrayLike, p_tilde: ArrayLik
     if np.any(bad):
         raise HorizonError(
             f"{int(np.count_nonzero(bad))} ray(s) lie on or above the horizon "
-            f"((R p~)_z = {v._show(dz[bad])} >= 0): no ground point"
+            f"((R p~)_z = {v._show(np.round(dz[bad] / length[bad], 9) + 0.0)} of the ray's length, "
+            f"not below -{HORIZON_EPS:g}): no ground point"
         )
     with np.errstate(over="ignore", invalid="ignore"):
         t = -w[2] / dz

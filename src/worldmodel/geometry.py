@@ -225,7 +225,7 @@ def atan2_cases(y: float, x: float) -> float:
     return 0.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Pose2D:
     r"""A planar pose :math:`p = (x, y, \alpha)` of thesis (A.2).
 
@@ -254,6 +254,15 @@ class Pose2D:
         object.__setattr__(out, "y", y)
         object.__setattr__(out, "alpha", alpha)
         return out
+
+    def __repr__(self) -> str:
+        # 12 significant digits: a pose composed of short decimals prints as one (alpha=0.05,
+        # not 0.04999999999999982); the fields keep every bit
+        def num(t: float) -> str:
+            out = f"{t:.12g}"
+            return out if any(c in out for c in ".enai") else out + ".0"
+
+        return f"Pose2D(x={num(self.x)}, y={num(self.y)}, alpha={num(self.alpha)})"
 
     @property
     def translation(self) -> Array:

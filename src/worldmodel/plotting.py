@@ -1646,7 +1646,7 @@ def draw_odometry_figure(box, moved, grown, step) -> plt.Figure:
     is the initial constraint; the arrow the robot's step from the box's centre."""
     from .geometry import Pose2D
 
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), sharex=True, sharey=True)
+    fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.4), sharex=True, sharey=True)
     c = box.centres[0]
     end = Pose2D(*c) @ step
     for ax, new, title in ((axes[0], moved, "a) moved"), (axes[1], grown, "b) enlarged")):
@@ -1672,17 +1672,17 @@ def draw_error_traces(runs: dict, *, marks=(), ax: Axes | None = None,
     """Position error over the frames for several replays (``{label: Replay}``); vertical
     lines at ``marks`` (e.g. a kidnapping)."""
     if ax is None:
-        fig, ax = plt.subplots(figsize=(9, 3.4))
+        fig, ax = plt.subplots(figsize=(7.0, 3.2))
     else:
         fig = ax.figure
     for i, (label, run) in enumerate(runs.items()):
         ax.plot(np.asarray(run.position_errors), lw=1.2, color=f"C{i}", label=label)
     for m in marks:
         ax.axvline(m, color="k", ls="--", lw=1)
-    ax.set_xlabel("frame")
+    ax.set_xlabel("time (frame)")
     ax.set_ylabel(ylabel)
     ax.set_yscale("log")
-    ax.legend(fontsize=8)
+    ax.legend(loc="best", framealpha=0.85)
     fig.tight_layout()
     return fig
 
@@ -1738,19 +1738,19 @@ def draw_step_times(example: dict, pooled: dict | None = None) -> plt.Figure:
     label to the step times (s) of many runs: panel b) shows their distribution (the share of
     steps faster than a time, log axis) with the median, p90 and p99 marked.
     """
-    ncols = 1 if pooled is None else 2
-    fig, axes = plt.subplots(1, ncols, figsize=(6.2 * ncols, 3.6), squeeze=False)
+    nrows = 1 if pooled is None else 2
+    fig, axes = plt.subplots(nrows, 1, figsize=(7.0, 3.3 * nrows), squeeze=False)
     styles = [dict(color="0.6", lw=1.2), dict(color="k", lw=1.0), dict(color="C0", lw=1.0)]
     ax = axes[0, 0]
     for i, (label, run) in enumerate(example.items()):
         ax.plot(1000 * np.asarray(run.step_times), label=label, **styles[i % 3])
-    ax.set_xlabel("frame")
+    ax.set_xlabel("time (frame)")
     ax.set_ylabel("time per step (ms)")
     ax.set_yscale("log")
-    ax.legend(fontsize=8)
+    ax.legend(loc="upper right", framealpha=0.85)
     ax.set_title("a) one log" if pooled is not None else "")
     if pooled is not None:
-        ax = axes[0, 1]
+        ax = axes[1, 0]
         for i, (label, times) in enumerate(pooled.items()):
             t = np.sort(1000 * np.asarray(times, dtype=float).ravel())
             st = styles[i % 3]
@@ -1760,10 +1760,10 @@ def draw_step_times(example: dict, pooled: dict | None = None) -> plt.Figure:
                 ax.plot(v, q / 100, mk, color=st["color"], ms=5)
         ax.set_xscale("log")
         ax.set_xlabel("time per step (ms)")
-        ax.set_ylabel("share of steps at most this fast")
-        ax.set_title("b) all logs: distribution (marks: median, p90, p99)")
+        ax.set_ylabel("steps at most this slow [–]")
+        ax.set_title("b) all logs (marks: median, p90, p99)")
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=8, loc="lower right")
+        ax.legend(loc="lower right", framealpha=0.85)
     fig.tight_layout()
     return fig
 
@@ -1776,20 +1776,19 @@ def draw_coverage_vs_tolerance(factors: ArrayLike, coverage: ArrayLike, errors: 
     f = np.asarray(factors, dtype=float)
     c = np.asarray(coverage, dtype=float)
     e = np.asarray(errors, dtype=float)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 5.6), sharex=True)
     ax = axes[0]
     ax.plot(f, 100 * c.mean(axis=1), "o-", color="k")
     ax.fill_between(f, 100 * c.min(axis=1), 100 * c.max(axis=1), color="0.8", lw=0)
     ax.axhline(100 * target, color="C3", ls="--", lw=1)
     ax.axvline(default, color="0.5", ls=":", lw=1)
-    ax.set_xlabel("factor on every tolerance ε (1 = the default)")
-    ax.set_ylabel("frames with the truth in the set (%)")
+    ax.set_ylabel("truth in the set (%)")
     ax.set_title("a) coverage (mean, range over the seeds)")
     ax = axes[1]
     ax.plot(f, e.mean(axis=1), "o-", color="k")
     ax.fill_between(f, e.min(axis=1), e.max(axis=1), color="0.8", lw=0)
     ax.axvline(default, color="0.5", ls=":", lw=1)
-    ax.set_xlabel("factor on every tolerance ε (1 = the default)")
+    ax.set_xlabel("factor on every tolerance ε (1 = the default) [–]")
     ax.set_ylabel("mean position error (mm)")
     ax.set_title("b) error of the point estimate")
     fig.tight_layout()
@@ -1800,9 +1799,9 @@ def draw_scaling(percepts: dict, boxes: dict) -> plt.Figure:
     """The constraint step's cost (µs) against percepts per frame (left) and against boxes of
     the belief (right), with and without the box budget. Each argument maps the x value to
     ``{"budget_us", "no_budget_us"}``."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
-    for ax, data, xl in ((axes[0], percepts, "percepts in the frame"),
-                         (axes[1], boxes, "boxes of the belief before the step")):
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 5.8))
+    for ax, data, xl in ((axes[0], percepts, "percepts in the frame (count)"),
+                         (axes[1], boxes, "boxes of the belief before the step (count)")):
         x = np.array(sorted(data))
         ax.plot(x, [data[k]["budget_us"] for k in x], "o-", color="k", label="with the budget (60)")
         ax.plot(x, [data[k]["no_budget_us"] for k in x], "s--", color="0.55",
@@ -1810,7 +1809,7 @@ def draw_scaling(percepts: dict, boxes: dict) -> plt.Figure:
         ax.set_xlabel(xl)
         ax.set_ylabel("time per step (µs)")
         ax.set_yscale("log")
-        ax.legend(fontsize=8)
+        ax.legend(loc="best", framealpha=0.85)
     axes[1].set_xscale("log")
     axes[0].set_title("a) cost per percept")
     axes[1].set_title("b) cost per box")
@@ -1821,16 +1820,22 @@ def draw_scaling(percepts: dict, boxes: dict) -> plt.Figure:
 def draw_traces(field, runs: dict, truth: ArrayLike) -> plt.Figure:
     """Figure 4.9: the estimated traces of each replay against the true trajectory."""
     t = np.asarray(truth, dtype=float)
-    fig, axes = plt.subplots(1, len(runs), figsize=(5.2 * len(runs), 4.2))
-    axes = np.atleast_1d(axes)
+    n = len(runs)
+    cols = min(n, 2)
+    rows = -(-n // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.6 * rows + 0.3), squeeze=False)
+    for ax in axes.ravel()[n:]:
+        ax.set_visible(False)
+    axes = axes.ravel()[:n]
     letters = "abcdefgh"
     for i, (ax, (label, run)) in enumerate(zip(axes, runs.items())):
         draw_field(ax, field)
         ax.plot(t[:, 0], t[:, 1], color="0.5", lw=3, alpha=0.7, label="ground truth")
         e = np.asarray(run.estimates)
         ax.plot(e[:, 0], e[:, 1], color="k", lw=0.9, label=label)
-        ax.set_title(f"{letters[i]}) {label}")
-        ax.legend(fontsize=7, loc="lower left")
+        ax.set_title(f"{letters[i]}) {label}", loc="left")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles[:1], labels[:1], loc="lower right", bbox_to_anchor=(0.98, 0.02))
     fig.tight_layout()
     return fig
 
@@ -1841,7 +1846,9 @@ def draw_aibo_figure(field, pose, percepts, locator, pf, *,
     (``locator.boxes``, its components outlined thick), c) the particles of ``pf``."""
     from .localization import components
 
-    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    fig, grid = plt.subplots(2, 2, figsize=(7.0, 5.5))
+    grid[1, 1].set_visible(False)
+    axes = [grid[0, 0], grid[0, 1], grid[1, 0]]
     cons = [locator.percept_constraint(p) for p in percepts]
     ax = axes[0]
     draw_field(ax, field)
@@ -1849,7 +1856,7 @@ def draw_aibo_figure(field, pose, percepts, locator, pf, *,
         draw_belief(ax, c, facecolor="0.55", alpha=0.25, lw=0.3)
     draw_percepts(ax, pose, percepts)
     draw_robot(ax, pose, color="C3")
-    ax.set_title("a) constraints of the pylon and the line")
+    ax.set_title("a) pylon and line constraints", loc="left")
     ax = axes[1]
     draw_field(ax, field)
     draw_belief(ax, locator.boxes, facecolor="0.3", alpha=0.5)
@@ -1858,12 +1865,12 @@ def draw_aibo_figure(field, pose, percepts, locator, pf, *,
         ax.add_patch(plt.Rectangle((h[0, 0], h[1, 0]), h[0, 1] - h[0, 0], h[1, 1] - h[1, 0],
                                    facecolor="none", edgecolor="k", lw=2.5, zorder=9))
     draw_robot(ax, pose, color="C3")
-    ax.set_title("b) after one propagation step")
+    ax.set_title("b) after one step", loc="left")
     ax = axes[2]
     draw_field(ax, field)
     draw_particles(ax, pf.particles, pf.weights)
     draw_robot(ax, pose, color="C3")
-    ax.set_title(pf_title)
+    ax.set_title(pf_title, loc="left")
     fig.tight_layout()
     return fig
 
@@ -1879,7 +1886,7 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
     area = np.asarray(area, dtype=float)
     nc, ni = np.asarray(n_consistent), np.asarray(n_inconsistent)
     t = np.arange(len(area))
-    fig, axes = plt.subplots(3, 1, figsize=(10, 6.2), sharex=True,
+    fig, axes = plt.subplots(3, 1, figsize=(7.0, 6.2), sharex=True,
                              gridspec_kw=dict(height_ratios=[2.2, 1.2, 1.2]))
     rejected = (nc == 0) & (ni > 0)
     empty = (nc == 0) & (ni == 0)
@@ -1898,7 +1905,7 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
                  label="all percepts rejected")
     axes[0].set_yscale("log")
     axes[0].set_ylabel("area (m²)")
-    axes[0].legend(fontsize=8, loc="upper right")
+    axes[0].legend(loc="upper right", framealpha=0.85)
     rows = {"goal post": 2, "line": 1, "false line": 0}
     for k, per in enumerate(percepts_per_frame):
         for p in per:
@@ -1909,10 +1916,11 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
                 axes[1].plot(k, rows[row], "|", color="C1" if p.false_positive else "k", ms=8)
     axes[1].set_yticks(list(rows.values()), list(rows.keys()))
     axes[1].set_ylim(-0.6, 2.6)
+    axes[1].set_ylabel("percept")
     axes[2].step(t, nc, where="mid", color="C2", label="consistent")
     axes[2].step(t, ni, where="mid", color="C3", label="inconsistent")
-    axes[2].set_ylabel("percepts")
-    axes[2].set_xlabel("frame")
-    axes[2].legend(fontsize=8, loc="upper right")
+    axes[2].set_ylabel("percepts (count)")
+    axes[2].set_xlabel("time (frame)")
+    axes[2].legend(loc="upper right", framealpha=0.85, ncol=2)
     fig.tight_layout()
     return fig

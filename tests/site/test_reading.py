@@ -10,7 +10,12 @@ Static checks on the HTML of every chapter (no browser):
   theorem, corollary or algorithm that the book holds is a link (not counted: headings and
   the titles of admonition boxes, code, math, captions' own numbers, the equation numbers
   themselves);
-* **outputs** -- no cell output prints a numpy repr such as ``np.float64(6.14)``.
+* **outputs** -- no cell output prints a numpy repr such as ``np.float64(6.14)``, nor a
+  floating-point round-off tail such as ``20.000000000000004``, ``5.9999999999999964``,
+  ``0.04999999999999982`` or ``7.105427357601002e-15`` (0 up to round-off, printed with
+  all its digits; a rounded ``9.1e-13`` stating an error is fine): outputs round
+  to the digits that mean something. A page may show such digits on purpose (the Newton
+  iteration's table in appendix A shows round-off); it says so in ``ROUNDOFF_ON_PURPOSE``.
 
 In the browser (Chromium, 1280 px): no displayed equation is wider than its box
 (test_no_clipped_equation); on narrower screens they scroll (book/_web/static/worldmodel.css).
@@ -159,6 +164,26 @@ def test_every_mention_of_a_held_item_is_a_link():
 # ----------------------------------------------------------------------- outputs
 
 REPR = re.compile(r"\bnp\.(?:float|int|uint|bool|complex|str)\w*\(")
+
+
+# 17 significant digits ending in a run of 0s or 9s and one stray digit: a printed double
+# that is a short decimal up to round-off; and tiny exponents left by round-off
+ROUNDOFF = re.compile(r"(?<![\d.])-?\d+\.\d*(?:0{9,}|9{9,})\d{1,3}(?![\d])|\b\d\.\d{5,}e-1[2-9]\b")
+ROUNDOFF_ON_PURPOSE = {"appendix_a.html"}
+
+
+def test_outputs_print_no_roundoff_tails():
+    """No cell output shows a double's round-off digits (20.000000000000004, 3e-15)."""
+    _need_build()
+    bad = []
+    for p in PAGES:
+        if p.name in ROUNDOFF_ON_PURPOSE:
+            continue
+        for out in article(p).select(".cell_output"):
+            text = out.get_text(" ", strip=True)
+            for m in ROUNDOFF.finditer(text):
+                bad.append(f"{p.name}: …{text[max(0, m.start() - 40):m.end() + 20]}…")
+    assert not bad, f"{len(bad)} outputs print round-off digits:\n" + "\n".join(bad[:20])
 
 
 def test_outputs_print_numbers_not_reprs():
