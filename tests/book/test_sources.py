@@ -106,3 +106,13 @@ def test_shown_cells_compute(path):
         elif body and all(_is_check(s) for s in body) and len(body) > 1:
             bad.append(f"cell {i} only checks but is shown: {cell.source.strip()[:60]!r}")
     assert not bad, f"{path.name}: " + "; ".join(bad)
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_a_figure_is_finished_in_the_cell_that_opens_it(path):
+    """Jupyter's inline backend shows every open figure under the cell that ran: a figure
+    opened in one cell and drawn on in the next appears twice, once half-drawn (empty axes)."""
+    bad = [i for i, c in enumerate(_cells(path))
+           if re.search(r"\bplt\.(?:subplots|figure)\(", c.source)
+           and not re.search(r"\bplt\.(?:close|show)\(", c.source)]
+    assert not bad, f"{path.name}: cells {bad} open a figure and neither close nor show it"
