@@ -77,7 +77,7 @@ __all__ = [
     "landmark_angles_from_tilt_printed",
     "intercept_deviation", "intercept_deviation_printed",
     "landmark_angular_size", "landmark_fit_distance",
-    "visible_tilt_range", "visible_tilt_range_printed",
+    "visible_tilt_range", "visible_tilt_range_printed", "visible_tilt_range_literal",
     "MaxDeviation", "max_intercept_deviation",
     "roll_tilt_error",
     "NotInViewError", "BALL_RADIUS", "LANDMARK_HEIGHT", "CORNER_ARM", "PixelSensitivity",
@@ -362,6 +362,25 @@ def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
     return v.float_or_array(-half), v.float_or_array(half)
 
 
+@v.returns_finite
+def visible_tilt_range_literal(d: ArrayLike, h: float, H: float,
+                               fov_v: float) -> tuple[FloatOrArray, FloatOrArray]:
+    r"""(2.46) read literally: :math:`\frac{-\theta - \gamma + \delta}{2} \le \beta^* \le
+    \frac{\theta - \gamma + \delta}{2}`, with :math:`\gamma, \delta` of the level camera,
+    :math:`\gamma = \arctan\frac{H-h}d`, :math:`\delta = \arctan\frac hd` (2.47).
+
+    Its centre :math:`\frac{\delta - \gamma}2` is the centre of the derived range
+    (:func:`visible_tilt_range`), but its width is :math:`\theta`: the landmark's own angle
+    :math:`\gamma + \delta` is not subtracted, so at its ends the landmark is partly out of
+    view. Same arguments and errors as :func:`visible_tilt_range`.
+    """
+    hh, HH = _landmark_heights(h, H)
+    th = _fov("fov_v", fov_v)
+    dd = v.positive_array("d", unit="mm", value=d)
+    a_top, a_foot = _check_fits(dd, hh, HH, th)
+    return v.float_or_array((-th - a_top + a_foot) / 2), v.float_or_array((th - a_top + a_foot) / 2)
+
+
 @dataclass(frozen=True)
 class MaxDeviation:
     r"""Result of :func:`max_intercept_deviation` (arrays of the shape of ``d``; angles in rad).
@@ -418,8 +437,9 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
     samples
         Number of tilts per distance (>= 3).
     tilt_range
-        ``"derived"`` (default, :func:`visible_tilt_range`) or ``"printed"``
-        (:func:`visible_tilt_range_printed`, the symmetric reading of the printed (2.46)).
+        ``"derived"`` (default, :func:`visible_tilt_range`), ``"printed"``
+        (:func:`visible_tilt_range_printed`, the symmetric reading of the printed (2.46)) or
+        ``"literal"`` (:func:`visible_tilt_range_literal`, the printed grouping as it stands).
     formula
         ``"corrected"`` (default, :func:`intercept_deviation`) or ``"printed"``
         (:func:`intercept_deviation_printed`).
@@ -430,7 +450,8 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
         The maxima, where they are attained, and whether that is an end of the range.
     """
     samples = v.integer("samples", samples, minimum=3, maximum=100_000)
-    ranges = {"derived": visible_tilt_range, "printed": visible_tilt_range_printed}
+    ranges = {"derived": visible_tilt_range, "printed": visible_tilt_range_printed,
+              "literal": visible_tilt_range_literal}
     formulas = {"corrected": intercept_deviation, "printed": intercept_deviation_printed}
     v.choice("tilt_range", tilt_range, sorted(ranges))
     v.choice("formula", formula, sorted(formulas))

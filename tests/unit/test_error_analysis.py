@@ -648,3 +648,30 @@ def test_sensitivity_validation():
         E.pixel_sensitivity("ball", "aibo", 1000.0, tilt=0.6)          # ball above the image
     with pytest.raises(ValueError, match="H must be > h"):
         E.pixel_sensitivity("intercept", "aibo", 1000.0, size=100.0)
+
+
+def test_literal_reading_of_eq_2_46_has_the_derived_centre_and_width_theta():
+    """eq-2-46 read literally, (-θ - γ + δ)/2 <= β* <= (θ - γ + δ)/2 with the level camera's
+    γ = atan((H-h)/d), δ = atan(h/d): the centre of the derived range, but the width θ --
+    so its ends put part of the landmark out of view (checked with the camera model)."""
+    for d in (700.0, 1000.0, 2500.0):
+        lo, hi = E.visible_tilt_range_literal(d, H_AIBO, H_GOAL, AIBO_FOV_V)
+        dlo, dhi = E.visible_tilt_range(d, H_AIBO, H_GOAL, AIBO_FOV_V)
+        gamma, delta = math.atan((H_GOAL - H_AIBO) / d), math.atan(H_AIBO / d)
+        assert hi - lo == pytest.approx(AIBO_FOV_V, abs=1e-12)
+        assert (lo + hi) / 2 == pytest.approx((dlo + dhi) / 2, abs=1e-12)
+        assert (lo + hi) / 2 == pytest.approx((delta - gamma) / 2, abs=1e-12)
+        cam = robots.AIBO_ERS7.camera(tilt=hi, height=H_AIBO)
+        assert cam.project(np.array([d, 0.0, H_GOAL]))[1] < 0       # the top is cut off
+
+
+def test_readings_of_eq_2_46_give_the_issue_numbers():
+    """eq-2-46, fig-2-12: the literal reading's largest deviation is about 4.04°, the symmetric
+    reading's 0.501° (a hair above the thesis' 0.5°), the derived range's 0.67°."""
+    d = np.linspace(E.landmark_fit_distance(H_AIBO, H_GOAL, AIBO_FOV_V), 6000.0, 561)
+    peak = {r: float(np.degrees(E.max_intercept_deviation(d, H_AIBO, H_GOAL, AIBO_FOV_V,
+                                                          tilt_range=r).maximum.max()))
+            for r in ("literal", "printed", "derived")}
+    assert peak["literal"] == pytest.approx(4.04, abs=0.01)
+    assert 0.5 < peak["printed"] < 0.502
+    assert peak["derived"] == pytest.approx(0.67, abs=0.01)
