@@ -488,7 +488,8 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     **{f"error_analysis.{n}": {"d": lambda: np.array([1500.0, 2500.0]), "h": lambda: 150.0,
                                "H": lambda: 350.0, "fov_v": lambda: 0.77}
        for n in ("landmark_angular_size", "landmark_fit_distance", "visible_tilt_range",
-                 "visible_tilt_range_printed", "max_intercept_deviation")},
+                 "visible_tilt_range_printed", "visible_tilt_range_literal",
+                 "max_intercept_deviation")},
     "error_analysis.max_intercept_deviation": {
         "d": lambda: np.array([1500.0, 2500.0]), "h": lambda: 150.0, "H": lambda: 350.0,
         "fov_v": lambda: 0.77, "samples": lambda: 21},
