@@ -102,6 +102,8 @@ MAX_RATE = 1000.0
 
 #: The highest camera of a simulated robot, mm (10 m; a Nao's is 460 mm).
 MAX_CAMERA_HEIGHT = 1e4
+#: Relative round-off allowed at the border of the view sector (:meth:`ViewModel.visible`).
+BORDER_RTOL = 1e-12
 
 
 def _key_of(obj: object, table: Mapping[str, object]) -> str | None:
@@ -347,11 +349,17 @@ class ViewModel:
         return np.asarray(normalize_angle(np.arctan2(p[..., 1], p[..., 0]) - self.pan))
 
     def visible(self, points: ArrayLike) -> NDArray[np.bool_]:
-        """Whether ground points ``(2,)`` or ``(N, 2)`` in robot coordinates lie in the view."""
+        """Whether ground points ``(2,)`` or ``(N, 2)`` in robot coordinates lie in the view.
+
+        The sector is closed, and a point on its border counts as in view up to round-off
+        (``BORDER_RTOL``): the end point of a line clipped to the border is computed with an
+        error of an ulp or so and must not fall out of the view it was clipped to."""
         p = v.finite_array("points", points, ndim=(1, 2), last=2)
         r = np.hypot(p[..., 0], p[..., 1])
         rel = np.pi - np.mod(np.pi - (np.arctan2(p[..., 1], p[..., 0]) - self.pan), 2 * np.pi)
-        return (np.abs(rel) <= self.fov_h / 2) & (r >= self.near) & (r <= self.far)
+        tol = BORDER_RTOL
+        return ((np.abs(rel) <= self.fov_h / 2 * (1 + tol) + tol) & (r >= self.near * (1 - tol))
+                & (r <= self.far * (1 + tol)))
 
     def footprint(self, n: int = 24) -> Array:
         """The sector's outline as a closed polygon ``(2n + 3, 2)`` in robot coordinates."""
