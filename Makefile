@@ -32,8 +32,8 @@ endif
 
 help:
 	@echo "make book     build the HTML book into _build/html (creates .venv, installs)"
-	@echo "make test     unit/property tests, nbval over every chapter, book build, site test"
-	@echo "make lab      JupyterLab on the chapters"
+	@echo "make test     book build, unit/property tests, executed chapters, site and Lab tests"
+	@echo "make lab      JupyterLab on the chapters (prints the URL to open)"
 	@echo "make figures  regenerate figures/ from the package"
 	@echo "make bench    run the benchmarks (on demand; prints tables and ratios)"
 	@echo "make clean    remove _build"
@@ -41,15 +41,24 @@ help:
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -r requirements.txt
-	$(BIN)/python -m ipykernel install --sys-prefix --name python3 --display-name "Python 3 (worldmodel)" > /dev/null
 	touch $(STAMP)
 
+# The chapters' kernel: kernelspec "python3" in .venv under this name, which the chapters'
+# headers carry too (so JupyterLab changes nothing in a chapter when its kernel starts).
+# Registered again whenever kernel.json lacks the name: a reinstall of ipykernel puts back its
+# own ("Python 3 (ipykernel)").
+KERNEL_DISPLAY_NAME := Python 3 (worldmodel)
+KERNEL_JSON := $(VENV)/share/jupyter/kernels/python3/kernel.json
+
 install: $(STAMP)
+	@grep -qF '"display_name": "$(KERNEL_DISPLAY_NAME)"' $(KERNEL_JSON) 2> /dev/null || \
+		$(BIN)/python -m ipykernel install --sys-prefix --name python3 \
+			--display-name "$(KERNEL_DISPLAY_NAME)" > /dev/null
 
 vendor: $(STAMP)
 	bash tools/vendor_web.sh _build/vendor
 
-book: $(STAMP) vendor
+book: install vendor
 	@mkdir -p _build
 	@# jupyter-cache keys on the notebooks only: when the package changed, execute afresh
 	@if [ -f _build/.src-stamp ] && [ -n "$$(find src book/_ext -name '*.py' -newer _build/.src-stamp | head -1)" ]; then \
@@ -70,7 +79,7 @@ unit: $(STAMP)
 	$(BIN)/python -m pytest tests/unit -q
 
 # nbval executes the chapters itself (no book build needed): for a chapter just edited
-nbval: $(STAMP)
+nbval: install
 	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book exercises -q
 
 site: $(STAMP)
@@ -79,8 +88,9 @@ site: $(STAMP)
 
 # Everything: the book build (-W, zero warnings; it executes every chapter once), then one pytest
 # run over the unit and property tests, the build's executed chapters cell by cell
-# (tests/book: no cell raised, so every assert held) and the built site. Prints its time.
-test: $(STAMP)
+# (tests/book: no cell raised, so every assert held), JupyterLab on two chapters (tests/lab)
+# and the built site. Prints its time.
+test: install
 	@date +%s > .test-start
 	$(MAKE) book FORCE=1
 	bash tools/ensure_chromium.sh
@@ -88,8 +98,9 @@ test: $(STAMP)
 	$(BIN)/python -m pytest tests -p no:cacheprovider
 	@echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start
 
-lab: $(STAMP)
-	$(BIN)/jupyter lab --notebook-dir=book
+# JupyterLab on the chapters (the settings in lab/; tests/lab starts it the same way)
+lab: install
+	bash tools/lab.sh
 
 figures: $(STAMP)
 	$(BIN)/python tools/make_figures.py figures

@@ -1378,11 +1378,22 @@ def check_figure(figure, name: str):
 
 def glue_figure(name: str, figure) -> None:
     """``myst_nb.glue(name, figure, display=False)`` after :func:`check_figure`: every figure
-    of the book is glued through this, so the build fails on an unreadable one."""
+    of the book is glued through this, so the build fails on an unreadable one.
+
+    An :class:`Explorer` is also displayed as its live widget: the glued output is for the book
+    only (its mime types are prefixed, so Jupyter shows nothing), and a reader rerunning the
+    chapter in JupyterLab is meant to move the sliders. The chapters tag such a cell
+    ``remove-output``, so the book shows the figure once, where it is glued."""
     from myst_nb import glue
 
     check_figure(figure, name)
     glue(name, figure, display=False)
+    if isinstance(figure, Explorer):
+        view = figure._repr_mimebundle_(include={_WIDGET_VIEW, "text/plain"})
+        if _WIDGET_VIEW in view:  # ipywidgets installed
+            from IPython.display import display
+
+            display(view, raw=True)
 
 
 

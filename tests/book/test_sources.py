@@ -106,3 +106,14 @@ def test_shown_cells_compute(path):
         elif body and all(_is_check(s) for s in body) and len(body) > 1:
             bad.append(f"cell {i} only checks but is shown: {cell.source.strip()[:60]!r}")
     assert not bad, f"{path.name}: " + "; ".join(bad)
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_glued_explorers_remove_their_output(path):
+    # plotting.glue_figure displays an explorer's live widget as well (for JupyterLab); in the
+    # book the figure is shown where it is glued, so that cell's own output is removed
+    bad = [f"cell {i}: {cell.source.strip()[:60]!r}" for i, cell in enumerate(_cells(path))
+           if "glue_figure(" in cell.source and "explorer(" in cell.source
+           and not {"remove-output", "remove-cell"} & set(cell.metadata.get("tags", []))]
+    assert not bad, (f"{path.name}: glue_figure(explorer) in a cell not tagged remove-output "
+                     "(the live widget would show beside the glued figure): " + "; ".join(bad))
