@@ -370,6 +370,8 @@ def test_chapters_rerun_in_jupyterlab(files_before, lab, browser):
             "notebook (JupyterLab's default viewer for Markdown is its text editor)")
         _wait_state(page, path, f"s.kernel === {kernel!r} && s.status === 'idle' && "
                                 "s.nCode > 0")
+        assert page.locator(".jp-Dialog").count() == 0, (
+            f"{path}: JupyterLab asks {page.locator('.jp-Dialog').inner_text()!r}")
         toolbar_kernel = panel.locator(".jp-KernelName").inner_text().strip()
         assert toolbar_kernel == kernel, f"{path}: the toolbar shows kernel {toolbar_kernel!r}"
         page.wait_for_timeout(2000)  # kernel_info and the comm targets arrive after "idle"
@@ -427,6 +429,6 @@ def test_chapters_rerun_in_jupyterlab(files_before, lab, browser):
         "a 'Jupyter news' notification showed up")
     assert not browser.external_requests, (
         f"requests left 127.0.0.1: {browser.external_requests[:5]}")
-    comm = [e for e in browser.console_errors if "comm" in e.lower()]
+    comm = [e for e in browser.console_errors if re.search(r"\bcomm\b", e, flags=re.I)]
     assert not comm, f"the browser logged comm errors: {comm[:5]}"
     assert not browser.page_errors, f"uncaught errors in the page: {browser.page_errors[:5]}"
