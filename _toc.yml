@@ -17,6 +17,7 @@ parts:
       - file: book/ch4_1_percepts
       - file: book/ch4_2_algorithms
       - file: book/ch4_3_experiments
+      - file: book/ch5_further_work
   - caption: Appendices
     chapters:
       - file: book/appendix_a

@@ -69,6 +69,7 @@ __all__ = [
     "KINDS", "PROBLEM_NAMES", "PACKAGE_LEVELS", "CODAC_EPS", "Problem", "make_problem",
     "exact_member", "package_solve", "codac_solve", "exact_samples", "measure",
     "compare_solvers", "study", "summarize_study", "format_table", "package_resolution",
+    "ExactEstimate", "plot_summary",
 ]
 
 Array = NDArray[np.float64]
@@ -771,3 +772,40 @@ def format_table(summary: Sequence[dict[str, Any]]) -> str:
                      f"{r['truth_pct']:>9.1f}{r['volume_ratio']:>10.2f}{comp:>14}"
                      f"{r['boxes']:>8.0f}{r['time_ms']:>9.1f}")
     return "\n".join(lines)
+
+
+# ---------------------------------------------------------------- plotting
+
+_PROBLEM_COLOURS = {"a": "C0", "b": "C1", "c": "C2", "d": "C3"}
+_SOLVER_MARKERS = {"package": "o", "codac": "s"}
+
+
+def plot_summary(summary: Sequence[dict[str, Any]]) -> Any:
+    """Figure of chapter 5.4: volume against the exact set over the time per solve.
+
+    One line per problem and solver through its resolutions (circles: the package, squares:
+    Codac; the marker size grows with the resolution's fineness). A new 7 x 4.2 inch figure;
+    the caller closes it.
+    """
+    import matplotlib.pyplot as plt
+
+    rs = v.sequence("summary", summary, "rows of summarize_study")
+    if not rs:
+        raise ValueError("summary must not be empty")
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in rs:
+        groups.setdefault((r["kind"], r["solver"]), []).append(r)
+    for (k, s), g in sorted(groups.items()):
+        g = sorted(g, key=lambda r: -r["resolution"])
+        ax.plot([r["time_ms"] for r in g], [r["volume_ratio"] for r in g],
+                color=_PROBLEM_COLOURS.get(k, "k"), marker=_SOLVER_MARKERS.get(s, "x"),
+                ls="-" if s == "package" else "--", label=f"({k}) {s}")
+    ax.set_xscale("log")
+    ax.set_xlabel("median time per solve (ms)")
+    ax.set_ylabel("volume / exact volume [–]")
+    ax.axhline(1.0, color="0.5", lw=0.8)
+    ax.legend(ncol=2, loc="upper right")
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig
