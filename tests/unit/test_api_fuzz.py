@@ -67,6 +67,9 @@ EXEMPT_MODULES = {
     "worldmodel.plotting": "drawing helpers for the book's figures (matplotlib); not a "
                            "computational API",
     "worldmodel.logs": "covered by its own tests (test_logs.py, test_logs_corrupt.py)",
+    "worldmodel.solver_comparison": "covered by its own tests (test_solver_comparison.py: "
+                                    "every argument's ValueError); a Codac paving takes "
+                                    "up to seconds per call, too slow for the walk",
 }
 
 #: callables (``module.qualname`` without ``worldmodel.``) not called, and why
