@@ -401,12 +401,52 @@ def package_solve(problem: Problem, level: int) -> BoxUnion:
 ALPHA_SCALE = 1000.0
 
 
+def _libm() -> Any:
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("m")
+    return ctypes.CDLL(name) if name else None
+
+
+_LIBM = _libm()
+#: The floating-point rounding mode Codac's interval library sets when it is imported
+#: (upward, for its outward rounding), or None before the first import.
+_CODAC_ROUNDING: list[int] = []
+
+
 def _codac() -> Any:
+    """Import Codac without letting it change the process's rounding mode.
+
+    Codac's interval arithmetic (gaol) switches the FPU to round *upward* when it is imported
+    and leaves it so: every float operation of the process -- numpy, the package's kernels,
+    the tests -- would then round upward. The mode it sets is recorded and the caller's mode
+    restored; :func:`_codac_rounding` sets Codac's mode only while Codac computes."""
+    if _CODAC_ROUNDING:
+        import codac
+        return codac
+    before = _LIBM.fegetround() if _LIBM is not None else None
     try:
         import codac
     except ImportError as exc:  # pragma: no cover - codac is a pinned requirement
         raise ImportError("codac_solve needs codac (pip install codac==2.1.2)") from exc
+    if _LIBM is not None:
+        _CODAC_ROUNDING.append(int(_LIBM.fegetround()))
+        _LIBM.fesetround(before)
     return codac
+
+
+class _codac_rounding:
+    """``with _codac_rounding():`` Codac's rounding mode inside, the caller's restored after."""
+
+    def __enter__(self) -> None:
+        self.before = _LIBM.fegetround() if _LIBM is not None else None
+        if _LIBM is not None and _CODAC_ROUNDING:
+            _LIBM.fesetround(_CODAC_ROUNDING[0])
+
+    def __exit__(self, *exc: Any) -> None:
+        if _LIBM is not None:
+            _LIBM.fesetround(self.before)
 
 
 def _union(c: Any, ctcs: list[Any]) -> Any:
@@ -509,17 +549,18 @@ def codac_solve(problem: Problem, eps: float) -> BoxUnion:
         raise ValueError(f"eps must be >= 1 (mm / mrad; finer pavings do not finish), "
                          f"got {e!r}")
     c = _codac()
-    ctc = _codac_contractor(c, pr)
-    if ctc is None:
-        return BoxUnion.empty(3)
-    lo, hi = pr.field.domain
-    x0 = c.IntervalVector([[lo[0], hi[0]], [lo[1], hi[1]],
-                           [lo[2] * ALPHA_SCALE, hi[2] * ALPHA_SCALE]])
-    paving = c.pave(x0, ctc, e)
-    boxes = paving.boxes(c.PavingOut.outer)
-    if not boxes:
-        return BoxUnion.empty(3)
-    arr = np.array([[[bx[j].lb(), bx[j].ub()] for j in range(3)] for bx in boxes])
+    with _codac_rounding():
+        ctc = _codac_contractor(c, pr)
+        if ctc is None:
+            return BoxUnion.empty(3)
+        lo, hi = pr.field.domain
+        x0 = c.IntervalVector([[lo[0], hi[0]], [lo[1], hi[1]],
+                               [lo[2] * ALPHA_SCALE, hi[2] * ALPHA_SCALE]])
+        paving = c.pave(x0, ctc, e)
+        boxes = paving.boxes(c.PavingOut.outer)
+        if not boxes:
+            return BoxUnion.empty(3)
+        arr = np.array([[[bx[j].lb(), bx[j].ub()] for j in range(3)] for bx in boxes])
     arr[:, 2, :] /= ALPHA_SCALE
     # outward by the rounding of the division (a few ulps of pi)
     arr[:, 2, 0] = np.maximum(arr[:, 2, 0] - 8 * bk.EPS * math.pi, -math.pi)

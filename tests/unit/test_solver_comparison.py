@@ -13,10 +13,15 @@ import math
 import numpy as np
 import pytest
 
-pytest.importorskip("codac")
-
 from worldmodel import solver_comparison as sc  # noqa: E402
 from worldmodel.intervals import BoxUnion  # noqa: E402
+
+# not pytest.importorskip("codac"): a bare import of codac switches the whole test process to
+# upward rounding; the package's guarded import does not (test at the end)
+try:
+    sc._codac()
+except ImportError:  # pragma: no cover - codac is a pinned requirement
+    pytest.skip("codac is not installed", allow_module_level=True)
 
 
 def _problem(kind: str, seed: int) -> sc.Problem:
@@ -113,3 +118,20 @@ def test_codac_result_headings_stay_in_range():
     cod = sc.codac_solve(pr, 400.0)
     assert cod.n > 0
     assert cod.lower[:, 2].min() >= -math.pi and cod.upper[:, 2].max() <= math.pi
+
+
+def test_codac_leaves_the_rounding_mode_as_it_found_it():
+    """Codac's interval library rounds upward and sets the FPU so when imported; the package
+    keeps that inside codac_solve, so the rest of the process still rounds to nearest (an
+    upward-rounding process made an unrelated overflow check pass silently)."""
+    import ctypes
+    import ctypes.util
+
+    libm = ctypes.CDLL(ctypes.util.find_library("m"))
+    before = libm.fegetround()
+    pr = sc.make_problem("a", np.random.default_rng(3))
+    sc.codac_solve(pr, 400.0)
+    assert libm.fegetround() == before
+    # round to nearest: 1 + 2**-53 is 1 (upward rounding would give the next float)
+    one = np.float64(1.0) + np.float64(2.0**-53)
+    assert one == 1.0
