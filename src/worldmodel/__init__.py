@@ -21,6 +21,9 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 ``particles``   §4.3.2: the Monte Carlo particle filter (``particle_kernels``: compiled)
 ``simulator``   §4.3.1: the abstract simulator; ``logs`` its log format
 ``experiments`` §4.3.2: the harness -- replay logs into locators, errors, coverage, times
+``render``    §2.4: synthetic camera images of a scene, with their ground truth (OpenCV)
+``walk``      §2.4: a walking robot whose joints lie -- true and joint-based camera poses
+``perception``  §2.4: OpenCV detectors of ball, lines, corners, grid, goal posts, robots
 ``robots``    the robots of appendix B and their cameras
 ``roots``     root finding (A.1): the Newton iteration and the scipy-based solver
 ``plotting``  drawing helpers used by the book's figures and widgets
@@ -28,11 +31,11 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 
 from . import (  # noqa: F401  (plotting is imported on demand)
     box_kernels, camera, constraints, error_analysis, exceptions, experiments, field, geometry,
-    intervals, localization, logs, particles, percept_constraints, percepts, reference, robots,
-    roots, simulator,
+    intervals, localization, logs, particles, percept_constraints, percepts, perception,
+    reference, render, robots, roots, simulator, walk,
 )
 from .camera import Camera, CameraIntrinsics, CameraPose
-from .exceptions import BehindCameraError, HorizonError, NoRootError
+from .exceptions import BehindCameraError, HorizonError, NoRootError, NotDetectedError
 from .geometry import Pose2D
 
 __version__ = "0.1.0"
@@ -40,7 +43,8 @@ __version__ = "0.1.0"
 __all__ = [
     "box_kernels", "camera", "constraints", "error_analysis", "exceptions", "experiments",
     "field", "geometry", "intervals", "localization", "logs", "particles",
-    "percept_constraints", "percepts", "reference", "robots", "roots", "simulator",
+    "percept_constraints", "percepts", "perception", "reference", "render", "robots", "roots",
+    "simulator", "walk",
     "Camera", "CameraIntrinsics", "CameraPose", "HorizonError", "BehindCameraError",
-    "NoRootError", "Pose2D",
+    "NoRootError", "NotDetectedError", "Pose2D",
 ]

@@ -17,6 +17,7 @@ NoRootError            no root in the admissible range, or no convergence (A.1) 
 AmbiguousRootError     several roots: the data do not decide                        reference
 DegenerateCornerError  the projected corner angle does not depend on the tilt       reference
 NotInViewError         the reference object is not completely inside the image      error_analysis
+NotDetectedError       a detector finds no such object in the image                 perception
 =====================  ==========================================================  ==========
 """
 
@@ -24,7 +25,7 @@ from __future__ import annotations
 
 __all__ = [
     "HorizonError", "BehindCameraError", "NoRootError", "AmbiguousRootError",
-    "DegenerateCornerError", "NotInViewError",
+    "DegenerateCornerError", "NotInViewError", "NotDetectedError",
 ]
 
 
@@ -68,3 +69,13 @@ class DegenerateCornerError(ValueError):
 
 class NotInViewError(ValueError):
     """The reference object is not completely inside the image: the method cannot be applied."""
+
+
+class NotDetectedError(ValueError):
+    """A detector of :mod:`worldmodel.perception` finds no such object in the image.
+
+    The one "not seen" outcome of every detector (ball, lines, corners, grid, goal posts,
+    robots): it never returns None or an empty result for an object it does not see. The
+    message says what was looked for and why it was not accepted (no pixels of the colour, too
+    small, no line segments, ...).
+    """

@@ -38,7 +38,8 @@ __all__ = [
     "draw_odometry_figure", "draw_error_traces", "draw_simulator_view", "draw_step_times",
     "draw_traces", "draw_aibo_figure", "draw_area_timeline", "draw_coverage_vs_tolerance",
     "draw_scaling", "COLUMN_PX", "MIN_TEXT_PX", "UNITS", "Readability", "readability",
-    "check_figure", "glue_figure", "mark_diagram",
+    "check_figure", "glue_figure", "mark_diagram", "DETECTION_STYLE", "draw_camera_image",
+    "draw_image_line", "draw_detections", "draw_ground_image", "draw_distance_traces",
 ]
 
 Array = NDArray[np.float64]
@@ -1384,6 +1385,113 @@ def glue_figure(name: str, figure) -> None:
     check_figure(figure, name)
     glue(name, figure, display=False)
 
+
+
+# --------------------------------------------------------------------------- chapter 2.4
+
+#: how the detections are drawn on a camera image (:func:`draw_detections`)
+DETECTION_STYLE = {
+    "ball": dict(color="#00e5ff", lw=1.6),
+    "line": dict(color="#d62728", lw=1.4),
+    "corner": dict(color="#ff00ff", mfc="none", mew=1.8, ms=11, marker="o", ls="none"),
+    "post": dict(color="#ffd700", lw=1.6),
+    "robot": dict(color="#ff3030", mew=2.2, ms=11, marker="x", ls="none"),
+    "mark": dict(color="white", mec="k", ms=8, marker="D", ls="none"),
+}
+
+
+def draw_camera_image(ax: Axes, image: ArrayLike, *, title: str | None = None) -> None:
+    """A camera image (RGB ``(h, w, 3)``) in its pixel coordinates: ``u`` right, ``v`` down,
+    spanning ``[0, w] x [0, h]`` (the camera module's convention), without axes."""
+    img = np.asarray(image)
+    h, w = img.shape[:2]
+    ax.imshow(img, extent=(0, w, h, 0), interpolation="nearest")
+    ax.set_xlim(0, w)
+    ax.set_ylim(h, 0)
+    ax.set_axis_off()
+    if title:
+        ax.set_title(title)
+
+
+def draw_image_line(ax: Axes, line: ArrayLike, width: float, height: float, **kw):
+    """The image line ``a u + b v + c = 0`` across a ``width`` x ``height`` image (a horizon)."""
+    a, b, c = (float(x) for x in line)
+    pts = []
+    if abs(b) > 1e-12:
+        pts += [(u, -(a * u + c) / b) for u in (0.0, width)]
+    if abs(a) > 1e-12:
+        pts += [(-(b * w + c) / a, w) for w in (0.0, height)]
+    pts = [p for p in pts if -1e-6 <= p[0] <= width + 1e-6 and -1e-6 <= p[1] <= height + 1e-6]
+    if len(pts) >= 2:
+        pts.sort()
+        return ax.plot([pts[0][0], pts[-1][0]], [pts[0][1], pts[-1][1]], **kw)[0]
+    return None
+
+
+def draw_detections(ax: Axes, *, ball=None, lines=(), corners=(), posts=(), robot=None,
+                    marks=None) -> None:
+    """Draw what :mod:`worldmodel.perception` found onto an image drawn by
+    :func:`draw_camera_image`: the ball's fitted ellipse, the lines' centrelines, the
+    corners, the posts' axes from foot to top, the robot's foot point and horizon ``marks``
+    ``(n, 2)`` (see :data:`DETECTION_STYLE`)."""
+    from matplotlib.patches import Ellipse
+
+    st = DETECTION_STYLE
+    if ball is not None:
+        ax.add_patch(Ellipse(ball.centre, 2 * ball.axes[0], 2 * ball.axes[1],
+                             angle=math.degrees(ball.angle), fill=False, **st["ball"]))
+    for ln in lines:
+        e = np.asarray(ln.endpoints)
+        ax.plot(e[:, 0], e[:, 1], **st["line"])
+    for c in corners:
+        ax.plot(*c.point, **st["corner"])
+    for p in posts:
+        ax.plot([p.foot[0], p.top[0]], [p.foot[1], p.top[1]], **st["post"])
+        ax.plot(*p.top, marker="v", color=st["post"]["color"], mec="k", ms=7)
+        ax.plot(*p.foot, marker="^", color=st["post"]["color"], mec="k", ms=7)
+    if robot is not None:
+        ax.plot(*robot.foot, **st["robot"])
+    if marks is not None:
+        m = np.asarray(marks, float).reshape(-1, 2)
+        ax.plot(m[:, 0], m[:, 1], **st["mark"])
+
+
+def draw_ground_image(ax: Axes, ground: ArrayLike, x_range: tuple[float, float],
+                      y_range: tuple[float, float], *, segments=(), points=None,
+                      title: str | None = None) -> None:
+    """An image projected onto the ground (:func:`worldmodel.perception.ground_image`) seen
+    from above: ahead up, left to the left; ``segments`` ``(n, 2, 2)`` (robot frame, mm) are
+    drawn dashed over it (the true lines), ``points`` ``(n, 2)`` as dots."""
+    x0, x1 = x_range
+    y0, y1 = y_range
+    ax.imshow(np.asarray(ground), extent=(y1, y0, x0, x1), interpolation="bilinear")
+    for s in segments:
+        s = np.asarray(s, float)
+        ax.plot(s[:, 1], s[:, 0], color="#1f77b4", ls="--", lw=1.3)
+    if points is not None:
+        p = np.asarray(points, float).reshape(-1, 2)
+        ax.plot(p[:, 1], p[:, 0], "o", color="#ff00ff", ms=4)
+    ax.set_xlim(y1, y0)
+    ax.set_ylim(x0, x1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("y (mm)")
+    ax.set_ylabel("x (mm)")
+    if title:
+        ax.set_title(title)
+
+
+def draw_distance_traces(ax: Axes, t: ArrayLike, series: dict, *, truth=None,
+                         xlabel: str = "time (s)", ylabel: str = "distance (mm)") -> None:
+    """Distances over time: ``series`` maps a label to ``(values, style)`` (a dict of
+    ``plot`` options); ``truth`` (a number or an array) is drawn dashed."""
+    tt = np.asarray(t, float)
+    if truth is not None:
+        tr = np.broadcast_to(np.asarray(truth, float), tt.shape)
+        ax.plot(tt, tr, color="#2ca02c", ls="--", lw=1.6, label="true distance")
+    for label, (values, style) in series.items():
+        ax.plot(tt, np.asarray(values, float), label=label, **style)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
 
 
 # --------------------------------------------------------------------------- chapter 3
