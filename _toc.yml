@@ -13,6 +13,7 @@ parts:
       - file: book/ch2_1_geometry
       - file: book/ch2_2_methods
       - file: book/ch2_3_errors
+      - file: book/ch2_4_experiments
       - file: book/ch3_constraints
       - file: book/ch4_1_percepts
       - file: book/ch4_2_algorithms

@@ -555,13 +555,21 @@ def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple
                     break
         if t1 - t0 < ml:
             continue
+        if t1 - t0 > 1.5 * (hi - lo) + 4.0:       # grown: refit over the whole extent
+            fit = _fit_band(pu, pw, pwt, c, d, thick / 2 + 1.5, t0 - 1.0, t1 + 1.0)
+            if fit is None:
+                continue
+            c2, d, thick, sel = fit
+            shift = (c2 - c) @ d
+            c, t0, t1 = c2, t0 - shift, t1 - shift
+            n = np.array([-d[1], d[0]])
         lines.append(DetectedLine((float(n[0]), float(n[1]), float(-n @ c)),
                                   np.array([c + t0 * d, c + t1 * d]), float(thick),
                                   int(sel.sum())))
     merged: list[DetectedLine] = []
     for ln in sorted(lines, key=lambda x: -x.length):
-        if not any(abs(float(np.dot(ln.line[:2], m.line[:2]))) > math.cos(math.radians(3)) and
-                   np.all(np.abs(m.distance(ln.endpoints)) <= max(2.0, m.thickness / 2 + 1))
+        if not any(abs(float(np.dot(ln.line[:2], m.line[:2]))) > math.cos(math.radians(6)) and
+                   np.all(np.abs(m.distance(ln.endpoints)) <= max(2.5, m.thickness / 2 + 1.5))
                    for m in merged):
             merged.append(ln)
     if not merged:
