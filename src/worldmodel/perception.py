@@ -120,10 +120,18 @@ def _sample(plane: NDArray[np.float32], u: Array, w: Array) -> Array:
     """Bilinear samples of ``plane`` at pixel coordinates ``(u, w)`` (any equal shapes)."""
     cv2 = _cv2()
     shape = np.shape(u)
-    mx = (np.asarray(u, np.float32) - 0.5).reshape(1, -1)
-    my = (np.asarray(w, np.float32) - 0.5).reshape(1, -1)
-    out = cv2.remap(plane, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
-    return out.reshape(shape).astype(np.float64)
+    n = int(np.prod(shape))
+    if n == 0:
+        return np.zeros(shape)
+    cols = 1024 if n > 1024 else max(n, 1)           # remap's maps are below 32767 wide
+    rows = -(-n // cols)
+    mx = np.zeros(rows * cols, np.float32)
+    my = np.zeros(rows * cols, np.float32)
+    mx[:n] = np.asarray(u, np.float32).reshape(-1) - 0.5
+    my[:n] = np.asarray(w, np.float32).reshape(-1) - 0.5
+    out = cv2.remap(plane, mx.reshape(rows, cols), my.reshape(rows, cols), cv2.INTER_LINEAR,
+                    borderMode=cv2.BORDER_REPLICATE)
+    return out.reshape(-1)[:n].reshape(shape).astype(np.float64)
 
 
 def _crossing(t: Array, s: Array, level: float, rising: bool) -> float | None:
@@ -452,8 +460,12 @@ def _pieces(img: NDArray[np.uint8], wmap: NDArray[np.float32]) -> list[tuple]:
         (dist < 40.0) & (overlap >= 0.3 * np.minimum(length[:, None], length[None, :]))
     ii, jj = np.nonzero(np.triu(cand, 1))
     if len(ii):
-        between = _sample(wmap, (mid[ii, 0] + mid[jj, 0]) / 2, (mid[ii, 1] + mid[jj, 1]) / 2)
-        order = np.argsort(dist[ii, jj])
+        # white between the two edges: at the middle and a quarter of the overlap either side
+        cen = (mid[ii] + mid[jj]) / 2
+        q = 0.25 * np.maximum(overlap[ii, jj], 1.0)[:, None] * d[ii]
+        between = np.min([_sample(wmap, p[:, 0], p[:, 1]) for p in (cen - q, cen, cen + q)],
+                         axis=0)
+        order = np.argsort(-overlap[ii, jj])        # the longest common stretch first
         for k in order:
             i, j = int(ii[k]), int(jj[k])
             if used[i] or used[j] or between[k] < 0.5:
@@ -466,15 +478,90 @@ def _pieces(img: NDArray[np.uint8], wmap: NDArray[np.float32]) -> list[tuple]:
             hi = min(length[i] / 2, along[i, j] + length[j] / 2)
             c = mid[i] + n[i] * th / 2 + d[i] * (lo + hi) / 2
             pieces.append((c, dc, float(th), float(max(hi - lo, 1.0) / 2)))
-    # unpaired edges: walk across the white to its far edge
+    # unpaired edges: walk across the white to its far edge, at three places along the edge
+    # (at a crossing with another line the white goes on: the three widths then disagree)
     t = np.arange(0.25, 12.0, 0.25)
     for i in np.flatnonzero(~used):
-        prof = _sample(wmap, mid[i, 0] + t * n[i, 0], mid[i, 1] + t * n[i, 1])
-        x = _crossing(t, prof, 0.5, rising=False)
-        if x is None or x < 0.5:
+        widths = []
+        for f in (-0.25, 0.0, 0.25):
+            p0 = mid[i] + f * length[i] * d[i]
+            prof = _sample(wmap, p0[0] + t * n[i, 0], p0[1] + t * n[i, 1])
+            widths.append(_crossing(t, prof, 0.5, rising=False))
+        if any(x is None for x in widths) or max(widths) - min(widths) > 1.0:
             continue
-        pieces.append((mid[i] + n[i] * x / 2, d[i], float(x), float(length[i] / 2)))
+        x = float(np.median(widths))
+        if x < 0.5:
+            continue
+        pieces.append((mid[i] + n[i] * x / 2, d[i], x, float(length[i] / 2)))
     return pieces
+
+
+def _edge_centreline(wmap: NDArray[np.float32], c: Array, d: Array, thick: float,
+                     t0: float, t1: float):
+    """Refine a thick strip's centreline from its two edges.
+
+    Across the strip, every 2 px along it, the whiteness profile's 50 % crossings on either
+    side of the centre are the strip's edges (sub-pixel). A line is fitted to each edge; the
+    strip's centreline is the line through their crossing -- the vanishing point that the
+    images of parallel ground lines share, so that the centreline of the ground strip passes
+    through it too -- and through the middle between the edges halfway along the strip. (The
+    mass centre of a strip's image is not that: in perspective the strip is a trapezoid.)
+    Returns (centre, direction, thickness) or None if the edges are not found."""
+    n = np.array([-d[1], d[0]])
+    half = thick / 2 + 3.0
+    ts = np.arange(t0 + 1.0, t1 - 1.0, 2.0)
+    if len(ts) < 4:
+        return None
+    ss = np.arange(-half, half + 0.25, 0.25)
+    uu = c[0] + ts[:, None] * d[0] + ss[None, :] * n[0]
+    ww = c[1] + ts[:, None] * d[1] + ss[None, :] * n[1]
+    prof = _sample(wmap, uu, ww)
+    centre = np.argmin(np.abs(ss))
+    edges: list[list[Array]] = [[], []]
+    for k in range(len(ts)):
+        pr = prof[k]
+        peak = float(pr[max(0, centre - 2):centre + 3].max())
+        if peak < 0.6 or pr[0] > 0.3 or pr[-1] > 0.3:   # no clean strip here (a crossing)
+            continue
+        level = 0.5 * (peak + 0.5 * (pr[0] + pr[-1]))
+        right = _crossing(ss[centre:], pr[centre:], level, rising=False)
+        left = _crossing(-ss[centre::-1], pr[centre::-1], level, rising=False)
+        if right is None or left is None:
+            continue
+        base = c + ts[k] * d
+        edges[0].append(base - left * n)
+        edges[1].append(base + right * n)
+    if min(len(e) for e in edges) < 4:
+        return None
+    fits = []
+    for e in edges:
+        e = np.array(e)
+        ce, de = _tls(e[:, 0], e[:, 1], np.ones(len(e)))
+        r = (e - ce) @ np.array([-de[1], de[0]])
+        keep = np.abs(r) <= max(0.5, 3 * np.median(np.abs(r)))
+        if keep.sum() < 4:
+            return None
+        ce, de = _tls(e[keep, 0], e[keep, 1], np.ones(int(keep.sum())))
+        fits.append((ce, de if de @ d > 0 else -de))
+    (ca, da), (cb, db) = fits
+    mid = c + 0.5 * (t0 + t1) * d
+    pa = ca + ((mid - ca) @ da) * da                  # the edges' points beside mid
+    pb = cb + ((mid - cb) @ db) * db
+    m = 0.5 * (pa + pb)
+    width = float(np.linalg.norm(pb - pa))
+    det = da[0] * (-db[1]) - da[1] * (-db[0])
+    if abs(det) > 1e-9:
+        s_ = np.linalg.solve(np.array([[da[0], -db[0]], [da[1], -db[1]]]), cb - ca)
+        vp = ca + s_[0] * da
+        dc = m - vp if np.linalg.norm(m - vp) > 1e-9 else d
+        dc = dc / np.linalg.norm(dc)
+        if dc @ d < 0:
+            dc = -dc
+        if np.linalg.norm(vp - m) < 4 * (t1 - t0):    # a near crossing: edges unreliable
+            dc = (da + db) / np.linalg.norm(da + db)
+    else:
+        dc = (da + db) / np.linalg.norm(da + db)
+    return m, dc, width
 
 
 def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple[DetectedLine, ...]:
@@ -563,6 +650,21 @@ def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple
             shift = (c2 - c) @ d
             c, t0, t1 = c2, t0 - shift, t1 - shift
             n = np.array([-d[1], d[0]])
+        tt = np.linspace(t0, t1, max(int(t1 - t0), 4))
+        on = float(np.median(_sample(wmap, c[0] + tt * d[0], c[1] + tt * d[1])))
+        off = max(float(np.median(_sample(wmap, c[0] + tt * d[0] + sg * (thick / 2 + 2) * n[0],
+                                          c[1] + tt * d[1] + sg * (thick / 2 + 2) * n[1])))
+                  for sg in (-1.0, 1.0))
+        if on < 0.25 or on - off < 0.2:            # a band between two lines, not a line
+            continue
+        if thick >= 3.0:                           # thick: the centreline from the edges
+            ref = _edge_centreline(wmap, c, d, thick, t0, t1)
+            if ref is not None:
+                c2, d2, thick2 = ref
+                ends = np.array([c + t0 * d, c + t1 * d])
+                c, d, thick = c2, d2, thick2
+                t0, t1 = sorted(float(x) for x in (ends - c) @ d)
+                n = np.array([-d[1], d[0]])
         lines.append(DetectedLine((float(n[0]), float(n[1]), float(-n @ c)),
                                   np.array([c + t0 * d, c + t1 * d]), float(thick),
                                   int(sel.sum())))
@@ -819,10 +921,28 @@ def detect_posts(image: NDArray[np.uint8], colour: str, *,
             cols = comp[:, a:b]
             width = cols.sum(axis=1)
             med = float(np.median(width[width > 0])) if np.any(width > 0) else 0.0
+            # the rows below the crossbar (and 3 px clear of it: where bar and post meet,
+            # the blob widens towards the goal's inside), above the foot's edge
+            beside = comp[:, max(a - 3, 0):a].any(axis=1) | comp[:, b:b + 3].any(axis=1)
+            bar = np.flatnonzero(beside[:int(0.6 * bh)])     # the crossbar reaches out
+            below = bar.max() + 4 if len(bar) else 0
             ys = np.flatnonzero((width > 0) & (width <= 1.5 * med + 1))
+            ys = ys[(ys >= below) & (ys < ys.max())] if len(ys) else ys
             if len(ys) < 3:
                 continue
-            xs = np.array([(np.flatnonzero(cols[y]) + 0.5).mean() for y in ys]) + x0 + a
+            # each row's centre: the colour-weighted mean over the post's columns and 5 px
+            # either side (the anti-aliased edges count in part: sub-pixel)
+            lo_c, hi_c = max(x0 + a - 5, 0), min(x0 + b + 5, wid)
+            inner_lvl = float(np.median(plane[y0 + ys][:, x0 + a:x0 + b][cols[ys]]))
+            xs = []
+            for y in ys:
+                row = plane[y0 + y, lo_c:hi_c].astype(float)
+                bg = float(np.median(np.concatenate([row[:2], row[-2:]])))
+                wgt = np.clip((row - bg) / max(inner_lvl - bg, 1e-6), 0.0, 1.0)
+                xs.append(float((wgt * (np.arange(lo_c, hi_c) + 0.5)).sum() / wgt.sum())
+                          if wgt.sum() > 0 else float(np.flatnonzero(cols[y]).mean() + 0.5
+                                                      + x0 + a))
+            xs = np.array(xs)
             vs = ys + y0 + 0.5
             m, c = np.polyfit(vs, xs, 1)              # axis: u = m v + c
             d = np.array([m, 1.0]) / math.hypot(m, 1.0)
@@ -974,6 +1094,21 @@ def detect_robot(image: NDArray[np.uint8], *, min_pixels: int = 20) -> RobotDete
     u = x0 + (a + b) / 2
     f = img.astype(np.float32)
     lum = 0.299 * f[..., 0] + 0.587 * f[..., 1] + 0.114 * f[..., 2]
+    # the base's ends to sub-pixel: 50 % crossings of the luminance along a row 2 px above
+    # the lowest edge, from the base's middle outwards to the ground beside the robot
+    vrow = y0 + float(np.median(bottom[a:b])) - 1.5
+    if vrow > y0 + 1 and b - a >= 3:
+        span = np.arange(0.0, (b - a) / 2 + 6.0, 0.25)
+        ends = []
+        for sgn in (-1.0, 1.0):
+            uu = u + sgn * span
+            prof = _sample(lum, uu, np.full_like(uu, vrow + 0.5))
+            inner = float(np.median(prof[span <= max(1.0, (b - a) / 4)]))
+            outer = float(np.median(prof[span >= (b - a) / 2 + 3.0]))
+            x = _crossing(span, prof, 0.5 * (inner + outer), rising=outer > inner)
+            ends.append(None if x is None else u + sgn * x)
+        if None not in ends and ends[1] > ends[0]:
+            u = 0.5 * (ends[0] + ends[1])
     vb = y0 + float(bottom[int((a + b) // 2)]) + 0.5
     t = np.arange(vb - min(8.0, bh / 2), vb + 6.0, 0.25)
     prof = _sample(lum, np.full_like(t, u), t)
@@ -1009,10 +1144,14 @@ def ground_image(image: NDArray[np.uint8], camera: Camera, x_range: tuple[float,
     y0, y1 = v.ordered_pair("y_range[0]", v.pair("y_range", y_range)[0], "y_range[1]",
                             v.pair("y_range", y_range)[1])
     st = v.positive_scalar("step", step)
-    nx, ny = int((x1 - x0) / st) + 1, int((y1 - y0) / st) + 1
-    if nx * ny > 4_000_000 or max(abs(x0), abs(x1), abs(y0), abs(y1)) > 1e6:
-        raise ValueError(f"x_range, y_range and step give a raster of {nx} x {ny} points (at "
-                         "most 4 000 000, within 1e6 mm)")
+    if max(abs(x0), abs(x1), abs(y0), abs(y1)) > 1e6:
+        raise ValueError(f"x_range and y_range must lie within 1e6 mm, got {(x0, x1)!r}, "
+                         f"{(y0, y1)!r}")
+    fx, fy = (x1 - x0) / st + 1, (y1 - y0) / st + 1
+    if not fx * fy <= 4_000_000:
+        raise ValueError(f"x_range, y_range and step = {st!r} give a raster of {fx:.3g} x "
+                         f"{fy:.3g} points (at most 4 000 000)")
+    nx, ny = int(fx), int(fy)
     xs = x1 - st * np.arange(nx)
     ys = y1 - st * np.arange(ny)
     X, Y = np.meshgrid(xs, ys, indexing="ij")

@@ -696,11 +696,15 @@ def _corners(strips: tuple[Strip, ...]) -> list[Array]:
 
 
 def _motion_kernel(length: float, angle: float) -> Array:
+    """A line kernel: a box of ``length`` px in the image direction ``angle``, each sample
+    splatted bilinearly (so, along the line, a box convolved with a 1 px tent: variance
+    ``length**2 / 12 + 1/6``)."""
     n = int(math.ceil(length)) | 1
     n = max(n, 3)
     ker = np.zeros((n, n), np.float32)
     c = (n - 1) / 2
-    t = np.linspace(-length / 2, length / 2, max(int(8 * length), 2))
+    m = max(int(8 * length), 2)
+    t = ((np.arange(m) + 0.5) / m - 0.5) * length    # a box of the length, sampled evenly
     xs = c + t * math.cos(angle)
     ys = c + t * math.sin(angle)
     for x, y in zip(xs, ys):                     # bilinear splat of the blur path

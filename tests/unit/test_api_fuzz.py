@@ -85,6 +85,13 @@ EXEMPT = {
     "error_analysis.MaxDeviation": "result record of max_intercept_deviation",
     "error_analysis.PixelSensitivity": "result record of pixel_sensitivity",
     "experiments.Replay": "result record of replay",
+    **{f"render.{n}": "result record of render (ground truth)" for n in (
+        "PointTruth", "BallTruth", "PostTruth", "RobotTruth", "LineTruth", "Truth",
+        "Rendering")},
+    **{f"perception.{n}": "result record of a detector" for n in (
+        "BallDetection", "DetectedLine", "DetectedCorner", "GridDetection", "PostDetection",
+        "HorizonEstimate", "RobotDetection")},
+    "walk.WalkTrace": "result record of walk",
     "experiments.Summary": "result record of summarize",
     "localization.IntegrationResult": "result record of consistent_integration",
     "localization.StepInfo": "result record of ConstraintLocator.step (locator.info)",
@@ -224,12 +231,40 @@ def _signature(obj: Any, drop_self: bool = False) -> inspect.Signature | None:
 from worldmodel import (  # noqa: E402  (after the walker, which needs nothing of them)
     _validate, camera as cam_mod, constraints as cs, error_analysis as ea, experiments as ex,
     field as fld, geometry as geo, localization as loc, particles as pt,
-    percept_constraints as pc, percepts as pp, reference as ref, robots, simulator as sim,
+    percept_constraints as pc, percepts as pp, perception as pcp, reference as ref, render as rnd,
+    robots, simulator as sim, walk as wk,
 )
 from worldmodel.intervals import BoxUnion  # noqa: E402
 
 SPL = fld.SPL_2010
 NAO = robots.NAO_V3
+AIBO = robots.AIBO_ERS7
+
+
+@functools.cache
+def _scene() -> Any:
+    """The Aibo at the centre spot of its field facing the blue goal, a grid, a ball and a
+    robot before it (robot frame = field frame turned by pi)."""
+    import dataclasses as dc
+    base = rnd.Scene.from_field(fld.AIBO_2005, goal_height=300.0, post_width=50.0)
+    return dc.replace(base, balls=(rnd.Ball(-1100.0, 50.0, 45.0),),
+                      robots=(rnd.Robot(-1400.0, 420.0, heading=-0.29),),
+                      grids=(rnd.Grid(-350.0, 400.0, nx=3, ny=4, heading=math.pi),))
+
+
+@functools.cache
+def _rendering() -> Any:
+    return rnd.render(AIBO.camera(tilt=0.14), _scene(), rng=np.random.default_rng(3),
+                      pose=geo.Pose2D(0.0, 0.0, math.pi), noise=4.0)
+
+
+def _image() -> np.ndarray:
+    return _rendering().image.copy()
+
+
+def _trace() -> Any:
+    return wk.walk(wk.AIBO, wk.AIBO_WALKING, duration=1.0, fps=10.0,
+                   rng=np.random.default_rng(4))
 
 
 def _camera() -> Any:
@@ -339,6 +374,7 @@ EXAMPLES: dict[str, Callable[[], Any]] = {
     "n_frames": lambda: 3,
     "key": lambda: "nao",
     "measure": lambda: "area",
+    "image": _image,
 }
 
 #: examples for one callable, by parameter (override EXAMPLES)
@@ -612,6 +648,36 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
                               "fprime": lambda: (lambda x: 2.0 * x), "x0": lambda: 1.0,
                               "steps": lambda: 4},
     "roots.find_root": {"f": lambda: (lambda x: x * x - 2.0), "bracket": lambda: (0.0, 2.0)},
+    # render
+    "render.Strip": {"start": lambda: (0.0, 0.0), "end": lambda: (1000.0, 0.0)},
+    "render.Goal": {"width": lambda: 800.0, "height": lambda: 300.0},
+    "render.Scene.from_field": {"field": lambda: SPL},
+    "render.render": {"camera": lambda: AIBO.camera(tilt=0.14), "scene": _scene,
+                      "pose": lambda: geo.Pose2D(0.0, 0.0, math.pi)},
+    "render.ground_to_robot": {"points": lambda: np.array([[1000.0, 200.0], [-50.0, 3.0]])},
+    # walk
+    "walk.NeckChain.camera": {"phi": lambda: -1.3},
+    "walk.Body": {"head_tilt": lambda: 0.1},
+    "walk.walk": {"body": lambda: wk.AIBO, "gait": lambda: wk.AIBO_WALKING,
+                  "duration": lambda: 1.0, "fps": lambda: 10.0},
+    "walk.pose_from_rotation": {"rotation": lambda: geo.rot_y_righthanded(0.3),
+                                "height": lambda: 150.0},
+    # perception
+    "perception.colour_mask": {"colour": lambda: "orange"},
+    "perception.detect_posts": {"colour": lambda: "blue"},
+    "perception.ball_measurement": {"intrinsics": lambda: AIBO.intrinsics(),
+                                    "detection": lambda: pcp.detect_ball(_image())},
+    "perception.size_distance": {"alpha": lambda: 0.05, "h": lambda: 150.0,
+                                 "rho": lambda: 45.0},
+    "perception.bearing_distance": {"pixel": lambda: np.array([320.0, 400.0])},
+    "perception.post_angles": {"intrinsics": lambda: AIBO.intrinsics(),
+                               "post": lambda: pcp.detect_posts(_image(), "blue")[0]},
+    "perception.horizon_from_posts": {"intrinsics": lambda: AIBO.intrinsics(),
+                                      "posts": lambda: list(pcp.detect_posts(_image(), "blue")),
+                                      "h": lambda: 150.0, "H": lambda: 300.0},
+    "perception.ground_image": {"camera": lambda: AIBO.camera(tilt=0.14),
+                                "x_range": lambda: (300.0, 1200.0),
+                                "y_range": lambda: (-500.0, 500.0), "step": lambda: 20.0},
 }
 
 #: a valid instance of a class, for its methods and properties (default: the constructor
@@ -635,6 +701,15 @@ INSTANCES: dict[str, Callable[[], Any]] = {
     "localization.StepInfo": lambda: _stepped_locator().info,
     "percept_constraints.LineRegionSide": lambda: pc.line_position_region(
         _line_percept(), SPL.lines[0], pp.Tolerances())[0],
+    "perception.DetectedLine": lambda: pcp.detect_lines(_image())[0],
+    "perception.DetectedCorner": lambda: pcp.detect_corners(_image())[0],
+    "perception.PostDetection": lambda: pcp.detect_posts(_image(), "blue")[0],
+    "perception.BallDetection": lambda: pcp.detect_ball(_image()),
+    "perception.GridDetection": lambda: pcp.detect_grid(_image()),
+    "perception.RobotDetection": lambda: pcp.detect_robot(_image()),
+    "perception.HorizonEstimate": lambda: pcp.horizon_from_posts(
+        AIBO.intrinsics(), pcp.detect_posts(_image(), "blue"), 150.0, 300.0),
+    "walk.WalkTrace": _trace,
     "constraints.sets.SetConstraint": lambda: cs.SetConstraint(
         lambda x: np.hypot(x[:, 0], x[:, 1]) <= 1.0, [[-1.5, 1.5], [-1.5, 1.5]], 0.25),
 }
@@ -656,6 +731,8 @@ CLASS_OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "field.Field": {"x": lambda: np.array([0.0, 5000.0]), "y": lambda: 100.0},
     "camera.Camera": {"pixels": lambda: np.array([[320.0, 400.0], [100.0, 300.0]])},
     "intervals.BoxUnion": {"points": lambda: np.array([[0.5, 0.5]])},
+    "walk.WalkTrace": {"i": lambda: 2},
+    "perception.DetectedLine": {"other": lambda: pcp.detect_lines(_image())[1]},
 }
 
 
