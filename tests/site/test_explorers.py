@@ -30,6 +30,7 @@ EXPLORERS: dict[str, list[tuple[str, int]]] = {
     "book/ch2_1_geometry.html": [("explorer-camera-height-tilt-and-roll", 5)],
     "book/ch2_2_methods.html": [("fig-2-6", 2), ("fig-2-9", 4)],
     "book/ch2_3_errors.html": [("fig-2-12", 4)],
+    "book/ch2_4_experiments.html": [("fig-explorer-true-pose", 1)],
     "book/ch3_constraints.html": [("fig-3-1", 1), ("fig-3-5", 2), ("fig-3-6", 1)],
     "book/ch4_3_experiments.html": [("log-explorer", 3)],
 }
