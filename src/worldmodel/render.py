@@ -39,7 +39,6 @@ when a function needs it.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -883,7 +882,6 @@ def _draw_ball(canvas: _Canvas, b: Ball, pose: Pose2D) -> None:
 def _truth(cam: Camera, sc: Scene, ps: Pose2D, horizon, strips: tuple[Strip, ...],
            corner_points: tuple[Array, ...]) -> Truth:
     k = cam.intrinsics
-    omega = cam.pose.omega
     balls = []
     for b in sc.balls:
         c = _g2r(ps, np.array([b.x, b.y]))
@@ -937,6 +935,5 @@ def _truth(cam: Camera, sc: Scene, ps: Pose2D, horizon, strips: tuple[Strip, ...
 
     corners = tuple(point(p) for p in corner_points)
     grid_vertices = tuple(tuple(point(p) for p in g.vertices.reshape(-1, 2)) for g in sc.grids)
-    del omega
     return Truth(horizon, tuple(balls), tuple(posts), tuple(robots), tuple(lines), corners,
                  grid_vertices)

@@ -28,8 +28,9 @@ humanoid) ``pivot`` mm behind the camera, so that a pitch also moves the camera:
 :math:`a\cos p + h\sin p - a` and to the height :math:`-a\sin p + h\cos p`. The body roll
 turns about the robot's x axis on the ground. For the Aibo the head sits on the neck of fig.
 2.10: camera height and tilt follow from the neck angle :math:`\varphi` by (2.38)/(2.39)
-(:class:`NeckChain`), with the body's pitch added to the neck angle -- so (2.40), which
-eliminates the neck sensor, is exact up to the sway the neck does not see. The camera's
+(:class:`NeckChain`), and the body's pitch turns the whole head about the pivot -- so (2.40),
+which eliminates the neck sensor, holds exactly for a level body and approximately for a
+swaying one (it attributes the body's pitch to the neck). The camera's
 orientation is :math:`R_x(\text{roll}) R_y(\text{tilt})`, expressed as the
 :class:`~worldmodel.camera.CameraPose` angles (pan, tilt, roll).
 
