@@ -11,11 +11,12 @@ similarly coloured scene); they read only the pixels:
   silhouette of a ball off the optical axis is an ellipse, elongated along the line to the
   principal point) into the angular radius :math:`\alpha` of (2.17) and the centre's
   elevation :math:`\gamma` of (2.18);
-* :func:`detect_lines` -- white segmentation -> line segments (``cv2.HoughLinesP``) ->
-  segments grouped into lines -> each line fitted by weighted total least squares to the
-  white pixels of its strip -> centreline, extent and thickness; :func:`detect_corners`
-  intersects them (corners of field lines, §2.2.2), :func:`detect_grid` orders them into the
-  calibration grid of fig. 2.14;
+* :func:`detect_lines` -- white segmentation -> edge segments (OpenCV's line segment
+  detector, LSD, on the whiteness of the pixels) -> two facing edges paired into a strip ->
+  collinear strips merged into lines -> each line fitted by weighted total least squares to
+  the white pixels of its band, a thick strip's centreline from its two edges -> centreline,
+  extent and thickness; :func:`detect_corners` intersects them (corners of field lines,
+  §2.2.2), :func:`detect_grid` orders them into the calibration grid of fig. 2.14;
 * :func:`detect_posts` -- yellow or blue segmentation -> the posts of a goal (the columns of
   the goal's blob that reach below its crossbar) -> each post's axis -> the sub-pixel top and
   foot along it (§2.2.3); :func:`horizon_from_posts` marks the horizon on two posts by the
