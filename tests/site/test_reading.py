@@ -96,7 +96,7 @@ def test_figure_numbers_are_unique_and_thesis_numbers_only_on_thesis_figures():
                 want = f"fig-{m.group(1).lower()}-{m.group(2)}"
                 if want not in ids:
                     wrong.append(f"{p.name}: '{text}' on a figure labelled {ids}")
-            elif not re.fullmatch(r"Figure ([1-4]|[1-4]\.[1-4]|[A-B]|E|P|X)[a-z]", text):
+            elif not re.fullmatch(r"Figure ([1-5]|[1-5]\.[1-5]|[A-B]|E|P|X)[a-z]", text):
                 wrong.append(f"{p.name}: '{text}' is neither a thesis number nor the book's "
                              "scheme (section and letter, e.g. 'Figure 4.3a')")
     dupes = {k: n for k, n in seen.items() if n > 1}
