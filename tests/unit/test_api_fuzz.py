@@ -67,6 +67,10 @@ EXEMPT_MODULES = {
     "worldmodel.plotting": "drawing helpers for the book's figures (matplotlib); not a "
                            "computational API",
     "worldmodel.logs": "covered by its own tests (test_logs.py, test_logs_corrupt.py)",
+    "worldmodel.further_work": "covered by its own tests (test_further_work.py: every "
+                               "argument's ValueError); its functions replay whole logs or "
+                               "run a differential-evolution search (seconds per valid "
+                               "call), too slow for the walk's sweep",
     "worldmodel.solver_comparison": "covered by its own tests (test_solver_comparison.py: "
                                     "every argument's ValueError); a Codac paving takes "
                                     "up to seconds per call, too slow for the walk",
