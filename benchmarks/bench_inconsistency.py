@@ -1,0 +1,65 @@
+"""Ways of handling inconsistent data, compared on kidnap logs with false lines (chapter 5.3,
+beyond the thesis).
+
+The full version of the book's reduced study: for each of ``worldmodel.further_work.METHODS``
+(algorithm 5 as printed, the maximal consistent subset, both with and without the IDR switch
+(4.35), and the soft cut of §3.4 in place of ``increaseBoundaries``) on ``n_seeds`` logs of 300
+frames (kidnapping at frame 150, 0.3 false lines per frame), in four settings: the
+mirror-image and a random kidnapping target, uniform percept noise (bounded by the
+tolerances) and gaussian noise. Printed per setting and method: false percepts rejected,
+true percepts rejected, truth coverage (all frames, before and after the kidnapping), runs
+recovered and the median recovery time, median error after the kidnapping and median step
+time. Results are also written as JSON to ``_build/bench/inconsistency.json``. Nothing is
+asserted.
+
+Run on demand: ``make bench`` or ``.venv/bin/python benchmarks/bench_inconsistency.py
+[n_seeds]`` (default 40).
+"""
+
+from __future__ import annotations
+
+import json
+import pathlib
+import sys
+import time
+
+import numpy as np
+
+from worldmodel import experiments as ex
+from worldmodel import further_work as fw
+
+OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "inconsistency.json"
+FRAMES = 300
+
+
+def main(n_seeds: int = 40) -> dict:
+    ex.warm_up()
+    out: dict = {}
+    for target in ("mirror", "random"):
+        for noise in ("uniform", "gaussian"):
+            rng = np.random.default_rng(16_000 + 2 * (target == "random") + (noise == "gaussian"))
+            rows = []
+            t0 = time.perf_counter()
+            for _ in range(n_seeds):
+                log = fw.inconsistency_log(rng, FRAMES, noise=noise, target=target)
+                rows.extend(fw.inconsistency_run(log, m) for m in fw.METHODS)
+            summ = fw.summarize_inconsistency(rows)
+            key = f"target={target}, noise={noise}"
+            out[key] = summ
+            print(f"\n== {key}: {n_seeds} logs of {FRAMES} frames "
+                  f"({time.perf_counter() - t0:.0f} s)")
+            print(f"{'method':18}{'false rej.':>11}{'true rej.':>10}{'cov.':>7}{'before':>7}"
+                  f"{'after':>7}{'recov.':>8}{'median':>7}{'err after':>10}{'step ms':>8}")
+            for r in summ:
+                print(f"{r['method']:18}{r['false_rejected']:10.1f}%{r['true_rejected']:9.1f}%"
+                      f"{r['coverage']:6.1f}%{r['coverage_before']:6.1f}%"
+                      f"{r['coverage_after']:6.1f}%{r['recovered']:4d}/{r['runs']:<3d}"
+                      f"{r['recovery_median']:7.1f}{r['error_after']:10.0f}"
+                      f"{r['median_step_ms']:8.3f}")
+    OUT.parent.mkdir(parents=True, exist_ok=True)
+    OUT.write_text(json.dumps(out, indent=1, default=float))
+    return out
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 40)
