@@ -21,6 +21,8 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 ``particles``   §4.3.2: the Monte Carlo particle filter (``particle_kernels``: compiled)
 ``simulator``   §4.3.1: the abstract simulator; ``logs`` its log format
 ``experiments`` §4.3.2: the harness -- replay logs into locators, errors, coverage, times
+``further_work`` chapter 5.2/5.3, beyond the thesis: inconsistency handling compared, and
+              parameters found by differential evolution
 ``robots``    the robots of appendix B and their cameras
 ``roots``     root finding (A.1): the Newton iteration and the scipy-based solver
 ``plotting``  drawing helpers used by the book's figures and widgets
