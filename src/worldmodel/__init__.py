@@ -24,6 +24,9 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 ``render``    §2.4: synthetic camera images of a scene, with their ground truth (OpenCV)
 ``walk``      §2.4: a walking robot whose joints lie -- true and joint-based camera poses
 ``perception``  §2.4: OpenCV detectors of ball, lines, corners, grid, goal posts, robots
+``solver_comparison`` chapter 5.4, beyond the thesis: the package against Codac
+``further_work`` chapter 5.2/5.3, beyond the thesis: inconsistency handling compared, and
+              parameters found by differential evolution
 ``robots``    the robots of appendix B and their cameras
 ``roots``     root finding (A.1): the Newton iteration and the scipy-based solver
 ``plotting``  drawing helpers used by the book's figures and widgets
