@@ -27,6 +27,8 @@ Modules (one per topic; the book's page *The package* maps them to thesis sectio
 ``solver_comparison`` chapter 5.4, beyond the thesis: the package against Codac
 ``further_work`` chapter 5.2/5.3, beyond the thesis: inconsistency handling compared, and
               parameters found by differential evolution
+``joint_models`` chapter 5.1, beyond the thesis: the ball's position with the pose in one
+              constraint net, the camera tilt as an interval variable
 ``robots``    the robots of appendix B and their cameras
 ``roots``     root finding (A.1): the Newton iteration and the scipy-based solver
 ``plotting``  drawing helpers used by the book's figures and widgets

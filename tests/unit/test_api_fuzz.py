@@ -71,6 +71,10 @@ EXEMPT_MODULES = {
                                "argument's ValueError); its functions replay whole logs or "
                                "run a differential-evolution search (seconds per valid "
                                "call), too slow for the walk's sweep",
+    "worldmodel.joint_models": "covered by its own tests (test_joint_models.py: soundness "
+                               "properties and the arguments' ValueErrors); its "
+                               "window_models replays sets of several frames and needs "
+                               "pose sets from a locator as examples",
     "worldmodel.solver_comparison": "covered by its own tests (test_solver_comparison.py: "
                                     "every argument's ValueError); a Codac paving takes "
                                     "up to seconds per call, too slow for the walk",
