@@ -305,12 +305,15 @@ class BallGrid:
         if boxes.is_empty:
             return mask
         b = boxes.bounds
-        i0 = np.floor((b[:, 0, 0] - self.x_range[0]) / self.cell).astype(np.int64)
-        i1 = np.floor((b[:, 0, 1] - self.x_range[0]) / self.cell).astype(np.int64)
-        j0 = np.floor((b[:, 1, 0] - self.y_range[0]) / self.cell).astype(np.int64)
-        j1 = np.floor((b[:, 1, 1] - self.y_range[0]) / self.cell).astype(np.int64)
-        i0, j0 = np.clip(i0, 0, nx), np.clip(j0, 0, ny)
-        i1, j1 = np.clip(i1, -1, nx - 1), np.clip(j1, -1, ny - 1)
+        def cells(x: Array, lo: float, top: int, low: int) -> NDArray[np.int64]:
+            # clipped in floats first: huge boxes must not overflow the integers
+            f = np.clip(np.floor((x - lo) / self.cell), low, top)
+            return f.astype(np.int64)
+
+        i0, i1 = cells(b[:, 0, 0], self.x_range[0], nx, 0), \
+            cells(b[:, 0, 1], self.x_range[0], nx - 1, -1)
+        j0, j1 = cells(b[:, 1, 0], self.y_range[0], ny, 0), \
+            cells(b[:, 1, 1], self.y_range[0], ny - 1, -1)
         for a, bb, c, dd in zip(i0, i1, j0, j1):
             if a <= bb and c <= dd:
                 mask[a:bb + 1, c:dd + 1] = True

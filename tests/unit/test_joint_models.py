@@ -65,6 +65,16 @@ def test_ball_set_sound_eq_2_17_eq_4_12(seed):
     assert grid.contains(grid.rasterize(bs), ball)
 
 
+def test_grid_is_an_outer_cover_also_for_huge_boxes():
+    """A mask covers its boxes: a huge box marks every cell, a box outside marks none."""
+    grid = jm.BallGrid((-1000.0, 1000.0), (-500.0, 500.0), 50.0)
+    huge = BoxUnion.box([-1e300, -1e300], [1e300, 1e300])
+    assert grid.rasterize(huge).all()
+    assert not grid.rasterize(BoxUnion.box([2000.0, 0.0], [3000.0, 1.0])).any()
+    edge = grid.rasterize(BoxUnion.box([0.0, 0.0], [0.0, 0.0]))   # a point on a corner
+    assert grid.contains(edge, (0.0, 0.0)) and edge.sum() >= 1
+
+
 @CHEAP
 @given(st.integers(0, 2**32 - 1))
 def test_contract_poses_sound_and_a_subset(seed):
