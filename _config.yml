@@ -71,7 +71,11 @@ html:
     Built from the tested package <code>worldmodel</code>; every figure is computed when the
     book is built.
 
+# The PDF edition, `make pdf`: LaTeX with xelatex (jupyter-book's pdflatex builder; its
+# pdfhtml path does not work with this book). book/_ext/latex_numbers.py writes the thesis'
+# numbers into the LaTeX and picks the LaTeX class; README.md lists the Debian packages.
 latex:
+  latex_engine: xelatex
   latex_documents:
     targetname: worldmodel.tex
 
@@ -80,6 +84,8 @@ sphinx:
     thesis_numbers: book/_ext
     site_fixes: book/_ext
     bibstyle: book/_ext
+    latex_numbers: book/_ext
+    solutions: book/_ext
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise
