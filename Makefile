@@ -24,14 +24,21 @@ JB_FLAGS := -W -n --keep-going
 ifeq ($(CI),true)
 FORCE := 1
 endif
-ifeq ($(FORCE),1)
+# SOLUTIONS=0 (`make book SOLUTIONS=0`, `make pdf SOLUTIONS=0`): the book without the exercises'
+# worked solutions, for handing out (sphinx-exercise's hide_solutions; book/_ext/solutions.py
+# makes it hide the gated solutions too). Their cells still run, so the answers are checked.
+CONFIG_OPTS := $(if $(filter 1,$(FORCE)),--force) $(if $(filter 0,$(SOLUTIONS)),--no-solutions)
+ifneq ($(strip $(CONFIG_OPTS)),)
 JB_CONFIG := --config _config.ci.yml
 endif
 
-.PHONY: help install book test unit nbval site lab figures vendor clean coverage bench
+.PHONY: help install book pdf pdf-check test unit nbval site lab figures vendor clean coverage bench
 
 help:
 	@echo "make book     build the HTML book into _build/html (creates .venv, installs)"
+	@echo "make pdf      build the PDF edition _build/latex/worldmodel.pdf and check it"
+	@echo "              (LaTeX, xelatex: needs the Debian packages listed in README.md)"
+	@echo "              SOLUTIONS=0 with book or pdf: without the exercises' solutions"
 	@echo "make test     unit/property tests, nbval over every chapter, book build, site test"
 	@echo "make lab      JupyterLab on the chapters"
 	@echo "make figures  regenerate figures/ from the package"
@@ -49,19 +56,40 @@ install: $(STAMP)
 vendor: $(STAMP)
 	bash tools/vendor_web.sh _build/vendor
 
-book: $(STAMP) vendor
+# jupyter-cache keys on the notebooks only: when the package changed, execute afresh
+define FRESH_CACHE
 	@mkdir -p _build
-	@# jupyter-cache keys on the notebooks only: when the package changed, execute afresh
 	@if [ -f _build/.src-stamp ] && [ -n "$$(find src book/_ext -name '*.py' -newer _build/.src-stamp | head -1)" ]; then \
 		echo "src/ changed since the last build: re-executing every chapter"; \
 		rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute; fi
-ifeq ($(FORCE),1)
-	sed 's/^  execute_notebooks: cache/  execute_notebooks: force/' _config.yml > _config.ci.yml
-endif
+	$(if $(JB_CONFIG),$(BIN)/python tools/book_config.py $(CONFIG_OPTS) > _config.ci.yml)
+endef
+
+book: $(STAMP) vendor
+	$(FRESH_CACHE)
 	$(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
 	@touch _build/.src-stamp
 	@echo
 	@echo "The book is at: file://$(CURDIR)/_build/html/index.html"
+
+# The PDF edition: the whole book through LaTeX with xelatex (jupyter-book's pdflatex builder;
+# book/_ext/latex_numbers.py writes the thesis' numbers into the LaTeX), then its check
+# (tools/check_pdf.py). After `make book` it reuses the executed notebooks from jupyter-cache
+# (about 2 minutes: Sphinx's LaTeX writer and three xelatex runs); from scratch, or with
+# FORCE=1 (CI), it executes every chapter as `make book` does (about 3 minutes more).
+# html_extra_path's _build/vendor only matters for HTML; an empty one keeps -W quiet.
+pdf: $(STAMP)
+	$(FRESH_CACHE)
+	@mkdir -p _build/vendor
+	@date +%s > _build/.pdf-start
+	$(BIN)/jupyter-book build . --builder pdflatex $(JB_FLAGS) $(JB_CONFIG)
+	@touch _build/.src-stamp
+	@echo "make pdf took $$(( $$(date +%s) - $$(cat _build/.pdf-start) )) s"; rm -f _build/.pdf-start
+	$(MAKE) pdf-check
+
+# the PDF's numbers, captions, references and page count (pdftotext; see tools/check_pdf.py)
+pdf-check: $(STAMP)
+	$(BIN)/python tools/check_pdf.py _build/latex
 
 bench: $(STAMP)
 	for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

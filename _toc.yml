@@ -24,7 +24,13 @@ parts:
   - caption: Exercises
     chapters:
       - file: exercises/ex_2_1_geometry
-      - file: exercises/ex_4_localization
+      - file: exercises/ex_2_2_methods
+      - file: exercises/ex_2_3_errors
+      - file: exercises/ex_3_constraints
+      - file: exercises/ex_4_1_percepts
+      - file: exercises/ex_4_2_algorithms
+      - file: exercises/ex_4_3_experiments
+      - file: exercises/ex_a_foundations
   - caption: Back matter
     chapters:
       - file: book/package

@@ -12,15 +12,16 @@ the LaTeX output carry the numbers of ``env.toc_fignumbers``:
   ``\\thetable`` around the table (the caption, the list of figures and ``\\ref`` agree);
 * a ``{numref}`` reference prints the number Sphinx resolved (the thesis number) instead of
   ``\\ref`` to LaTeX's counter; sphinx-proof's ``{prf:ref}`` already prints its number;
-* every sphinx-proof and sphinx-exercise node gets the ``\\label`` that Sphinx's
-  cross-references (``{prf:ref}``, ``{ref}``) point at (those packages write labels of their
-  own that the references do not use).
+* every exercise gets the ``\\label`` that ``{ref}`` points at (sphinx-exercise writes only
+  ``exercise:<label>``, which the reference does not use; sphinx-proof's own labels are the
+  ones ``{prf:ref}`` uses).
 
 It also sets what the PDF build needs from the toolchain: Sphinx's ``manual`` class instead
 of sphinx-jupyterbook-latex's ``jupyterBook`` class (which loads ``bbm.sty``, found only in
-Debian's 1.4 GB ``texlive-fonts-extra``, and tikz/pgfplots, which the book never uses), and
-``makeindex`` instead of ``xindy`` (the book has no index entries). Only the LaTeX builder
-is affected.
+Debian's 1.4 GB ``texlive-fonts-extra``, and tikz/pgfplots, which the book never uses; the two
+environments of that class the cells need are defined in :data:`PREAMBLE`), ``makeindex``
+instead of ``xindy`` (the book has no index entries), no ``ucharclasses``, no LaTeX section
+numbers (the headings carry the thesis' numbers). Only the LaTeX builder is affected.
 """
 
 from __future__ import annotations
@@ -118,19 +119,19 @@ class ThesisLaTeXTranslator(LaTeXTranslator):
 
 
 def _add_labels(app: Sphinx, doctree: nodes.document, docname: str) -> None:
-    """Give proof and exercise nodes the label Sphinx's references point at."""
+    """Give exercise nodes the label Sphinx's ``{ref}`` points at."""
     if app.builder.name != "latex":
         return
     # (sphinx-exercise labels a solution as {docname}:{label} itself)
-    kinds = ("enumerable_node", "unenumerable_node", "exercise_node",
-             "exercise_enumerable_node")
+    kinds = ("exercise_node", "exercise_enumerable_node")
     for node in list(doctree.findall(nodes.Element)):
         if type(node).__name__ not in kinds or not node.get("ids"):
             continue
         doc = _source(node) or docname
         labels = "".join(r"\phantomsection\label{\detokenize{%s:%s}}" % (doc, i)
                          for i in node["ids"])
-        node.insert(0, nodes.raw("", labels, format="latex"))
+        # before the node: the admonition's title is the argument right after its \begin
+        node.parent.insert(node.parent.index(node), nodes.raw("", labels, format="latex"))
 
 
 #: what the ``jupyterBook`` class defines and the cells' LaTeX uses: the frames of code cell
@@ -141,6 +142,10 @@ PREAMBLE = r"""
 % the headings carry the thesis' numbers ("2.2.3 Objects higher than the horizon"):
 % LaTeX numbers no chapter or section of its own
 \setcounter{secnumdepth}{-1}
+% the math font in the preamble, not at \begin{document} (unicode-math's default): setting it
+% turns the catcode of non-ASCII math letters (β, ε) from 11 to 12, and after the .aux has been
+% read every label whose caption holds one would look changed -- a rerun request forever
+\setmathfont{Latin Modern Math}
 % unicode-math maps \setminus to U+29F5, which Latin Modern Math lacks
 \AtBeginDocument{\renewcommand{\setminus}{\mathbin{\backslash}}}
 \definecolor{CodeBlockInputBorderColor}{RGB}{204,204,204}
@@ -166,7 +171,11 @@ def configure(app: Sphinx, config: Config) -> None:
     config["latex_theme"] = "manual"
     config["latex_use_xindy"] = False
     elements = config["latex_elements"]
-    elements["preamble"] = elements.get("preamble", "") + PREAMBLE
+    # ucharclasses (Greek text in a font of its own) is not needed with FreeSerif, which has
+    # the Greek letters, and it makes every label whose caption holds one (β, ε) "change"
+    # between the reading and the writing of the .aux, so that LaTeX always asks for a rerun
+    preamble = elements.get("preamble", "").replace(r"\usepackage[Latin,Greek]{ucharclasses}", "")
+    elements["preamble"] = preamble + PREAMBLE
 
 
 def setup(app: Sphinx) -> dict[str, Any]:

@@ -31,6 +31,11 @@ on the errata page "Ea", the package page "Pa", the exercises "Xa".
 Reference proofs (definitions, theorems, algorithms) with ``{prf:ref}``, equations with
 ``{eq}``, figures and tables with ``{numref}``.
 
+Exercises (sphinx-exercise) are numbered by the section their page practises and their place
+on the page: the third exercise of ``exercises/ex_2_1_geometry`` is "Exercise 2.1.3", of
+``exercises/ex_3_constraints`` "Exercise 3.3", of ``exercises/ex_a_foundations`` "Exercise A.3"
+(see :func:`exercise_section`).
+
 A displayed equation may instead carry ``\\tag{...}``; the tag is taken out of the LaTeX and
 becomes that equation's number (for equations without a ledger label).
 
@@ -63,6 +68,8 @@ PARTS = {"eq": 2, "fig": 2, "tab": 2, "def": 3, "thm": 3, "cor": 3, "lem": 3, "a
 #: Sphinx's figure types whose numbers are replaced; sphinx-proof's directives add theirs.
 SKIP_TYPES = {"section", "code-block"}
 TAG = re.compile(r"\\tag\{([^}]*)\}")
+#: an exercise page and the section it practises: exercises/ex_2_1_geometry -> 2.1
+EXERCISE_PAGE = re.compile(r"^exercises/ex_([0-9]+|[a-z])(?:_([0-9]+))?(?:_[^/]*)?$")
 
 
 def thesis_number(node_id: str) -> tuple[str, ...] | None:
@@ -103,6 +110,16 @@ def book_section(docname: str) -> str | None:
     return None
 
 
+def exercise_section(docname: str) -> tuple[str, ...] | None:
+    """The section an exercise page practises (``exercises/ex_2_1_geometry`` -> ``('2', '1')``,
+    ``exercises/ex_3_constraints`` -> ``('3',)``, ``exercises/ex_a_foundations`` -> ``('A',)``);
+    ``None`` for other pages."""
+    m = EXERCISE_PAGE.match(docname)
+    if not m:
+        return None
+    return tuple(part.upper() for part in m.groups() if part is not None)
+
+
 def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
     """After Sphinx numbered everything, put the thesis numbers in place, and give the book's
     own figures their section-and-letter numbers."""
@@ -110,6 +127,13 @@ def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
     for docname, by_type in env.toc_fignumbers.items():
         for figtype, numbers in list(by_type.items()):
             if figtype in SKIP_TYPES:
+                continue
+            if figtype == "exercise":
+                section = exercise_section(docname)
+                if section is not None:
+                    # Sphinx numbered them in page order
+                    for k, node_id in enumerate(sorted(numbers, key=numbers.get)):
+                        numbers[node_id] = (*section, str(k + 1))
                 continue
             own = []
             for node_id in list(numbers):

@@ -42,3 +42,16 @@ def test_ledger_labels_give_thesis_numbers(ext, node_id, number):
 def test_other_ids_keep_sphinx_numbers(ext, node_id):
     """Ids that are not ledger labels (eq-2-1 style) are left alone."""
     assert ext.thesis_number(node_id) is None
+
+
+@pytest.mark.parametrize("docname, section", [
+    ("exercises/ex_2_1_geometry", ("2", "1")),
+    ("exercises/ex_3_constraints", ("3",)),
+    ("exercises/ex_4_3_experiments", ("4", "3")),
+    ("exercises/ex_a_foundations", ("A",)),
+    ("book/ch2_1_geometry", None),
+    ("exercises/notes", None),
+])
+def test_exercise_pages_number_by_their_section(ext, docname, section):
+    """Exercises are numbered by the section their page practises: Exercise 2.1.3, A.2."""
+    assert ext.exercise_section(docname) == section
