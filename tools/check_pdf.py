@@ -8,7 +8,8 @@ _toc.yml):
 
 * every numbered equation the book holds appears with its thesis number, "(2.28)", "(A.6)";
 * every thesis figure the book holds has its caption, "Figure 2.9:" (and every thesis table
-  "Table B.1:");
+  "Table B.1:"), and the PDF holds at least as many raster images (the executed figures) as
+  figure captions (poppler's ``pdfimages``);
 * every definition, theorem, corollary and algorithm the book holds appears with its thesis
   number, "Definition 3.1.1", "Algorithm 5";
 * every exercise appears with its number ("Exercise 2.1.3"), and the errata page and the
@@ -69,12 +70,17 @@ def held_items(pages: list[pathlib.Path]) -> dict[str, list[str]]:
         for kind, nums in re.findall(r"^:label:\s*(def|thm|cor|lem|alg)-([0-9-]+)\s*$", src,
                                      flags=re.M):
             items["proof"].append(f"{PROOF_TITLES[kind]} {nums.replace('-', '.')}")
+        figures = re.findall(r"^(?:```|:::)\{(?:glue:)?figure\}[^\n]*\n(?::[^\n]*\n)*?"
+                             r":name:\s*(\S+)", src, flags=re.M)
+        items["figures with an image"] += [n for n in figures if not n.startswith("tab-")]
         m = re.match(r"ex_([0-9]+|[a-z])(?:_([0-9]+))?(?:_|$)", page.stem)
         if page.parent.name == "exercises" and m:
             section = ".".join(p.upper() for p in m.groups() if p)
             count = len(re.findall(r"^```\{exercise\}", src, flags=re.M))
             items["exercise"] += [f"Exercise {section}.{k}" for k in range(1, count + 1)]
-    return {k: sorted(set(v)) for k, v in items.items()}
+    out = {k: sorted(set(v)) for k, v in items.items()}
+    out["figures with an image"] = len(out.get("figures with an image", []))
+    return out
 
 
 def bib_labels() -> list[str]:
@@ -145,6 +151,15 @@ def main(argv: list[str] | None = None) -> int:
         hits = rx.findall(log_text)
         if hits:
             failures.append(f"LaTeX log: {len(hits)} × {what}, e.g. {hits[0]!r}")
+    # every figure over an executed image: at least as many raster images (not counting their
+    # alpha masks) as the sources have figures (glued tables, tab-*, have none)
+    images = [line.split() for line in run("pdfimages", "-list", str(pdf)).splitlines()[2:]]
+    n_images = sum(1 for cols in images if len(cols) > 2 and cols[2] == "image")
+    n_figures = held.get("figures with an image", 0)
+    report.append(f"{'images':10s} {n_images} for {n_figures} figures")
+    if n_images < n_figures:
+        failures.append(f"{n_images} images for {n_figures} figures: figures without their "
+                        "executed image")
     report.append(f"{'pages':10s} {pages} (expected {PAGES[0]}-{PAGES[1]})")
     if not PAGES[0] <= pages <= PAGES[1]:
         failures.append(f"{pages} pages, outside {PAGES}")
