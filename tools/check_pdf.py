@@ -34,7 +34,7 @@ import subprocess
 import sys
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-#: 208 pages with the exercises' solutions, 180 without (SOLUTIONS=0), December 2026
+#: 204 pages with the exercises' solutions, 178 without (SOLUTIONS=0), December 2026
 PAGES = (170, 320)
 PROOF_TITLES = {"def": "Definition", "thm": "Theorem", "cor": "Corollary", "lem": "Lemma",
                 "alg": "Algorithm"}

@@ -20,8 +20,9 @@ It also sets what the PDF build needs from the toolchain: Sphinx's ``manual`` cl
 of sphinx-jupyterbook-latex's ``jupyterBook`` class (which loads ``bbm.sty``, found only in
 Debian's 1.4 GB ``texlive-fonts-extra``, and tikz/pgfplots, which the book never uses; the two
 environments of that class the cells need are defined in :data:`PREAMBLE`), ``makeindex``
-instead of ``xindy`` (the book has no index entries), no ``ucharclasses``, no LaTeX section
-numbers (the headings carry the thesis' numbers). Only the LaTeX builder is affected.
+instead of ``xindy`` (the book has no index entries), no domain index (sphinx-proof's lists
+raw labels), no ``ucharclasses``, no LaTeX section numbers (the headings carry the thesis'
+numbers). Only the LaTeX builder is affected.
 """
 
 from __future__ import annotations
@@ -170,6 +171,9 @@ def configure(app: Sphinx, config: Config) -> None:
     """After sphinx-jupyterbook-latex set its LaTeX options: the ones this book needs."""
     config["latex_theme"] = "manual"
     config["latex_use_xindy"] = False
+    # sphinx-proof's domain index lists raw labels ("alg-1 (book/ch3_constraints)"): not a
+    # reader's index; the list of figures and the contents remain
+    config["latex_domain_indices"] = False
     elements = config["latex_elements"]
     # ucharclasses (Greek text in a font of its own) is not needed with FreeSerif, which has
     # the Greek letters, and it makes every label whose caption holds one (β, ε) "change"
