@@ -28,6 +28,7 @@ parts:
       - file: exercises/ex_2_1_geometry
       - file: exercises/ex_2_2_methods
       - file: exercises/ex_2_3_errors
+      - file: exercises/ex_2_4_experiments
       - file: exercises/ex_3_constraints
       - file: exercises/ex_4_1_percepts
       - file: exercises/ex_4_2_algorithms
