@@ -2,42 +2,161 @@
 
 For each of the four problems of :mod:`worldmodel.solver_comparison` ((a) pylon ring plus
 bearing, (b) one line percept on the SPL field, (c) a goal post and two lines, (d) frame ->
-odometry -> frame), ``N`` random truths inside the noise bounds (default 200), every
-resolution of both solvers (package landmark cells 400/200/100/50 mm with 1/2/4/8 pieces per
-oblique line; Codac paving widths 400/200/100 mm and mrad): truth contained (%), volume
-against the exact set (median ratio; exact set by dense sampling), connected components
-(those holding exact points in parentheses), boxes, median time per solve. The chapter
-prints the same table for a reduced set.
+odometry -> frame), ``N`` random truths inside the noise bounds (default 200) and every
+resolution of each solver -- the package's fixed landmark cells 400/200/100/50 mm (1/2/4/8
+pieces per oblique line), Codac's paving widths 400/200/100 (mm in x and y, mrad in the
+heading) and, where the package has it, the boundary-refining solver ``"refined"`` at
+400/200/100/50 -- it prints per problem: truth contained (%), the median over the truths of
+the volume against the exact set, connected components (those holding exact points in
+parentheses), boxes and the median time per solve; then, per problem and equal resolution,
+which solver is tighter and which faster. The chapter prints the same table for a reduced
+set of truths and resolutions.
 
-Run on demand: ``.venv/bin/python benchmarks/bench_codac.py [N] [problems]``, e.g.
-``bench_codac.py 50 abd``. The full default run takes long (Codac's paving of problem (b)
-at 100 mm takes seconds per truth).
+Every truth has its own generator, seeded by ``(SEED, problem, index)``, which draws the
+problem and then the dense sample of the exact set. The exact set is sampled inside the
+package's coarsest result (level 0, always an outer approximation), so it does not depend on
+which solvers run: a row of one run and a row of another run are measured against the same
+estimate. Rows are written to ``_build/bench/codac.json``; with ``--resume`` a run keeps the
+rows of that file and computes only the missing ones (e.g. ``--solvers refined`` after a run
+of the other two).
+
+Soundness is asserted: every result must contain its truth and every exact sample point.
+
+Run on demand (``make bench``, or ``.venv/bin/python benchmarks/bench_codac.py [N] [kinds]
+[--jobs J] [--solvers package,codac,refined] [--resume]``, e.g. ``bench_codac.py 50 ad``).
+The full run takes about half an hour on 2 cores: Codac's paving of (b) at width 100 and the
+package's fixed 50 mm cells in (d) take seconds per truth.
 """
 
 from __future__ import annotations
 
-import sys
+import argparse
+import json
+import os
+import pathlib
 import time
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
 
 import numpy as np
 
 from worldmodel import solver_comparison as sc
 
+SEED = 20110516
+#: dense sample of the exact set per truth (inside the package's level-0 result)
+N_SAMPLES = 8000
+OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "codac.json"
+REFINED_WIDTHS = (400.0, 200.0, 100.0, 50.0)
 
-def main(n: int = 200, kinds: str = "abcd") -> None:
-    rng = np.random.default_rng(20110516)
-    for k in kinds:
+
+def _truth_rng(kind: str, i: int) -> np.random.Generator:
+    return np.random.default_rng([SEED, ord(kind), i])
+
+
+def _solvers(names: list[str]) -> list[tuple[str, float, Any]]:
+    """(solver, resolution, solve(problem)) for every requested solver and resolution."""
+    out: list[tuple[str, float, Any]] = []
+    if "package" in names:
+        for lv in sc.PACKAGE_LEVELS:
+            out.append(("package", sc.package_resolution(lv)[0],
+                        lambda pr, lv=lv: sc.package_solve(pr, lv)))
+    if "codac" in names:
+        for e in sc.CODAC_EPS:
+            out.append(("codac", float(e), lambda pr, e=e: sc.codac_solve(pr, e)))
+    if "refined" in names:
+        solve = getattr(sc, "refined_solve", None)
+        if solve is None:
+            raise SystemExit("this version of the package has no refined solver "
+                             "(solver_comparison.refined_solve)")
+        for w in REFINED_WIDTHS:
+            out.append(("refined", w, lambda pr, w=w, s=solve: s(pr, w)))
+    return out
+
+
+def one_truth(args: tuple[str, int, list[str], set]) -> list[dict[str, Any]]:
+    """All requested solves of truth ``i`` of problem ``kind`` (rows already present in
+    ``done`` as (solver, resolution) are skipped)."""
+    kind, i, names, done = args
+    rng = _truth_rng(kind, i)
+    pr = sc.make_problem(kind, rng)
+    coarse = sc.package_solve(pr, 0)
+    exact = sc.exact_samples(pr, coarse, N_SAMPLES, rng)
+    rows = []
+    for solver, res, solve in _solvers(names):
+        if (solver, res) in done:
+            continue
         t0 = time.perf_counter()
-        rows = sc.study([k], n, rng, n_samples=8000)
-        summ = sc.summarize_study(rows)
-        assert all(r["truth"] == 1.0 and r["exact_inside"] == 1.0 for r in rows), \
-            "a solver lost the truth or an exact point"
-        print(f"== problem ({k}) {sc.PROBLEM_NAMES[k]}: {n} truths, "
-              f"{time.perf_counter() - t0:.0f} s")
+        boxes = solve(pr)
+        ms = 1000.0 * (time.perf_counter() - t0)
+        row: dict[str, Any] = {"kind": kind, "truth_index": i, "solver": solver,
+                               "resolution": res, "time_ms": ms}
+        row.update(sc.measure(pr, boxes, exact, np.random.default_rng([SEED, i, 7])))
+        row["exact_volume"] = exact.volume
+        row["exact_points"] = float(len(exact.points))
+        rows.append(row)
+    return rows
+
+
+def verdicts(summary: list[dict[str, Any]]) -> list[str]:
+    """Per problem and resolution held by two or more solvers: which is tighter (a
+    difference of the median volume ratios below 5 % is not called one) and which faster."""
+    by: dict[tuple[str, float], list[dict[str, Any]]] = {}
+    for s in summary:
+        by.setdefault((s["kind"], s["resolution"]), []).append(s)
+    lines = []
+    for (k, res), g in sorted(by.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
+        if len(g) < 2:
+            continue
+        best = min(g, key=lambda s: s["volume_ratio"])
+        close = [s["solver"] for s in g
+                 if s["volume_ratio"] <= 1.05 * best["volume_ratio"]]
+        tight = best["solver"] if len(close) == 1 else " and ".join(close) + " (within 5 %)"
+        fast = sorted(g, key=lambda s: s["time_ms"])
+        lines.append(f"({k}) at {res:.0f}: tighter {tight}; fastest {fast[0]['solver']}, "
+                     f"{fast[1]['time_ms'] / max(fast[0]['time_ms'], 1e-9):.0f}x faster "
+                     f"than {fast[1]['solver']}")
+    return lines
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("n", nargs="?", type=int, default=200, help="truths per problem")
+    ap.add_argument("kinds", nargs="?", default="abcd")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--solvers", default=None,
+                    help="comma-separated: package, codac, refined (default: all there are)")
+    ap.add_argument("--resume", action="store_true",
+                    help="keep the rows of _build/bench/codac.json, compute the missing ones")
+    a = ap.parse_args()
+    names = (a.solvers.split(",") if a.solvers else
+             ["package", "codac"] + (["refined"] if hasattr(sc, "refined_solve") else []))
+    old: list[dict[str, Any]] = []
+    if a.resume and OUT.exists():
+        old = json.loads(OUT.read_text())["rows"]
+    done: dict[tuple[str, int], set] = {}
+    for r in old:
+        done.setdefault((r["kind"], r["truth_index"]), set()).add(
+            (r["solver"], float(r["resolution"])))
+    rows = list(old)
+    for k in a.kinds:
+        t0 = time.perf_counter()
+        tasks = [(k, i, names, done.get((k, i), set())) for i in range(a.n)]
+        with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
+            for part in pool.map(one_truth, tasks, chunksize=4):
+                rows.extend(part)
+        kr = [r for r in rows if r["kind"] == k and r["truth_index"] < a.n]
+        bad = [r for r in kr if r["truth"] != 1.0 or r["exact_inside"] != 1.0]
+        assert not bad, f"a solver lost the truth or an exact point: {bad[:3]}"
+        summ = sc.summarize_study(kr)
+        print(f"== problem ({k}) {sc.PROBLEM_NAMES[k]}: {a.n} truths, "
+              f"{time.perf_counter() - t0:.0f} s on {a.jobs} processes")
         print(sc.format_table(summ))
+        for line in verdicts(summ):
+            print("  " + line)
         print(flush=True)
+        OUT.parent.mkdir(parents=True, exist_ok=True)
+        OUT.write_text(json.dumps({"seed": SEED, "n_samples": N_SAMPLES, "rows": rows}))
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 200,
-         sys.argv[2] if len(sys.argv) > 2 else "abcd")
+    main()
