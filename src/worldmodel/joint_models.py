@@ -34,11 +34,16 @@ from numpy.typing import ArrayLike, NDArray
 from . import _validate as v
 from .geometry import Pose2D
 from .intervals import BoxUnion
+from .localization import ConstraintLocator
+from .logs import Log
+from .simulator import World
+from .walk import Body, Gait
 
 __all__ = [
     "BallGrid", "WindowResult", "ball_percept", "percept_ranges", "sector_bounds",
     "ball_set", "contract_poses", "window_models", "distance_from_tilt",
-    "distance_interval_from_tilt", "angle_below_axis",
+    "distance_interval_from_tilt", "angle_below_axis", "walk_error_bounds", "ball_in_view",
+    "log_ball_percepts", "JointRun", "joint_run",
 ]
 
 Array = NDArray[np.float64]
@@ -340,22 +345,23 @@ class BallGrid:
         return any(0 <= i < nx and 0 <= j < ny and bool(m[i, j]) for i in ii for j in jj)
 
     def tiles(self, mask: NDArray[np.bool_], tile: int = 8) -> BoxUnion:
-        """An outer box cover of the mask: the ``tile x tile``-cell squares that hold a cell."""
+        """An outer box cover of the mask: the ``tile x tile``-cell squares that hold a cell
+        (in row-major order of the squares)."""
         m = np.asarray(mask, dtype=bool)
         if m.shape != self.shape:
             raise ValueError(f"mask must have shape {self.shape}, got {m.shape}")
         t = v.integer("tile", tile, minimum=1, maximum=4000)
         nx, ny = self.shape
-        out = []
-        for i in range(0, nx, t):
-            for j in range(0, ny, t):
-                if m[i:i + t, j:j + t].any():
-                    x0 = self.x_range[0] + i * self.cell
-                    y0 = self.y_range[0] + j * self.cell
-                    out.append(((x0, x0 + t * self.cell), (y0, y0 + t * self.cell)))
-        if not out:
+        px, py = -nx % t, -ny % t
+        padded = np.pad(m, ((0, px), (0, py)))
+        blocks = padded.reshape((nx + px) // t, t, (ny + py) // t, t).any(axis=(1, 3))
+        ii, jj = np.nonzero(blocks)
+        if len(ii) == 0:
             return BoxUnion.empty(2)
-        return BoxUnion(np.array(out))
+        x0 = self.x_range[0] + ii * t * self.cell
+        y0 = self.y_range[0] + jj * t * self.cell
+        w = t * self.cell
+        return BoxUnion(np.stack([np.stack([x0, x0 + w], -1), np.stack([y0, y0 + w], -1)], 1))
 
 
 # ====================================================================== the window models
@@ -506,32 +512,288 @@ def angle_below_axis(tilt: float, distance: float, height: float, rho: float = 0
 
 def distance_interval_from_tilt(tilt: tuple[float, float], delta: tuple[float, float],
                                 height: float, rho: float = 0.0, *,
-                                max_distance: float = 10_000.0) -> tuple[float, float]:
+                                max_distance: float = 10_000.0,
+                                height_error: float = 0.0) -> tuple[float, float]:
     r"""The distance interval of (2.33) for a tilt *interval* and an angle interval.
 
     :math:`d = (h - \rho) / \tan(\beta + \delta)` falls monotonically in
-    :math:`\beta + \delta` on :math:`(0, \pi/2)`, so the interval is
-    :math:`[(h-\rho)/\tan(\bar\beta + \bar\delta),\ (h-\rho)/\tan(\underline\beta +
+    :math:`\beta + \delta` on :math:`(0, \pi/2)` and grows with :math:`h`, so for
+    :math:`h \in [h_0 - e, h_0 + e]` (``height`` and ``height_error``) the interval is
+    :math:`[(h_0-e-\rho)/\tan(\bar\beta + \bar\delta),\ (h_0+e-\rho)/\tan(\underline\beta +
     \underline\delta)]`; where the lower sum reaches the horizon (``<= 0``) the upper end is
-    ``max_distance`` (the detection range). A tilt interval that holds the true tilt gives a
-    distance interval that holds the true distance.
+    ``max_distance`` (the detection range). A tilt interval that holds the true tilt (and a
+    height interval that holds the true height) gives a distance interval that holds the
+    true distance.
 
     Raises
     ------
     ValueError
         If the upper sum is not in ``(0, pi/2)`` (the point would lie above the horizon for
-        every tilt of the interval), or ``rho >= height``.
+        every tilt of the interval), or ``rho >= height - height_error``.
     """
     t = _range("tilt", tilt)
     dl = _range("delta", delta)
     h = v.positive_scalar("height", height)
     r = v.positive_scalar("rho", rho, allow_zero=True)
     mx = v.positive_scalar("max_distance", max_distance)
-    if r >= h:
-        raise ValueError(f"rho must be < height, got rho={r!r}, height={h!r}")
+    e = v.positive_scalar("height_error", height_error, allow_zero=True)
+    if r >= h - e:
+        raise ValueError(f"rho must be < height - height_error, got rho={r!r}, "
+                         f"height={h!r}, height_error={e!r}")
     lo_sum, hi_sum = t[0] + dl[0], t[1] + dl[1]
     if not 0.0 < hi_sum < HALF_PI:
         raise ValueError(f"tilt[1] + delta[1] must lie in (0, pi/2), got {hi_sum!r}")
-    d_lo = min((h - r) / math.tan(hi_sum), mx)
-    d_hi = mx if lo_sum <= 0.0 else min((h - r) / math.tan(lo_sum), mx)
+    d_lo = min((h - e - r) / math.tan(hi_sum), mx)
+    d_hi = mx if lo_sum <= 0.0 else min((h + e - r) / math.tan(lo_sum), mx)
     return d_lo, max(d_lo, d_hi)
+
+
+def walk_error_bounds(body: Body, gait: Gait, *, k_sigma: float = 4.0) -> tuple[float, float]:
+    r"""Bounds on the walk model's camera tilt and height errors, from the gait's parameters.
+
+    For a body without a neck chain (the humanoid of §2.4.2; :mod:`worldmodel.walk`) and no
+    lift, the kinematic chain's tilt :math:`\beta_j` and height :math:`h_j` differ from the
+    true ones by at most
+
+    .. math::
+        |\beta - \beta_j| &\le |o| + (1 - s) A_p + k\sqrt{\sigma_c^2 + \sigma_n^2}
+                              + \tan(\beta_0 + P)(1 - \cos A_r),\\
+        |h - h_j| &\le h_0 (1 - \cos P \cos A_r) + (1 - s) A_h + s A_h (1 - \cos A_r)
+                       + 2 a \sin P,
+
+    with the neck play :math:`o`, the seen fraction :math:`s`, the sway amplitudes
+    :math:`A_p, A_r, A_h`, the contact and neck noises :math:`\sigma_c, \sigma_n`, the pivot
+    :math:`a`, the head tilt :math:`\beta_0`, the level height :math:`h_0` and
+    :math:`P = A_p + k\sigma_c` (the largest body pitch). The sway terms are exact bounds;
+    the Gaussian terms (contact and neck noise, whose difference is normal with variance
+    :math:`\sigma_c^2 + \sigma_n^2`) are bounded by ``k_sigma`` standard deviations (4:
+    exceeded with probability about 6e-5 per frame); the roll term bounds how much a roll
+    shortens the tilt, :math:`\arcsin(\cos r \sin\theta) \ge \theta - \tan\theta(1-\cos r)`.
+
+    Returns
+    -------
+    (tilt_bound, height_bound)
+        rad, mm.
+
+    Raises
+    ------
+    ValueError
+        If ``body`` has a neck chain (its height depends on the neck angle; not covered) or
+        ``k_sigma`` is not in [0, 10].
+    """
+    body = v.instance("body", body, Body)
+    gait = v.instance("gait", gait, Gait)
+    k = v.in_range("k_sigma", k_sigma, 0.0, 10.0)
+    if body.neck is not None:
+        raise ValueError("body must have no neck chain (neck=None, e.g. walk.HUMANOID); the "
+                         "Aibo's neck is not covered by these bounds")
+    g = gait
+    p_max = g.tilt_amplitude + k * g.contact_noise
+    theta = abs(body.head_tilt) + abs(g.neck_offset) + p_max + k * g.neck_noise
+    if not theta < 0.5 * math.pi - 1e-3:
+        raise ValueError(f"body's head_tilt plus the gait's largest pitch must stay below "
+                         f"pi/2, got {theta!r} rad")
+    roll = 1.0 - math.cos(g.roll_amplitude)
+    tilt = (abs(g.neck_offset) + (1.0 - g.seen_fraction) * g.tilt_amplitude
+            + k * math.hypot(g.contact_noise, g.neck_noise) + math.tan(theta) * roll)
+    height = (body.height * (1.0 - math.cos(p_max) * math.cos(g.roll_amplitude))
+              + (1.0 - g.seen_fraction) * g.bob_amplitude
+              + g.seen_fraction * g.bob_amplitude * roll + 2.0 * body.pivot * math.sin(p_max))
+    return tilt, height
+
+
+# ====================================================================== the field of view
+
+
+def ball_in_view(world: World, pose: Pose2D, pan: float, ball: ArrayLike) -> bool:
+    r"""Whether the ball's foot point lies in the camera's view from ``pose`` with head pan
+    ``pan``: within half the horizontal opening angle of the pan and between the nearest and
+    farthest visible ground distance (:class:`~worldmodel.simulator.ViewModel`, the
+    simulator's approximation of the limited view, §4.3.1). Occlusion is ignored."""
+    world = v.instance("world", world, World)
+    pose = v.instance("pose", pose, Pose2D)
+    pn = v.in_range("pan", pan, -math.pi, math.pi)
+    b = v.finite_array("ball", ball, ndim=(1,), last=2)
+    c, s = math.cos(pose.alpha), math.sin(pose.alpha)
+    dx, dy = float(b[0]) - pose.x, float(b[1]) - pose.y
+    local = np.array([c * dx + s * dy, -s * dx + c * dy])
+    return bool(world.view(pn).visible(local))
+
+
+def log_ball_percepts(log: Log, world: World, ball: ArrayLike, rng: np.random.Generator, *,
+                      distance_tol: float = 0.15, bearing_tol: float = 0.08,
+                      fraction: float = 0.9
+                      ) -> list[tuple[tuple[float, float], tuple[float, float]] | None]:
+    r"""Simulated ball percepts over a log: per frame the intervals of :func:`percept_ranges`
+    for a :func:`ball_percept` from the frame's true pose, or ``None`` where the resting ball
+    is not in view (:func:`ball_in_view` with the frame's head pan) or lies at the robot.
+
+    Parameters
+    ----------
+    log
+        A simulated :class:`~worldmodel.logs.Log` (its true poses and head pans are used).
+    world
+        The world the log was simulated in (its camera gives the view).
+    ball
+        The ball's true position, mm.
+    rng, distance_tol, bearing_tol, fraction
+        As :func:`ball_percept`.
+    """
+    log = v.instance("log", log, Log)
+    world = v.instance("world", world, World)
+    b = v.finite_array("ball", ball, ndim=(1,), last=2)
+    rng = v.generator("rng", rng)
+    et = v.in_range("distance_tol", distance_tol, 0.0, 0.9)
+    eb = v.in_range("bearing_tol", bearing_tol, 0.0, math.pi)
+    fr = v.in_range("fraction", fraction, 0.0, 1.0)
+    out: list[tuple[tuple[float, float], tuple[float, float]] | None] = []
+    for f in log.frames:
+        p = f.truth
+        if math.hypot(float(b[0]) - p.x, float(b[1]) - p.y) < 1.0 or \
+                not ball_in_view(world, p, f.pan, b):
+            out.append(None)
+            continue
+        d, bb = ball_percept(p, b, rng, distance_tol=et, bearing_tol=eb, fraction=fr)
+        out.append(percept_ranges(d, bb, distance_tol=et, bearing_tol=eb))
+    return out
+
+
+# ====================================================================== the joint loop
+
+
+@dataclass(frozen=True)
+class JointRun:
+    """The result of :func:`joint_run`, per frame (after the frame's step and ball update).
+
+    Attributes
+    ----------
+    seen
+        Whether the frame had a ball percept.
+    poses
+        The locator's belief after the frame (contracted where ``feedback`` was on).
+    contracted
+        The belief contracted by the ball (equal to the step's belief where the frame saw
+        no ball); with ``feedback`` this is ``poses``.
+    pose_area
+        ``(x, y)`` area of ``poses`` (mm², :func:`~worldmodel.localization.xy_area`).
+    ball_area
+        Area of the ball's grid mask (mm²); the whole grid before the first percept.
+    pose_in, ball_in
+        Whether ``poses`` holds the true pose, the mask the true ball (``ball`` given).
+    ball_mask
+        The ball's grid mask after the last frame.
+    n_empty
+        Frames whose contraction came out empty (the belief was then kept as it was).
+    n_ball_reset
+        Frames whose ball set did not meet the mask (the mask then restarted from it).
+    """
+
+    seen: NDArray[np.bool_]
+    poses: tuple[BoxUnion, ...]
+    contracted: tuple[BoxUnion, ...]
+    pose_area: Array
+    ball_area: Array
+    pose_in: NDArray[np.bool_]
+    ball_in: NDArray[np.bool_]
+    ball_mask: NDArray[np.bool_]
+    n_empty: int
+    n_ball_reset: int
+
+
+def joint_run(log: Log, locator: ConstraintLocator,
+              ball_percepts: Sequence[tuple[tuple[float, float], tuple[float, float]] | None],
+              grid: BallGrid, *, feedback: bool = True, ball: ArrayLike | None = None,
+              n_sectors: int = 4, n_split: int = 4, tile: int = 2) -> JointRun:
+    r"""The robot's pose and a resting ball in one loop over a log.
+
+    Per frame: the constraint locator's step (prediction and correction, §4.2); where the
+    frame has a ball percept, the ball's grid mask is intersected with the ball set of the
+    belief (:func:`ball_set`, (4.12)/(4.13) solved for the ball), the belief is contracted
+    by the ball percept and the mask (:func:`contract_poses`, with the mask's tiles as the
+    ball's boxes), and the mask once more with the ball set of the contracted belief. With
+    ``feedback`` the contracted belief replaces the locator's
+    (:meth:`~worldmodel.localization.ConstraintLocator.set_belief`), so that the next
+    prediction starts from it; without, the locator runs as alone and the contraction is
+    only recorded. The truth is never used by the model (``log``'s true poses and ``ball``
+    only fill ``pose_in``/``ball_in``).
+
+    Parameters
+    ----------
+    log
+        The log played (odometry and percepts; the true poses for ``pose_in``).
+    locator
+        A :class:`~worldmodel.localization.ConstraintLocator`; it is ``reset()`` first.
+    ball_percepts
+        One entry per frame: ``(distance, bearing)`` intervals of :func:`percept_ranges`,
+        or ``None`` where the ball is not seen (:func:`log_ball_percepts`).
+    grid
+        Where the ball's set lives.
+    feedback
+        Whether the contracted belief is fed back into the locator.
+    ball
+        The true ball, for ``ball_in`` only; ``None`` leaves ``ball_in`` False.
+    n_sectors, n_split, tile
+        As :func:`window_models`.
+    """
+    log = v.instance("log", log, Log)
+    locator = v.instance("locator", locator, ConstraintLocator,
+                         "a worldmodel.localization.ConstraintLocator")
+    perc = v.sequence("ball_percepts", ball_percepts, "a sequence of (distance, bearing) "
+                                                       "pairs or None, one per frame")
+    n = len(log.frames)
+    if len(perc) != n:
+        raise ValueError(f"ball_percepts must have one entry per frame ({n}), got {len(perc)}")
+    rr: list[tuple[tuple[float, float], tuple[float, float]] | None] = []
+    for i, r in enumerate(perc):
+        if r is None:
+            rr.append(None)
+            continue
+        d, b = v.pair(f"ball_percepts[{i}]", r, "a pair (distance, bearing) or None")
+        rr.append((_range(f"ball_percepts[{i}][0]", d, positive=True),
+                   _range(f"ball_percepts[{i}][1]", b)))
+    grid = v.instance("grid", grid, BallGrid)
+    fb = v.flag("feedback", feedback)
+    truth_ball = None if ball is None else v.finite_array("ball", ball, ndim=(1,), last=2)
+    n_sectors = v.integer("n_sectors", n_sectors, minimum=1, maximum=10_000)
+    n_split = v.integer("n_split", n_split, minimum=1, maximum=10_000)
+    tile = v.integer("tile", tile, minimum=1, maximum=4000)
+
+    mask = np.ones(grid.shape, dtype=bool)
+    seen = np.zeros(n, dtype=bool)
+    pose_area, ball_area = np.empty(n), np.empty(n)
+    pose_in, ball_in = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    poses, contracted = [], []
+    n_empty = n_reset = 0
+    locator.reset()
+    for k, frame in enumerate(log.frames):
+        locator.step(frame.odometry, frame.percepts)
+        belief = locator.boxes
+        after = belief
+        if rr[k] is not None:
+            d, b = rr[k]
+            seen[k] = True
+            new = grid.rasterize(ball_set(belief, d, b, n_sectors=n_sectors))
+            if np.any(mask & new):
+                mask &= new
+            else:
+                mask, n_reset = new, n_reset + 1
+            cut = contract_poses(belief, grid.tiles(mask, tile), d, b, n_split=n_split)
+            if cut.is_empty:
+                n_empty += 1
+            else:
+                after = cut
+                again = mask & grid.rasterize(ball_set(cut, d, b, n_sectors=n_sectors))
+                if again.any():
+                    mask = again
+                if fb:
+                    locator.set_belief(cut)
+        kept = locator.boxes
+        poses.append(kept)
+        contracted.append(kept if fb else after)
+        pose_area[k] = _xy_area(kept)
+        pose_in[k] = locator.contains(frame.truth)
+        ball_area[k] = grid.area(mask)
+        if truth_ball is not None:
+            ball_in[k] = grid.contains(mask, truth_ball)
+    return JointRun(seen, tuple(poses), tuple(contracted), pose_area, ball_area, pose_in,
+                    ball_in, mask, n_empty, n_reset)

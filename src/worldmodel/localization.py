@@ -810,6 +810,33 @@ class ConstraintLocator:
         self._info_raw: tuple[Array, Sequence[Percept]] = (np.zeros(0), ())
         self._info: StepInfo | None = None
 
+    def set_belief(self, boxes: BoxUnion) -> None:
+        r"""Replace the belief :math:`C^B_t` by ``boxes`` (clipped to the domain); the next
+        :meth:`step` predicts from it.
+
+        For a model that contracts the belief by constraints of its own between two steps
+        (the joint robot-and-ball loop of :func:`worldmodel.joint_models.joint_run`, beyond
+        the thesis). Unlike :meth:`reset` it keeps the IDR history of §4.2.3 and the point
+        filter's state; :attr:`info` and :attr:`prediction` still describe the last step,
+        the point estimate stays the last step's, the centre estimate (§4.2.4) is recomputed
+        for the new belief. Nothing in the package's default paths calls it.
+
+        Raises
+        ------
+        ValueError
+            If ``boxes`` is not a :class:`BoxUnion` with k = 3 or does not meet the domain.
+        """
+        start = clip_to_domain(_check_boxes("boxes", boxes), self.domain)
+        if start.is_empty:
+            raise ValueError("boxes must meet the field's domain (the carpet x [-pi, pi]), "
+                             "got an empty set")
+        _ = self.info                      # the last step's record, before the belief changes
+        self._b = np.ascontiguousarray(start.bounds, dtype=float).copy()
+        self._n = start.n
+        self._boxes = start
+        cx, cy, ca, _n = bk.centre_estimate(self._b, self._n)
+        self._centre = Pose2D._unchecked(float(cx), float(cy), float(ca))
+
     @property
     def boxes(self) -> BoxUnion:
         """The belief :math:`C^B_t` as a :class:`BoxUnion` (k = 3)."""
