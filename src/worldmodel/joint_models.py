@@ -2,7 +2,8 @@ r"""More variables in one constraint net: the ball with the pose, the tilt as a 
 
 Chapter 5.1 of the book, **beyond the thesis**: its §5.1 names "the simultaneous modelling of
 the robot's and the ball's position" and "the tilt angle modelled as one of the variables"
-as further work; this module implements a reduced version of both.
+as further work; this module implements both for the constraint locator of chapter 4, with
+the ball's percept simulated (not detected in an image).
 
 * A ball percept -- a distance (by the ball's size, thesis (2.17)) and a bearing, each with a
   tolerance -- constrains the ball's world position *given* the robot's pose, in the form of
@@ -16,10 +17,17 @@ as further work; this module implements a reduced version of both.
   frames' ball sets) with the joint one (the ball set also contracts the pose sets, which
   give a smaller ball set again, to a fixed point). Areas are measured on a grid
   (:class:`BallGrid`), an outer cover again.
+* :func:`joint_run` is the joint loop over a whole log: per frame the locator's step, then
+  the ball's constraint on the ball's set and on the pose set; with ``feedback`` the
+  contracted pose set is what the next prediction starts from
+  (:meth:`~worldmodel.localization.ConstraintLocator.set_belief`). The ball is perceived
+  only where the simulator's view model sees it (:func:`ball_in_view`,
+  :func:`log_ball_percepts`).
 * :func:`distance_interval_from_tilt` is chapter 2's ground distance from the angle below
   the optical axis, (2.33) with the camera height taken above the ball's centre, evaluated
-  for an *interval* of tilts: the tilt as a variable gives a distance interval instead of
-  a number.
+  for an *interval* of tilts (and heights): the tilt as a variable gives a distance interval
+  instead of a number. :func:`walk_error_bounds` bounds the tilt and height errors of the
+  walk model of chapter 2.4 (:mod:`worldmodel.walk`) from the gait's parameters.
 """
 
 from __future__ import annotations
@@ -40,13 +48,17 @@ from .simulator import World
 from .walk import Body, Gait
 
 __all__ = [
-    "BallGrid", "WindowResult", "ball_percept", "percept_ranges", "sector_bounds",
-    "ball_set", "contract_poses", "window_models", "distance_from_tilt",
+    "MAX_DISTANCE", "BallGrid", "WindowResult", "ball_percept", "percept_ranges",
+    "sector_bounds", "ball_set", "contract_poses", "window_models", "distance_from_tilt",
     "distance_interval_from_tilt", "angle_below_axis", "walk_error_bounds", "ball_in_view",
     "log_ball_percepts", "JointRun", "joint_run",
 ]
 
 Array = NDArray[np.float64]
+
+#: The farthest ball (mm) a percept may report: 10**12 mm, far beyond any field, so that
+#: the tolerances' intervals stay finite.
+MAX_DISTANCE = 1e12
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
 
@@ -107,6 +119,9 @@ def ball_percept(pose: Pose2D, ball: ArrayLike, rng: np.random.Generator, *,
     if d == 0.0:
         raise ValueError("ball must not lie at the robot's position")
     bearing = math.atan2(dy, dx) - pose.alpha
+    if not d <= MAX_DISTANCE:
+        raise ValueError(f"ball must lie within MAX_DISTANCE = {MAX_DISTANCE:g} mm of the "
+                         f"robot, got a distance of {d!r} mm")
     d_hat = d * (1.0 + fr * et * rng.uniform(-1.0, 1.0))
     b_hat = bearing + fr * eb * rng.uniform(-1.0, 1.0)
     b_hat = math.atan2(math.sin(b_hat), math.cos(b_hat))
@@ -121,6 +136,8 @@ def percept_ranges(distance: float, bearing: float, *, distance_tol: float = 0.1
     ``[d_hat / (1 + tol), d_hat / (1 - tol)]``; the bearing in ``bearing +- bearing_tol``.
     """
     d = v.positive_scalar("distance", distance)
+    if d > MAX_DISTANCE:
+        raise ValueError(f"distance must be <= MAX_DISTANCE = {MAX_DISTANCE:g} mm, got {d!r}")
     b = v.finite_scalar("bearing", bearing)
     et = v.in_range("distance_tol", distance_tol, 0.0, 0.9)
     eb = v.in_range("bearing_tol", bearing_tol, 0.0, math.pi)
@@ -286,13 +303,26 @@ class BallGrid:
         xr = _range("x_range", self.x_range)
         yr = _range("y_range", self.y_range)
         c = v.positive_scalar("cell", self.cell)
-        if (xr[1] - xr[0]) / c > 4000 or (yr[1] - yr[0]) / c > 4000:
-            raise ValueError("cell is too small for the ranges (more than 4000 cells a side)")
+        for name, r in (("x_range", xr), ("y_range", yr)):
+            if not (r[1] - r[0]) / c <= 4000:
+                raise ValueError(f"{name} = {r!r} with cell = {c!r} gives more than 4000 "
+                                 "cells a side; widen the cell or narrow the range")
         if xr[1] <= xr[0] or yr[1] <= yr[0]:
             raise ValueError("x_range and y_range must have lower < upper")
         object.__setattr__(self, "x_range", xr)
         object.__setattr__(self, "y_range", yr)
         object.__setattr__(self, "cell", c)
+
+    def _mask(self, mask: object) -> NDArray[np.bool_]:
+        try:
+            m = np.asarray(mask)
+        except (ValueError, TypeError) as exc:
+            raise ValueError(f"mask must be a boolean array of shape {self.shape}: {exc}") \
+                from None
+        if m.dtype != np.bool_ or m.shape != self.shape:
+            raise ValueError(f"mask must be a boolean array of shape {self.shape}, got "
+                             f"dtype {m.dtype}, shape {m.shape}")
+        return m
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -326,16 +356,12 @@ class BallGrid:
 
     def area(self, mask: NDArray[np.bool_]) -> float:
         """Area of the marked cells, mm²."""
-        m = np.asarray(mask, dtype=bool)
-        if m.shape != self.shape:
-            raise ValueError(f"mask must have shape {self.shape}, got {m.shape}")
+        m = self._mask(mask)
         return float(m.sum()) * self.cell ** 2
 
     def contains(self, mask: NDArray[np.bool_], point: ArrayLike) -> bool:
         """Whether the cell of ``point`` (or a neighbour it touches) is marked."""
-        m = np.asarray(mask, dtype=bool)
-        if m.shape != self.shape:
-            raise ValueError(f"mask must have shape {self.shape}, got {m.shape}")
+        m = self._mask(mask)
         p = v.finite_array("point", point, ndim=(1,), last=2)
         nx, ny = self.shape
         fx = (p[0] - self.x_range[0]) / self.cell
@@ -347,9 +373,7 @@ class BallGrid:
     def tiles(self, mask: NDArray[np.bool_], tile: int = 8) -> BoxUnion:
         """An outer box cover of the mask: the ``tile x tile``-cell squares that hold a cell
         (in row-major order of the squares)."""
-        m = np.asarray(mask, dtype=bool)
-        if m.shape != self.shape:
-            raise ValueError(f"mask must have shape {self.shape}, got {m.shape}")
+        m = self._mask(mask)
         t = v.integer("tile", tile, minimum=1, maximum=4000)
         nx, ny = self.shape
         px, py = -nx % t, -ny % t
@@ -431,10 +455,10 @@ def window_models(pose_sets: Sequence[BoxUnion],
     ranges = v.sequence("ranges", ranges, "a sequence of (distance, bearing) pairs")
     if not pose_sets:
         raise ValueError("pose_sets must not be empty")
+    poses = [_pose_set(f"pose_sets[{i}]", p) for i, p in enumerate(pose_sets)]
     if len(ranges) != len(pose_sets):
         raise ValueError(f"ranges must have one entry per pose set ({len(pose_sets)}), got "
                          f"{len(ranges)}")
-    poses = [_pose_set(f"pose_sets[{i}]", p) for i, p in enumerate(pose_sets)]
     rr = []
     for i, r in enumerate(ranges):
         d, b = v.pair(f"ranges[{i}]", r, "a pair (distance, bearing)")
@@ -494,7 +518,11 @@ def distance_from_tilt(tilt: float, delta: float, height: float, rho: float = 0.
     if not 0.0 < b + dl < HALF_PI:
         raise ValueError(f"tilt + delta must lie in (0, pi/2) (below the horizon), got "
                          f"{b + dl!r}")
-    return (h - r) / math.tan(b + dl)
+    d = (h - r) / math.tan(b + dl)
+    if not math.isfinite(d):
+        raise ValueError(f"height = {h!r} with tilt + delta = {b + dl!r} gives a distance "
+                         "beyond the float range")
+    return d
 
 
 def angle_below_axis(tilt: float, distance: float, height: float, rho: float = 0.0) -> float:
@@ -617,6 +645,8 @@ def ball_in_view(world: World, pose: Pose2D, pan: float, ball: ArrayLike) -> boo
     c, s = math.cos(pose.alpha), math.sin(pose.alpha)
     dx, dy = float(b[0]) - pose.x, float(b[1]) - pose.y
     local = np.array([c * dx + s * dy, -s * dx + c * dy])
+    if not np.all(np.isfinite(local)):
+        return False                       # beyond the float range: beyond any view
     return bool(world.view(pn).visible(local))
 
 

@@ -71,10 +71,6 @@ EXEMPT_MODULES = {
                                "argument's ValueError); its functions replay whole logs or "
                                "run a differential-evolution search (seconds per valid "
                                "call), too slow for the walk's sweep",
-    "worldmodel.joint_models": "covered by its own tests (test_joint_models.py: soundness "
-                               "properties and the arguments' ValueErrors); its "
-                               "window_models replays sets of several frames and needs "
-                               "pose sets from a locator as examples",
     "worldmodel.solver_comparison": "covered by its own tests (test_solver_comparison.py: "
                                     "every argument's ValueError); a Codac paving takes "
                                     "up to seconds per call, too slow for the walk",
@@ -103,6 +99,8 @@ EXEMPT = {
         "BallDetection", "DetectedLine", "DetectedCorner", "GridDetection", "PostDetection",
         "HorizonEstimate", "RobotDetection")},
     "walk.WalkTrace": "result record of walk",
+    "joint_models.WindowResult": "result record of window_models",
+    "joint_models.JointRun": "result record of joint_run",
     "experiments.Summary": "result record of summarize",
     "localization.IntegrationResult": "result record of consistent_integration",
     "localization.StepInfo": "result record of ConstraintLocator.step (locator.info)",
@@ -332,6 +330,11 @@ def _filter() -> Any:
 
 def _world() -> Any:
     return sim.World()
+
+
+def _ball_grid() -> Any:
+    from worldmodel import joint_models as jm
+    return jm.BallGrid((-1000.0, 1000.0), (-500.0, 500.0), 50.0)
 
 
 #: examples by parameter name (a factory each: mutable arguments are made afresh)
@@ -674,6 +677,32 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
                   "duration": lambda: 1.0, "fps": lambda: 10.0},
     "walk.pose_from_rotation": {"rotation": lambda: geo.rot_y_righthanded(0.3),
                                 "height": lambda: 150.0},
+    # joint models (chapter 5.1)
+    "joint_models.BallGrid": {"x_range": lambda: (-1000.0, 1000.0),
+                              "y_range": lambda: (-500.0, 500.0), "cell": lambda: 50.0},
+    "joint_models.ball_percept": {"ball": lambda: np.array([1000.0, 500.0])},
+    "joint_models.percept_ranges": {"distance": lambda: 1000.0, "bearing": lambda: 0.2},
+    "joint_models.sector_bounds": {"r_range": lambda: (500.0, 700.0),
+                                   "t_range": lambda: (0.1, 0.4)},
+    "joint_models.ball_set": {"poses": _box3, "distance": lambda: (500.0, 700.0),
+                              "bearing": lambda: (0.1, 0.3)},
+    "joint_models.contract_poses": {
+        "poses": _box3, "ball": lambda: BoxUnion.box([300.0, -200.0], [600.0, 200.0]),
+        "distance": lambda: (400.0, 600.0), "bearing": lambda: (-0.2, 0.2)},
+    "joint_models.window_models": {
+        "pose_sets": lambda: [_box3(), _box3()],
+        "ranges": lambda: [((400.0, 600.0), (-0.2, 0.2)), ((500.0, 700.0), (0.0, 0.3))],
+        "grid": _ball_grid},
+    "joint_models.angle_below_axis": {"distance": lambda: 1000.0},
+    "joint_models.distance_interval_from_tilt": {"tilt": lambda: (0.25, 0.35),
+                                                 "delta": lambda: (0.1, 0.12)},
+    "joint_models.walk_error_bounds": {"body": lambda: wk.HUMANOID,
+                                       "gait": lambda: wk.HUMANOID_WALKING},
+    "joint_models.ball_in_view": {"pan": lambda: 0.2, "ball": lambda: (1500.0, 0.0)},
+    "joint_models.log_ball_percepts": {"ball": lambda: (-1500.0, 0.0)},
+    "joint_models.joint_run": {
+        "locator": _locator, "grid": _ball_grid,
+        "ball_percepts": lambda: [((900.0, 1100.0), (-0.1, 0.1)), None, None]},
     # perception
     "perception.colour_mask": {"colour": lambda: "orange"},
     "perception.detect_posts": {"colour": lambda: "blue"},
@@ -722,6 +751,7 @@ INSTANCES: dict[str, Callable[[], Any]] = {
     "perception.HorizonEstimate": lambda: pcp.horizon_from_posts(
         AIBO.intrinsics(), pcp.detect_posts(_image(), "blue"), 150.0, 300.0),
     "walk.WalkTrace": _trace,
+    "joint_models.BallGrid": lambda: _ball_grid(),
     "constraints.sets.SetConstraint": lambda: cs.SetConstraint(
         lambda x: np.hypot(x[:, 0], x[:, 1]) <= 1.0, [[-1.5, 1.5], [-1.5, 1.5]], 0.25),
 }
@@ -744,6 +774,9 @@ CLASS_OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "camera.Camera": {"pixels": lambda: np.array([[320.0, 400.0], [100.0, 300.0]])},
     "intervals.BoxUnion": {"points": lambda: np.array([[0.5, 0.5]])},
     "walk.WalkTrace": {"i": lambda: 2},
+    "joint_models.BallGrid": {"mask": lambda: _ball_grid().rasterize(_box2()),
+                              "boxes": _box2, "point": lambda: np.array([0.5, 0.5]),
+                              "tile": lambda: 2},
     "perception.DetectedLine": {"other": lambda: pcp.detect_lines(_image())[1]},
 }
 
