@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from worldmodel import experiments, localization, logs, simulator, walk
@@ -248,8 +248,7 @@ def test_tilt_interval_matches_dense_sampling_eq_2_33(tilt, big, delta, eps, h, 
     rho = 32.5
     t = (tilt - big, tilt + big)
     dl = (delta, delta + eps)
-    if not 0.0 < t[0] + dl[0] and t[1] + dl[1] < 1.5:
-        return
+    assume(0.01 < t[0] + dl[0] and t[1] + dl[1] < 1.5)   # below the horizon, in range
     lo, hi = jm.distance_interval_from_tilt(t, dl, h, rho, height_error=he,
                                             max_distance=1e9)
     tt, dd, hh = np.meshgrid(np.linspace(*t, 41), np.linspace(*dl, 11),
