@@ -67,7 +67,7 @@ __all__ = [
     "enlarge_boxes_printed",
     "clip_to_domain", "predict", "greedy_integration", "consistent_integration",
     "increase_boundaries", "idr", "IntegrationResult", "components", "estimate_pose",
-    "xy_area", "reduce_boxes", "ConstraintLocator", "StepInfo",
+    "xy_area", "reduce_boxes", "ConstraintLocator", "StepInfo", "MAX_HEADING_PIECES",
 ]
 
 Array = NDArray[np.float64]
@@ -270,19 +270,49 @@ def enlarge_boxes_printed(boxes: BoxUnion, lam: float) -> BoxUnion:
     return BoxUnion(v.finite_result(out, "the scaled boxes", lam=f))
 
 
+#: the most heading pieces :func:`predict` cuts a box into (``heading_pieces``)
+MAX_HEADING_PIECES = 1024
+
+
+def _heading_slices(boxes: BoxUnion, k: int) -> BoxUnion:
+    """Each box cut into ``k`` equal pieces along its heading (box ``i``'s pieces are rows
+    ``i k .. i k + k - 1``); the pieces' edges are those of the box exactly at the ends."""
+    b = boxes.bounds
+    n = b.shape[0]
+    frac = np.linspace(0.0, 1.0, k + 1)
+    lo, hi = b[:, 2, 0], b[:, 2, 1]
+    with np.errstate(over="ignore", invalid="ignore"):
+        e = lo[:, None] + (hi - lo)[:, None] * frac[None, :]
+    e[:, 0], e[:, -1] = lo, hi
+    e = np.minimum(np.maximum(e, lo[:, None]), hi[:, None])
+    out = np.repeat(b, k, axis=0)
+    out[:, 2, 0] = e[:, :-1].ravel()
+    out[:, 2, 1] = e[:, 1:].ravel()
+    return BoxUnion._trusted(out.reshape(n * k, 3, 2))
+
+
 def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
-            margin: ArrayLike = 0.0, domain: tuple[ArrayLike, ArrayLike] | None = None
-            ) -> BoxUnion:
+            margin: ArrayLike = 0.0, domain: tuple[ArrayLike, ArrayLike] | None = None,
+            *, heading_pieces: int = 1) -> BoxUnion:
     r"""The prediction step of §4.2.1: :func:`move_boxes` then :func:`enlarge_boxes`.
 
     The enlargement is applied to the moved boxes before their headings are wrapped into
     [-pi, pi] (so a box that crosses +-pi is enlarged as one box), and it never makes a box
     smaller than the moved box, even by rounding. This is the reference of
     :func:`worldmodel.box_kernels.predict_boxes`, which computes the same boxes.
+
+    ``heading_pieces = k > 1`` (beyond the thesis, chapter 5.4) keeps some of the coupling of
+    heading and position that the bounding box of a moved box loses: each box is cut into
+    ``k`` pieces along its heading, each piece is moved (its bounding box is much smaller,
+    as a thin heading slice turns the step by little), enlarged by the *same* amount as the
+    whole moved box ((4.33) with ``lam`` about the whole box's centre, plus ``margin``) and
+    clipped to the whole box's prediction. The union of the pieces contains every moved and
+    enlarged pose of the box and lies inside the thesis' prediction (``k = 1``, the default).
     """
     boxes = _check_boxes("boxes", boxes)
     o = _check_motion("odometry", odometry)
     f, m = _lam("lam", lam), _margin("margin", margin)
+    k = v.integer("heading_pieces", heading_pieces, minimum=1, maximum=MAX_HEADING_PIECES)
     if domain is not None:
         dlo, dhi = _domain("domain", domain)
     if boxes.is_empty:
@@ -291,9 +321,21 @@ def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
     with np.errstate(over="ignore", invalid="ignore"):
         c = 0.5 * (b[..., 0] + b[..., 1])
         h = 0.5 * (b[..., 1] - b[..., 0]) * f
+        grow_lo = b[..., 0] - (np.minimum(b[..., 0], c - h) - m)
+        grow_hi = (np.maximum(b[..., 1], c + h) + m) - b[..., 1]
         b[..., 0] = np.minimum(b[..., 0], c - h) - m
         b[..., 1] = np.maximum(b[..., 1], c + h) + m
     v.finite_result(b, "the enlarged prediction (4.33)", lam=f, margin=m)
+    if k > 1:
+        whole = np.repeat(b, k, axis=0)
+        p = _moved_bounds(_heading_slices(boxes, k), o)
+        with np.errstate(over="ignore", invalid="ignore"):
+            p[..., 0] -= np.repeat(grow_lo, k, axis=0)
+            p[..., 1] += np.repeat(grow_hi, k, axis=0)
+        # never beyond the whole box's prediction (rounding of the pieces' pads included)
+        p[..., 0] = np.clip(p[..., 0], whole[..., 0], whole[..., 1])
+        p[..., 1] = np.clip(p[..., 1], whole[..., 0], whole[..., 1])
+        b = v.finite_result(p, "the enlarged prediction (4.33)", lam=f, margin=m)
     if domain is not None:
         b[:, :2, 0] = np.maximum(b[:, :2, 0], dlo[:2])
         b[:, :2, 1] = np.minimum(b[:, :2, 1], dhi[:2])

@@ -39,6 +39,13 @@ connected components and how many of them hold exact points; :func:`compare_solv
 for one problem at every resolution of each solver, :func:`study` for many random truths,
 :func:`summarize_study` and :func:`format_table` make the table of chapter 5.4.
 
+Beyond both, :func:`refined_solve` is the package learning from Codac
+(:mod:`worldmodel.refinement`): it starts from the package's coarsest covers and refines only
+where the constraint's border runs, and for ``"d"`` it moves the first frame's refined set
+with the heading-sliced prediction and pulls the first frame's set back through the
+odometry. :func:`compare_solvers` and :func:`study` add its rows (solver ``"refined"``) for
+the widths ``refined_widths``.
+
 Codac is imported only when :func:`codac_solve` runs, so the rest of the package does not
 need it.
 """
@@ -64,12 +71,13 @@ from .localization import predict
 from .percept_constraints import (in_landmark_constraint, in_line_constraint,
                                   percept_boxes)
 from .percepts import LandmarkPercept, LinePercept, Percept, Tolerances
+from .refinement import refine_frame, refine_odometry
 
 __all__ = [
     "KINDS", "PROBLEM_NAMES", "PACKAGE_LEVELS", "CODAC_EPS", "Problem", "make_problem",
     "exact_member", "package_solve", "codac_solve", "exact_samples", "measure",
     "compare_solvers", "study", "summarize_study", "format_table", "package_resolution",
-    "ExactEstimate", "plot_summary",
+    "ExactEstimate", "plot_summary", "REFINED_WIDTHS", "refined_solve",
 ]
 
 Array = NDArray[np.float64]
@@ -87,6 +95,10 @@ PROBLEM_NAMES = {
 PACKAGE_LEVELS = (0, 1, 2, 3)
 #: Codac's paving widths (mm in x and y, mrad in the heading)
 CODAC_EPS = (400.0, 200.0, 100.0)
+#: widths of the package's boundary-refining solver (:func:`refined_solve`; same units)
+REFINED_WIDTHS = (200.0, 100.0, 50.0)
+#: heading slices of the refined solver's coupled prediction and pull-back (problem "d")
+HEADING_PIECES = 4
 #: the odometry error bound of problem "d" (world frame: mm, mm, rad)
 ODOMETRY_BOUND = (40.0, 40.0, 0.05)
 #: the share of each tolerance the random noise uses (the truth lies strictly inside)
@@ -376,22 +388,76 @@ def _package_frame(pr: Problem, percepts: Sequence[Percept], cell: float, pieces
     return out
 
 
-def package_solve(problem: Problem, level: int) -> BoxUnion:
+def package_solve(problem: Problem, level: int, *, heading_pieces: int = 1) -> BoxUnion:
     """The package's outer approximation of the problem's set (boxes in ``(x, y, alpha)``).
 
     Percept covers (:func:`~worldmodel.percept_constraints.percept_boxes`) at the resolution
     :func:`package_resolution` of ``level``, intersected; for ``"d"`` the first frame's set is
     moved with :func:`~worldmodel.localization.predict` (``lam = 1``, the odometry bound as
     the margin, clipped to the domain) and intersected with the second frame's covers.
+    ``heading_pieces > 1`` (beyond the thesis) moves each box in that many heading slices
+    (the coupled prediction of :func:`~worldmodel.localization.predict`); the default 1 is
+    the thesis' prediction.
     """
     pr = _problem(problem)
     cell, pieces = package_resolution(level)
+    k = v.integer("heading_pieces", heading_pieces, minimum=1, maximum=1024)
     if pr.kind == "d" and pr.odometry is not None:
         first = _package_frame(pr, pr.previous, cell, pieces, None)
         pred = predict(first, pr.odometry, 1.0, np.array(pr.odometry_bound),
-                       pr.field.domain)
+                       pr.field.domain, heading_pieces=k)
         return _package_frame(pr, pr.percepts, cell, pieces, pred)
     return _package_frame(pr, pr.percepts, cell, pieces, None)
+
+
+def refined_solve(problem: Problem, width: float, *,
+                  heading_pieces: int = HEADING_PIECES, alpha_scale: float = 0.0
+                  ) -> BoxUnion:
+    """The package's boundary-refining outer approximation (beyond the thesis).
+
+    Start from :func:`package_solve` at level 0 (cells of 400 mm, one piece per oblique
+    line) and refine it with :func:`~worldmodel.refinement.refine_frame` down to ``width``
+    (mm in x and y, mrad in the heading, as Codac's ``eps``): boxes certainly inside the
+    constraints are kept whole, boxes certainly outside dropped, the others contracted and
+    bisected. For ``"d"`` the first frame's level-0 set is refined the same way, moved with
+    the heading-sliced prediction (``heading_pieces``,
+    :func:`~worldmodel.localization.predict`), intersected with the level-0 result and
+    refined with :func:`~worldmodel.refinement.refine_odometry`, which pulls the refined
+    first frame's set back through the odometry. The result lies inside
+    ``package_solve(problem, 0)``.
+
+    Parameters
+    ----------
+    problem
+        The :class:`Problem`.
+    width
+        The resolution (>= 1).
+    heading_pieces
+        Heading slices of the pull-back (problem "d"; 1 .. 1024).
+    alpha_scale
+        The heading's weight in the widths (:func:`~worldmodel.refinement.refine_frame`):
+        0 (the default) contracts the headings and bisects the positions only,
+        :data:`ALPHA_SCALE` bisects the heading too, in mrad, as Codac.
+    """
+    pr = _problem(problem)
+    w = v.positive_scalar("width", width)
+    if w < 1.0:
+        raise ValueError(f"width must be >= 1 (mm / mrad), got {w!r}")
+    k = v.integer("heading_pieces", heading_pieces, minimum=1, maximum=1024)
+    start = package_solve(pr, 0)
+    if start.is_empty:
+        return start
+    if pr.kind == "d" and pr.odometry is not None:
+        cell, pieces = package_resolution(0)
+        first = refine_frame(_package_frame(pr, pr.previous, cell, pieces, None),
+                             pr.previous, pr.field, pr.tol, w, alpha_scale=alpha_scale)
+        bound = np.array(pr.odometry_bound)
+        if first.is_empty:
+            return first
+        return refine_odometry(start, pr.percepts, first, pr.previous, pr.odometry, bound,
+                               pr.field, pr.tol, w, heading_pieces=k,
+                               alpha_scale=alpha_scale)
+    return refine_frame(start, pr.percepts, pr.field, pr.tol, w, alpha_scale=alpha_scale)
 
 
 # ---------------------------------------------------------------- Codac
@@ -707,14 +773,16 @@ def measure(problem: Problem, boxes: BoxUnion, exact: ExactEstimate,
 def compare_solvers(problem: Problem, rng: np.random.Generator, *,
                     package_levels: Sequence[int] = PACKAGE_LEVELS,
                     codac_eps: Sequence[float] = CODAC_EPS,
-                    n_samples: int = 4000) -> list[dict[str, Any]]:
-    """Both solvers on one problem at every resolution, measured against one exact estimate.
+                    n_samples: int = 4000,
+                    refined_widths: Sequence[float] = ()) -> list[dict[str, Any]]:
+    """The solvers on one problem at every resolution, measured against one exact estimate.
 
     Each solve is timed (:func:`time.perf_counter`, building the covers or contractors
     included). The exact set is sampled (``n_samples`` points) inside the result with the
     smallest summed box volume. Returns one row per solver and resolution: ``solver``
-    (``"package"`` or ``"codac"``), ``resolution`` (mm: the package's landmark cell, Codac's
-    paving width), ``time_ms`` and the entries of :func:`measure`, plus ``kind``.
+    (``"package"``, ``"codac"`` or, for each of ``refined_widths``, ``"refined"``:
+    :func:`refined_solve`), ``resolution`` (mm: the package's landmark cell, Codac's and the
+    refined solver's width), ``time_ms`` and the entries of :func:`measure`, plus ``kind``.
     """
     pr = _problem(problem)
     rng = v.generator("rng", rng)
@@ -723,8 +791,14 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
     epss = [v.positive_scalar(f"codac_eps[{i}]", x)
             for i, x in enumerate(v.sequence("codac_eps", codac_eps))]
     n_samples = v.integer("n_samples", n_samples, minimum=1, maximum=10**7)
-    if not levels and not epss:
-        raise ValueError("package_levels and codac_eps must not both be empty")
+    widths = [v.positive_scalar(f"refined_widths[{i}]", x)
+              for i, x in enumerate(v.sequence("refined_widths", refined_widths))]
+    for i, x in enumerate(widths):
+        if x < 1.0:
+            raise ValueError(f"refined_widths[{i}] must be >= 1 (mm / mrad), got {x!r}")
+    if not levels and not epss and not widths:
+        raise ValueError("package_levels, codac_eps and refined_widths must not all be "
+                         "empty")
     results: list[tuple[str, float, BoxUnion, float]] = []
     for lv in levels:
         t0 = time.perf_counter()
@@ -735,6 +809,10 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
         t0 = time.perf_counter()
         out = codac_solve(pr, e)
         results.append(("codac", float(e), out, 1000.0 * (time.perf_counter() - t0)))
+    for w in widths:
+        t0 = time.perf_counter()
+        out = refined_solve(pr, w)
+        results.append(("refined", float(w), out, 1000.0 * (time.perf_counter() - t0)))
     nonempty = [r for r in results if not r[2].is_empty]
     tight = min(nonempty, key=lambda r: _sum_volume(r[2]))[2] if nonempty else (
         BoxUnion.empty(3))
@@ -752,8 +830,8 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
 
 def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
           package_levels: Sequence[int] = PACKAGE_LEVELS,
-          codac_eps: Sequence[float] = CODAC_EPS, n_samples: int = 4000
-          ) -> list[dict[str, Any]]:
+          codac_eps: Sequence[float] = CODAC_EPS, n_samples: int = 4000,
+          refined_widths: Sequence[float] = ()) -> list[dict[str, Any]]:
     """:func:`compare_solvers` on ``n_truths`` random problems (:func:`make_problem`) of
     each of ``kinds``; the rows of all, each with its ``truth_index``."""
     ks = [_kind(k) for k in v.sequence("kinds", kinds)]
@@ -764,7 +842,8 @@ def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
         for i in range(n_truths):
             pr = make_problem(k, rng)
             for row in compare_solvers(pr, rng, package_levels=package_levels,
-                                       codac_eps=codac_eps, n_samples=n_samples):
+                                       codac_eps=codac_eps, n_samples=n_samples,
+                                       refined_widths=refined_widths):
                 row["truth_index"] = i
                 rows.append(row)
     return rows
@@ -783,7 +862,7 @@ def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
             raise ValueError(f"rows must be rows of compare_solvers, got {v._show(r)}")
         groups.setdefault((r["kind"], r["solver"], float(r["resolution"])), []).append(r)
     out = []
-    order = {"package": 0, "codac": 1}
+    order = {"package": 0, "codac": 1, "refined": 2}
     for (k, s, res), g in sorted(groups.items(),
                                  key=lambda kv: (kv[0][0], order.get(kv[0][1], 2),
                                                  -kv[0][2])):
@@ -818,15 +897,16 @@ def format_table(summary: Sequence[dict[str, Any]]) -> str:
 # ---------------------------------------------------------------- plotting
 
 _PROBLEM_COLOURS = {"a": "C0", "b": "C1", "c": "C2", "d": "C3"}
-_SOLVER_MARKERS = {"package": "o", "codac": "s"}
+_SOLVER_MARKERS = {"package": "o", "codac": "s", "refined": "^"}
+_SOLVER_LINES = {"package": "-", "codac": "--", "refined": ":"}
 
 
 def plot_summary(summary: Sequence[dict[str, Any]]) -> Any:
     """Figure of chapter 5.4: volume against the exact set over the time per solve.
 
-    One line per problem and solver through its resolutions (circles: the package, squares:
-    Codac; the marker size grows with the resolution's fineness). A new 7 x 4.2 inch figure;
-    the caller closes it.
+    One line per problem and solver through its resolutions (circles and solid lines: the
+    package, squares and dashed lines: Codac, triangles and dotted lines: the refined
+    solver). A new 7 x 4.2 inch figure; the caller closes it.
     """
     import matplotlib.pyplot as plt
 
@@ -841,7 +921,7 @@ def plot_summary(summary: Sequence[dict[str, Any]]) -> Any:
         g = sorted(g, key=lambda r: -r["resolution"])
         ax.plot([r["time_ms"] for r in g], [r["volume_ratio"] for r in g],
                 color=_PROBLEM_COLOURS.get(k, "k"), marker=_SOLVER_MARKERS.get(s, "x"),
-                ls="-" if s == "package" else "--", label=f"({k}) {s}")
+                ls=_SOLVER_LINES.get(s, "-."), label=f"({k}) {s}")
     ax.set_xscale("log")
     ax.set_xlabel("median time per solve (ms)")
     ax.set_ylabel("volume / exact volume [–]")
