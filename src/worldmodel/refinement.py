@@ -556,9 +556,7 @@ def _refine(b: Array, parts: Sequence[_Parts], width: float, max_boxes: int,
             ins &= i
             out |= o
         if extra is not None and work.shape[0]:
-            i, o = extra(work)
-            ins &= i
-            out |= o
+            ins &= extra.certified(work)      # "outside" was the contraction's empty hull
         small = np.max(_scaled_widths(work, alpha_scale), axis=1) <= width
         keep = ~out & (ins | small)
         split = ~out & ~ins & ~small
@@ -577,8 +575,8 @@ def _max_boxes(max_boxes: Any) -> int:
 
 def _alpha_scale(alpha_scale: Any) -> float:
     a = v.positive_scalar("alpha_scale", alpha_scale, allow_zero=True)
-    if a > 1e6:
-        raise ValueError(f"alpha_scale must be <= 1e6, got {a!r}")
+    if a > 1e4:
+        raise ValueError(f"alpha_scale must be <= 1e4, got {a!r}")
     return a
 
 
@@ -608,7 +606,7 @@ def refine_frame(boxes: BoxUnion, percepts: Sequence[Percept], field: Field,
     width
         The resolution (>= 1): mm in x and y (and in the scaled heading).
     alpha_scale
-        The heading's weight in the widths (0 .. 1e6): :data:`ALPHA_SCALE` (1000) bisects
+        The heading's weight in the widths (0 .. 1e4): :data:`ALPHA_SCALE` (1000) bisects
         the heading as Codac does (width in mrad); the default 0 never bisects it -- the
         contraction already cuts each box's headings to the hull that its positions allow,
         which is what the thesis' cells do (chapter 5.4 measures both).
@@ -790,7 +788,7 @@ class _Odometry:
         pb = _pull_back_bounds(q, self.o, self.bound, self.k)
         outside = ~_meets_any(np.ascontiguousarray(pb), np.ascontiguousarray(self.prev),
                               self.order.astype(np.int64), self.xs, self.w_max)
-        return self._certified(q) & ~outside, outside
+        return self.certified(q) & ~outside, outside
 
     def contract(self, q: Array) -> tuple[Array, BoolArray]:
         """``q`` cut to the forward image of the hull of the first frame's boxes within its
@@ -821,7 +819,7 @@ class _Odometry:
         ok &= np.all(out[:, :, 0] <= out[:, :, 1], axis=1)
         return out, ok
 
-    def _certified(self, q: Array) -> BoolArray:
+    def certified(self, q: Array) -> BoolArray:
         """A pose ``c`` of the first frame reached from every pose of ``q``: heading ``c_a``
         with ``|alpha_q - o_alpha - c_a| <= e_alpha`` for all headings of ``q``, position with
         ``|x_q - r cos(c_a + phi) - c_x| <= e_x`` for all ``x_q`` (likewise y); ``c`` must lie
