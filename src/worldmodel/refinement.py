@@ -26,8 +26,9 @@ with the package's own constraints, starting from the package's coarse covers:
   which line and side) the hull of the contracted boxes is kept.
 * **refinement** (:func:`refine_frame`): contract, test, keep the boxes certainly inside
   whole, drop those certainly outside, bisect the undecided ones along their widest side
-  (the heading scaled by :data:`ALPHA_SCALE`, so that a width means mm in x and y and mrad
-  in the heading, as Codac's) until they are at most ``width`` wide. A box inside up to a
+  (the heading weighted by ``alpha_scale``, see below; with :data:`ALPHA_SCALE` a width
+  means mm in x and y and mrad in the heading, as Codac's) until they are at most ``width``
+  wide. A box inside up to a
   shell of :data:`GRACE` slacks is kept whole too: no bisection removes so thin a shell (the
   rectangles the package builds for axis-parallel lines are such boxes, the constraint itself
   rounded outwards by a few ulps, chapter 4.1).
@@ -37,9 +38,14 @@ with the package's own constraints, starting from the package's coarse covers:
   margin of (4.33)). :func:`pull_back` gives boxes holding every such ``p`` -- the heading
   interval of the pulled-back poses cut into ``heading_pieces`` slices, each with its own
   position box, which keeps the coupling of heading and position that a single bounding box
-  loses; ``Q`` is dropped when no slice meets the (refined) first frame's set, and it counts
-  as inside when one pose of the first frame's exact set, certified by the inclusion test,
-  is reached from every pose of ``Q`` with an error in the bound.
+  loses. ``Q`` is contracted to the forward image (moved by the step, widened by the error
+  bound) of the hull of the first frame's boxes within its slices -- dropped when there are
+  none -- and it counts as inside when one pose of the first frame's exact set, certified by
+  the inclusion test, is reached from every pose of ``Q`` with an error in the bound.
+
+By default the heading is contracted, never bisected (``alpha_scale = 0``): the contraction
+already keeps, per box, only the headings its positions need, which is what the thesis' cells
+do; ``alpha_scale = ALPHA_SCALE`` bisects it as Codac does (chapter 5.4 measures both).
 
 The forward counterpart, the thesis' prediction (4.31)-(4.34) with heading slices, is
 :func:`worldmodel.localization.predict` with ``heading_pieces > 1``.
