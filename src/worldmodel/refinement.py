@@ -873,7 +873,8 @@ def odometry_box_test(boxes: BoxUnion, previous: BoxUnion,
     boxes
         Boxes of poses at the second frame.
     previous
-        An outer cover of the first frame's set (within the field's domain).
+        An outer cover of the first frame's set (cut to the field's domain: the robot stood
+        on the carpet then too).
     previous_percepts
         The first frame's percepts (for the certificate of "inside").
     odometry, bound
@@ -889,7 +890,8 @@ def odometry_box_test(boxes: BoxUnion, previous: BoxUnion,
     f, t, k = _field(field), _tol(tol), _heading_pieces(heading_pieces)
     if bx.is_empty:
         return np.zeros(0, dtype=np.int8)
-    test = _Odometry(prev.bounds, [_parts(pc, f, t) for pc in pcs], o, bd, k, f)
+    test = _Odometry(_domain_clip(prev.bounds, f), [_parts(pc, f, t) for pc in pcs], o, bd,
+                     k, f)
     with np.errstate(invalid="ignore", over="ignore"):
         ins, out = test(bx.bounds)
     st = np.zeros(bx.n, dtype=np.int8)
@@ -943,7 +945,8 @@ def refine_odometry(boxes: BoxUnion, percepts: Sequence[Percept], previous: BoxU
     if bx.is_empty:
         return bx
     b = _domain_clip(bx.bounds, f)
-    test = _Odometry(prev.bounds, [_parts(pc, f, t) for pc in ppcs], o, bd, k, f)
+    test = _Odometry(_domain_clip(prev.bounds, f), [_parts(pc, f, t) for pc in ppcs], o, bd,
+                     k, f)
     with np.errstate(invalid="ignore", over="ignore"):
         out = _refine(b, [_parts(pc, f, t, GRACE) for pc in pcs], w, mb, a_s, extra=test)
     return BoxUnion(out) if out.shape[0] else BoxUnion.empty(3)

@@ -41,9 +41,8 @@ for one problem at every resolution of each solver, :func:`study` for many rando
 
 Beyond both, :func:`refined_solve` is the package learning from Codac
 (:mod:`worldmodel.refinement`): it starts from the package's coarsest covers and refines only
-where the constraint's border runs, and for ``"d"`` it moves the first frame's refined set
-with the heading-sliced prediction and pulls the first frame's set back through the
-odometry. :func:`compare_solvers` and :func:`study` add its rows (solver ``"refined"``) for
+where the constraint's border runs, and for ``"d"`` it pulls each box of the second frame
+back through the odometry and cuts it to what the refined first frame's set allows there. :func:`compare_solvers` and :func:`study` add its rows (solver ``"refined"``) for
 the widths ``refined_widths``.
 
 Codac is imported only when :func:`codac_solve` runs, so the rest of the package does not
@@ -419,11 +418,10 @@ def refined_solve(problem: Problem, width: float, *,
     line) and refine it with :func:`~worldmodel.refinement.refine_frame` down to ``width``
     (mm in x and y, mrad in the heading, as Codac's ``eps``): boxes certainly inside the
     constraints are kept whole, boxes certainly outside dropped, the others contracted and
-    bisected. For ``"d"`` the first frame's level-0 set is refined the same way, moved with
-    the heading-sliced prediction (``heading_pieces``,
-    :func:`~worldmodel.localization.predict`), intersected with the level-0 result and
-    refined with :func:`~worldmodel.refinement.refine_odometry`, which pulls the refined
-    first frame's set back through the odometry. The result lies inside
+    bisected. For ``"d"`` the first frame's level-0 set is refined the same way, and the
+    level-0 result is refined with :func:`~worldmodel.refinement.refine_odometry`, which
+    pulls each box back through the odometry (in ``heading_pieces`` heading slices) and
+    cuts it to what the refined first frame's set allows. The result lies inside
     ``package_solve(problem, 0)``.
 
     Parameters
