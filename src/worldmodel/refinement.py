@@ -66,7 +66,7 @@ from .field import Field, LineLandmark
 from .geometry import Pose2D
 from .intervals import BoxUnion
 from .localization import _cos_range
-from .percept_constraints import _rect_corners, _side_ranges
+from .percept_constraints import _rect_corners, _side_ranges, wrap_alpha_boxes
 from .percepts import LandmarkPercept, LinePercept, Percept, Tolerances
 
 __all__ = [
@@ -696,8 +696,6 @@ def pull_back(boxes: BoxUnion, odometry: Pose2D, bound: ArrayLike, *,
     heading_pieces
         Slices of the heading (1 .. 1024).
     """
-    from .percept_constraints import wrap_alpha_boxes
-
     bx, o = _boxes("boxes", boxes), _motion(odometry)
     bd, k = _bound(bound), _heading_pieces(heading_pieces)
     if bx.is_empty:
@@ -711,7 +709,7 @@ def pull_back(boxes: BoxUnion, odometry: Pose2D, bound: ArrayLike, *,
 def _meets_any(p: Array, s: Array, order: Array, xs: Array, w_max: float) -> BoolArray:
     """Whether each row of slices ``p`` (n, k, 3, 2) meets some box of ``s`` (m, 3, 2),
     headings modulo 2 pi; ``xs`` are the lower x bounds of ``s`` sorted (``order``)."""
-    n, k, m = p.shape[0], p.shape[1], s.shape[0]
+    n, k = p.shape[0], p.shape[1]
     out = np.zeros(n, dtype=np.bool_)
     two_pi = 2.0 * np.pi
     for i in range(n):
