@@ -45,7 +45,9 @@ from worldmodel import solver_comparison as sc
 SEED = 20110516
 #: dense sample of the exact set per truth (inside the package's level-0 result)
 N_SAMPLES = 8000
-OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "codac.json"
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+OUT = ROOT / "_build" / "bench" / "codac.json"
+RECORD = ROOT / "benchmarks" / "results" / "codac.json"
 REFINED_WIDTHS = (400.0, 200.0, 100.0, 50.0)
 
 
@@ -127,7 +129,11 @@ def main() -> None:
                     help="comma-separated: package, codac, refined (default: all there are)")
     ap.add_argument("--resume", action="store_true",
                     help="keep the rows of _build/bench/codac.json, compute the missing ones")
+    ap.add_argument("--record", action="store_true",
+                    help=f"also write the summary to {RECORD.relative_to(ROOT)} (the "
+                         "full study the chapter shows)")
     a = ap.parse_args()
+    t_start = time.perf_counter()
     names = (a.solvers.split(",") if a.solvers else
              ["package", "codac"] + (["refined"] if hasattr(sc, "refined_solve") else []))
     old: list[dict[str, Any]] = []
@@ -156,6 +162,29 @@ def main() -> None:
         print(flush=True)
         OUT.parent.mkdir(parents=True, exist_ok=True)
         OUT.write_text(json.dumps({"seed": SEED, "n_samples": N_SAMPLES, "rows": rows}))
+    if a.record:
+        record(rows, a, time.perf_counter() - t_start)
+
+
+def record(rows: list[dict[str, Any]], a: argparse.Namespace, seconds: float) -> None:
+    """Write the full study's summary, with where and when it was run, to RECORD."""
+    import platform
+    import subprocess
+
+    kr = [r for r in rows if r["kind"] in a.kinds and r["truth_index"] < a.n]
+    summ = sc.summarize_study(kr)
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    RECORD.parent.mkdir(parents=True, exist_ok=True)
+    RECORD.write_text(json.dumps({
+        "what": "benchmarks/bench_codac.py: the full study of chapter 5.4",
+        "date": time.strftime("%Y-%m-%d"), "commit": commit, "truths": a.n,
+        "kinds": a.kinds, "seed": SEED, "n_samples": N_SAMPLES,
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {a.jobs} processes",
+        "seconds_last_run": round(seconds), "rows": len(kr),
+        "sound": all(r["truth"] == 1.0 and r["exact_inside"] == 1.0 for r in kr),
+        "summary": summ, "verdicts": verdicts(summ)}, indent=1) + "\n")
+    print(f"recorded in {RECORD.relative_to(ROOT)}")
 
 
 if __name__ == "__main__":
