@@ -114,9 +114,10 @@ def verdicts(summary: list[dict[str, Any]]) -> list[str]:
                  if s["volume_ratio"] <= 1.05 * best["volume_ratio"]]
         tight = best["solver"] if len(close) == 1 else " and ".join(close) + " (within 5 %)"
         fast = sorted(g, key=lambda s: s["time_ms"])
+        f = fast[1]["time_ms"] / max(fast[0]["time_ms"], 1e-9)
+        by_f = f"{f:.1f}x" if f < 10 else f"{f:.0f}x"
         lines.append(f"({k}) at {res:.0f}: tighter {tight}; fastest {fast[0]['solver']}, "
-                     f"{fast[1]['time_ms'] / max(fast[0]['time_ms'], 1e-9):.0f}x faster "
-                     f"than {fast[1]['solver']}")
+                     f"{by_f} faster than {fast[1]['solver']}")
     return lines
 
 
