@@ -32,7 +32,7 @@ ifneq ($(strip $(CONFIG_OPTS)),)
 JB_CONFIG := --config _config.ci.yml
 endif
 
-.PHONY: help install book pdf pdf-check test unit nbval site lab figures vendor clean coverage bench
+.PHONY: help install book pdf pdf-check test unit nbval site lab figures vendor clean coverage bench bench-record
 
 help:
 	@echo "make book     build the HTML book into _build/html (creates .venv, installs)"
@@ -43,6 +43,7 @@ help:
 	@echo "make lab      JupyterLab on the chapters (prints the URL to open)"
 	@echo "make figures  regenerate figures/ from the package"
 	@echo "make bench    run the benchmarks (on demand; prints tables and ratios)"
+	@echo "make bench-record  chapter 5's full studies, recorded in benchmarks/results/"
 	@echo "make clean    remove _build"
 
 $(STAMP): requirements.txt pyproject.toml
@@ -102,6 +103,11 @@ pdf-check: $(STAMP)
 
 bench: $(STAMP)
 	for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+# chapter 5's full studies, also written to benchmarks/results/ (which the chapter shows)
+bench-record: $(STAMP)
+	for b in codac inconsistency parameters; do echo "== $$b"; \
+	  $(BIN)/python benchmarks/bench_$$b.py --record || exit 1; done
 
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/unit -q

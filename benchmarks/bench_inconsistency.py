@@ -13,7 +13,8 @@ time. Results are also written as JSON to ``_build/bench/inconsistency.json``. N
 asserted.
 
 Run on demand: ``make bench`` or ``.venv/bin/python benchmarks/bench_inconsistency.py
-[n_seeds]`` (default 40).
+[n_seeds] [--record]`` (default 40; ``--record`` also writes
+``benchmarks/results/inconsistency.json``, the full study chapter 5.3 shows).
 """
 
 from __future__ import annotations
@@ -32,7 +33,8 @@ OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "incons
 FRAMES = 300
 
 
-def main(n_seeds: int = 40) -> dict:
+def main(n_seeds: int = 40, record: bool = False) -> dict:
+    t_start = time.perf_counter()
     ex.warm_up()
     out: dict = {}
     for target in ("mirror", "random"):
@@ -58,8 +60,14 @@ def main(n_seeds: int = 40) -> dict:
                       f"{r['median_step_ms']:8.3f}")
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(out, indent=1, default=float))
+    if record:
+        from _record import record as write
+        write("inconsistency", "benchmarks/bench_inconsistency.py: the full study of "
+              "chapter 5.3", out, time.perf_counter() - t_start, seeds=n_seeds,
+              frames=FRAMES)
     return out
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]) if len(sys.argv) > 1 else 40)
+    args = [a for a in sys.argv[1:] if a != "--record"]
+    main(int(args[0]) if args else 40, record="--record" in sys.argv)

@@ -10,7 +10,9 @@ after 30 frames, truth coverage (constraint locator), median step time. Results 
 written as JSON to ``_build/bench/parameters.json``. Nothing is asserted.
 
 Run on demand: ``make bench`` or ``.venv/bin/python benchmarks/bench_parameters.py
-[maxiter] [popsize]`` (default 20 and 8; long: about 700 evaluations per locator).
+[maxiter] [popsize] [--record]`` (default 20 and 8; about 700 evaluations per locator;
+``--record`` also writes ``benchmarks/results/parameters.json``, the search chapter 5.2
+shows).
 """
 
 from __future__ import annotations
@@ -29,7 +31,8 @@ OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "parame
 N_TRAIN, N_TEST, FRAMES = 8, 20, 300
 
 
-def main(maxiter: int = 20, popsize: int = 8) -> dict:
+def main(maxiter: int = 20, popsize: int = 8, record: bool = False) -> dict:
+    t_start = time.perf_counter()
     ex.warm_up()
     rng = np.random.default_rng(16_002)
     train = [fw.parameter_log(rng, FRAMES) for _ in range(N_TRAIN)]
@@ -54,9 +57,14 @@ def main(maxiter: int = 20, popsize: int = 8) -> dict:
             print(f"  {'':26}{w:8}{e['error']:10.1f}{e['coverage']:12.1f}{e['step_ms']:9.3f}")
     OUT.parent.mkdir(parents=True, exist_ok=True)
     OUT.write_text(json.dumps(out, indent=1, default=float))
+    if record:
+        from _record import record as write
+        write("parameters", "benchmarks/bench_parameters.py: the full search of chapter 5.2",
+              out, time.perf_counter() - t_start, maxiter=maxiter, popsize=popsize,
+              train_logs=N_TRAIN, test_logs=N_TEST, frames=FRAMES)
     return out
 
 
 if __name__ == "__main__":
-    args = [int(a) for a in sys.argv[1:3]]
-    main(*args)
+    args = [int(a) for a in sys.argv[1:] if a != "--record"][:2]
+    main(*args, record="--record" in sys.argv)
