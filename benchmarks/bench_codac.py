@@ -24,7 +24,7 @@ Soundness is asserted: every result must contain its truth and every exact sampl
 
 Run on demand (``make bench``, or ``.venv/bin/python benchmarks/bench_codac.py [N] [kinds]
 [--jobs J] [--solvers package,codac,refined] [--resume]``, e.g. ``bench_codac.py 50 ad``).
-The full run takes about half an hour on 2 cores: Codac's paving of (b) at width 100 and the
+The full run takes about 50 minutes on 2 cores: Codac's paving of (b) at width 100 and the
 package's fixed 50 mm cells in (d) take seconds per truth.
 """
 
