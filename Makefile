@@ -32,7 +32,7 @@ ifneq ($(strip $(CONFIG_OPTS)),)
 JB_CONFIG := --config _config.ci.yml
 endif
 
-.PHONY: help install book pdf pdf-check test unit nbval site lab figures vendor clean coverage bench bench-record
+.PHONY: help install book pdf pdf-check test unit nbval site lab lab-reset figures vendor clean coverage bench bench-record
 
 help:
 	@echo "make book     build the HTML book into _build/html (creates .venv, installs)"
@@ -40,7 +40,8 @@ help:
 	@echo "              (LaTeX, xelatex: needs the Debian packages listed in README.md)"
 	@echo "              SOLUTIONS=0 with book or pdf: without the exercises' solutions"
 	@echo "make test     book build, unit/property tests, executed chapters, site and Lab tests"
-	@echo "make lab      JupyterLab on the chapters (prints the URL to open)"
+	@echo "make lab      JupyterLab on a working copy of the chapters (prints the URL)"
+	@echo "make lab-reset  start the working copy over from the book (old one: notebooks.bak/)"
 	@echo "make figures  regenerate figures/ from the package"
 	@echo "make bench    run the benchmarks (on demand; prints tables and ratios)"
 	@echo "make bench-record  chapter 5's full studies, recorded in benchmarks/results/"
@@ -58,10 +59,19 @@ $(STAMP): requirements.txt pyproject.toml
 KERNEL_DISPLAY_NAME := Python 3 (worldmodel)
 KERNEL_JSON := $(VENV)/share/jupyter/kernels/python3/kernel.json
 
+# The kernel loads ipywidgets as an IPython extension when it starts: JupyterLab's widget
+# manager opens its "jupyter.widget.control" comm as soon as it connects, and a kernel that has
+# not imported ipywidgets yet logs "No such comm target registered" for it.
+KERNEL_EXTENSION := --IPKernelApp.extensions=ipywidgets
+
 install: $(STAMP)
-	@grep -qF '"display_name": "$(KERNEL_DISPLAY_NAME)"' $(KERNEL_JSON) 2> /dev/null || \
+	@grep -qF '"display_name": "$(KERNEL_DISPLAY_NAME)"' $(KERNEL_JSON) 2> /dev/null && \
+	grep -qF -- '"$(KERNEL_EXTENSION)"' $(KERNEL_JSON) || { \
 		$(BIN)/python -m ipykernel install --sys-prefix --name python3 \
-			--display-name "$(KERNEL_DISPLAY_NAME)" > /dev/null
+			--display-name "$(KERNEL_DISPLAY_NAME)" > /dev/null && \
+		$(BIN)/python -c 'import json, sys; p = sys.argv[1]; k = json.load(open(p)); \
+			k["argv"].append(sys.argv[2]); json.dump(k, open(p, "w"), indent=1)' \
+			$(KERNEL_JSON) "$(KERNEL_EXTENSION)"; }
 
 vendor: $(STAMP)
 	bash tools/vendor_web.sh _build/vendor
@@ -132,9 +142,15 @@ test: install
 	$(BIN)/python -m pytest tests -p no:cacheprovider
 	@echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start
 
-# JupyterLab on the chapters (the settings in lab/; tests/lab starts it the same way)
+# JupyterLab on the chapters (the settings in lab/; tests/lab starts it the same way): it
+# serves the working copy notebooks/ (ignored by git), brought up to date from the book first;
+# notebooks a student edited are kept. `make lab-reset` moves the copy to notebooks.bak/ and
+# writes it afresh from the book.
 lab: install
 	bash tools/lab.sh
+
+lab-reset: $(STAMP)
+	$(BIN)/python tools/lab_notebooks.py reset
 
 figures: $(STAMP)
 	$(BIN)/python tools/make_figures.py figures

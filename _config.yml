@@ -86,6 +86,7 @@ sphinx:
     bibstyle: book/_ext
     latex_numbers: book/_ext
     solutions: book/_ext
+    shared_forms: book/_ext
   extra_extensions:
     - sphinx_proof
     - sphinx_exercise

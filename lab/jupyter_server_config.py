@@ -5,10 +5,15 @@ this file is loaded on top of the user's own Jupyter configuration. Beside it,
 settings/overrides.json holds the JupyterLab settings overrides (a chapter opens as a notebook
 on double-click, no news notifications).
 
-* the server serves the repository, starts in book/, opens no browser and prints the URL with
-  its token; as root (containers, many cloud machines) it runs instead of refusing to;
+* the server serves the working copy of the chapters (``notebooks/``, which tools/lab.sh has
+  just brought up to date from the book; ``WORLDMODEL_NOTEBOOKS`` names another), starts in
+  its book/, opens no browser and prints the URL with its token; as root (containers, many
+  cloud machines) it runs instead of refusing to;
 * no request leaves the machine: no news feed, no update check;
 * chapters open unmodified: see :class:`ChapterContentsManager`.
+
+The book's own sources (book/*.md, exercises/*.md) are not served: a student's edits and
+JupyterLab's autosave go to the working copy (see tools/lab_notebooks.py).
 """
 
 import asyncio
@@ -29,10 +34,10 @@ _LANGUAGE_INFO = (
 
 
 class ChapterContentsManager(AsyncTextFileContentsManager):
-    """Jupytext's contents manager, serving a text notebook with its kernel's ``language_info``.
+    """Jupytext's contents manager, serving a notebook with its kernel's ``language_info``.
 
-    A text notebook (the chapters are MyST Markdown) carries no ``language_info``: it depends on
-    the machine (the Python version), and Jupytext leaves it out of the file. JupyterLab 4 marks
+    The working copy's notebooks (and a text notebook, such as a chapter's MyST Markdown) carry
+    no ``language_info``: it depends on the machine (the Python version). JupyterLab 4 marks
     a notebook modified as soon as it adds that entry -- first a placeholder (``NotebookModel``
     fills in ``{"name": ""}`` when it serializes the notebook), then the kernel's own when the
     kernel is ready -- so every chapter opened "modified" and autosave rewrote it. Served with
@@ -46,7 +51,7 @@ class ChapterContentsManager(AsyncTextFileContentsManager):
 
     async def get(self, path, content=True, type=None, format=None, **kwargs):  # noqa: A002
         model = await super().get(path, content=content, type=type, format=format, **kwargs)
-        if content and model.get("type") == "notebook" and not path.endswith(".ipynb"):
+        if content and model.get("type") == "notebook":
             metadata = model["content"]["metadata"]
             name = metadata.get("kernelspec", {}).get("name")
             if name and "language_info" not in metadata:
@@ -90,7 +95,7 @@ class ChapterContentsManager(AsyncTextFileContentsManager):
 c = get_config()  # noqa: F821 - provided by traitlets when it loads this file
 
 c.ServerApp.contents_manager_class = ChapterContentsManager
-c.ServerApp.root_dir = str(ROOT)
+c.ServerApp.root_dir = os.environ.get("WORLDMODEL_NOTEBOOKS", str(ROOT / "notebooks"))
 c.ServerApp.open_browser = False
 c.ServerApp.allow_root = os.geteuid() == 0
 c.LabApp.default_url = "/lab/tree/book"

@@ -55,12 +55,16 @@ def _is_folded(cell) -> bool:
     return bool(FOLDED & set(cell.metadata.get("tags", [])))
 
 
+#: book tooling in ``plotting`` that does not draw
+NOT_DRAWING = {"glue_text", "glued", "repository_root"}
+
+
 def _plots(stmt: ast.stmt) -> bool:
     for node in ast.walk(stmt):
         if isinstance(node, ast.Name) and node.id in PLOT_NAMES:
             return True
         if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
-                and node.value.id in ("plt", "plotting")):
+                and node.value.id in ("plt", "plotting") and node.attr not in NOT_DRAWING):
             return True
     return False
 
@@ -68,9 +72,11 @@ def _plots(stmt: ast.stmt) -> bool:
 def _is_check(stmt: ast.stmt) -> bool:
     if isinstance(stmt, ast.Assert):
         return True
-    return (isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Call)
-            and isinstance(stmt.value.func, ast.Name)
-            and stmt.value.func.id in ("glue", "Markdown"))
+    if not (isinstance(stmt, ast.Expr) and isinstance(stmt.value, ast.Call)):
+        return False
+    func = stmt.value.func
+    return ((isinstance(func, ast.Name) and func.id in ("glue", "Markdown"))
+            or (isinstance(func, ast.Attribute) and func.attr == "glue_text"))
 
 
 def test_chapters_found():
@@ -127,3 +133,157 @@ def test_glued_explorers_remove_their_output(path):
            and not {"remove-output", "remove-cell"} & set(cell.metadata.get("tags", []))]
     assert not bad, (f"{path.name}: glue_figure(explorer) in a cell not tagged remove-output "
                      "(the live widget would show beside the glued figure): " + "; ".join(bad))
+
+
+# --------------------------------------------------------------------------- rerunning a cell
+
+class _Names(ast.NodeVisitor):
+    """The top-level names a cell binds, and the names it reads before binding them (in its
+    own code or in the functions, lambdas and comprehensions it defines)."""
+
+    def __init__(self):
+        self.binds: dict[str, tuple[int, int]] = {}
+        self.loads: list[tuple[tuple[int, int], str]] = []
+        self._depth = 0
+
+    def _bind(self, name, node):
+        if self._depth == 0:
+            self.binds.setdefault(name, (node.lineno, node.col_offset))
+
+    def visit_Name(self, node):
+        if isinstance(node.ctx, ast.Load):
+            self.loads.append(((node.lineno, node.col_offset), node.id))
+        else:
+            self._bind(node.id, node)
+
+    def visit_AugAssign(self, node):
+        if isinstance(node.target, ast.Name):  # reads the old value
+            self.loads.append(((node.lineno, node.col_offset - 1), node.target.id))
+        self.generic_visit(node)
+
+    def _scope(self, node, params, body):
+        before = len(self.loads)
+        local = set(params)
+        for sub in ast.walk(node):
+            if isinstance(sub, ast.Name) and isinstance(sub.ctx, ast.Store):
+                local.add(sub.id)
+            elif isinstance(sub, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)) \
+                    and sub is not node:
+                local.add(sub.name)
+        self._depth += 1
+        for b in body:
+            self.visit(b)
+        self._depth -= 1
+        self.loads[before:] = [(p, n) for p, n in self.loads[before:] if n not in local]
+
+    def visit_FunctionDef(self, node):
+        for d in [*node.decorator_list, *node.args.defaults,
+                  *[d for d in node.args.kw_defaults if d]]:
+            self.visit(d)
+        self._bind(node.name, node)
+        a = node.args
+        params = [x.arg for x in [*a.posonlyargs, *a.args, *a.kwonlyargs]]
+        params += [x.arg for x in (a.vararg, a.kwarg) if x]
+        self._scope(node, params, node.body)
+
+    visit_AsyncFunctionDef = visit_FunctionDef
+
+    def visit_Lambda(self, node):
+        self._scope(node, [x.arg for x in node.args.args], [node.body])
+
+    def visit_ClassDef(self, node):
+        self._bind(node.name, node)
+        self._depth += 1
+        self.generic_visit(node)
+        self._depth -= 1
+
+    def _comprehension(self, node):
+        targets = {n.id for g in node.generators for n in ast.walk(g.target)
+                   if isinstance(n, ast.Name)}
+        before = len(self.loads)
+        self._depth += 1
+        self.generic_visit(node)
+        self._depth -= 1
+        self.loads[before:] = [(p, n) for p, n in self.loads[before:] if n not in targets]
+
+    visit_ListComp = visit_SetComp = visit_GeneratorExp = visit_DictComp = _comprehension
+
+    def visit_Import(self, node):
+        for a in node.names:
+            self._bind((a.asname or a.name).split(".")[0], node)
+
+    visit_ImportFrom = visit_Import
+
+    def reads(self) -> set[str]:
+        return {n for pos, n in self.loads if n not in self.binds or pos <= self.binds[n]}
+
+
+def _cell_names(source: str) -> _Names:
+    v = _Names()
+    v.visit(_tree(source))
+    return v
+
+
+#: deliberate exceptions to "no name read by a cell is rebound by a later cell": none yet
+REBIND_EXCEPTIONS: dict[str, set[str]] = {}
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_no_cell_reads_a_name_a_later_cell_rebinds(path):
+    """After Run All, rerunning a cell must give what it gave: so no name that a cell reads
+    from the cells above may be bound again further down (a student who edits and reruns the
+    figure cell would otherwise draw with the later value)."""
+    import builtins
+
+    cells = [_cell_names(c.source) for c in _cells(path)]
+    allowed = REBIND_EXCEPTIONS.get(path.name, set())
+    bad = []
+    for i, cell in enumerate(cells):
+        for name in sorted(cell.reads() - allowed):
+            if hasattr(builtins, name):
+                continue
+            later = [j for j in range(i + 1, len(cells)) if name in cells[j].binds]
+            if later and any(name in cells[j].binds for j in range(i)):
+                bad.append(f"cell {i} reads {name!r}, which cell {later[0]} binds again")
+    assert not bad, f"{path.name}: " + "; ".join(bad)
+
+
+EVAL_ROLE = re.compile(r"\{eval\}`([^`]+)`")
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_inline_values_are_computed_above_their_text(path):
+    """JupyterLab evaluates a Markdown cell's ``{eval}`` when Run All reaches the cell: every
+    name an expression reads must be bound by a code cell above it (and, for the site, glued
+    there with plotting.glue_text)."""
+    import sys
+
+    sys.path.insert(0, str(ROOT / "book" / "_ext"))
+    import shared_forms
+
+    nb = jupytext.read(path)
+    bound: set[str] = set()
+    glued: set[str] = set()
+    bad = []
+    for cell in nb.cells:
+        if cell.cell_type == "code":
+            names = _cell_names(cell.source)
+            bound |= set(names.binds)
+            for node in ast.walk(_tree(cell.source)):
+                if (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
+                        and node.func.attr == "glue_text"):
+                    glued |= {k.arg for k in node.keywords if k.arg}
+            continue
+        for expression in EVAL_ROLE.findall(cell.source):
+            try:
+                names = shared_forms.expression_names(expression)
+            except shared_forms.EvalError as err:
+                bad.append(str(err))
+                continue
+            for name in names:
+                if name not in bound:
+                    bad.append(f"{{eval}}`{expression}` reads {name!r} before a cell binds it")
+                elif name != shared_forms.REGISTRY and name not in glued:
+                    bad.append(f"{{eval}}`{expression}`: {name!r} is bound but not glued "
+                               f"(plotting.glue_text({name}={name}))")
+    assert not bad, f"{path.name}: " + "; ".join(bad[:10])

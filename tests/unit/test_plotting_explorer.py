@@ -164,9 +164,10 @@ def test_live_widget_redraws_on_change():
     assert image.value == e.render(a=4, b=0.5) and status.value == ""
 
 
-def test_glue_figure_also_shows_an_explorer_live(monkeypatch):
-    # the glued output is for the book only (prefixed mime types: Jupyter shows nothing), so an
-    # explorer glued into a figure is displayed as its live widget too, for JupyterLab
+def test_glue_figure_also_shows_the_figure_in_the_cell(monkeypatch):
+    # the glued output is for the book only (prefixed mime types: Jupyter shows nothing), so a
+    # glued figure is displayed in the cell too, for JupyterLab: an explorer as its live
+    # widget, a static figure as itself
     import IPython.display
 
     shown = []
@@ -181,9 +182,11 @@ def test_glue_figure_also_shows_an_explorer_live(monkeypatch):
     assert kw == {"raw": True} and set(bundle) == {WIDGET_VIEW, "text/plain"}
     assert bundle[WIDGET_VIEW]["model_id"] == e.widget.model_id
     fig = plt.figure()
-    plotting.glue_figure("fig_static", fig)      # a plain figure is only glued
-    plt.close(fig)
-    assert len(shown) == 3 and not any(WIDGET_VIEW in b for b, _ in shown[2:])
+    fig.subplots().plot([0, 1])
+    plotting.glue_figure("fig_static", fig)      # glued, then shown as itself, then closed
+    assert len(shown) == 4 and shown[3][0] is fig
+    assert any(k.startswith("application/papermill") for k in shown[2][0])
+    assert not plt.fignum_exists(fig.number)
 
 
 def test_live_widget_shows_draw_errors():
