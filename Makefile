@@ -11,6 +11,9 @@ export OMP_NUM_THREADS := 1
 export OPENBLAS_NUM_THREADS := 1
 export MKL_NUM_THREADS := 1
 export PYDEVD_DISABLE_FILE_VALIDATION := 1
+# the chapters' kernels know they run for the book build (worldmodel.book.progress shows no
+# progress bars there: the site has no use for them)
+BUILD_ENV := WORLDMODEL_BOOK_BUILD=1
 # the chapters' kernel "python3" is the one installed into .venv (it wins over user kernels)
 export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 # NB: never export MPLBACKEND here - the kernels inherit it and figures vanish.
@@ -87,7 +90,7 @@ endef
 
 book: install vendor
 	$(FRESH_CACHE)
-	$(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
+	$(BUILD_ENV) $(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
 	@touch _build/.src-stamp
 	@echo
 	@echo "The book is at: file://$(CURDIR)/_build/html/index.html"
@@ -102,7 +105,7 @@ pdf: install
 	$(FRESH_CACHE)
 	@mkdir -p _build/vendor
 	@date +%s > _build/.pdf-start
-	$(BIN)/jupyter-book build . --builder pdflatex $(JB_FLAGS) $(JB_CONFIG)
+	$(BUILD_ENV) $(BIN)/jupyter-book build . --builder pdflatex $(JB_FLAGS) $(JB_CONFIG)
 	@touch _build/.src-stamp
 	@echo "make pdf took $$(( $$(date +%s) - $$(cat _build/.pdf-start) )) s"; rm -f _build/.pdf-start
 	$(MAKE) pdf-check

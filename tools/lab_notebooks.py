@@ -99,23 +99,29 @@ def toc_pages(root: pathlib.Path) -> list[str]:
 
 
 def _blocks(text: str):
-    """The lines of a Markdown text with, for each, the directive it opens (name, argument)
-    or None, skipping the insides of plain code fences."""
-    lines = text.split("\n")
-    fence = None
-    for i, line in enumerate(lines):
-        if fence is not None:
-            if line.startswith(fence) and line.strip() == fence:
-                fence = None
+    """The lines of a Markdown text, each with the directive it opens (name, argument) or
+    None, and whether it lies inside a plain code fence (whose lines are not Markdown).
+    Directives nest by their fences: a directive's closing fence closes only it."""
+    fences: list[str] = []     # the open directives' fences, innermost last
+    code: str | None = None    # the fence of an open plain code block
+    for i, line in enumerate(text.split("\n")):
+        if code is not None:
+            if line.strip() == code:
+                code = None
             yield i, line, None, True
             continue
         d = DIRECTIVE.match(line)
         if d:
+            fences.append(d.group(1))
             yield i, line, (d.group(2), d.group(3).strip()), False
             continue
+        if fences and line.strip() == fences[-1]:
+            fences.pop()
+            yield i, line, None, False
+            continue
         f = FENCE.match(line)
-        if f and not line.startswith(("```{", "~~~{")):
-            fence = f.group(1)
+        if f:
+            code = f.group(1)
             yield i, line, None, True
             continue
         yield i, line, None, False
@@ -214,6 +220,14 @@ def index_book(root: pathlib.Path) -> Book:
     return book
 
 
+def _latex_text(text: str) -> str:
+    """BibTeX's LaTeX as text: ``G{\\"o}hring`` -> ``Göhring``."""
+    import latexcodec  # noqa: F401 - registers the "latex" codec (a pybtex dependency)
+
+    return text.encode("latex").decode("latex").replace("{", "").replace("}", "") \
+        if "\\" in text else text.replace("{", "").replace("}", "")
+
+
 def bibliography_labels(path: pathlib.Path) -> dict[str, str]:
     """``key -> "Göhring et al., 2008"``: the author-year label the site shows."""
     if not path.exists():
@@ -223,7 +237,7 @@ def bibliography_labels(path: pathlib.Path) -> dict[str, str]:
     out = {}
     for key, entry in parse_file(str(path)).entries.items():
         people = entry.persons.get("author") or entry.persons.get("editor") or []
-        last = [" ".join(p.last_names).replace("{", "").replace("}", "") for p in people]
+        last = [_latex_text(" ".join(p.last_names)) for p in people]
         who = (last[0] if len(last) == 1 else f"{last[0]} and {last[1]}" if len(last) == 2
                else f"{last[0]} et al." if last else key)
         out[key] = f"{who}, {entry.fields.get('year', 'n.d.')}"
@@ -250,7 +264,7 @@ def rewrite_roles(md: str, page: str, book: Book) -> str:
         text, label = (explicit.group(1), explicit.group(2)) if explicit else (None, body)
         if role.startswith("cite"):
             keys = [k.strip() for k in body.split(",")]
-            labels = ", ".join(book.bib.get(k, k) for k in keys)
+            labels = ", ".join(sorted(book.bib.get(k, k) for k in keys))
             return _link(f"[{labels}]", _rel(page, "book/bibliography"))
         if role == "doc":
             target = label.lstrip("/") if label.startswith("/") else os.path.normpath(
@@ -288,7 +302,9 @@ def number_math(md: str, book: Book) -> str:
             opts.append(f":enumerator: {number}" if number else ":enumerated: false")
         else:
             opts.append(":enumerated: false")
-        return "```{math}\n" + "\n".join(opts) + "\n" + body.strip() + "\n```"
+        # a colon fence: the display may sit inside a backtick-fenced directive (a
+        # definition), whose fence a backtick fence would close
+        return ":::{math}\n" + "\n".join(opts) + "\n" + body.strip() + "\n:::"
 
     out, pos = [], 0
     # only outside code fences
@@ -431,8 +447,8 @@ def _bib(path: str):
 def _bib_entry(root: pathlib.Path, key: str) -> str:
     entry = _bib(str(root / "book" / "references.bib")).entries[key]
     people = entry.persons.get("author") or []
-    authors = ", ".join(str(p).replace("{", "").replace("}", "") for p in people)
-    title = entry.fields.get("title", "").replace("{", "").replace("}", "")
+    authors = ", ".join(_latex_text(str(p)) for p in people)
+    title = _latex_text(entry.fields.get("title", ""))
     where = entry.fields.get("journal") or entry.fields.get("booktitle") or entry.fields.get(
         "school") or entry.fields.get("publisher") or ""
     return f"{authors}: *{title}*. {where} {entry.fields.get('year', '')}".strip()

@@ -55,16 +55,12 @@ def _is_folded(cell) -> bool:
     return bool(FOLDED & set(cell.metadata.get("tags", [])))
 
 
-#: book tooling in ``plotting`` that does not draw
-NOT_DRAWING = {"glue_text", "glued", "repository_root"}
-
-
 def _plots(stmt: ast.stmt) -> bool:
     for node in ast.walk(stmt):
         if isinstance(node, ast.Name) and node.id in PLOT_NAMES:
             return True
         if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
-                and node.value.id in ("plt", "plotting") and node.attr not in NOT_DRAWING):
+                and node.value.id in ("plt", "plotting")):
             return True
     return False
 
@@ -125,14 +121,16 @@ def test_a_figure_is_finished_in_the_cell_that_opens_it(path):
 
 
 @pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
-def test_glued_explorers_remove_their_output(path):
-    # plotting.glue_figure displays an explorer's live widget as well (for JupyterLab); in the
-    # book the figure is shown where it is glued, so that cell's own output is removed
+def test_figure_cells_remove_their_output(path):
+    """book.glue_figure shows the figure in the cell's output (for JupyterLab) and glues it for
+    the site's {figure} directive; on the site the figure shows once, where the directive is,
+    so a figure cell's own output is removed (tests/notebooks checks that it holds nothing
+    else)."""
     bad = [f"cell {i}: {cell.source.strip()[:60]!r}" for i, cell in enumerate(_cells(path))
-           if "glue_figure(" in cell.source and "explorer(" in cell.source
+           if "glue_figure(" in cell.source
            and not {"remove-output", "remove-cell"} & set(cell.metadata.get("tags", []))]
-    assert not bad, (f"{path.name}: glue_figure(explorer) in a cell not tagged remove-output "
-                     "(the live widget would show beside the glued figure): " + "; ".join(bad))
+    assert not bad, (f"{path.name}: glue_figure in a cell not tagged remove-output (the "
+                     "figure would show twice on the site): " + "; ".join(bad))
 
 
 # --------------------------------------------------------------------------- rerunning a cell
@@ -248,14 +246,14 @@ def test_no_cell_reads_a_name_a_later_cell_rebinds(path):
     assert not bad, f"{path.name}: " + "; ".join(bad)
 
 
-EVAL_ROLE = re.compile(r"\{eval\}`([^`]+)`")
+EVAL_ROLE = re.compile(r"(?<!`)\{eval\}`([^`]+)`")
 
 
 @pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
 def test_inline_values_are_computed_above_their_text(path):
     """JupyterLab evaluates a Markdown cell's ``{eval}`` when Run All reaches the cell: every
     name an expression reads must be bound by a code cell above it (and, for the site, glued
-    there with plotting.glue_text)."""
+    there with book.glue_text)."""
     import sys
 
     sys.path.insert(0, str(ROOT / "book" / "_ext"))
@@ -285,5 +283,5 @@ def test_inline_values_are_computed_above_their_text(path):
                     bad.append(f"{{eval}}`{expression}` reads {name!r} before a cell binds it")
                 elif name != shared_forms.REGISTRY and name not in glued:
                     bad.append(f"{{eval}}`{expression}`: {name!r} is bound but not glued "
-                               f"(plotting.glue_text({name}={name}))")
-    assert not bad, f"{path.name}: " + "; ".join(bad[:10])
+                               f"(book.glue_text({name}={name}))")
+    assert not bad, f"{path.name}: " + "; ".join(bad[:40])

@@ -1,25 +1,33 @@
 """Rerunning chapters in JupyterLab, as a reader does after `make lab`, in Chromium.
 
-This starts JupyterLab the way `make lab` does (tools/lab.sh: the server options in
-lab/jupyter_server_config.py, the settings overrides in lab/settings/overrides.json) on a free
-port, with empty user settings, workspaces and config dirs, and reads the URL with its token
-from what the server prints. In Debian's Chromium (driven by Playwright, as tests/site does) it
-then opens two chapters by double-click in the file browser and checks, for each:
+This starts JupyterLab the way `make lab` does (tools/lab.sh: the working copy of the chapters
+written by tools/lab_notebooks.py -- here into a scratch directory, not the developer's own
+notebooks/ --, the server options in lab/jupyter_server_config.py, the settings overrides in
+lab/settings/overrides.json) on a free port, with empty user settings, workspaces and config
+dirs, and reads the URL with its token from what the server prints. In Debian's Chromium
+(driven by Playwright, as tests/site does) it then opens chapters by double-click in the file
+browser and checks, for each:
 
-* it opens as a notebook (not as Markdown text) with the chapters' kernel running ("Python 3
-  (worldmodel)", idle -- not "No Kernel"), and the tab is not marked modified;
-* Run All runs every code cell, and no cell has an error output;
-* in chapter 3, every interactive figure (figs. 3.1, 3.5 and 3.6) is a live widget that has
-  loaded (no "Loading widget..."), and moving its first slider redraws it: the pixels of the
-  figure change (screenshots before and after, in _build/screenshots/lab/);
-* saving the executed chapter (what autosave does) writes exactly the file in git -- no
-  outputs, no header change -- and the tab closes without asking to save.
+* it opens as a notebook with the chapters' kernel running ("Python 3 (worldmodel)", idle),
+  and the tab is not marked modified;
+* Run All runs every code cell (those of folded solutions too), and no cell has an error;
+* **every numbered figure shows**: each figure caption the page renders ("Figure 3.2: ...")
+  follows a code cell whose output shows the figure (an image, a live widget, a table);
+* **the text renders as on the site** (jupyterlab-myst): no raw MyST is left (``{eval}``,
+  ``{eq}``, a directive fence, "Unknown Directive"), no reference is unresolved (a bare label
+  such as ``eq-2-2``), and the inline values are filled in;
+* in chapter 3, every interactive figure (figs. 3.1, 3.5 and 3.6) is a live widget, and
+  moving its first slider redraws it (screenshots before and after);
+* screenshots of a theorem box, an equation reference, a glued number and an exercise with
+  its folded solution, each checked for what it renders (in _build/screenshots/lab/).
 
-Afterwards `git status` shows book/ and exercises/ as before. Throughout, no request leaves
-127.0.0.1, no "Jupyter news" notification shows up, and the browser logs no "Exception opening
-new comm" (widgets whose comm failed to open) and no uncaught error.
+Then a student's edit: the semilogy figure cell of chapter 3 is edited and run again (no
+error, the figure still shows), and after the autosave interval the edit is in the working
+copy while `git status` shows book/ and exercises/ as before. Throughout, no request leaves
+127.0.0.1, no "Jupyter news" notification shows up, the browser logs no "Exception opening new
+comm" and no uncaught error, and the kernel logs no "No such comm target registered".
 
-Needs `make install` (.venv with JupyterLab, jupytext, ipywidgets) and /usr/bin/chromium
+Needs `make install` (.venv with JupyterLab, jupyterlab-myst, ipywidgets) and /usr/bin/chromium
 (tools/ensure_chromium.sh). WORLDMODEL_JUPYTER names another jupyter executable than
 .venv/bin/jupyter, WORLDMODEL_CHROMIUM another Chromium.
 """
@@ -27,9 +35,8 @@ Needs `make install` (.venv with JupyterLab, jupytext, ipywidgets) and /usr/bin/
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import io
-import itertools
+import json
 import os
 import pathlib
 import re
@@ -57,12 +64,18 @@ CHROMIUM_ARGS = [
 VIEWPORT = {"width": 1400, "height": 1000}
 SCREENSHOTS = ROOT / "_build" / "screenshots" / "lab"
 
-#: the chapters opened, in order; each runs in well under a minute
-CHAPTERS = ["book/ch2_1_geometry.md", "book/ch3_constraints.md"]
+#: the pages opened, in order (paths in the working copy); each runs in about a minute
+CHAPTERS = ["book/ch3_constraints.ipynb", "exercises/ex_2_1_geometry.ipynb",
+            "book/ch2_2_methods.ipynb", "book/ch4_3_experiments.ipynb"]
 #: the chapter whose interactive figures are moved, and how many it has (figs. 3.1, 3.5, 3.6)
-INTERACTIVE = "book/ch3_constraints.md"
+INTERACTIVE = "book/ch3_constraints.ipynb"
 N_EXPLORERS = 3
+#: the chapter a student edits, and the cell (found by its source)
+EDITED, EDITED_CELL = "book/ch3_constraints.ipynb", "semilogy"
 WATCHED = ["book", "exercises"]
+#: seconds JupyterLab waits before it autosaves (lab/settings/overrides.json)
+AUTOSAVE = json.loads((ROOT / "lab" / "settings" / "overrides.json").read_text())[
+    "@jupyterlab/docmanager-extension:plugin"]["autosaveInterval"]
 
 # generous timeouts (ms); on 2 cores the server starts in ~5 s, a kernel in ~2 s
 START_TIMEOUT = 90
@@ -93,6 +106,7 @@ def _git_status() -> str:
 class Lab:
     url: str  # as printed, with the token
     log: pathlib.Path
+    notebooks: pathlib.Path  # the working copy it serves
 
     def log_text(self) -> str:
         return self.log.read_text(encoding="utf-8", errors="replace")
@@ -107,6 +121,8 @@ def lab(tmp_path_factory):
     env = dict(os.environ)
     env.update(
         WORLDMODEL_JUPYTER=JUPYTER,
+        # a working copy of its own: the developer's notebooks/ stays as it is
+        WORLDMODEL_NOTEBOOKS=str(home / "notebooks"),
         # a first start: no user config, settings or saved workspace of this machine
         JUPYTER_CONFIG_DIR=str(home / "config"),
         JUPYTERLAB_SETTINGS_DIR=str(home / "user-settings"),
@@ -124,7 +140,7 @@ def lab(tmp_path_factory):
              "--LabApp.expose_app_in_browser=True"],
             cwd=ROOT, env=env, stdout=out, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
             start_new_session=True)
-    lab_ = Lab(url="", log=log)
+    lab_ = Lab(url="", log=log, notebooks=home / "notebooks")
     try:
         printed = re.compile(rf"http://127\.0\.0\.1:{port}/lab/tree/book\?token=[0-9a-f]+")
         deadline = time.monotonic() + START_TIMEOUT
@@ -267,10 +283,20 @@ def _wait_state(page, path: str, condition: str, timeout: int = UI_TIMEOUT):
 
 
 def _open_by_double_click(page, path: str) -> None:
-    """Double-click `path` in the file browser, which starts in its folder (book/)."""
+    """Double-click `path` in the file browser: first its folder (from the root, by the
+    breadcrumbs' home), then the file."""
     from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
 
     folder, name = path.rsplit("/", 1)
+
+    def listing_shows(text: str):
+        return page.locator(".jp-DirListing-item").filter(has=page.locator(
+            ".jp-DirListing-itemText", has_text=re.compile(rf"^{re.escape(text)}$")))
+
+    crumbs = page.locator(".jp-FileBrowser .jp-BreadCrumbs")
+    if not crumbs.inner_text().replace(" ", "").rstrip("/").endswith(folder):
+        page.locator(".jp-FileBrowser .jp-BreadCrumbs-home").click()
+        listing_shows(folder).dblclick()
     try:
         page.wait_for_function(
             """(folder) => {
@@ -278,12 +304,9 @@ def _open_by_double_click(page, path: str) -> None:
                 return crumbs && crumbs.textContent.replace(/\\s/g, '').endsWith(folder + '/');
             }""", arg=folder)
     except PlaywrightTimeoutError:
-        crumbs = page.locator(".jp-FileBrowser .jp-BreadCrumbs").inner_text()
-        pytest.fail(f"the file browser does not show {folder}/ (breadcrumbs {crumbs!r})",
-                    pytrace=False)
-    item = page.locator(".jp-DirListing-item").filter(
-        has=page.locator(".jp-DirListing-itemText", has_text=re.compile(rf"^{re.escape(name)}$")))
-    item.dblclick()
+        pytest.fail(f"the file browser does not show {folder}/ (breadcrumbs "
+                    f"{crumbs.inner_text()!r})", pytrace=False)
+    listing_shows(name).dblclick()
     page.wait_for_function(f"(path) => !!({_FIND})(path)", arg=path)
 
 
@@ -309,6 +332,8 @@ def _move_first_slider(page, explorer, shot: str) -> tuple[str, str, float]:
     before_src = image.get_attribute("src")
     before_value = readout.inner_text()
     before = image.screenshot(path=str(SCREENSHOTS / f"{shot}-before.png"))
+    handle.scroll_into_view_if_needed()
+    page.wait_for_timeout(300)
     box = handle.bounding_box()
     track = explorer.locator(".noUi-target").first.bounding_box()
     x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
@@ -319,8 +344,17 @@ def _move_first_slider(page, explorer, shot: str) -> tuple[str, str, float]:
     page.mouse.move(x + dx / 2, y, steps=5)
     page.mouse.move(x + dx, y, steps=5)
     page.mouse.up()
-    page.wait_for_function("([img, src]) => img.getAttribute('src') !== src && img.complete",
-                           arg=[image.element_handle(), before_src], timeout=UI_TIMEOUT)
+    from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
+
+    try:
+        page.wait_for_function(
+            "([img, src]) => img.getAttribute('src') !== src && img.complete",
+            arg=[image.element_handle(), before_src], timeout=UI_TIMEOUT)
+    except PlaywrightTimeoutError:
+        page.screenshot(path=str(SCREENSHOTS / f"{shot}-stuck.png"))
+        pytest.fail(f"{shot}: the figure did not change {UI_TIMEOUT / 1000:.0f} s after the "
+                    f"slider moved from {before_value} to {readout.inner_text()} (page in "
+                    f"{shot}-stuck.png)", pytrace=False)
     page.wait_for_timeout(300)  # the new image painted
     after = image.screenshot(path=str(SCREENSHOTS / f"{shot}-after.png"))
     a, b = _pixels(before), _pixels(after)
@@ -329,33 +363,71 @@ def _move_first_slider(page, explorer, shot: str) -> tuple[str, str, float]:
     return before_value, readout.inner_text(), float((abs(a - b).sum(axis=2) > 30).mean())
 
 
-def _diff(path: str, before: bytes) -> str:
-    """How the file at `path` differs from `before` (a unified diff; empty: not at all)."""
-    after = (ROOT / path).read_bytes()
-    if after == before:
-        return ""
-    lines = difflib.unified_diff(before.decode().splitlines(), after.decode().splitlines(),
-                                 "in git", "saved by JupyterLab", lineterm="", n=1)
-    return "\n".join(itertools.islice(lines, 40))
+#: what the rendered text of a page must not show: raw MyST, or a label no reference resolved
+RAW_MYST = re.compile(r"\{(?:eval|eq|numref|prf:ref|ref|doc|cite|glue[a-z:]*)\}|^`{3,}\{|"
+                      r"Unknown Directive", re.M)
+BARE_LABEL = re.compile(r"(?<![\w/#.-])(?:eq|fig|tab|def|thm|cor|alg|ex)-[0-9A-Za-z]+(?:-[0-9A-Za-z]+)*\b")
+
+
+def _rendered(page, path: str) -> dict:
+    """The page's rendered Markdown (jupyterlab-myst) and, per figure caption, whether the
+    code cell before it shows a figure."""
+    return page.evaluate(
+        """(path) => {
+            const w = (FIND)(path);
+            const cells = [...w.content.widgets];
+            const text = [], figures = [];
+            let lastCode = null;
+            for (const [i, cell] of cells.entries()) {
+                if (cell.model.type === 'code') { lastCode = i; continue; }
+                if (cell.model.type !== 'markdown') continue;
+                const node = cell.node.querySelector('.jp-MarkdownOutput, .myst') || cell.node;
+                text.push(node.innerText);
+                for (const cap of node.querySelectorAll('figcaption')) {
+                    const out = lastCode === null ? null : cells[lastCode];
+                    const data = out ? out.model.outputs.toJSON().flatMap(
+                        (o) => Object.keys(o.data || {})) : [];
+                    figures.push({cell: i, caption: cap.innerText.slice(0, 60),
+                                  shown: data.some((k) => ['image/png',
+                                      'application/vnd.jupyter.widget-view+json',
+                                      'text/markdown', 'text/html'].includes(k))});
+                }
+            }
+            return {text: text.join('\\n'), figures};
+        }""".replace("FIND", _FIND), path)
+
+
+def _scroll_to(page, path: str, selector: str, text: str | None = None):
+    """The first element matching `selector` (containing `text`) in the page, scrolled into
+    view (the notebook draws cells near the viewport only)."""
+    panel = _panel(page, path)
+    loc = panel.locator(selector)
+    if text is not None:
+        loc = loc.filter(has_text=text)
+    loc = loc.first
+    loc.scroll_into_view_if_needed()
+    page.wait_for_timeout(300)
+    return loc
+
+
+def _sources() -> dict[str, bytes]:
+    """The book's sources as they are now (every file under book/ and exercises/)."""
+    return {str(p.relative_to(ROOT)): p.read_bytes() for d in WATCHED
+            for p in sorted((ROOT / d).rglob("*")) if p.is_file()}
+
+
+def _changed(before: dict[str, bytes]) -> list[str]:
+    after = _sources()
+    return sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
 
 
 # --------------------------------------------------------------------------- the test
 
-@pytest.fixture
-def files_before():
-    """The chapters as they are before the test; one that the test saw rewritten is put back
-    afterwards."""
-    before = {p: (ROOT / p).read_bytes() for p in CHAPTERS}
-    yield before
-    for p, data in before.items():
-        if (ROOT / p).read_bytes() != data:
-            (ROOT / p).write_bytes(data)
-
-
-def test_chapters_rerun_in_jupyterlab(files_before, lab, browser):
+def test_chapters_rerun_in_jupyterlab(lab, browser):
     page = browser.page
     SCREENSHOTS.mkdir(parents=True, exist_ok=True)
     status_before = _git_status()
+    sources_before = _sources()
     kernel = kernel_display_name()
     page.screenshot(path=str(SCREENSHOTS / "start.png"))
 
@@ -367,7 +439,7 @@ def test_chapters_rerun_in_jupyterlab(files_before, lab, browser):
         state = _widget_state(page, path)
         assert state and state["isNotebook"], (
             f"{path} opened by double-click in {state and state['widget']!r}, not as a "
-            "notebook (JupyterLab's default viewer for Markdown is its text editor)")
+            "notebook")
         _wait_state(page, path, f"s.kernel === {kernel!r} && s.status === 'idle' && "
                                 "s.nCode > 0")
         assert page.locator(".jp-Dialog").count() == 0, (
@@ -380,15 +452,33 @@ def test_chapters_rerun_in_jupyterlab(files_before, lab, browser):
             f"{path} is marked modified right after opening: {_widget_state(page, path)}")
         page.screenshot(path=str(SCREENSHOTS / f"{shot}-opened.png"))
 
-        # -- Run All: every code cell runs, none fails
+        # -- Run All: every code cell runs (folded solutions too), none fails
         _menu(page, "Run", "Run All Cells")
         _wait_state(page, path, "s.nRun === s.nCode && s.status === 'idle'",
                     timeout=RUN_TIMEOUT)
         state = _widget_state(page, path)
         assert not state["errors"], f"{path}: cells raised: {state['errors']}"
+        page.wait_for_timeout(1500)  # the last Markdown cells' inline values arrive
         assert "Loading widget" not in panel.inner_text(), (
             f"{path}: a widget stayed at 'Loading widget...' (console: "
             f"{browser.console_errors[-5:]})")
+
+        # -- every figure, and the text as on the site
+        rendered = _rendered(page, path)
+        import nbformat
+
+        markdown = "\n".join(c.source for c in nbformat.read(lab.notebooks / path, 4).cells
+                             if c.cell_type == "markdown")
+        expected = len(re.findall(r"^`{3,}\{figure\}", markdown, flags=re.M))
+        assert len(rendered["figures"]) == expected, (
+            f"{path}: {len(rendered['figures'])} figure captions rendered, the page has "
+            f"{expected} figures")
+        not_shown = [f for f in rendered["figures"] if not f["shown"]]
+        assert not not_shown, f"{path}: figure captions without their figure: {not_shown}"
+        raw = sorted({m.group(0) for m in RAW_MYST.finditer(rendered["text"])})
+        assert not raw, f"{path}: raw MyST in the rendered text: {raw}"
+        bare = sorted({m.group(0) for m in BARE_LABEL.finditer(rendered["text"])})
+        assert not bare, f"{path}: unresolved references (bare labels): {bare}"
 
         # -- the interactive figures redraw when a slider moves
         if path == INTERACTIVE:
@@ -406,25 +496,25 @@ def test_chapters_rerun_in_jupyterlab(files_before, lab, browser):
                 assert changed > 0.002, (
                     f"{path}, interactive figure {i + 1}: moving the slider {before} -> "
                     f"{after} changed {changed:.2%} of the figure's pixels")
+            _check_rendering_chapter_3(page, path)
+        if path.startswith("exercises/"):
+            _check_exercise(page, path)
         page.screenshot(path=str(SCREENSHOTS / f"{shot}-run.png"))
 
-        # -- save (as autosave would): the file in git, unchanged; the tab closes quietly
-        panel.locator(".jp-Notebook").first.click(position={"x": 5, "y": 5})
-        page.keyboard.press("Control+s")
-        _wait_state(page, path, "!s.dirty")
-        diff = _diff(path, files_before[path])
-        assert not diff, f"{path}: saving the executed chapter changed the file:\n{diff}"
+        if path == EDITED:
+            _edit_and_rerun(page, path, lab)
+            assert not _changed(sources_before), (
+                f"the edit changed the book's sources: {_changed(sources_before)}")
         _tab(page, path).locator(".lm-TabBar-tabCloseIcon").click()
         page.wait_for_timeout(500)
-        assert page.locator(".jp-Dialog").count() == 0, (
-            f"closing {path} asked: {page.locator('.jp-Dialog').inner_text()!r}")
+        if page.locator(".jp-Dialog").count():  # "Save your work?": into the working copy
+            page.locator(".jp-Dialog .jp-mod-accept").first.click()
         page.wait_for_function(f"(path) => !({_FIND})(path)", arg=path)
 
-    # -- nothing rewritten, nothing fetched, no news, no failed comms
+    # -- the book's sources as before; nothing fetched, no news, no failed comms
     assert _git_status() == status_before, (
         f"git status changed:\n{status_before}->\n{_git_status()}")
-    for path in CHAPTERS:
-        assert not _diff(path, files_before[path]), f"{path} was rewritten"
+    assert not _changed(sources_before), f"files changed: {_changed(sources_before)}"
     assert page.get_by_text(re.compile("Jupyter news", re.I)).count() == 0, (
         "a 'Jupyter news' notification showed up")
     assert not browser.external_requests, (
@@ -432,3 +522,94 @@ def test_chapters_rerun_in_jupyterlab(files_before, lab, browser):
     comm = [e for e in browser.console_errors if re.search(r"\bcomm\b", e, flags=re.I)]
     assert not comm, f"the browser logged comm errors: {comm[:5]}"
     assert not browser.page_errors, f"uncaught errors in the page: {browser.page_errors[:5]}"
+    noise = [ln for ln in lab.log_text().splitlines() if "No such comm target" in ln]
+    assert not noise, f"the kernel logged: {noise[:3]}"
+
+
+def _check_rendering_chapter_3(page, path: str) -> None:
+    """Screenshots of a theorem box, an equation reference and a glued number, each checked."""
+    theorem = _scroll_to(page, path, ".myst-proof", "Theorem 3.3.1")
+    title = theorem.locator(".myst-proof-title").inner_text()
+    assert title.startswith("Theorem 3.3.1"), f"{path}: the theorem box is titled {title!r}"
+    assert theorem.locator(".katex").count() > 0, f"{path}: no typeset math in Theorem 3.3.1"
+    theorem.screenshot(path=str(SCREENSHOTS / "render-theorem.png"))
+
+    ref = _scroll_to(page, path, "a.hover-link", "(3.12)")
+    assert ref.inner_text().strip() == "(3.12)", f"{path}: the reference reads {ref.inner_text()!r}"
+    assert ref.get_attribute("href") == "#eq-3-12", f"{path}: it links {ref.get_attribute('href')}"
+    ref.locator("xpath=ancestor::p[1]").screenshot(path=str(SCREENSHOTS / "render-eqref.png"))
+    number = _scroll_to(page, path, 'a[title="Link to this Equation"]', "(3.12)")
+    assert number.inner_text().strip() == "(3.12)", (
+        f"{path}: equation (3.12) shows the number {number.inner_text()!r}")
+    number.locator("xpath=ancestor::div[.//*[contains(@class, 'katex')]][1]").first.screenshot(
+        path=str(SCREENSHOTS / "render-equation.png"))
+
+    value = _scroll_to(page, path, "p", "The single box covers an area of")
+    text = value.inner_text()
+    m = re.search(r"covers an area of (\d+\.\d\d), the union of small boxes (\d+\.\d\d)",
+                  text)
+    assert m, f"{path}: the glued areas are not filled in: {text[:200]!r}"
+    value.screenshot(path=str(SCREENSHOTS / "render-value.png"))
+
+
+def _check_exercise(page, path: str) -> None:
+    """The first exercise as a box with its number and title, its solution folded."""
+    box = _scroll_to(page, path, ".myst-exercise", "Exercise 2.1.1")
+    title = box.locator(".myst-exercise-title").inner_text()
+    assert title.startswith("Exercise 2.1.1") and "image row of the horizon" in title, (
+        f"{path}: the first exercise is titled {title!r}")
+    solution = _panel(page, path).locator(".jp-MarkdownCell").filter(
+        has_text="Solution to Exercise 2.1.1").first
+    solution.scroll_into_view_if_needed()
+    hidden = solution.locator(".jp-collapseHeadingButton, .jp-showHiddenCellsButton")
+    assert _panel(page, path).locator(".jp-showHiddenCellsButton").count() > 0, (
+        f"{path}: no folded solution ('cells hidden' button)")
+    # the solution's text is not shown while folded
+    assert not _panel(page, path).locator(".jp-Cell:not(.lm-mod-hidden)").filter(
+        has_text="A pixel in row").count(), f"{path}: the first solution is open"
+    page.screenshot(path=str(SCREENSHOTS / "render-exercise.png"),
+                    clip=_union_box([box.bounding_box(), solution.bounding_box()]))
+    assert hidden.count() >= 1
+
+
+def _union_box(boxes):
+    x0 = min(b["x"] for b in boxes)
+    y0 = min(b["y"] for b in boxes)
+    x1 = max(b["x"] + b["width"] for b in boxes)
+    y1 = max(b["y"] + b["height"] for b in boxes) + 60
+    return {"x": x0, "y": y0, "width": x1 - x0, "height": y1 - y0}
+
+
+def _edit_and_rerun(page, path: str, lab) -> None:
+    """A student edits the semilogy figure cell and runs it again; autosave keeps the edit in
+    the working copy, and the book's sources stay as they are."""
+    index = page.evaluate(
+        """([path, needle]) => {
+            const w = (FIND)(path);
+            return [...w.content.model.cells].findIndex(
+                (c) => c.type === 'code' && c.sharedModel.getSource().includes(needle));
+        }""".replace("FIND", _FIND), [path, EDITED_CELL])
+    assert index >= 0, f"{path}: no cell with {EDITED_CELL!r}"
+    cell = _panel(page, path).locator(".jp-Cell").nth(index)
+    cell.scroll_into_view_if_needed()
+    # the cell's source may be folded (hide-input on the site): open it, then type
+    if cell.locator(".jp-InputPlaceholder").count():
+        cell.locator(".jp-InputPlaceholder").first.click()
+    cell.locator(".cm-content").first.click()
+    page.keyboard.press("Control+End")
+    page.keyboard.type("\n# edited by a student")
+    page.keyboard.press("Shift+Enter")
+    _wait_state(page, path, "s.status === 'idle'", timeout=RUN_TIMEOUT)
+    outputs = page.evaluate(
+        """([path, i]) => (FIND)(path).content.model.cells.get(i).outputs.toJSON()"""
+        .replace("FIND", _FIND), [path, index])
+    errors = [o for o in outputs if o["output_type"] == "error"]
+    assert not errors, (f"{path}: the edited figure cell raised on its rerun: "
+                        f"{errors[0]['ename']}: {errors[0]['evalue']}")
+    kinds = {k for o in outputs for k in o.get("data", {})}
+    assert "image/png" in kinds, f"{path}: the rerun figure cell shows {sorted(kinds)}"
+    page.wait_for_timeout((AUTOSAVE + 10) * 1000)
+    saved = (lab.notebooks / path).read_text(encoding="utf-8")
+    assert "# edited by a student" in saved, (
+        f"{path}: {AUTOSAVE + 10} s after the edit the working copy does not hold it "
+        "(autosave)")

@@ -32,7 +32,7 @@ import shared_forms  # noqa: E402
 GLUE_PREFIX = "application/papermill.record/"
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 FIGURE_DIRECTIVE = re.compile(r"^`{3,}\{figure\}\s*\n(?::[a-z-]+:.*\n)*?:name: (\S+)", re.M)
-EVAL_ROLE = re.compile(r"\{eval\}`([^`]+)`")
+EVAL_ROLE = re.compile(r"(?<!`)\{eval\}`([^`]+)`")
 CELL_TIMEOUT = 300
 
 
@@ -58,10 +58,16 @@ def shown(outputs: list[dict]) -> list[dict]:
                                        and "scrapbook" in (o.get("metadata") or {}))]
 
 
-def text_of(outputs: list[dict]) -> list[str]:
+#: a cell whose outputs include measured times (wall clock) carries this tag; comparing two
+#: runs of it, its numbers are masked
+TIMING_TAG = "timing"
+
+
+def text_of(outputs: list[dict], *, timing: bool = False) -> list[str]:
     """The text of the outputs, glue records included, for comparing two runs of a cell:
     streams, ``text/plain`` of results and displays, error names. Object addresses
-    (``at 0x7f...``) vary between runs and are masked."""
+    (``at 0x7f...``) vary between runs and are masked; with ``timing`` (a cell tagged
+    ``timing``, which measures times) every number is."""
     out = []
     for o in outputs:
         kind = o.get("output_type")
@@ -73,7 +79,10 @@ def text_of(outputs: list[dict]) -> list[str]:
             out.append(f"{kind}: {text}")
         elif kind == "error":
             out.append(f"error: {o['ename']}: {o['evalue']}")
-    return [re.sub(r" at 0x[0-9a-f]+", " at 0x…", t) for t in out]
+    out = [re.sub(r" at 0x[0-9a-f]+", " at 0x…", t) for t in out]
+    if timing:
+        out = [re.sub(r"\d+(?:\.\d+)?(?:e[+-]?\d+)?", "#", t) for t in out]
+    return out
 
 
 @dataclasses.dataclass
@@ -85,6 +94,8 @@ class Run:
     error: str | None = None
     #: every cell's outputs as Run All left them (a rerun does not change these)
     first: dict[int, list[dict]] = dataclasses.field(default_factory=dict)
+    #: per Markdown cell, what its ``{eval}`` expressions showed when Run All reached it
+    lab_values: dict[int, dict[str, str]] = dataclasses.field(default_factory=dict)
 
     @property
     def cells(self):
@@ -103,11 +114,13 @@ class Run:
                 for m in FIGURE_DIRECTIVE.findall(c.source + "\n")]
 
     def figure_cells(self) -> dict[str, int]:
-        """Each figure name -> the code cell that glued it."""
+        """Each numbered figure of the page -> the code cell that glued it."""
+        names = set(self.figure_names())
         out = {}
         for i in self.code_cells():
             for name in glue_names(self.outputs(i)):
-                out.setdefault(name, i)
+                if name in names:
+                    out.setdefault(name, i)
         return out
 
     def rerun(self, index: int) -> list[dict]:
@@ -192,6 +205,13 @@ def run_all(page: str, workdir: pathlib.Path):
         run = Run(page, nb, client, seconds)
         with client.setup_kernel():
             for i, cell in enumerate(nb.cells):
+                if cell.cell_type == "markdown":
+                    # JupyterLab (jupyterlab-myst) evaluates a Markdown cell's expressions
+                    # when Run All reaches it
+                    expressions = EVAL_ROLE.findall(cell.source)
+                    if expressions:
+                        run.lab_values[i] = run.kernel_text(sorted(set(expressions)))
+                    continue
                 if cell.cell_type != "code":
                     continue
                 t0 = time.perf_counter()
