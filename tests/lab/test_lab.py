@@ -296,6 +296,7 @@ def _open_by_double_click(page, path: str) -> None:
     crumbs = page.locator(".jp-FileBrowser .jp-BreadCrumbs")
     if not crumbs.inner_text().replace(" ", "").rstrip("/").endswith(folder):
         page.locator(".jp-FileBrowser .jp-BreadCrumbs-home").click()
+        page.wait_for_timeout(800)
         listing_shows(folder).dblclick()
     try:
         page.wait_for_function(
@@ -306,6 +307,7 @@ def _open_by_double_click(page, path: str) -> None:
     except PlaywrightTimeoutError:
         pytest.fail(f"the file browser does not show {folder}/ (breadcrumbs "
                     f"{crumbs.inner_text()!r})", pytrace=False)
+    page.wait_for_timeout(800)  # the listing of the new folder settles
     listing_shows(name).dblclick()
     page.wait_for_function(f"(path) => !!({_FIND})(path)", arg=path)
 
