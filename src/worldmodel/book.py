@@ -22,6 +22,8 @@ from typing import TypeVar
 
 import matplotlib.pyplot as plt
 
+__all__ = ["glue_figure", "glue_text", "glued", "progress", "repository_root"]
+
 T = TypeVar("T")
 
 

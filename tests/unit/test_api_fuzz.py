@@ -66,6 +66,8 @@ EXEMPT_MODULES = {
                                    "particles.ParticleFilter validates first",
     "worldmodel.plotting": "drawing helpers for the book's figures (matplotlib); not a "
                            "computational API",
+    "worldmodel.book": "the chapters' tooling (glue for the site, progress bars); not a "
+                       "computational API, covered by test_book.py",
     "worldmodel.logs": "covered by its own tests (test_logs.py, test_logs_corrupt.py)",
     "worldmodel.further_work": "covered by its own tests (test_further_work.py: every "
                                "argument's ValueError); its functions replay whole logs or "
