@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from worldmodel import robots
+from worldmodel.vision import robots
 
 
 def best_of(fn, repeat: int = 5) -> float:

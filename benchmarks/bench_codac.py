@@ -1,6 +1,6 @@
 """The constraint method against Codac (chapter 5.4, beyond the thesis): the full study.
 
-For each of the four problems of :mod:`worldmodel.solver_comparison` ((a) pylon ring plus
+For each of the four problems of :mod:`worldmodel.further.solver_comparison` ((a) pylon ring plus
 bearing, (b) one line percept on the SPL field, (c) a goal post and two lines, (d) frame ->
 odometry -> frame), ``N`` random truths inside the noise bounds (default 200) and every
 resolution of each solver -- the package's fixed landmark cells 400/200/100/50 mm (1/2/4/8
@@ -40,7 +40,7 @@ from typing import Any
 
 import numpy as np
 
-from worldmodel import solver_comparison as sc
+from worldmodel.further import solver_comparison as sc
 
 SEED = 20110516
 #: dense sample of the exact set per truth (inside the package's level-0 result)

@@ -1,7 +1,7 @@
 """Ways of handling inconsistent data, compared on kidnap logs with false lines (chapter 5.3,
 beyond the thesis).
 
-The full version of the book's reduced study: for each of ``worldmodel.further_work.METHODS``
+The full version of the book's reduced study: for each of ``worldmodel.further.inconsistency.METHODS``
 (algorithm 5 as printed, the maximal consistent subset, both with and without the IDR switch
 (4.35), and the soft cut of §3.4 in place of ``increaseBoundaries``) on ``n_seeds`` logs of 300
 frames (kidnapping at frame 150, 0.3 false lines per frame), in four settings: the
@@ -26,8 +26,8 @@ import time
 
 import numpy as np
 
-from worldmodel import experiments as ex
-from worldmodel import further_work as fw
+from worldmodel.simulation import harness as ex
+from worldmodel.further import inconsistency, tuning
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "inconsistency.json"
 FRAMES = 300
@@ -43,9 +43,9 @@ def main(n_seeds: int = 40, record: bool = False) -> dict:
             rows = []
             t0 = time.perf_counter()
             for _ in range(n_seeds):
-                log = fw.inconsistency_log(rng, FRAMES, noise=noise, target=target)
-                rows.extend(fw.inconsistency_run(log, m) for m in fw.METHODS)
-            summ = fw.summarize_inconsistency(rows)
+                log = inconsistency.inconsistency_log(rng, FRAMES, noise=noise, target=target)
+                rows.extend(inconsistency.inconsistency_run(log, m) for m in inconsistency.METHODS)
+            summ = inconsistency.summarize_inconsistency(rows)
             key = f"target={target}, noise={noise}"
             out[key] = summ
             print(f"\n== {key}: {n_seeds} logs of {FRAMES} frames "

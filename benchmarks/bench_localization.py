@@ -12,7 +12,7 @@ constraint.
 Part 2 measures how the constraint step's cost grows with the number of percepts per frame
 and with the number of boxes of the belief, with the box budget and without it.
 
-Everything goes through :mod:`worldmodel.experiments` (the harness the book uses); both
+Everything goes through :mod:`worldmodel.simulation.harness` (the harness the book uses); both
 locators are compiled before anything is timed. Results are also written as JSON to
 ``_build/bench/localization.json``. Nothing here is asserted; compare machines by the ratios.
 
@@ -30,13 +30,13 @@ import time
 
 import numpy as np
 
-from worldmodel import experiments as ex
-from worldmodel import localization as loc
-from worldmodel import simulator
-from worldmodel.field import SPL_2010
-from worldmodel.intervals import BoxUnion
-from worldmodel.particles import ParticleFilter
-from worldmodel.percepts import Tolerances
+from worldmodel.simulation import harness as ex
+from worldmodel.localization import constraint_locator as loc
+from worldmodel.simulation import simulator
+from worldmodel.core.field import SPL_2010
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.localization.particle_filter import ParticleFilter
+from worldmodel.localization.percepts import Tolerances
 
 SKIP = 30
 TOL = Tolerances()

@@ -20,7 +20,7 @@ import time
 import numpy as np
 
 from worldmodel import constraints as cs
-from worldmodel.intervals import BoxUnion
+from worldmodel.constraints.intervals import BoxUnion
 
 
 def ring_union(centre, r_in, r_out, tile: float) -> BoxUnion:

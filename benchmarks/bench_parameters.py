@@ -1,6 +1,6 @@
 """Parameters found in simulation by differential evolution (chapter 5.2, beyond the thesis).
 
-The full version of the book's tiny search: ``worldmodel.further_work.tune`` for the
+The full version of the book's tiny search: ``worldmodel.further.tuning.tune`` for the
 constraint locator (ε scale, enlargement λ, margins) and for the particle filter (motion
 noise, slip, sensor-sigma scale) with the same budget -- ``popsize * 4 * (maxiter + 1)``
 evaluations each, the package's defaults in the population -- on 8 training logs of 300
@@ -24,8 +24,8 @@ import time
 
 import numpy as np
 
-from worldmodel import experiments as ex
-from worldmodel import further_work as fw
+from worldmodel.simulation import harness as ex
+from worldmodel.further import inconsistency, tuning
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "parameters.json"
 N_TRAIN, N_TEST, FRAMES = 8, 20, 300
@@ -35,15 +35,15 @@ def main(maxiter: int = 20, popsize: int = 8, record: bool = False) -> dict:
     t_start = time.perf_counter()
     ex.warm_up()
     rng = np.random.default_rng(16_002)
-    train = [fw.parameter_log(rng, FRAMES) for _ in range(N_TRAIN)]
-    test = [fw.parameter_log(rng, FRAMES) for _ in range(N_TEST)]
+    train = [tuning.parameter_log(rng, FRAMES) for _ in range(N_TRAIN)]
+    test = [tuning.parameter_log(rng, FRAMES) for _ in range(N_TEST)]
     test_seeds = [int(s) for s in rng.integers(0, 2**31, N_TEST)]
     out: dict = {}
     for kind in ("constraint", "particle"):
         t0 = time.perf_counter()
-        res = fw.tune(kind, train, rng, maxiter=maxiter, popsize=popsize)
+        res = tuning.tune(kind, train, rng, maxiter=maxiter, popsize=popsize)
         dt = time.perf_counter() - t0
-        ev = {w: fw.evaluate(kind, x, test, test_seeds)
+        ev = {w: tuning.evaluate(kind, x, test, test_seeds)
               for w, x in (("default", res.x0), ("found", res.x))}
         out[kind] = {"names": res.space.names, "x0": res.x0, "x": res.x, "fun0": res.fun0,
                      "fun": res.fun, "nfev": res.nfev, "seconds": dt, "held_out": ev}

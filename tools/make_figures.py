@@ -15,10 +15,12 @@ import matplotlib
 
 matplotlib.use("Agg")          # this script only writes files; the book's kernels are not affected
 
-from worldmodel import percept_constraints, plotting, robots  # noqa: E402
-from worldmodel.field import LineLandmark  # noqa: E402
-from worldmodel.geometry import Pose2D  # noqa: E402
-from worldmodel.percepts import LinePercept, Tolerances  # noqa: E402
+from worldmodel import plotting
+from worldmodel.localization import percept_constraints
+from worldmodel.vision import robots
+from worldmodel.core.field import LineLandmark
+from worldmodel.core.geometry import Pose2D
+from worldmodel.localization.percepts import LinePercept, Tolerances
 
 
 def main(out: pathlib.Path) -> None:

@@ -44,7 +44,7 @@ def glue_figure(name: str, figure) -> None:
     from IPython.display import display
     from myst_nb import glue
 
-    from .plotting import _WIDGET_VIEW, Explorer, check_figure
+    from worldmodel.plotting import _WIDGET_VIEW, Explorer, check_figure
 
     is_display_object = any(hasattr(figure, f"_repr_{kind}_")
                             for kind in ("markdown", "html", "latex"))

@@ -1,6 +1,6 @@
 """Drawing helpers for the book's figures and widgets.
 
-Every picture is computed from the package's own geometry (:mod:`worldmodel.camera`): the
+Every picture is computed from the package's own geometry (:mod:`worldmodel.vision.camera`): the
 helpers only decide how to draw. The chapters show the computation; these functions keep the
 styling in one place.
 """
@@ -25,7 +25,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from numpy.typing import ArrayLike, NDArray
 
-from .camera import Camera, HorizonError, pinhole_project
+from worldmodel.vision.camera import Camera, HorizonError, pinhole_project
 
 __all__ = [
     "ground_grid_polylines", "project_polyline", "draw_image_frame", "draw_camera_view",
@@ -38,7 +38,7 @@ __all__ = [
     "draw_odometry_figure", "draw_error_traces", "draw_simulator_view", "draw_step_times",
     "draw_traces", "draw_aibo_figure", "draw_area_timeline", "draw_coverage_vs_tolerance",
     "draw_scaling", "COLUMN_PX", "MIN_TEXT_PX", "UNITS", "Readability", "readability",
-    "check_figure", "glue_figure", "mark_diagram", "DETECTION_STYLE", "draw_camera_image",
+    "check_figure", "mark_diagram", "DETECTION_STYLE", "draw_camera_image",
     "draw_image_line", "draw_detections", "draw_ground_image", "draw_distance_traces",
 ]
 
@@ -175,7 +175,7 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
     """Figure 2.2: the image plane with its coordinates (left) and the central projection (right).
 
     ``point`` is in camera coordinates; its image is computed with (2.1)
-    (:func:`worldmodel.camera.pinhole_project`).
+    (:func:`worldmodel.vision.camera.pinhole_project`).
     """
     p = np.asarray(point, dtype=float)
     p_img = pinhole_project(p, f)
@@ -761,7 +761,7 @@ class Explorer:
         self._widget = None
         start = time.perf_counter()
         self.keys = self._static_keys()
-        from .book import progress  # the book's tooling (an explorer is one of its parts)
+        from worldmodel.book import progress
 
         drawn = [self._draw(**self.values_at(key))
                  for key in progress(self.keys, "drawing the figure for each slider position")]
@@ -1423,7 +1423,7 @@ def draw_image_line(ax: Axes, line: ArrayLike, width: float, height: float, **kw
 
 def draw_detections(ax: Axes, *, ball=None, lines=(), corners=(), posts=(), robot=None,
                     marks=None) -> None:
-    """Draw what :mod:`worldmodel.perception` found onto an image drawn by
+    """Draw what :mod:`worldmodel.vision.detection` found onto an image drawn by
     :func:`draw_camera_image`: the ball's fitted ellipse, the lines' centrelines, the
     corners, the posts' axes from foot to top, the robot's foot point and horizon ``marks``
     ``(n, 2)`` (see :data:`DETECTION_STYLE`)."""
@@ -1452,7 +1452,7 @@ def draw_detections(ax: Axes, *, ball=None, lines=(), corners=(), posts=(), robo
 def draw_ground_image(ax: Axes, ground: ArrayLike, x_range: tuple[float, float],
                       y_range: tuple[float, float], *, segments=(), points=None,
                       title: str | None = None) -> None:
-    """An image projected onto the ground (:func:`worldmodel.perception.ground_image`) seen
+    """An image projected onto the ground (:func:`worldmodel.vision.detection.ground_image`) seen
     from above: ahead up, left to the left; ``segments`` ``(n, 2, 2)`` (robot frame, mm) are
     drawn dashed over it (the true lines), ``points`` ``(n, 2)`` as dots."""
     x0, x1 = x_range
@@ -1492,7 +1492,7 @@ def draw_distance_traces(ax: Axes, t: ArrayLike, series: dict, *, truth=None,
 
 def draw_boxes(ax: Axes, boxes, *, facecolor: str = "C0", edgecolor: str | None = None,
                alpha: float = 0.35, lw: float = 1.0, label: str | None = None, **kw) -> None:
-    """Draw the boxes of a 2D :class:`worldmodel.intervals.BoxUnion` (or a (n, 2, 2) array)."""
+    """Draw the boxes of a 2D :class:`worldmodel.constraints.intervals.BoxUnion` (or a (n, 2, 2) array)."""
     bounds = np.asarray(getattr(boxes, "bounds", boxes), dtype=float)
     if bounds.size == 0:
         return
@@ -1521,7 +1521,7 @@ POST_COLOURS = {"blue": "#1f77b4", "yellow": "#e6b800"}
 
 
 def draw_field(ax: Axes, field, *, carpet: bool = True, labels: bool = False) -> None:
-    """Draw a :class:`worldmodel.field.Field`: carpet, white lines, posts or pylons."""
+    """Draw a :class:`worldmodel.core.field.Field`: carpet, white lines, posts or pylons."""
     if carpet:
         cl, cw = field.carpet_length, field.carpet_width
         ax.add_patch(plt.Rectangle((-cl / 2, -cw / 2), cl, cw, facecolor=FIELD_GREEN,
@@ -1553,7 +1553,7 @@ def draw_field(ax: Axes, field, *, carpet: bool = True, labels: bool = False) ->
 
 def draw_robot(ax: Axes, pose, *, color: str = "k", size: float = 180.0, label: str | None = None,
                **kw) -> None:
-    """A robot at a :class:`~worldmodel.geometry.Pose2D`: a circle with a heading arrow."""
+    """A robot at a :class:`~worldmodel.core.geometry.Pose2D`: a circle with a heading arrow."""
     x, y, a = pose.x, pose.y, pose.alpha
     ax.add_patch(plt.Circle((x, y), size / 2, facecolor="none", edgecolor=color, lw=1.5,
                             zorder=7, label=label, **kw))
@@ -1565,7 +1565,7 @@ def draw_percepts(ax: Axes, pose, percepts, *, line_color: str = "k",
                   landmark_color: str = "C3", false_color: str = "C1") -> None:
     """Draw percepts (robot coordinates) as seen from ``pose``: thick segments for lines, rays
     for landmarks; false positives (simulator ground truth) in another colour."""
-    from .percepts import LandmarkPercept, LinePercept
+    from worldmodel.localization.percepts import LandmarkPercept, LinePercept
 
     for p in percepts:
         c = false_color if p.false_positive else None
@@ -1610,7 +1610,7 @@ def _label(ax: Axes, xy, text: str, offset=(4, 4), **kw) -> None:
 def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
     """Figure 4.1: (a) a robot on the field measuring distance and bearing to goal posts;
     (b) the same geometry close up with ``d`` and ``beta`` marked. ``percepts`` are the
-    :class:`~worldmodel.percepts.LandmarkPercept` of ``posts`` (same order)."""
+    :class:`~worldmodel.localization.percepts.LandmarkPercept` of ``posts`` (same order)."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.4))
     draw_field(ax1, field)
     draw_robot(ax1, pose)
@@ -1688,8 +1688,8 @@ def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figur
     """Figure 4.3: a line landmark seen from the robot. Left: the field with the seen part
     q1-q2 of the segment; right: the percept ``(d', beta', t'_min, t'_max)`` in robot
     coordinates. ``seen`` = (t0, t1), the seen part as parameters of the landmark."""
-    from .field import local_line_points
-    from .percepts import LinePercept
+    from worldmodel.core.field import local_line_points
+    from worldmodel.localization.percepts import LinePercept
 
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.8))
     p1, p2 = landmark.endpoints
@@ -1745,7 +1745,7 @@ def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.F
 def draw_odometry_figure(box, moved, grown, step) -> plt.Figure:
     """Figure 4.5: a) a box moved with the odometry, b) the moved box enlarged. The dashed box
     is the initial constraint; the arrow the robot's step from the box's centre."""
-    from .geometry import Pose2D
+    from worldmodel.core.geometry import Pose2D
 
     fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.4), sharex=True, sharey=True)
     c = box.centres[0]
@@ -1791,7 +1791,7 @@ def draw_error_traces(runs: dict, *, marks=(), ax: Axes | None = None,
 def draw_line_constraint_region(landmark, regions, *, unit: str = "–") -> plt.Figure:
     """Figure 4.4: the position part of a line constraint -- distance band (light), shift band
     (darker) and their intersection (darkest) on each side of the landmark; ``regions`` is
-    :func:`worldmodel.percept_constraints.line_position_region`'s output. ``unit`` labels the
+    :func:`worldmodel.localization.percept_constraints.line_position_region`'s output. ``unit`` labels the
     axes (the thesis' example is in plain numbers: "–")."""
     fig, ax = plt.subplots(figsize=(6.5, 6))
     for side in regions:
@@ -1818,7 +1818,7 @@ def draw_line_constraint_region(landmark, regions, *, unit: str = "–") -> plt.
 def draw_simulator_view(ax: Axes, field, pose, view, percepts, boxes=None, *,
                         title: str | None = None) -> None:
     """One simulator view (figure 4.7): the field, the robot's view sector (``view`` a
-    :class:`worldmodel.simulator.ViewModel`), its percepts and the resulting position boxes."""
+    :class:`worldmodel.simulation.simulator.ViewModel`), its percepts and the resulting position boxes."""
     draw_field(ax, field)
     if boxes is not None:
         draw_belief(ax, boxes, facecolor="0.35", alpha=0.45)
@@ -1834,7 +1834,7 @@ def draw_simulator_view(ax: Axes, field, pose, view, percepts, boxes=None, *,
 def draw_step_times(example: dict, pooled: dict | None = None) -> plt.Figure:
     """Figure 4.8: computation time per step.
 
-    ``example`` maps a label to one :class:`~worldmodel.experiments.Replay`: panel a) shows
+    ``example`` maps a label to one :class:`~worldmodel.simulation.harness.Replay`: panel a) shows
     its step times over the frames (grey, then black, as in the thesis). ``pooled`` maps a
     label to the step times (s) of many runs: panel b) shows their distribution (the share of
     steps faster than a time, log axis) with the median, p90 and p99 marked.
@@ -1945,7 +1945,7 @@ def draw_aibo_figure(field, pose, percepts, locator, pf, *,
                      pf_title: str = "c) MCPF, 100 particles") -> plt.Figure:
     """Figure 4.10: a) the percept constraints of one frame, b) the propagated constraint
     (``locator.boxes``, its components outlined thick), c) the particles of ``pf``."""
-    from .localization import components
+    from worldmodel.localization.constraint_locator import components
 
     fig, grid = plt.subplots(2, 2, figsize=(7.0, 5.5))
     grid[1, 1].set_visible(False)
@@ -1982,7 +1982,7 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
     frame (posts, lines, false lines); the counts of consistent and inconsistent percepts.
     Shaded orange: frames in which percepts arrived but none was consistent (they are
     rejected and the boundaries increased); light grey: frames without any percept."""
-    from .percepts import LandmarkPercept, LinePercept
+    from worldmodel.localization.percepts import LandmarkPercept, LinePercept
 
     area = np.asarray(area, dtype=float)
     nc, ni = np.asarray(n_consistent), np.asarray(n_inconsistent)

@@ -13,7 +13,7 @@ import numpy as np
 from hypothesis import settings
 from hypothesis import strategies as st
 
-from worldmodel.camera import Camera, CameraIntrinsics, CameraPose
+from worldmodel.vision.camera import Camera, CameraIntrinsics, CameraPose
 
 #: settings of the property tests: cheap properties get 300 examples, the camera round trips
 #: 150; no example database is written (the suite leaves no files behind).

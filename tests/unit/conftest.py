@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from worldmodel import robots
-from worldmodel.camera import Camera, CameraIntrinsics, CameraPose
+from worldmodel.vision import robots
+from worldmodel.vision.camera import Camera, CameraIntrinsics, CameraPose
 
 
 @pytest.fixture

@@ -6,7 +6,7 @@ every callable of ``__all__`` -- functions, classes' constructors, their class m
 the public methods and properties of instances built from examples -- is first called
 *validly*, with example arguments from the registry below (looked up by the callable, then by
 the parameter's name; parameters with a default keep it). That call must not raise, except a
-documented domain error of :mod:`worldmodel.exceptions`, and every float in its result must
+documented domain error of :mod:`worldmodel.core.exceptions`, and every float in its result must
 be finite.
 
 Then, one parameter at a time, the example is replaced by a bad value: NaN, +-inf, the
@@ -18,7 +18,7 @@ float (NaN and infinities included) and integers up to 10**400. Each call must
 
 * raise a ``ValueError`` or ``TypeError`` whose message names the parameter (as a word;
   :data:`ALIASES` lists the few names a message spells differently), or
-* raise a documented domain error (a class of :mod:`worldmodel.exceptions`), or
+* raise a documented domain error (a class of :mod:`worldmodel.core.exceptions`), or
 * return a result in which every float is finite (:data:`ALLOW_INF` lists the callables
   whose documented result may be infinite, e.g. the universe box);
 
@@ -54,26 +54,33 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import worldmodel
-from worldmodel import exceptions
+from worldmodel.core import exceptions
 
 # =========================================================================== what is walked
 
 #: modules not walked, and why
 EXEMPT_MODULES = {
-    "worldmodel.box_kernels": "compiled numba kernels validate nothing by design; the public "
+    "worldmodel.localization.constraint_kernels": "compiled numba kernels validate nothing by design; the public "
                               "functions that call them (localization) validate first",
-    "worldmodel.particle_kernels": "compiled numba kernels validate nothing by design; "
+    "worldmodel.localization.particle_kernels": "compiled numba kernels validate nothing by design; "
                                    "particles.ParticleFilter validates first",
+    "worldmodel.core.validation": "the argument checks themselves (a ValueError naming the "
+                                  "argument is their result); every public function that uses "
+                                  "them is walked",
+    "worldmodel.core.jit": "the numba options and the njit decorator of the compiled kernels",
     "worldmodel.plotting": "drawing helpers for the book's figures (matplotlib); not a "
                            "computational API",
     "worldmodel.book": "the chapters' tooling (glue for the site, progress bars); not a "
                        "computational API, covered by test_book.py",
-    "worldmodel.logs": "covered by its own tests (test_logs.py, test_logs_corrupt.py)",
-    "worldmodel.further_work": "covered by its own tests (test_further_work.py: every "
+    "worldmodel.simulation.logs": "covered by its own tests (test_logs.py, test_logs_corrupt.py)",
+    "worldmodel.further.inconsistency": "covered by its own tests (test_further_work.py: every "
                                "argument's ValueError); its functions replay whole logs or "
                                "run a differential-evolution search (seconds per valid "
                                "call), too slow for the walk's sweep",
-    "worldmodel.solver_comparison": "covered by its own tests (test_solver_comparison.py: "
+    "worldmodel.further.tuning": "covered by its own tests (test_further_work.py: every "
+                                 "argument's ValueError); a differential-evolution search "
+                                 "takes seconds per valid call, too slow for the walk",
+    "worldmodel.further.solver_comparison": "covered by its own tests (test_solver_comparison.py: "
                                     "every argument's ValueError); a Codac paving takes "
                                     "up to seconds per call, too slow for the walk",
 }
@@ -83,35 +90,36 @@ EXEMPT = {
     # abstract or structural types
     "constraints.sets.Constraint": "abstract base class; its methods are walked on every "
                                    "concrete subclass",
-    "experiments.Locator": "a typing.Protocol (what replay() drives); no behaviour",
-    "percepts.Percept": "a typing.Union alias of LinePercept and LandmarkPercept",
+    "simulation.harness.Locator": "a typing.Protocol (what replay() drives); no behaviour",
+    "localization.percepts.Percept": "a typing.Union alias of LinePercept and LandmarkPercept",
     # result records: built by the package from validated values and returned; their
     # methods and properties are walked on real results (see INSTANCES)
-    "reference.BallObservation": "result record (NamedTuple) of ball_observation",
-    "reference.NeckSolution": "result record (NamedTuple) of tilt_from_neck",
+    "vision.reference.BallObservation": "result record (NamedTuple) of ball_observation",
+    "vision.reference.NeckSolution": "result record (NamedTuple) of tilt_from_neck",
     "constraints.measures.IKResult": "result record (NamedTuple) of inconsistency",
     "constraints.propagation.MCIResult": "result record (tuple) of mci",
-    "error_analysis.MaxDeviation": "result record of max_intercept_deviation",
-    "error_analysis.PixelSensitivity": "result record of pixel_sensitivity",
-    "experiments.Replay": "result record of replay",
-    **{f"render.{n}": "result record of render (ground truth)" for n in (
+    "vision.error_analysis.MaxDeviation": "result record of max_intercept_deviation",
+    "vision.error_analysis.PixelSensitivity": "result record of pixel_sensitivity",
+    "simulation.harness.Replay": "result record of replay",
+    **{f"vision.render.{n}": "result record of render (ground truth)" for n in (
         "PointTruth", "BallTruth", "PostTruth", "RobotTruth", "LineTruth", "Truth",
         "Rendering")},
-    **{f"perception.{n}": "result record of a detector" for n in (
+    **{f"vision.detection.{n}": "result record of a detector" for n in (
         "BallDetection", "DetectedLine", "DetectedCorner", "GridDetection", "PostDetection",
-        "HorizonEstimate", "RobotDetection")},
-    "walk.WalkTrace": "result record of walk",
-    "joint_models.WindowResult": "result record of window_models",
-    "joint_models.JointRun": "result record of joint_run",
-    "experiments.Summary": "result record of summarize",
-    "localization.IntegrationResult": "result record of consistent_integration",
-    "localization.StepInfo": "result record of ConstraintLocator.step (locator.info)",
-    "percept_constraints.LineRegionSide": "result record of line_position_region",
+        "RobotDetection")},
+    "vision.measurements.HorizonEstimate": "result record of horizon_from_posts",
+    "vision.walk.WalkTrace": "result record of walk",
+    "further.joint_models.WindowResult": "result record of window_models",
+    "further.joint_models.JointRun": "result record of joint_run",
+    "simulation.harness.Summary": "result record of summarize",
+    "localization.constraint_locator.IntegrationResult": "result record of consistent_integration",
+    "localization.constraint_locator.StepInfo": "result record of ConstraintLocator.step (locator.info)",
+    "localization.percept_constraints.LineRegionSide": "result record of line_position_region",
     # unchecked by design: the one angle wrap of the compiled kernels and of the hot paths
-    "geometry.wrap_scalar": "plain math code that box_kernels and particle_kernels compile "
+    "core.geometry.wrap_scalar": "plain math code that box_kernels and particle_kernels compile "
                             "(numba): no checks inside; geometry.normalize_angle is the checked "
                             "form",
-    "geometry.wrap_angle": "the unchecked vectorised wrap of the hot paths (documented so); "
+    "core.geometry.wrap_angle": "the unchecked vectorised wrap of the hot paths (documented so); "
                            "geometry.normalize_angle is the checked form",
     # callables that take callables: their arguments are functions of the caller's; the
     # registry gives valid ones, but a bad *function* cannot be told from a good one before
@@ -124,17 +132,17 @@ EXEMPT = {
 
 #: callables whose documented result may hold +-inf (never NaN), and why
 ALLOW_INF = {
-    "intervals.BoxUnion.universe": "the universe U may be unbounded (Algorithm 2's D <- U)",
-    "localization.idr": "(4.35) with no consistent percept: inf by definition",
+    "constraints.intervals.BoxUnion.universe": "the universe U may be unbounded (Algorithm 2's D <- U)",
+    "localization.constraint_locator.idr": "(4.35) with no consistent percept: inf by definition",
 }
 for _c in ("HalfPlaneConstraint", "HyperplaneConstraint"):
     ALLOW_INF[f"constraints.sets.{_c}.bounding_box"] = "an unbounded set's bounding box"
 
 #: (callable, parameter) -> the names its messages use for the parameter
 ALIASES = {
-    ("camera.pixel_to_camera", "vv"): ("v",),
-    ("camera.pixel_to_camera_printed", "vv"): ("v",),
-    ("reference.corner_decomposition", "vv"): ("v",),
+    ("vision.camera.pixel_to_camera", "vv"): ("v",),
+    ("vision.camera.pixel_to_camera_printed", "vv"): ("v",),
+    ("vision.reference.corner_decomposition", "vv"): ("v",),
 }
 
 #: seconds a single call may take before it counts as a hang
@@ -239,13 +247,16 @@ def _signature(obj: Any, drop_self: bool = False) -> inspect.Signature | None:
 
 # =========================================================================== the registry
 
-from worldmodel import (  # noqa: E402  (after the walker, which needs nothing of them)
-    _validate, camera as cam_mod, constraints as cs, error_analysis as ea, experiments as ex,
-    field as fld, geometry as geo, localization as loc, particles as pt,
-    percept_constraints as pc, percepts as pp, perception as pcp, reference as ref, render as rnd,
-    robots, simulator as sim, walk as wk,
+from worldmodel import constraints as cs
+from worldmodel.core import validation, field as fld, geometry as geo
+from worldmodel.localization import (
+    constraint_locator as loc, particle_filter as pt, percept_constraints as pc, percepts as pp,
 )
-from worldmodel.intervals import BoxUnion  # noqa: E402
+from worldmodel.simulation import harness as ex, simulator as sim
+from worldmodel.vision import (
+    camera as cam_mod, error_analysis as ea, detection, measurements, reference as ref, render as rnd, robots, walk as wk,
+)
+from worldmodel.constraints.intervals import BoxUnion
 
 SPL = fld.SPL_2010
 NAO = robots.NAO_V3
@@ -335,7 +346,7 @@ def _world() -> Any:
 
 
 def _ball_grid() -> Any:
-    from worldmodel import joint_models as jm
+    from worldmodel.further import joint_models as jm
     return jm.BallGrid((-1000.0, 1000.0), (-500.0, 500.0), 50.0)
 
 
@@ -396,55 +407,55 @@ EXAMPLES: dict[str, Callable[[], Any]] = {
 #: examples for one callable, by parameter (override EXAMPLES)
 OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     # camera
-    "camera.CameraIntrinsics": {"width": lambda: 640, "height": lambda: 480, "fx": lambda: 500.0,
+    "vision.camera.CameraIntrinsics": {"width": lambda: 640, "height": lambda: 480, "fx": lambda: 500.0,
                                 "fy": lambda: 500.0, "cx": lambda: 320.0, "cy": lambda: 240.0},
-    "camera.CameraIntrinsics.from_fov": {"width": lambda: 640, "height": lambda: 480,
+    "vision.camera.CameraIntrinsics.from_fov": {"width": lambda: 640, "height": lambda: 480,
                                          "fov_h": lambda: 0.8, "fov_v": lambda: 0.6},
-    "camera.Camera": {"pose": lambda: cam_mod.CameraPose(460.0, 0.3)},
-    "camera.Camera.with_pose": {"**": lambda: {"tilt": 0.2, "height": 400.0}},
-    "camera.pinhole_project": {"point_camera": lambda: np.array([[1.0, 0.2, -0.1]])},
-    "camera.pixel_to_camera": {"u": lambda: 100.0, "vv": lambda: 200.0, "cx": lambda: 320.0,
+    "vision.camera.Camera": {"pose": lambda: cam_mod.CameraPose(460.0, 0.3)},
+    "vision.camera.Camera.with_pose": {"**": lambda: {"tilt": 0.2, "height": 400.0}},
+    "vision.camera.pinhole_project": {"point_camera": lambda: np.array([[1.0, 0.2, -0.1]])},
+    "vision.camera.pixel_to_camera": {"u": lambda: 100.0, "vv": lambda: 200.0, "cx": lambda: 320.0,
                                "cy": lambda: 240.0, "dx": lambda: 0.002, "dy": lambda: 0.002},
-    "camera.pixel_to_camera_printed": {"u": lambda: 100.0, "vv": lambda: 200.0,
+    "vision.camera.pixel_to_camera_printed": {"u": lambda: 100.0, "vv": lambda: 200.0,
                                        "cx": lambda: 320.0, "cy": lambda: 240.0,
                                        "dx": lambda: 0.002, "dy": lambda: 0.002},
-    "camera.ground_intersection": {"omega": lambda: np.array([0.0, 0.0, 460.0]),
+    "vision.camera.ground_intersection": {"omega": lambda: np.array([0.0, 0.0, 460.0]),
                                    "rotation": lambda: _camera().rotation,
                                    "p_tilde": lambda: np.array([[1.0, 0.0, -0.3]])},
-    "camera.horizon_plane": {"origin": lambda: np.array([0.0, 0.0, 460.0])},
+    "vision.camera.horizon_plane": {"origin": lambda: np.array([0.0, 0.0, 460.0])},
     # geometry
-    "geometry.rotation_xyz": {"alpha": lambda: 0.1, "beta": lambda: 0.2, "gamma": lambda: 0.3},
-    "geometry.homogeneous": {"rotation": lambda: np.eye(3),
+    "core.geometry.rotation_xyz": {"alpha": lambda: 0.1, "beta": lambda: 0.2, "gamma": lambda: 0.3},
+    "core.geometry.homogeneous": {"rotation": lambda: np.eye(3),
                              "translation": lambda: np.array([1.0, 2.0, 3.0])},
-    "geometry.camera_transform_printed": {"rotation": lambda: np.eye(3),
+    "core.geometry.camera_transform_printed": {"rotation": lambda: np.eye(3),
                                           "omega": lambda: np.array([0.0, 0.0, 460.0])},
-    "geometry.camera_transform": {"rotation_camera_to_robot": lambda: np.eye(3),
+    "core.geometry.camera_transform": {"rotation_camera_to_robot": lambda: np.eye(3),
                                   "omega": lambda: np.array([0.0, 0.0, 460.0])},
-    "geometry.transform_points": {"matrix": lambda: np.eye(4),
+    "core.geometry.transform_points": {"matrix": lambda: np.eye(4),
                                   "points": lambda: np.array([[1.0, 2.0, 3.0]])},
-    "geometry.Pose2D": {"x": lambda: 1.0, "y": lambda: 2.0, "alpha": lambda: 0.3},
-    "geometry.Pose2D.from_matrix": {"matrix": lambda: geo.Pose2D(1.0, 2.0, 0.3).matrix()},
-    "geometry.Pose2D.isclose": {"other": lambda: geo.Pose2D(1.0, 2.0, 0.3)},
+    "core.geometry.Pose2D": {"x": lambda: 1.0, "y": lambda: 2.0, "alpha": lambda: 0.3},
+    "core.geometry.Pose2D.from_matrix": {"matrix": lambda: geo.Pose2D(1.0, 2.0, 0.3).matrix()},
+    "core.geometry.Pose2D.isclose": {"other": lambda: geo.Pose2D(1.0, 2.0, 0.3)},
     # intervals
-    "intervals.BoxUnion": {"bounds": lambda: _box2().bounds.copy()},
-    "intervals.BoxUnion.box": {"lower": lambda: [0.0, 0.0], "upper": lambda: [1.0, 2.0]},
-    "intervals.BoxUnion.universe": {"lower": lambda: [-np.inf, 0.0], "upper": lambda: [np.inf, 1.0]},
-    "intervals.BoxUnion.empty": {"k": lambda: 2},
-    "intervals.BoxUnion.from_boxes": {"boxes": lambda: [([0.0, 0.0], [1.0, 1.0]), _box2()]},
-    "intervals.BoxUnion.contains": {"points": lambda: np.array([[0.5, 0.5], [3.0, 3.0]])},
-    "intervals.BoxUnion.intersect": {"other": _box2},
-    "intervals.BoxUnion.union": {"other": _box2},
-    "intervals.BoxUnion.soft_cut": {"other": _box2, "lam": lambda: 0.3},
-    "intervals.BoxUnion.project": {"var": lambda: 1},
-    "intervals.BoxUnion.translate": {"offset": lambda: [1.0, -2.0]},
-    "intervals.BoxUnion.scale_about_centre": {"factor": lambda: 1.5},
-    "intervals.BoxUnion.enlarge": {"margin": lambda: 0.1},
-    "intervals.BoxUnion.merge": {"delta": lambda: 1.2},
-    "intervals.hull_union": {"a": _box2, "b": _box2},
-    "intervals.merge_condition": {"a": _box2, "b": _box2, "delta": lambda: 1.2},
-    "intervals.enlargement_factor": {"a": _box2, "b": _box2},
-    "intervals.caption_factor": {"a": _box2, "b": _box2},
-    "intervals.algorithm3_printed": {"boxes": _box2, "delta": lambda: 1.2},
+    "constraints.intervals.BoxUnion": {"bounds": lambda: _box2().bounds.copy()},
+    "constraints.intervals.BoxUnion.box": {"lower": lambda: [0.0, 0.0], "upper": lambda: [1.0, 2.0]},
+    "constraints.intervals.BoxUnion.universe": {"lower": lambda: [-np.inf, 0.0], "upper": lambda: [np.inf, 1.0]},
+    "constraints.intervals.BoxUnion.empty": {"k": lambda: 2},
+    "constraints.intervals.BoxUnion.from_boxes": {"boxes": lambda: [([0.0, 0.0], [1.0, 1.0]), _box2()]},
+    "constraints.intervals.BoxUnion.contains": {"points": lambda: np.array([[0.5, 0.5], [3.0, 3.0]])},
+    "constraints.intervals.BoxUnion.intersect": {"other": _box2},
+    "constraints.intervals.BoxUnion.union": {"other": _box2},
+    "constraints.intervals.BoxUnion.soft_cut": {"other": _box2, "lam": lambda: 0.3},
+    "constraints.intervals.BoxUnion.project": {"var": lambda: 1},
+    "constraints.intervals.BoxUnion.translate": {"offset": lambda: [1.0, -2.0]},
+    "constraints.intervals.BoxUnion.scale_about_centre": {"factor": lambda: 1.5},
+    "constraints.intervals.BoxUnion.enlarge": {"margin": lambda: 0.1},
+    "constraints.intervals.BoxUnion.merge": {"delta": lambda: 1.2},
+    "constraints.intervals.hull_union": {"a": _box2, "b": _box2},
+    "constraints.intervals.merge_condition": {"a": _box2, "b": _box2, "delta": lambda: 1.2},
+    "constraints.intervals.enlargement_factor": {"a": _box2, "b": _box2},
+    "constraints.intervals.caption_factor": {"a": _box2, "b": _box2},
+    "constraints.intervals.algorithm3_printed": {"boxes": _box2, "delta": lambda: 1.2},
     # constraints
     "constraints.sets.UnionConstraint": {"boxes": _box2},
     "constraints.sets.BoxConstraint": {"lower": lambda: [0.0, 0.0], "upper": lambda: [1.0, 2.0]},
@@ -493,245 +504,245 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
         "C": lambda: cs.DiscConstraint((0.0, 0.0), 1.0),
         "points": lambda: np.array([[0.0, 0.5], [1.5, 1.5]])},
     # reference
-    "reference.distance_from_angular_radius": {"alpha": lambda: 0.05},
-    "reference.tilt_from_distance": {"q": lambda: 1000.0, "h_object": lambda: 32.5},
-    "reference.tilt_from_distance_printed": {"q": lambda: 1000.0, "h_object": lambda: 32.5},
-    "reference.tilt_from_ball": {"alpha": lambda: 0.03},
-    "reference.tilt_from_ball_printed": {"alpha": lambda: 0.03},
-    "reference.ball_observation": {"centre_robot": lambda: np.array([1500.0, 0.0, 32.5])},
-    "reference.measured_image_height": {"x": lambda: 0.1, "y": lambda: 0.2},
-    "reference.tilt_from_ball_ignoring_roll": {"alpha": lambda: 0.03, "x": lambda: 0.1,
+    "vision.reference.distance_from_angular_radius": {"alpha": lambda: 0.05},
+    "vision.reference.tilt_from_distance": {"q": lambda: 1000.0, "h_object": lambda: 32.5},
+    "vision.reference.tilt_from_distance_printed": {"q": lambda: 1000.0, "h_object": lambda: 32.5},
+    "vision.reference.tilt_from_ball": {"alpha": lambda: 0.03},
+    "vision.reference.tilt_from_ball_printed": {"alpha": lambda: 0.03},
+    "vision.reference.ball_observation": {"centre_robot": lambda: np.array([1500.0, 0.0, 32.5])},
+    "vision.reference.measured_image_height": {"x": lambda: 0.1, "y": lambda: 0.2},
+    "vision.reference.tilt_from_ball_ignoring_roll": {"alpha": lambda: 0.03, "x": lambda: 0.1,
                                                "y": lambda: -0.2},
-    "reference.tilt_from_ball_ignoring_roll_printed": {"alpha": lambda: 0.03, "x": lambda: 0.1,
+    "vision.reference.tilt_from_ball_ignoring_roll_printed": {"alpha": lambda: 0.03, "x": lambda: 0.1,
                                                        "y": lambda: -0.2},
-    **{f"reference.{n}": {"pixels": _corner_pixels, "tilt": lambda: 0.4}
+    **{f"vision.reference.{n}": {"pixels": _corner_pixels, "tilt": lambda: 0.4}
        for n in ("corner_vectors", "corner_cosine", "corner_dot", "corner_angle_oriented",
                  "corner_residual_oriented")},
-    "reference.corner_profile": {"pixels": _corner_pixels, "tilts": lambda: np.array([0.3, 0.4])},
-    "reference.corner_admissible_tilts": {"pixels": _corner_pixels},
-    "reference.tilt_from_corner": {"pixels": _corner_pixels, "tilt0": lambda: 0.4,
+    "vision.reference.corner_profile": {"pixels": _corner_pixels, "tilts": lambda: np.array([0.3, 0.4])},
+    "vision.reference.corner_admissible_tilts": {"pixels": _corner_pixels},
+    "vision.reference.tilt_from_corner": {"pixels": _corner_pixels, "tilt0": lambda: 0.4,
                                    "bracket": lambda: (0.3, 0.5), "samples": lambda: 40},
-    "reference.corner_decomposition": {"vv": lambda: [1.0, 2.0], "w": lambda: [2.0, -1.0]},
-    "reference.order_corner_points": {"p1": lambda: [0.0, 0.0], "p2": lambda: [1.0, 0.2],
+    "vision.reference.corner_decomposition": {"vv": lambda: [1.0, 2.0], "w": lambda: [2.0, -1.0]},
+    "vision.reference.order_corner_points": {"p1": lambda: [0.0, 0.0], "p2": lambda: [1.0, 0.2],
                                       "p3": lambda: [0.1, 1.0]},
-    "reference.horizon_height_intercept": {"h_image": lambda: 100.0},
-    "reference.tilt_intercept_image": {"h_image": lambda: 100.0, "delta": lambda: 0.2},
-    "reference.landmark_angles": {"d": lambda: 2000.0},
-    "reference.landmark_angles_from_tilt": {"beta_true": lambda: 0.1},
-    "reference.landmark_distance_from_top": {"beta": lambda: 0.1, "gamma": lambda: 0.2},
-    "reference.horizon_point_on_post": {"pixels_top": lambda: [320.0, 100.0],
+    "vision.reference.horizon_height_intercept": {"h_image": lambda: 100.0},
+    "vision.reference.tilt_intercept_image": {"h_image": lambda: 100.0, "delta": lambda: 0.2},
+    "vision.reference.landmark_angles": {"d": lambda: 2000.0},
+    "vision.reference.landmark_angles_from_tilt": {"beta_true": lambda: 0.1},
+    "vision.reference.landmark_distance_from_top": {"beta": lambda: 0.1, "gamma": lambda: 0.2},
+    "vision.reference.horizon_point_on_post": {"pixels_top": lambda: [320.0, 100.0],
                                         "pixels_foot": lambda: [322.0, 300.0]},
-    "reference.roll_from_horizon_points": {"p_left": lambda: [10.0, 200.0],
+    "vision.reference.roll_from_horizon_points": {"p_left": lambda: [10.0, 200.0],
                                            "p_right": lambda: [600.0, 190.0]},
-    "reference.aibo_camera_height": {"phi": lambda: -0.3, "H": lambda: 200.0,
+    "vision.reference.aibo_camera_height": {"phi": lambda: -0.3, "H": lambda: 200.0,
                                      "l1": lambda: 80.0, "l2": lambda: 50.0, "theta": lambda: 1.0},
-    "reference.aibo_tilt": {"phi": lambda: -0.3, "theta": lambda: 1.0},
-    **{f"reference.{n}": {"beta": lambda: 0.4, "alpha": lambda: 0.05, "gamma": lambda: 0.0,
+    "vision.reference.aibo_tilt": {"phi": lambda: -0.3, "theta": lambda: 1.0},
+    **{f"vision.reference.{n}": {"beta": lambda: 0.4, "alpha": lambda: 0.05, "gamma": lambda: 0.0,
                           "H": lambda: 200.0, "l1": lambda: 80.0, "l2": lambda: 50.0,
                           "theta": lambda: 1.0, "rho": lambda: 45.0}
        for n in ("neck_residual", "neck_residual_printed", "tilt_from_neck")},
     # error analysis
-    "error_analysis.horizon_tilt_error": {"h_error": lambda: np.array([10.0, -30.0]),
+    "vision.error_analysis.horizon_tilt_error": {"h_error": lambda: np.array([10.0, -30.0]),
                                           "d": lambda: 1000.0},
-    **{f"error_analysis.{n}": {"beta_true": lambda: np.array([0.0, 0.1]), "d": lambda: 2000.0,
+    **{f"vision.error_analysis.{n}": {"beta_true": lambda: np.array([0.0, 0.1]), "d": lambda: 2000.0,
                                "h": lambda: 150.0, "H": lambda: 350.0}
        for n in ("landmark_angles_from_tilt_printed", "intercept_deviation",
                  "intercept_deviation_printed")},
-    **{f"error_analysis.{n}": {"d": lambda: np.array([1500.0, 2500.0]), "h": lambda: 150.0,
+    **{f"vision.error_analysis.{n}": {"d": lambda: np.array([1500.0, 2500.0]), "h": lambda: 150.0,
                                "H": lambda: 350.0, "fov_v": lambda: 0.77}
        for n in ("landmark_angular_size", "landmark_fit_distance", "visible_tilt_range",
                  "visible_tilt_range_printed", "visible_tilt_range_literal",
                  "max_intercept_deviation")},
-    "error_analysis.max_intercept_deviation": {
+    "vision.error_analysis.max_intercept_deviation": {
         "d": lambda: np.array([1500.0, 2500.0]), "h": lambda: 150.0, "H": lambda: 350.0,
         "fov_v": lambda: 0.77, "samples": lambda: 21},
-    "error_analysis.roll_tilt_error": {"x": lambda: np.array([-1.0, 1.0]), "roll": lambda: 0.1},
-    "error_analysis.pixel_sensitivity": {"method": lambda: "ball", "robot": lambda: "nao",
+    "vision.error_analysis.roll_tilt_error": {"x": lambda: np.array([-1.0, 1.0]), "roll": lambda: 0.1},
+    "vision.error_analysis.pixel_sensitivity": {"method": lambda: "ball", "robot": lambda: "nao",
                                          "d": lambda: 2000.0},
-    "error_analysis.sensitivity_table": {"robots": lambda: ("aibo",),
+    "vision.error_analysis.sensitivity_table": {"robots": lambda: ("aibo",),
                                          "distances": lambda: (2000.0,),
                                          "methods": lambda: ("ball", "intercept")},
     # field, percepts, percept constraints
-    "field.eta": {"beta": lambda: 0.3},
-    "field.nu": {"beta": lambda: 0.3},
-    "field.local_line_points": {"d": lambda: 500.0, "beta": lambda: 0.3,
+    "core.field.eta": {"beta": lambda: 0.3},
+    "core.field.nu": {"beta": lambda: 0.3},
+    "core.field.local_line_points": {"d": lambda: 500.0, "beta": lambda: 0.3,
                                 "t": lambda: np.array([-100.0, 100.0])},
-    "field.LineLandmark": {"d": lambda: 100.0, "beta": lambda: 0.3, "t_min": lambda: -50.0,
+    "core.field.LineLandmark": {"d": lambda: 100.0, "beta": lambda: 0.3, "t_min": lambda: -50.0,
                            "t_max": lambda: 50.0},
-    "field.LineLandmark.from_endpoints": {"p1": lambda: [0.0, 0.0], "p2": lambda: [100.0, 50.0]},
-    "field.LineLandmark.point": {"t": lambda: np.array([-10.0, 0.0, 10.0])},
-    "field.PointLandmark": {"name": lambda: "pylon", "x": lambda: 100.0, "y": lambda: 200.0,
+    "core.field.LineLandmark.from_endpoints": {"p1": lambda: [0.0, 0.0], "p2": lambda: [100.0, 50.0]},
+    "core.field.LineLandmark.point": {"t": lambda: np.array([-10.0, 0.0, 10.0])},
+    "core.field.PointLandmark": {"name": lambda: "pylon", "x": lambda: 100.0, "y": lambda: 200.0,
                             "kind": lambda: "pylon", "colour": lambda: "pink",
                             "height": lambda: 400.0},
-    "field.Field": {f.name: (lambda f=f: getattr(SPL, f.name)) for f in dataclasses.fields(fld.Field)},
-    "field.Field.landmark": {"name": lambda: "blue post left"},
-    "field.Field.landmarks_of_colour": {"colour": lambda: "blue"},
-    "field.get_field": {"key": lambda: "spl"},
-    "percepts.LinePercept": {"d": lambda: 800.0, "beta": lambda: 0.3, "t_min": lambda: -400.0,
+    "core.field.Field": {f.name: (lambda f=f: getattr(SPL, f.name)) for f in dataclasses.fields(fld.Field)},
+    "core.field.Field.landmark": {"name": lambda: "blue post left"},
+    "core.field.Field.landmarks_of_colour": {"colour": lambda: "blue"},
+    "core.field.get_field": {"key": lambda: "spl"},
+    "localization.percepts.LinePercept": {"d": lambda: 800.0, "beta": lambda: 0.3, "t_min": lambda: -400.0,
                              "t_max": lambda: 300.0},
-    "percepts.LinePercept.from_points": {"q1": lambda: [1000.0, -200.0],
+    "localization.percepts.LinePercept.from_points": {"q1": lambda: [1000.0, -200.0],
                                          "q2": lambda: [900.0, 400.0]},
-    "percepts.LandmarkPercept": {"colour": lambda: "yellow", "distance": lambda: 2500.0,
+    "localization.percepts.LandmarkPercept": {"colour": lambda: "yellow", "distance": lambda: 2500.0,
                                  "bearing": lambda: 0.2},
-    "percepts.Tolerances.for_noise": {"noise": lambda: sim.SensorNoise()},
-    "percepts.Tolerances.landmark_distance": {"distance": lambda: 2000.0},
-    "percepts.Tolerances.line_distance": {"d": lambda: 1000.0},
-    "percepts.Tolerances.scaled": {"factor": lambda: 2.0},
-    "percepts.pack_percepts": {"colours": lambda: SPL.colours},
-    "percept_constraints.percept_residual": {
+    "localization.percepts.Tolerances.for_noise": {"noise": lambda: sim.SensorNoise()},
+    "localization.percepts.Tolerances.landmark_distance": {"distance": lambda: 2000.0},
+    "localization.percepts.Tolerances.line_distance": {"d": lambda: 1000.0},
+    "localization.percepts.Tolerances.scaled": {"factor": lambda: 2.0},
+    "localization.percepts.pack_percepts": {"colours": lambda: SPL.colours},
+    "localization.percept_constraints.percept_residual": {
         "g": lambda: (lambda x: np.hypot(x[:, 0], x[:, 1])), "measured": lambda: 1.0,
         "points": lambda: np.array([[1.0, 2.0], [0.5, 0.5]])},
-    "percept_constraints.sensor_model_constraint": {
+    "localization.percept_constraints.sensor_model_constraint": {
         "g": lambda: (lambda x: np.hypot(x[:, 0], x[:, 1])), "measured": lambda: 1.0,
         "eps": lambda: 0.2, "bounds": lambda: [[-2.0, 2.0], [-2.0, 2.0]],
         "resolution": lambda: 0.25},
-    **{f"percept_constraints.{n}": {"x": lambda: 0.0, "y": lambda: 0.0, "alpha": lambda: 0.1,
+    **{f"localization.percept_constraints.{n}": {"x": lambda: 0.0, "y": lambda: 0.0, "alpha": lambda: 0.1,
                                     "landmark": lambda: SPL.landmarks[2], "bearing": lambda: 0.2}
        for n in ("landmark_distance", "landmark_bearing", "landmark_bearing_printed",
                  "bearing_residual")},
-    "percept_constraints.distance_constraint": {"landmark": lambda: SPL.landmarks[2],
+    "localization.percept_constraints.distance_constraint": {"landmark": lambda: SPL.landmarks[2],
                                                 "distance": lambda: 2500.0, "eps": lambda: 100.0},
-    "percept_constraints.bearing_predicate": {"landmark": lambda: SPL.landmarks[2],
+    "localization.percept_constraints.bearing_predicate": {"landmark": lambda: SPL.landmarks[2],
                                               "bearing": lambda: 0.2, "eps": lambda: 0.1},
-    "percept_constraints.in_landmark_constraint": {
+    "localization.percept_constraints.in_landmark_constraint": {
         "percept": _landmark_percept, "landmark": lambda: SPL.landmarks[2],
         "poses": lambda: np.array([[500.0, 0.0, 0.0], [0.0, 0.0, 0.1]])},
-    "percept_constraints.landmark_boxes": {"percept": _landmark_percept, "cell": lambda: 500.0},
-    "percept_constraints.in_line_constraint": {
+    "localization.percept_constraints.landmark_boxes": {"percept": _landmark_percept, "cell": lambda: 500.0},
+    "localization.percept_constraints.in_line_constraint": {
         "landmark": lambda: SPL.lines[0],
         "poses": lambda: np.array([[500.0, 0.0, 0.0], [0.0, -1200.0, -1.3]])},
-    "percept_constraints.line_boxes": {"landmark": lambda: SPL.lines[0]},
-    "percept_constraints.line_position_region": {"landmark": lambda: SPL.lines[0]},
-    "percept_constraints.wrap_alpha_boxes": {
+    "localization.percept_constraints.line_boxes": {"landmark": lambda: SPL.lines[0]},
+    "localization.percept_constraints.line_position_region": {"landmark": lambda: SPL.lines[0]},
+    "localization.percept_constraints.wrap_alpha_boxes": {
         "bounds": lambda: np.array([[[0.0, 1.0], [0.0, 1.0], [3.0, 3.5]]])},
     # localization
-    "localization.enlarge_boxes": {"lam": lambda: 1.2},
-    "localization.enlarge_boxes_printed": {"lam": lambda: 1.2},
-    "localization.idr": {"n_inconsistent": lambda: 1, "n_consistent": lambda: 2},
-    "localization.reduce_boxes": {"boxes": lambda: loc.predict(_box3(), geo.Pose2D(0, 0, 0)),
+    "localization.constraint_locator.enlarge_boxes": {"lam": lambda: 1.2},
+    "localization.constraint_locator.enlarge_boxes_printed": {"lam": lambda: 1.2},
+    "localization.constraint_locator.idr": {"n_inconsistent": lambda: 1, "n_consistent": lambda: 2},
+    "localization.constraint_locator.reduce_boxes": {"boxes": lambda: loc.predict(_box3(), geo.Pose2D(0, 0, 0)),
                                   "max_boxes": lambda: 1},
-    "localization.ConstraintLocator.contains": {"pose": lambda: geo.Pose2D(0.0, 0.0, 0.0)},
-    "localization.ConstraintLocator.percept_constraint": {"percept": _landmark_percept},
+    "localization.constraint_locator.ConstraintLocator.contains": {"pose": lambda: geo.Pose2D(0.0, 0.0, 0.0)},
+    "localization.constraint_locator.ConstraintLocator.percept_constraint": {"percept": _landmark_percept},
     # refinement (chapter 5.4, beyond the thesis)
-    "refinement.landmark_box_test": {"percept": _landmark_percept},
-    "refinement.refine_frame": {"percepts": lambda: [_landmark_percept()],
+    "further.refinement.landmark_box_test": {"percept": _landmark_percept},
+    "further.refinement.refine_frame": {"percepts": lambda: [_landmark_percept()],
                                 "width": lambda: 400.0},
-    "refinement.pull_back": {"bound": lambda: (40.0, 40.0, 0.05)},
-    "refinement.odometry_box_test": {"previous": _box3,
+    "further.refinement.pull_back": {"bound": lambda: (40.0, 40.0, 0.05)},
+    "further.refinement.odometry_box_test": {"previous": _box3,
                                      "previous_percepts": lambda: [_landmark_percept()],
                                      "bound": lambda: (40.0, 40.0, 0.05)},
-    "refinement.refine_odometry": {"percepts": lambda: [_landmark_percept()],
+    "further.refinement.refine_odometry": {"percepts": lambda: [_landmark_percept()],
                                    "previous": _box3,
                                    "previous_percepts": lambda: [_landmark_percept()],
                                    "bound": lambda: (40.0, 40.0, 0.05),
                                    "width": lambda: 400.0},
     # particles
-    "particles.systematic_resample": {"n": lambda: 5},
-    "particles.ParticleFilter": {"n_particles": lambda: 30},
-    "particles.ParticleFilter.log_likelihood": {"poses": lambda: np.array([[0.0, 0.0, 0.0]])},
-    "particles.ParticleFilter.set_state": {
+    "localization.particle_filter.systematic_resample": {"n": lambda: 5},
+    "localization.particle_filter.ParticleFilter": {"n_particles": lambda: 30},
+    "localization.particle_filter.ParticleFilter.log_likelihood": {"poses": lambda: np.array([[0.0, 0.0, 0.0]])},
+    "localization.particle_filter.ParticleFilter.set_state": {
         "particles": lambda: np.array([[0.0, 0.0, 0.0], [100.0, 200.0, 1.0]]),
         "weights": lambda: np.array([0.5, 0.5])},
-    "particles.ParticleFilter.reset": {"pose": lambda: geo.Pose2D(0.0, 0.0, 0.0),
+    "localization.particle_filter.ParticleFilter.reset": {"pose": lambda: geo.Pose2D(0.0, 0.0, 0.0),
                                        "spread": lambda: [100.0, 100.0, 0.1]},
     # simulator
-    "simulator.World.occluded": {"points_world": lambda: np.array([[1000.0, 0.0], [0.0, 500.0]])},
-    "simulator.PathFrame": {"pan": lambda: 0.1},
-    "simulator.head_scan": {"amplitude": lambda: 0.5, "period": lambda: 10.0},
-    "simulator.circle_path": {"centre": lambda: (-1500.0, 0.0), "radius": lambda: 1000.0},
-    "simulator.waypoint_path": {"waypoints": lambda: np.array([[0.0, 0.0], [500.0, 0.0]]),
+    "simulation.simulator.World.occluded": {"points_world": lambda: np.array([[1000.0, 0.0], [0.0, 500.0]])},
+    "simulation.simulator.PathFrame": {"pan": lambda: 0.1},
+    "simulation.simulator.head_scan": {"amplitude": lambda: 0.5, "period": lambda: 10.0},
+    "simulation.simulator.circle_path": {"centre": lambda: (-1500.0, 0.0), "radius": lambda: 1000.0},
+    "simulation.simulator.waypoint_path": {"waypoints": lambda: np.array([[0.0, 0.0], [500.0, 0.0]]),
                                 "step": lambda: 100.0},
-    "simulator.scan_on_the_spot": {"pan_amplitude": lambda: 0.5},
-    "simulator.ViewModel": {"fov_h": lambda: 0.8, "near": lambda: 200.0, "far": lambda: 3000.0},
-    "simulator.ViewModel.from_camera": {"max_range": lambda: 4000.0},
-    "simulator.ViewModel.relative_bearing": {"points": lambda: np.array([[1000.0, 100.0]])},
-    "simulator.ViewModel.visible": {"points": lambda: np.array([[1000.0, 100.0]])},
-    "simulator.ViewModel.with_pan": {"pan": lambda: 0.2},
-    "simulator.SensorNoise.apply_landmark": {"p": _landmark_percept},
-    "simulator.SensorNoise.apply_line": {"p": _line_percept},
-    "simulator.SensorNoise.landmark_distance_scale": {"distance": lambda: 2000.0},
-    "simulator.SensorNoise.line_d_scale": {"d": lambda: 1000.0},
-    "simulator.Perception.exact": {"**": lambda: {"sample_step": 40.0}},
-    "simulator.OdometryNoise.exact": {"**": lambda: {"drift_scale": 0.01}},
-    "simulator.Kidnap": {"frame": lambda: 2},
-    "simulator.perceive": {"pose": lambda: geo.Pose2D(-1500.0, -1000.0, 0.0), "pan": lambda: 0.2},
-    "simulator.simulate": {
+    "simulation.simulator.scan_on_the_spot": {"pan_amplitude": lambda: 0.5},
+    "simulation.simulator.ViewModel": {"fov_h": lambda: 0.8, "near": lambda: 200.0, "far": lambda: 3000.0},
+    "simulation.simulator.ViewModel.from_camera": {"max_range": lambda: 4000.0},
+    "simulation.simulator.ViewModel.relative_bearing": {"points": lambda: np.array([[1000.0, 100.0]])},
+    "simulation.simulator.ViewModel.visible": {"points": lambda: np.array([[1000.0, 100.0]])},
+    "simulation.simulator.ViewModel.with_pan": {"pan": lambda: 0.2},
+    "simulation.simulator.SensorNoise.apply_landmark": {"p": _landmark_percept},
+    "simulation.simulator.SensorNoise.apply_line": {"p": _line_percept},
+    "simulation.simulator.SensorNoise.landmark_distance_scale": {"distance": lambda: 2000.0},
+    "simulation.simulator.SensorNoise.line_d_scale": {"d": lambda: 1000.0},
+    "simulation.simulator.Perception.exact": {"**": lambda: {"sample_step": 40.0}},
+    "simulation.simulator.OdometryNoise.exact": {"**": lambda: {"drift_scale": 0.01}},
+    "simulation.simulator.Kidnap": {"frame": lambda: 2},
+    "simulation.simulator.perceive": {"pose": lambda: geo.Pose2D(-1500.0, -1000.0, 0.0), "pan": lambda: 0.2},
+    "simulation.simulator.simulate": {
         "path": lambda: sim.circle_path((-1500.0, 0.0), 1000.0, 3)},
-    "simulator.circle_scenario": {"n_frames": lambda: 3},
-    "simulator.nao_goal_scan_scenario": {"n_frames": lambda: 3},
-    "simulator.kidnap_scenario": {"n_frames": lambda: 4, "kidnap_frame": lambda: 2},
+    "simulation.simulator.circle_scenario": {"n_frames": lambda: 3},
+    "simulation.simulator.nao_goal_scan_scenario": {"n_frames": lambda: 3},
+    "simulation.simulator.kidnap_scenario": {"n_frames": lambda: 4, "kidnap_frame": lambda: 2},
     # robots
-    "robots.RobotSpec": {f.name: (lambda f=f: getattr(NAO, f.name))
+    "vision.robots.RobotSpec": {f.name: (lambda f=f: getattr(NAO, f.name))
                          for f in dataclasses.fields(robots.RobotSpec)},
-    "robots.RobotSpec.camera": {"**": lambda: {"fov_h_deg": 40.0}},
+    "vision.robots.RobotSpec.camera": {"**": lambda: {"fov_h_deg": 40.0}},
     # experiments
-    "experiments.DeadReckoning": {"start": lambda: geo.Pose2D(0.0, 0.0, 0.0)},
-    "experiments.compare": {"locators": lambda: {"dr": ex.DeadReckoning(geo.Pose2D(0, 0, 0))}},
-    "experiments.time_stats": {"step_times": lambda: np.array([0.001, 0.002, 0.004])},
-    "experiments.mean_ci": {"values": lambda: np.array([1.0, 2.0, 4.0])},
-    "experiments.summarize": {"runs": lambda: [_replay(), _replay()], "skip": lambda: 1},
-    "experiments.Replay.summary": {"skip": lambda: 1},
-    "experiments.step_cost_scaling": {"percepts": lambda: (1,), "boxes": lambda: (2,),
+    "simulation.harness.DeadReckoning": {"start": lambda: geo.Pose2D(0.0, 0.0, 0.0)},
+    "simulation.harness.compare": {"locators": lambda: {"dr": ex.DeadReckoning(geo.Pose2D(0, 0, 0))}},
+    "simulation.harness.time_stats": {"step_times": lambda: np.array([0.001, 0.002, 0.004])},
+    "simulation.harness.mean_ci": {"values": lambda: np.array([1.0, 2.0, 4.0])},
+    "simulation.harness.summarize": {"runs": lambda: [_replay(), _replay()], "skip": lambda: 1},
+    "simulation.harness.Replay.summary": {"skip": lambda: 1},
+    "simulation.harness.step_cost_scaling": {"percepts": lambda: (1,), "boxes": lambda: (2,),
                                       "frames": lambda: 1, "reps": lambda: 1},
     # roots
-    "roots.newton_iterates": {"f": lambda: (lambda x: x * x - 2.0),
+    "core.roots.newton_iterates": {"f": lambda: (lambda x: x * x - 2.0),
                               "fprime": lambda: (lambda x: 2.0 * x), "x0": lambda: 1.0,
                               "steps": lambda: 4},
-    "roots.find_root": {"f": lambda: (lambda x: x * x - 2.0), "bracket": lambda: (0.0, 2.0)},
+    "core.roots.find_root": {"f": lambda: (lambda x: x * x - 2.0), "bracket": lambda: (0.0, 2.0)},
     # render
-    "render.Strip": {"start": lambda: (0.0, 0.0), "end": lambda: (1000.0, 0.0)},
-    "render.Goal": {"width": lambda: 800.0, "height": lambda: 300.0},
-    "render.Scene.from_field": {"field": lambda: SPL},
-    "render.render": {"camera": lambda: AIBO.camera(tilt=0.14), "scene": _scene,
+    "vision.render.Strip": {"start": lambda: (0.0, 0.0), "end": lambda: (1000.0, 0.0)},
+    "vision.render.Goal": {"width": lambda: 800.0, "height": lambda: 300.0},
+    "vision.render.Scene.from_field": {"field": lambda: SPL},
+    "vision.render.render": {"camera": lambda: AIBO.camera(tilt=0.14), "scene": _scene,
                       "pose": lambda: geo.Pose2D(0.0, 0.0, math.pi)},
-    "render.ground_to_robot": {"points": lambda: np.array([[1000.0, 200.0], [-50.0, 3.0]])},
+    "vision.render.ground_to_robot": {"points": lambda: np.array([[1000.0, 200.0], [-50.0, 3.0]])},
     # walk
-    "walk.NeckChain.camera": {"phi": lambda: -1.3},
-    "walk.Body": {"head_tilt": lambda: 0.1},
-    "walk.walk": {"body": lambda: wk.AIBO, "gait": lambda: wk.AIBO_WALKING,
+    "vision.walk.NeckChain.camera": {"phi": lambda: -1.3},
+    "vision.walk.Body": {"head_tilt": lambda: 0.1},
+    "vision.walk.walk": {"body": lambda: wk.AIBO, "gait": lambda: wk.AIBO_WALKING,
                   "duration": lambda: 1.0, "fps": lambda: 10.0},
-    "walk.pose_from_rotation": {"rotation": lambda: geo.rot_y_righthanded(0.3),
+    "vision.walk.pose_from_rotation": {"rotation": lambda: geo.rot_y_righthanded(0.3),
                                 "height": lambda: 150.0},
     # joint models (chapter 5.1)
-    "joint_models.BallGrid": {"x_range": lambda: (-1000.0, 1000.0),
+    "further.joint_models.BallGrid": {"x_range": lambda: (-1000.0, 1000.0),
                               "y_range": lambda: (-500.0, 500.0), "cell": lambda: 50.0},
-    "joint_models.ball_percept": {"ball": lambda: np.array([1000.0, 500.0])},
-    "joint_models.percept_ranges": {"distance": lambda: 1000.0, "bearing": lambda: 0.2},
-    "joint_models.sector_bounds": {"r_range": lambda: (500.0, 700.0),
+    "further.joint_models.ball_percept": {"ball": lambda: np.array([1000.0, 500.0])},
+    "further.joint_models.percept_ranges": {"distance": lambda: 1000.0, "bearing": lambda: 0.2},
+    "further.joint_models.sector_bounds": {"r_range": lambda: (500.0, 700.0),
                                    "t_range": lambda: (0.1, 0.4)},
-    "joint_models.ball_set": {"poses": _box3, "distance": lambda: (500.0, 700.0),
+    "further.joint_models.ball_set": {"poses": _box3, "distance": lambda: (500.0, 700.0),
                               "bearing": lambda: (0.1, 0.3)},
-    "joint_models.contract_poses": {
+    "further.joint_models.contract_poses": {
         "poses": _box3, "ball": lambda: BoxUnion.box([300.0, -200.0], [600.0, 200.0]),
         "distance": lambda: (400.0, 600.0), "bearing": lambda: (-0.2, 0.2)},
-    "joint_models.window_models": {
+    "further.joint_models.window_models": {
         "pose_sets": lambda: [_box3(), _box3()],
         "ranges": lambda: [((400.0, 600.0), (-0.2, 0.2)), ((500.0, 700.0), (0.0, 0.3))],
         "grid": _ball_grid},
-    "joint_models.angle_below_axis": {"distance": lambda: 1000.0},
-    "joint_models.distance_interval_from_tilt": {"tilt": lambda: (0.25, 0.35),
+    "further.joint_models.angle_below_axis": {"distance": lambda: 1000.0},
+    "further.joint_models.distance_interval_from_tilt": {"tilt": lambda: (0.25, 0.35),
                                                  "delta": lambda: (0.1, 0.12)},
-    "joint_models.walk_error_bounds": {"body": lambda: wk.HUMANOID,
+    "further.joint_models.walk_error_bounds": {"body": lambda: wk.HUMANOID,
                                        "gait": lambda: wk.HUMANOID_WALKING},
-    "joint_models.ball_in_view": {"pan": lambda: 0.2, "ball": lambda: (1500.0, 0.0)},
-    "joint_models.log_ball_percepts": {"ball": lambda: (-1500.0, 0.0)},
-    "joint_models.joint_run": {
+    "further.joint_models.ball_in_view": {"pan": lambda: 0.2, "ball": lambda: (1500.0, 0.0)},
+    "further.joint_models.log_ball_percepts": {"ball": lambda: (-1500.0, 0.0)},
+    "further.joint_models.joint_run": {
         "locator": _locator, "grid": _ball_grid,
         "ball_percepts": lambda: [((900.0, 1100.0), (-0.1, 0.1)), None, None]},
     # perception
-    "perception.colour_mask": {"colour": lambda: "orange"},
-    "perception.detect_posts": {"colour": lambda: "blue"},
-    "perception.ball_measurement": {"intrinsics": lambda: AIBO.intrinsics(),
-                                    "detection": lambda: pcp.detect_ball(_image())},
-    "perception.size_distance": {"alpha": lambda: 0.05, "h": lambda: 150.0,
+    "vision.detection.colour_mask": {"colour": lambda: "orange"},
+    "vision.detection.detect_posts": {"colour": lambda: "blue"},
+    "vision.measurements.ball_measurement": {"intrinsics": lambda: AIBO.intrinsics(),
+                                    "detection": lambda: detection.detect_ball(_image())},
+    "vision.measurements.size_distance": {"alpha": lambda: 0.05, "h": lambda: 150.0,
                                  "rho": lambda: 45.0},
-    "perception.bearing_distance": {"pixel": lambda: np.array([320.0, 400.0])},
-    "perception.post_angles": {"intrinsics": lambda: AIBO.intrinsics(),
-                               "post": lambda: pcp.detect_posts(_image(), "blue")[0]},
-    "perception.horizon_from_posts": {"intrinsics": lambda: AIBO.intrinsics(),
-                                      "posts": lambda: list(pcp.detect_posts(_image(), "blue")),
+    "vision.measurements.bearing_distance": {"pixel": lambda: np.array([320.0, 400.0])},
+    "vision.measurements.post_angles": {"intrinsics": lambda: AIBO.intrinsics(),
+                               "post": lambda: detection.detect_posts(_image(), "blue")[0]},
+    "vision.measurements.horizon_from_posts": {"intrinsics": lambda: AIBO.intrinsics(),
+                                      "posts": lambda: list(detection.detect_posts(_image(), "blue")),
                                       "h": lambda: 150.0, "H": lambda: 300.0},
-    "perception.ground_image": {"camera": lambda: AIBO.camera(tilt=0.14),
+    "vision.detection.ground_image": {"camera": lambda: AIBO.camera(tilt=0.14),
                                 "x_range": lambda: (300.0, 1200.0),
                                 "y_range": lambda: (-500.0, 500.0), "step": lambda: 20.0},
 }
@@ -739,34 +750,34 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
 #: a valid instance of a class, for its methods and properties (default: the constructor
 #: called with the registry's arguments)
 INSTANCES: dict[str, Callable[[], Any]] = {
-    "field.Field": lambda: SPL,
-    "robots.RobotSpec": lambda: NAO,
-    "localization.ConstraintLocator": _locator,
-    "particles.ParticleFilter": _filter,
-    "reference.BallObservation": lambda: ref.ball_observation(_camera(), [1500.0, 0.0, 32.5], 32.5),
-    "reference.NeckSolution": lambda: ref.tilt_from_neck(0.05, 0.0, 200.0, 80.0, 50.0, 1.0, 45.0),
+    "core.field.Field": lambda: SPL,
+    "vision.robots.RobotSpec": lambda: NAO,
+    "localization.constraint_locator.ConstraintLocator": _locator,
+    "localization.particle_filter.ParticleFilter": _filter,
+    "vision.reference.BallObservation": lambda: ref.ball_observation(_camera(), [1500.0, 0.0, 32.5], 32.5),
+    "vision.reference.NeckSolution": lambda: ref.tilt_from_neck(0.05, 0.0, 200.0, 80.0, 50.0, 1.0, 45.0),
     "constraints.measures.IKResult": lambda: cs.inconsistency(_net(), rng=np.random.default_rng(0)),
     "constraints.propagation.MCIResult": lambda: cs.mci(_net(), BoxUnion.box([-2, -2], [2, 2])),
-    "error_analysis.MaxDeviation": lambda: ea.max_intercept_deviation(
+    "vision.error_analysis.MaxDeviation": lambda: ea.max_intercept_deviation(
         [1500.0, 2500.0], 150.0, 350.0, 0.77, samples=21),
-    "error_analysis.PixelSensitivity": lambda: ea.pixel_sensitivity("ball", "nao", 2000.0)[0],
-    "experiments.Replay": _replay,
-    "experiments.Summary": lambda: ex.summarize([_replay(), _replay()], skip=1),
-    "localization.IntegrationResult": lambda: loc.consistent_integration(
+    "vision.error_analysis.PixelSensitivity": lambda: ea.pixel_sensitivity("ball", "nao", 2000.0)[0],
+    "simulation.harness.Replay": _replay,
+    "simulation.harness.Summary": lambda: ex.summarize([_replay(), _replay()], skip=1),
+    "localization.constraint_locator.IntegrationResult": lambda: loc.consistent_integration(
         _box3(), [BoxUnion.box([-100.0, -100.0, -0.2], [100.0, 100.0, 0.2])]),
-    "localization.StepInfo": lambda: _stepped_locator().info,
-    "percept_constraints.LineRegionSide": lambda: pc.line_position_region(
+    "localization.constraint_locator.StepInfo": lambda: _stepped_locator().info,
+    "localization.percept_constraints.LineRegionSide": lambda: pc.line_position_region(
         _line_percept(), SPL.lines[0], pp.Tolerances())[0],
-    "perception.DetectedLine": lambda: pcp.detect_lines(_image())[0],
-    "perception.DetectedCorner": lambda: pcp.detect_corners(_image())[0],
-    "perception.PostDetection": lambda: pcp.detect_posts(_image(), "blue")[0],
-    "perception.BallDetection": lambda: pcp.detect_ball(_image()),
-    "perception.GridDetection": lambda: pcp.detect_grid(_image()),
-    "perception.RobotDetection": lambda: pcp.detect_robot(_image()),
-    "perception.HorizonEstimate": lambda: pcp.horizon_from_posts(
-        AIBO.intrinsics(), pcp.detect_posts(_image(), "blue"), 150.0, 300.0),
-    "walk.WalkTrace": _trace,
-    "joint_models.BallGrid": lambda: _ball_grid(),
+    "vision.detection.DetectedLine": lambda: detection.detect_lines(_image())[0],
+    "vision.detection.DetectedCorner": lambda: detection.detect_corners(_image())[0],
+    "vision.detection.PostDetection": lambda: detection.detect_posts(_image(), "blue")[0],
+    "vision.detection.BallDetection": lambda: detection.detect_ball(_image()),
+    "vision.detection.GridDetection": lambda: detection.detect_grid(_image()),
+    "vision.detection.RobotDetection": lambda: detection.detect_robot(_image()),
+    "vision.measurements.HorizonEstimate": lambda: measurements.horizon_from_posts(
+        AIBO.intrinsics(), detection.detect_posts(_image(), "blue"), 150.0, 300.0),
+    "vision.walk.WalkTrace": _trace,
+    "further.joint_models.BallGrid": lambda: _ball_grid(),
     "constraints.sets.SetConstraint": lambda: cs.SetConstraint(
         lambda x: np.hypot(x[:, 0], x[:, 1]) <= 1.0, [[-1.5, 1.5], [-1.5, 1.5]], 0.25),
 }
@@ -783,16 +794,16 @@ CLASS_OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "constraints.sets": {"points": lambda: np.array([[0.5, 0.5], [3.0, -1.0]]),
                          "box": lambda: BoxUnion.box([-2.0, -2.0], [2.0, 2.0]),
                          "spacing": lambda: 0.5, "bounds": lambda: [[-3.0, 3.0], [-3.0, 3.0]]},
-    "field.LineLandmark": {"x": lambda: np.array([0.0, 100.0]), "y": lambda: 200.0,
+    "core.field.LineLandmark": {"x": lambda: np.array([0.0, 100.0]), "y": lambda: 200.0,
                            "alpha": lambda: 0.1},
-    "field.Field": {"x": lambda: np.array([0.0, 5000.0]), "y": lambda: 100.0},
-    "camera.Camera": {"pixels": lambda: np.array([[320.0, 400.0], [100.0, 300.0]])},
-    "intervals.BoxUnion": {"points": lambda: np.array([[0.5, 0.5]])},
-    "walk.WalkTrace": {"i": lambda: 2},
-    "joint_models.BallGrid": {"mask": lambda: _ball_grid().rasterize(_box2()),
+    "core.field.Field": {"x": lambda: np.array([0.0, 5000.0]), "y": lambda: 100.0},
+    "vision.camera.Camera": {"pixels": lambda: np.array([[320.0, 400.0], [100.0, 300.0]])},
+    "constraints.intervals.BoxUnion": {"points": lambda: np.array([[0.5, 0.5]])},
+    "vision.walk.WalkTrace": {"i": lambda: 2},
+    "further.joint_models.BallGrid": {"mask": lambda: _ball_grid().rasterize(_box2()),
                               "boxes": _box2, "point": lambda: np.array([0.5, 0.5]),
                               "tile": lambda: 2},
-    "perception.DetectedLine": {"other": lambda: pcp.detect_lines(_image())[1]},
+    "vision.detection.DetectedLine": {"other": lambda: detection.detect_lines(_image())[1]},
 }
 
 
@@ -846,7 +857,7 @@ def walked() -> list[Target]:
     the concrete classes that inherit them)."""
     return [t for t in targets() if t.key not in EXEMPT and t.kind != "alias"
             and not (t.owner in EXEMPT and t.owner in ("constraints.sets.Constraint",
-                                                        "experiments.Locator"))]
+                                                        "simulation.harness.Locator"))]
 
 
 # =========================================================================== the bad values
@@ -1209,5 +1220,5 @@ class _BrokenRepr:
 ], ids=["ragged", "10**5000", "-10**400", "broken repr", "array", "str array", "dict", "bytes",
         "object", "0-d", "long list", "empty"])
 def test_show_never_raises(make):
-    text = _validate._show(make())
+    text = validation._show(make())
     assert isinstance(text, str) and 0 < len(text) <= 120

@@ -1,7 +1,7 @@
-"""Tests of :mod:`worldmodel.box_kernels`, the compiled step of the constraint locator.
+"""Tests of :mod:`worldmodel.localization.constraint_kernels`, the compiled step of the constraint locator.
 
 Each kernel is checked against an independent computation: the numpy reference
-implementations of :mod:`worldmodel.percept_constraints` and :mod:`worldmodel.localization`
+implementations of :mod:`worldmodel.localization.percept_constraints` and :mod:`worldmodel.localization.constraint_locator`
 (boxes compared as sets, order ignored), Pose2D composition for moved poses, exact union
 volumes (:meth:`BoxUnion.union_volume`) for the box budget, and sampled membership.
 """
@@ -15,14 +15,16 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from worldmodel import box_kernels as bk
-from worldmodel import experiments, simulator
-from worldmodel import localization as loc
-from worldmodel import percept_constraints as pc
-from worldmodel.field import AIBO_2005, SPL_2010
-from worldmodel.geometry import Pose2D, relative_motion
-from worldmodel.intervals import BoxUnion
-from worldmodel.percepts import LandmarkPercept, LinePercept, Tolerances, pack_percepts
+from worldmodel.localization import constraint_kernels as bk
+from worldmodel.simulation import harness, simulator
+from worldmodel.localization import constraint_locator as loc
+from worldmodel.localization import percept_constraints as pc
+from worldmodel.core.field import AIBO_2005, SPL_2010
+from worldmodel.core.geometry import Pose2D, relative_motion
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.localization.percepts import (
+    LandmarkPercept, LinePercept, Tolerances, pack_percepts,
+)
 
 from ._refs import MEDIUM
 
@@ -286,7 +288,7 @@ def test_point_estimate_stays_inside_the_constraint_and_is_accurate_on_exact_dat
         centre_err.append(math.hypot(l.centre_estimate.x - f.truth.x,
                                      l.centre_estimate.y - f.truth.y))
 
-    run = experiments.replay(log, lc, observe=watch)
+    run = harness.replay(log, lc, observe=watch)
     assert all(inside)
     assert run.position_errors[30:].mean() < 10.0
     assert run.position_errors[30:].mean() < 0.5 * np.mean(centre_err[30:])
@@ -322,7 +324,7 @@ def test_exact_logs_with_zero_margin_keep_the_truth_eq_4_31():
                                  simulator.OdometryNoise.exact(), rng)
         start = log.frames[0].truth
         lc = loc.ConstraintLocator(SPL_2010, margin=0.0, initial=start)
-        run = experiments.replay(log, lc)
+        run = harness.replay(log, lc)
         assert run.coverage.all(), np.flatnonzero(~run.coverage)
 
 

@@ -1,4 +1,4 @@
-"""Tests of worldmodel.camera: the pinhole camera of thesis §2.1, eq. (2.1)-(2.14).
+"""Tests of worldmodel.vision.camera: the pinhole camera of thesis §2.1, eq. (2.1)-(2.14).
 
 Independent references: plain trigonometry, scipy's Rotation and OpenCV's cv2.projectPoints.
 """
@@ -13,11 +13,10 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from worldmodel.camera import (
-    BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError, ground_intersection,
-    horizon_plane, pinhole_project, pixel_to_camera, pixel_to_camera_printed,
+from worldmodel.vision.camera import (
+    BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError, ground_intersection, horizon_plane, pinhole_project, pixel_to_camera, pixel_to_camera_printed,
 )
-from worldmodel.geometry import rotation_xyz
+from worldmodel.core.geometry import rotation_xyz
 
 from ._refs import (
     CHEAP, MEDIUM,

@@ -20,7 +20,7 @@ from scipy.spatial import cKDTree
 from scipy.spatial.distance import directed_hausdorff, pdist
 
 from worldmodel import constraints as cs
-from worldmodel.intervals import BoxUnion
+from worldmodel.constraints.intervals import BoxUnion
 
 #: cheap analytic properties
 MANY = settings(max_examples=1000, deadline=None, database=None)

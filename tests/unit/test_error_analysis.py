@@ -1,4 +1,4 @@
-"""Tests of worldmodel.error_analysis: the error analysis of thesis §2.3, eq. (2.41)-(2.52), fig. 2.12/2.13.
+"""Tests of worldmodel.vision.error_analysis: the error analysis of thesis §2.3, eq. (2.41)-(2.52), fig. 2.12/2.13.
 
 Independent references: the pinhole camera of the package (Camera.project for the landmark's
 and the ball's image), the intercept theorem (2.28)/(2.29) evaluated directly on pixel rows,
@@ -16,10 +16,10 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy import optimize
 
-from worldmodel import error_analysis as E
-from worldmodel import reference as ref
-from worldmodel import robots
-from worldmodel.camera import Camera, CameraIntrinsics, CameraPose
+from worldmodel.vision import error_analysis as E
+from worldmodel.vision import reference as ref
+from worldmodel.vision import robots
+from worldmodel.vision.camera import Camera, CameraIntrinsics, CameraPose
 
 from ._refs import CHEAP, MEDIUM
 
@@ -141,7 +141,7 @@ def test_landmark_angles_match_camera_projection_eq_2_43_eq_2_44(beta, d, h, H):
 
 
 def test_landmark_angles_agree_with_reference_eq_2_43_eq_2_44():
-    """eq-2-43, eq-2-44: same numbers as worldmodel.reference.landmark_angles; vectorised."""
+    """eq-2-43, eq-2-44: same numbers as worldmodel.vision.reference.landmark_angles; vectorised."""
     betas = np.linspace(-0.3, 0.3, 7)
     gamma, delta = ref.landmark_angles_from_tilt(betas, 1000.0, H_AIBO, H_GOAL)
     assert gamma.shape == delta.shape == (7,)

@@ -1,4 +1,4 @@
-"""Tests of :mod:`worldmodel.field` and :mod:`worldmodel.percepts` -- the fields of chapter 4
+"""Tests of :mod:`worldmodel.core.field` and :mod:`worldmodel.localization.percepts` -- the fields of chapter 4
 and the geometry of line landmarks, thesis (4.1), (4.14)-(4.27).
 
 The references are independent: a line seen from a pose is computed by transforming its end
@@ -15,9 +15,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from worldmodel.field import AIBO_2005, SPL_2010, LineLandmark, get_field, local_line_points
-from worldmodel.geometry import Pose2D
-from worldmodel.percepts import LandmarkPercept, LinePercept, Tolerances
+from worldmodel.core.field import (
+    AIBO_2005, SPL_2010, LineLandmark, get_field, local_line_points,
+)
+from worldmodel.core.geometry import Pose2D
+from worldmodel.localization.percepts import (
+    LandmarkPercept, LinePercept, Tolerances,
+)
 
 from ._refs import CHEAP
 

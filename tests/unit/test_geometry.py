@@ -1,4 +1,4 @@
-"""Tests of worldmodel.geometry: rotations (2.3)-(2.6), transforms (2.7)-(2.9), poses and
+"""Tests of worldmodel.core.geometry: rotations (2.3)-(2.6), transforms (2.7)-(2.9), poses and
 odometry (A.2)-(A.5), atan2 (A.6)-(A.8).
 
 Reference values are typed in from the thesis or computed independently (scipy's Rotation,
@@ -15,10 +15,8 @@ from hypothesis import assume, example, given
 from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
-from worldmodel.geometry import (
-    Pose2D, atan2_cases, camera_transform, camera_transform_printed, homogeneous,
-    normalize_angle, odometry, relative_motion, rot_2d, rot_x, rot_y, rot_y_righthanded, rot_z,
-    rotation_xyz, transform_points,
+from worldmodel.core.geometry import (
+    Pose2D, atan2_cases, camera_transform, camera_transform_printed, homogeneous, normalize_angle, odometry, relative_motion, rot_2d, rot_x, rot_y, rot_y_righthanded, rot_z, rotation_xyz, transform_points,
 )
 
 from ._refs import (

@@ -1,4 +1,4 @@
-"""Tests of :mod:`worldmodel.intervals` -- thesis §3.4 "Intervall Constraints".
+"""Tests of :mod:`worldmodel.constraints.intervals` -- thesis §3.4 "Intervall Constraints".
 
 Every test names the ledger ids it covers. The references below are written from the thesis
 text with plain Python loops over boxes, corners and points (no call into the code under test
@@ -19,13 +19,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from worldmodel.intervals import (
-    BoxUnion,
-    algorithm3_printed,
-    caption_factor,
-    enlargement_factor,
-    hull_union,
-    merge_condition,
+from worldmodel.constraints.intervals import (
+    BoxUnion, algorithm3_printed, caption_factor, enlargement_factor, hull_union, merge_condition,
 )
 
 #: example counts: the cheapest properties run 1000 examples, those with brute-force references

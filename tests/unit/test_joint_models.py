@@ -1,4 +1,4 @@
-"""worldmodel.joint_models (chapter 5.1, beyond the thesis): properties, not numbers."""
+"""worldmodel.further.joint_models (chapter 5.1, beyond the thesis): properties, not numbers."""
 
 from __future__ import annotations
 
@@ -10,11 +10,13 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from worldmodel import experiments, localization, logs, simulator, walk
-from worldmodel import joint_models as jm
-from worldmodel.field import SPL_2010
-from worldmodel.geometry import Pose2D
-from worldmodel.intervals import BoxUnion
+from worldmodel.localization import constraint_locator
+from worldmodel.simulation import harness, logs, simulator
+from worldmodel.vision import walk
+from worldmodel.further import joint_models as jm
+from worldmodel.core.field import SPL_2010
+from worldmodel.core.geometry import Pose2D
+from worldmodel.constraints.intervals import BoxUnion
 
 from ._refs import CHEAP
 
@@ -158,18 +160,18 @@ def test_tilt_interval_contains_true_distance_eq_2_33(tilt, dist, big, eps, u, w
     (lambda: jm.walk_error_bounds(walk.HUMANOID, "gait"), "gait"),
     (lambda: jm.ball_in_view(simulator.World(), Pose2D(0, 0, 0), 0.0, (1.0, 2.0, 3.0)), "ball"),
     (lambda: jm.log_ball_percepts(_small_log(), simulator.World(), (0.0, 0.0), 7), "rng"),
-    (lambda: jm.joint_run(_small_log(), localization.ConstraintLocator(SPL_2010), [None],
+    (lambda: jm.joint_run(_small_log(), constraint_locator.ConstraintLocator(SPL_2010), [None],
                           jm.BallGrid()), "ball_percepts"),
-    (lambda: jm.joint_run(_small_log(), experiments.DeadReckoning(Pose2D(0, 0, 0)),
+    (lambda: jm.joint_run(_small_log(), harness.DeadReckoning(Pose2D(0, 0, 0)),
                           [None] * 5, jm.BallGrid()), "locator"),
-    (lambda: jm.joint_run(_small_log(), localization.ConstraintLocator(SPL_2010),
+    (lambda: jm.joint_run(_small_log(), constraint_locator.ConstraintLocator(SPL_2010),
                           [None] * 5, jm.BallGrid(), feedback=1), "feedback"),
-    (lambda: jm.joint_run(_small_log(), localization.ConstraintLocator(SPL_2010),
+    (lambda: jm.joint_run(_small_log(), constraint_locator.ConstraintLocator(SPL_2010),
                           [((2.0, 1.0), (0.0, 0.1))] + [None] * 4, jm.BallGrid()),
      "ball_percepts"),
-    (lambda: localization.ConstraintLocator(SPL_2010).set_belief(BoxUnion.box([0, 0], [1, 1])),
+    (lambda: constraint_locator.ConstraintLocator(SPL_2010).set_belief(BoxUnion.box([0, 0], [1, 1])),
      "boxes"),
-    (lambda: localization.ConstraintLocator(SPL_2010).set_belief(
+    (lambda: constraint_locator.ConstraintLocator(SPL_2010).set_belief(
         BoxUnion.box([9e3, 9e3, 0.0], [9.5e3, 9.5e3, 0.1])), "boxes"),
 ])
 def test_invalid_arguments_named(call, name):
@@ -191,7 +193,7 @@ def test_invalid_arguments_named(call, name):
     (lambda: jm.log_ball_percepts(_small_log(), simulator.World(), (3000.0, 0.0),
                                   np.random.default_rng(0), distance_tol=0.95),
      r"distance_tol must lie in \[0, 0.9\]"),
-    (lambda: jm.joint_run(_small_log(), localization.ConstraintLocator(SPL_2010),
+    (lambda: jm.joint_run(_small_log(), constraint_locator.ConstraintLocator(SPL_2010),
                           [None] * 5, jm.BallGrid(), tile=0),
      r"tile must be an integer in \[1, 4000\]"),
 ])
@@ -332,10 +334,10 @@ def test_joint_run_sound_on_random_logs_eq_4_12_eq_4_13(seed):
     for k, (f, p) in enumerate(zip(log.frames, perc)):     # the field of view
         assert (p is None) is (not jm.ball_in_view(world, f.truth, f.pan, ball))
     grid = jm.BallGrid()
-    runs = {fb: jm.joint_run(log, localization.ConstraintLocator(SPL_2010), perc, grid,
+    runs = {fb: jm.joint_run(log, constraint_locator.ConstraintLocator(SPL_2010), perc, grid,
                              feedback=fb, ball=ball, n_split=3) for fb in (False, True)}
     alone = []
-    experiments.replay(log, localization.ConstraintLocator(SPL_2010),
+    harness.replay(log, constraint_locator.ConstraintLocator(SPL_2010),
                        observe=lambda f, loc, e: alone.append(loc.boxes), warm=False)
     for fb, r in runs.items():
         assert r.pose_in.all() and r.ball_in.all(), fb
@@ -361,10 +363,10 @@ def test_joint_run_without_ball_is_the_locator_alone():
     log = _small_log(8, seed=2)
     grid = jm.BallGrid(cell=100.0)
     alone = []
-    experiments.replay(log, localization.ConstraintLocator(SPL_2010),
+    harness.replay(log, constraint_locator.ConstraintLocator(SPL_2010),
                        observe=lambda f, loc, e: alone.append(loc.boxes))
     for fb in (False, True):
-        r = jm.joint_run(log, localization.ConstraintLocator(SPL_2010), [None] * 8, grid,
+        r = jm.joint_run(log, constraint_locator.ConstraintLocator(SPL_2010), [None] * 8, grid,
                          feedback=fb)
         assert not r.seen.any() and np.all(r.ball_area == grid.area(np.ones(grid.shape, bool)))
         for a, b in zip(r.poses, alone):
@@ -376,7 +378,7 @@ def test_set_belief_keeps_the_history_and_replaces_the_belief():
     IDR history and the point filter are kept); replacing it by a sub-box makes the next
     prediction start from that box."""
     log = _small_log(10, seed=4)
-    a, b = localization.ConstraintLocator(SPL_2010), localization.ConstraintLocator(SPL_2010)
+    a, b = constraint_locator.ConstraintLocator(SPL_2010), constraint_locator.ConstraintLocator(SPL_2010)
     for k, f in enumerate(log.frames):
         a.step(f.odometry, f.percepts)
         b.step(f.odometry, f.percepts)

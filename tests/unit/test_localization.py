@@ -1,4 +1,4 @@
-"""Tests of :mod:`worldmodel.localization` -- thesis §4.2 (prediction, Algorithms 4 and 5, IDR,
+"""Tests of :mod:`worldmodel.localization.constraint_locator` -- thesis §4.2 (prediction, Algorithms 4 and 5, IDR,
 the estimate) and the locator on simulated logs (§4.3).
 
 The references are independent: moved poses are computed with :class:`Pose2D` composition
@@ -14,15 +14,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from worldmodel.field import SPL_2010
-from worldmodel.geometry import Pose2D, relative_motion
-from worldmodel.intervals import BoxUnion
-from worldmodel.localization import (
-    ConstraintLocator, clip_to_domain, components, consistent_integration, enlarge_boxes,
-    enlarge_boxes_printed, estimate_pose, greedy_integration, idr, increase_boundaries,
-    move_boxes, move_boxes_printed, predict, xy_area,
+from worldmodel.core.field import SPL_2010
+from worldmodel.core.geometry import Pose2D, relative_motion
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.localization.constraint_locator import (
+    ConstraintLocator, clip_to_domain, components, consistent_integration, enlarge_boxes, enlarge_boxes_printed, estimate_pose, greedy_integration, idr, increase_boundaries, move_boxes, move_boxes_printed, predict, xy_area,
 )
-from worldmodel.percepts import Tolerances
+from worldmodel.localization.percepts import Tolerances
 
 from ._refs import MEDIUM
 
@@ -251,7 +249,7 @@ def test_locator_dead_reckoning_keeps_the_truth_without_percepts():
 
 # ------------------------------------------------------------------ on simulated logs
 
-from worldmodel import experiments, simulator  # noqa: E402
+from worldmodel.simulation import harness, simulator
 
 
 def _exact_log(seed: int, n_frames: int = 60, perception=None):
@@ -272,7 +270,7 @@ def test_noise_free_logs_keep_the_truth_alg_4_alg_5(integration, seed):
     lg = _exact_log(seed)
     lc = ConstraintLocator(SPL_2010, Tolerances(), integration=integration)
     misses = []
-    experiments.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
+    harness.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
     assert not any(misses)
 
 
@@ -284,7 +282,7 @@ def test_bounded_noise_keeps_the_truth_maximal_subset():
         lg = _exact_log(seed, perception=per)
         lc = ConstraintLocator(SPL_2010, Tolerances())
         misses = []
-        experiments.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
+        harness.replay(lg, lc, observe=lambda f, l, e: misses.append(not l.contains(f.truth)))
         assert not any(misses)
 
 
@@ -296,7 +294,7 @@ def test_constraint_locator_recovers_from_a_kidnapping_eq_4_35():
         lg = simulator.kidnap_scenario(np.random.default_rng(seed))
         k = next(f.index for f in lg.frames if f.kidnapped)
         switched = []
-        run = experiments.replay(lg, ConstraintLocator(SPL_2010, Tolerances()),
+        run = harness.replay(lg, ConstraintLocator(SPL_2010, Tolerances()),
                           observe=lambda f, l, e: switched.append(l.info.switched))
         err = run.position_errors[k:]
         ok = [i for i in range(30) if np.all(err[i:i + 10] < 500.0)]

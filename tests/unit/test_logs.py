@@ -1,4 +1,4 @@
-"""Tests of worldmodel.logs -- the log format and the log player of thesis §4.3.1.
+"""Tests of worldmodel.simulation.logs -- the log format and the log player of thesis §4.3.1.
 
 The log player "erlaubt das Aufnehmen und wieder Abspielen einer Bewegungstrajektorie"
 (§4.3.1); the comparison of §4.3.2 (fig-4-9) replays one log into several locators. The
@@ -23,10 +23,10 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from worldmodel import experiments, logs
-from worldmodel import simulator as sim
-from worldmodel.geometry import Pose2D
-from worldmodel.percepts import LandmarkPercept, LinePercept
+from worldmodel.simulation import harness, logs
+from worldmodel.simulation import simulator as sim
+from worldmodel.core.geometry import Pose2D
+from worldmodel.localization.percepts import LandmarkPercept, LinePercept
 
 from ._refs import CHEAP, pose_matrix
 
@@ -512,7 +512,7 @@ def test_replay_dead_reckoning_errors_computed_independently(kidnap_log):
     log = kidnap_log
     start = log.frames[0].truth
     seen = []
-    res = experiments.replay(log, experiments.DeadReckoning(start),
+    res = harness.replay(log, harness.DeadReckoning(start),
                       observe=lambda f, loc, est: seen.append((f.index, est, loc.pose)))
     m = pose_matrix(*start.as_tuple())
     for k, f in enumerate(log.frames):
@@ -542,7 +542,7 @@ def test_exact_odometry_dead_reckoning_has_no_error():
     path = sim.circle_path((-1500.0, 0.0), 1000.0, 50)
     log = sim.simulate(sim.World(), path, sim.Perception.exact(), sim.OdometryNoise.exact(),
                        np.random.default_rng(0))
-    res = experiments.replay(log, experiments.DeadReckoning(path[0].pose))
+    res = harness.replay(log, harness.DeadReckoning(path[0].pose))
     assert res.position_errors.max() < 1e-8
     assert np.abs(res.heading_errors).max() < 1e-12
 
@@ -551,16 +551,16 @@ def test_replay_feeds_every_locator_the_same_data(scan_log):
     """§4.3.2: the same log into two locators: each gets exactly the frames' odometry and
     percepts (never the truth), after one reset; truth arrays are identical."""
     a, b = Recorder(), Recorder()
-    ra, rb = experiments.replay(scan_log, a), experiments.replay(scan_log, b)
+    ra, rb = harness.replay(scan_log, a), harness.replay(scan_log, b)
     assert a.resets == b.resets == 1
     want = [(f.odometry, f.percepts) for f in scan_log.frames]
     assert a.calls == want and b.calls == want
     np.testing.assert_array_equal(ra.truth, rb.truth)
-    assert isinstance(a, experiments.Locator) and isinstance(experiments.DeadReckoning(Pose2D(0, 0, 0)),
-                                                        experiments.Locator)
+    assert isinstance(a, harness.Locator) and isinstance(harness.DeadReckoning(Pose2D(0, 0, 0)),
+                                                        harness.Locator)
     # replaying twice resets the locator: the second run equals the first
-    dr = experiments.DeadReckoning(scan_log.frames[0].truth)
-    r1, r2 = experiments.replay(scan_log, dr), experiments.replay(scan_log, dr)
+    dr = harness.DeadReckoning(scan_log.frames[0].truth)
+    r1, r2 = harness.replay(scan_log, dr), harness.replay(scan_log, dr)
     np.testing.assert_array_equal(r1.estimates, r2.estimates)
 
 
@@ -574,7 +574,7 @@ def test_replay_times_the_step_only():
     """§4.3.2 (run time, as compared in the thesis): each step is timed with perf_counter;
     the observer's time is not counted."""
     log = small_log()
-    res = experiments.replay(log, Sleeper(), observe=lambda *a: time.sleep(0.02))
+    res = harness.replay(log, Sleeper(), observe=lambda *a: time.sleep(0.02))
     assert np.all(res.step_times >= 0.002)
     assert np.median(res.step_times) < 0.015
 
@@ -585,10 +585,10 @@ def test_replay_bad_input(scan_log):
             return (0.0, 0.0, 0.0)
 
     with pytest.raises(ValueError, match="Pose2D"):
-        experiments.replay(scan_log, Bad())
+        harness.replay(scan_log, Bad())
     with pytest.raises(ValueError, match="locator"):
-        experiments.replay(scan_log, object())
+        harness.replay(scan_log, object())
     with pytest.raises(ValueError, match="log"):
-        experiments.replay([], Recorder())
+        harness.replay([], Recorder())
     with pytest.raises(ValueError, match="observe"):
-        experiments.replay(scan_log, Recorder(), observe=3)
+        harness.replay(scan_log, Recorder(), observe=3)

@@ -2,10 +2,10 @@
 
 The log player must reproduce an experiment exactly (§4.3.1: "Reproduzierbarkeit des
 Experiments"), so a damaged log must never be replayed as if it were whole. Every test starts
-from a valid log written by the package (a small :func:`worldmodel.simulator` scenario) and
+from a valid log written by the package (a small :func:`worldmodel.simulation.simulator` scenario) and
 damages it -- truncation at many byte offsets, broken JSON, wrong types for every field, wrong
 versions, times out of order, huge and non-finite numbers, binary garbage, a wrong frame count
--- and checks that :func:`worldmodel.logs.read_log` (and :func:`~worldmodel.logs.log_from_lines`
+-- and checks that :func:`worldmodel.simulation.logs.read_log` (and :func:`~worldmodel.simulation.logs.log_from_lines`
 where the damage is expressible as text lines) raises a ``ValueError`` that starts with
 ``line N: `` for the right ``N`` and names the field. The expected line numbers are worked out
 here from the damage done, not taken from the reader.
@@ -21,9 +21,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from worldmodel import logs
-from worldmodel import simulator as sim
-from worldmodel.percepts import LandmarkPercept, LinePercept
+from worldmodel.simulation import logs
+from worldmodel.simulation import simulator as sim
+from worldmodel.localization.percepts import LandmarkPercept, LinePercept
 
 GARBAGE = settings(max_examples=200, deadline=None, database=None)
 

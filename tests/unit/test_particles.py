@@ -1,4 +1,4 @@
-"""Tests of :mod:`worldmodel.particles` -- the Monte Carlo particle filter (MCPF) that §4.3.2
+"""Tests of :mod:`worldmodel.localization.particle_filter` -- the Monte Carlo particle filter (MCPF) that §4.3.2
 compares with the constraint-based localization.
 
 The percepts are made by a small simulator written here, independently of the filter: a robot
@@ -29,24 +29,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from worldmodel import particle_kernels as pk
-from worldmodel.field import AIBO_2005, SPL_2010
-from worldmodel.geometry import Pose2D, relative_motion, wrap_angle
-from worldmodel.particles import (
-    MotionNoise,
-    ParticleFilter,
-    Resampling,
-    SensorModel,
-    _density_reference,
-    _estimate_reference,
-    _landmark_cost_reference,
-    _loglik_reference,
-    _mean_shift_reference,
-    circular_mean,
-    effective_sample_size,
-    systematic_resample,
+from worldmodel.localization import particle_kernels as pk
+from worldmodel.core.field import AIBO_2005, SPL_2010
+from worldmodel.core.geometry import Pose2D, relative_motion, wrap_angle
+from worldmodel.localization.particle_filter import (
+    MotionNoise, ParticleFilter, Resampling, SensorModel, _density_reference, _estimate_reference, _landmark_cost_reference, _loglik_reference, _mean_shift_reference, circular_mean, effective_sample_size, systematic_resample,
 )
-from worldmodel.percepts import LandmarkPercept, LinePercept, pack_percepts
+from worldmodel.localization.percepts import (
+    LandmarkPercept, LinePercept, pack_percepts,
+)
 
 #: property tests that run a few filter steps per example
 FEW = settings(max_examples=40, deadline=None, database=None)
@@ -606,8 +597,8 @@ def test_initial_pose_is_the_reset_default():
 
 # =========================================================================== compiled kernels
 #
-# The filter runs its hot paths as numba kernels (worldmodel.particle_kernels). They are
-# checked here against the numpy implementations kept in worldmodel.particles (the code the
+# The filter runs its hot paths as numba kernels (worldmodel.localization.particle_kernels). They are
+# checked here against the numpy implementations kept in worldmodel.localization.particle_filter (the code the
 # kernels replaced), against exact probabilities, and against Pose2D composition -- never
 # against stored kernel output.
 

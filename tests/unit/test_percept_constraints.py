@@ -1,4 +1,4 @@
-"""Tests of :mod:`worldmodel.percept_constraints` -- thesis §4.1 "Perzept-Constraints".
+"""Tests of :mod:`worldmodel.localization.percept_constraints` -- thesis §4.1 "Perzept-Constraints".
 
 Every test names the ledger ids it covers. The references are computed independently of the
 code under test: percepts are produced from a true pose by transforming the landmark (or the
@@ -21,11 +21,13 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from worldmodel import percept_constraints as pc
-from worldmodel.field import AIBO_2005, SPL_2010, LineLandmark
-from worldmodel.geometry import Pose2D
-from worldmodel.intervals import BoxUnion
-from worldmodel.percepts import LandmarkPercept, LinePercept, Tolerances
+from worldmodel.localization import percept_constraints as pc
+from worldmodel.core.field import AIBO_2005, SPL_2010, LineLandmark
+from worldmodel.core.geometry import Pose2D
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.localization.percepts import (
+    LandmarkPercept, LinePercept, Tolerances,
+)
 
 from ._refs import CHEAP, MEDIUM
 

@@ -1,7 +1,7 @@
-"""Tests of worldmodel.perception: the OpenCV detectors against the renderer's ground truth.
+"""Tests of worldmodel.vision.detection: the OpenCV detectors against the renderer's ground truth.
 
 Every detector reads only the image; the expected values are the scene's geometry -- the
-ground truth of :mod:`worldmodel.render`, itself checked against ray casting and
+ground truth of :mod:`worldmodel.vision.render`, itself checked against ray casting and
 ``cv2.projectPoints`` in test_render.py -- or, for pixels, ``cv2.projectPoints`` here. The
 error bounds (pixels, at the robots' resolutions, with the sensor noise of the book's
 experiments) are stated once below and hold over several seeds and poses.
@@ -15,12 +15,12 @@ import math
 import numpy as np
 import pytest
 
-from worldmodel import perception as P
-from worldmodel import reference, render, robots
-from worldmodel.camera import Camera, CameraPose
-from worldmodel.exceptions import NotDetectedError
-from worldmodel.field import AIBO_2005, SPL_2010
-from worldmodel.geometry import Pose2D
+from worldmodel.vision import detection, measurements
+from worldmodel.vision import reference, render, robots
+from worldmodel.vision.camera import Camera, CameraPose
+from worldmodel.core.exceptions import NotDetectedError
+from worldmodel.core.field import AIBO_2005, SPL_2010
+from worldmodel.core.geometry import Pose2D
 
 from ._refs import cv_project
 
@@ -76,7 +76,7 @@ def test_ball_centre_and_radius_eq_2_17(k, height, dmin, dmax):
         bt = shot.truth.balls[0]
         if not bt.in_image:
             continue
-        det = P.detect_ball(shot.image)
+        det = detection.detect_ball(shot.image)
         assert math.dist(det.centre, bt.ellipse_centre) < BALL_CENTRE_PX
         assert abs(det.radius - bt.radius) < BALL_RADIUS_PX
 
@@ -93,7 +93,7 @@ def test_ball_measurement_inverts_the_sphere_eq_2_17_eq_2_18():
         shot = render.render(cam, scene, rng=rng, noise=NOISE)
         if not shot.truth.balls[0].in_image:
             continue
-        obs = P.ball_measurement(K_AIBO, P.detect_ball(shot.image))
+        obs = measurements.ball_measurement(K_AIBO, detection.detect_ball(shot.image))
         b = scene.balls[0]
         c = np.array([b.x, b.y, RHO]) - cam.pose.omega
         pc = c @ cam.rotation
@@ -110,7 +110,7 @@ def test_ball_not_seen_raises():
     for ball, mp in ((render.Ball(-800.0, 0.0), 6), (render.Ball(600.0, 0.0), 10_000)):
         shot = render.render(cam, render.Scene(balls=(ball,)), rng=np.random.default_rng(0))
         with pytest.raises(NotDetectedError, match="ball"):
-            P.detect_ball(shot.image, min_pixels=mp)
+            detection.detect_ball(shot.image, min_pixels=mp)
 
 
 def test_size_and_bearing_distance_by_hand_eq_2_17_eq_2_14():
@@ -118,13 +118,13 @@ def test_size_and_bearing_distance_by_hand_eq_2_17_eq_2_14():
     eq-2-14: the bearing-based one of a ground point's pixel (cv2.projectPoints) is that
     point's distance, and of the ball centre's pixel with the plane at rho the ball's."""
     q = 45.0 / math.sin(0.05)
-    assert P.size_distance(0.05, 150.0, 45.0) == pytest.approx(math.sqrt(q * q - 105.0 ** 2))
+    assert measurements.size_distance(0.05, 150.0, 45.0) == pytest.approx(math.sqrt(q * q - 105.0 ** 2))
     cam = Camera(K_AIBO, CameraPose(150.0, tilt=0.2, roll=0.05, x=10.0))
     g = np.array([900.0, -120.0, 0.0])
-    assert P.bearing_distance(cam, cv_project(cam, g)[0]) == pytest.approx(
+    assert measurements.bearing_distance(cam, cv_project(cam, g)[0]) == pytest.approx(
         math.hypot(900.0, -120.0), rel=1e-9)
     c = np.array([700.0, 60.0, 45.0])
-    assert P.bearing_distance(cam, cv_project(cam, c)[0], 45.0) == pytest.approx(
+    assert measurements.bearing_distance(cam, cv_project(cam, c)[0], 45.0) == pytest.approx(
         math.hypot(700.0, 60.0), rel=1e-9)
 
 
@@ -160,7 +160,7 @@ def test_lines_are_the_field_lines_centrelines():
                                                   roll=rng.uniform(-0.08, 0.08)))
         shot = render.render(cam, straight, rng=rng, pose=pose, noise=NOISE)
         try:
-            found = P.detect_lines(shot.image)
+            found = detection.detect_lines(shot.image)
         except NotDetectedError:
             found = ()
         truth = [lt for lt in shot.truth.lines if lt.line is not None]
@@ -208,7 +208,7 @@ def test_corner_of_field_lines_eq_2_19_eq_2_27(inside):
                 and 8 < c.pixel[0] < k.width - 8 and 8 < c.pixel[1] < k.height - 8]
         if not near:
             continue
-        corners = [c for c in P.detect_corners(shot.image) if c.kind == "L"]
+        corners = [c for c in detection.detect_corners(shot.image) if c.kind == "L"]
         gt = near[0]
         best = min(corners, key=lambda c: math.dist(c.point, gt.pixel))
         assert math.dist(best.point, gt.pixel) < CORNER_PX
@@ -222,7 +222,7 @@ def test_lines_not_seen_raise():
     """A camera that sees only the wall (looking up) finds no lines, corners or grid."""
     cam = AIBO.camera(tilt=-0.8)
     shot = render.render(cam, AIBO_FIELD, rng=np.random.default_rng(0), pose=CENTRE)
-    for f in (P.detect_lines, P.detect_corners, P.detect_grid):
+    for f in (detection.detect_lines, detection.detect_corners, detection.detect_grid):
         with pytest.raises(NotDetectedError):
             f(shot.image)
 
@@ -240,7 +240,7 @@ def test_grid_crossings_fig_2_14():
         cam = Camera(K_AIBO, CameraPose(150.0, tilt=math.radians(8 + rng.uniform(-3, 3)),
                                         roll=math.radians(rng.uniform(-3, 3))))
         shot = render.render(cam, scene, rng=rng, pose=CENTRE, noise=NOISE)
-        g = P.detect_grid(shot.image)
+        g = detection.detect_grid(shot.image)
         truth = [(i, v) for i, v in enumerate(shot.truth.grid_vertices[0]) if v.pixel]
         gt = np.array([v.pixel for _, v in truth])
         index = {}
@@ -279,16 +279,16 @@ def test_posts_and_the_horizon_on_them_eq_2_28_fig_2_7():
         shot = render.render(cam, AIBO_FIELD, rng=rng, pose=pose, noise=NOISE)
         truth = sorted((p for p in shot.truth.posts if p.colour == "blue"),
                        key=lambda p: p.foot[0])
-        posts = P.detect_posts(shot.image, "blue")
+        posts = detection.detect_posts(shot.image, "blue")
         assert len(posts) == 2 and all(p.in_image for p in truth)
         for d, t in zip(posts, truth):
             assert math.dist(d.top, t.top) < POST_TOP_PX
             assert math.dist(d.foot, t.foot) < POST_FOOT_PX
-        hz = P.horizon_from_posts(K_AIBO, posts, 150.0, 300.0)
+        hz = measurements.horizon_from_posts(K_AIBO, posts, 150.0, 300.0)
         assert abs(hz.tilt - cam.pose.tilt) < math.radians(0.15)
         assert abs(hz.roll - cam.pose.roll) < math.radians(0.4)
         with pytest.raises(NotDetectedError, match="yellow"):
-            P.detect_posts(shot.image, "yellow")
+            detection.detect_posts(shot.image, "yellow")
 
 
 def test_robot_foot_point_fig_2_16():
@@ -306,10 +306,10 @@ def test_robot_foot_point_fig_2_16():
                              pose=Pose2D(0.0, 0.0, 0.0), noise=NOISE)
         t = shot.truth.robots[0]
         assert t.in_image
-        assert math.dist(P.detect_robot(shot.image).foot, t.pixel) < ROBOT_FOOT_PX
+        assert math.dist(detection.detect_robot(shot.image).foot, t.pixel) < ROBOT_FOOT_PX
     empty = render.render(AIBO.camera(tilt=0.2), AIBO_FIELD, rng=rng, pose=CENTRE)
     with pytest.raises(NotDetectedError, match="robot"):
-        P.detect_robot(empty.image)
+        detection.detect_robot(empty.image)
 
 
 def test_ground_image_with_the_true_camera_is_undistorted():
@@ -320,12 +320,12 @@ def test_ground_image_with_the_true_camera_is_undistorted():
                                                   (5000, 5000), (-5000, 5000)))
     cam = AIBO.camera(tilt=0.35, roll=0.05)
     shot = render.render(cam, scene, rng=np.random.default_rng(0), noise=0.0)
-    g = P.ground_image(shot.image, cam, (300.0, 900.0), (-300.0, 300.0), step=10.0)
+    g = detection.ground_image(shot.image, cam, (300.0, 900.0), (-300.0, 300.0), step=10.0)
     row = lambda x: int(round((900.0 - x) / 10.0))            # noqa: E731
     col = lambda y: int(round((300.0 - y) / 10.0))            # noqa: E731
     np.testing.assert_array_equal(g[row(600.0), col(0.0)], render.COLOURS["white"])
     np.testing.assert_allclose(g[row(450.0), col(0.0)], render.COLOURS["carpet"], atol=1)
-    far = P.ground_image(shot.image, cam, (-900.0, -300.0), (-300.0, 300.0), step=50.0)
+    far = detection.ground_image(shot.image, cam, (-900.0, -300.0), (-300.0, 300.0), step=50.0)
     assert np.all(far == 255)                                 # behind the camera
 
 
@@ -333,6 +333,6 @@ def test_detectors_refuse_what_is_no_image():
     """Not an RGB uint8 image: a ValueError naming ``image``."""
     for bad in (np.zeros((20, 20)), np.zeros((20, 20, 3)), np.zeros((4, 4, 3), np.uint8)):
         with pytest.raises(ValueError, match="image"):
-            P.detect_ball(bad)
+            detection.detect_ball(bad)
     with pytest.raises(ValueError, match="colour"):
-        P.detect_posts(np.zeros((20, 20, 3), np.uint8), "red")
+        detection.detect_posts(np.zeros((20, 20, 3), np.uint8), "red")

@@ -22,8 +22,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from worldmodel import plotting  # noqa: E402
-from worldmodel.plotting import Slider  # noqa: E402
+from worldmodel import plotting
+from worldmodel.plotting import Slider
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 

@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from worldmodel import plotting  # noqa: E402
+from worldmodel import plotting
 
 
 @pytest.fixture(autouse=True)

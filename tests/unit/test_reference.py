@@ -1,7 +1,7 @@
-"""Tests of worldmodel.reference: tilt and roll from reference objects, thesis §2.2 and §2.3.3.
+"""Tests of worldmodel.vision.reference: tilt and roll from reference objects, thesis §2.2 and §2.3.3.
 
 Every method is fed measurements synthesized with the package's camera model
-(:class:`worldmodel.camera.Camera`) from a known pose and must give that pose back; the
+(:class:`worldmodel.vision.camera.Camera`) from a known pose and must give that pose back; the
 assumptions of each method are then broken on purpose (roll, off-centre ball, tilt for the
 intercept theorem, a corner on the robot's own line). Reference values are textbook
 trigonometry written out here, not the code under test.
@@ -16,10 +16,12 @@ import pytest
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from worldmodel import reference as ref
-from worldmodel import robots
-from worldmodel.camera import BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError
-from worldmodel.roots import NoRootError
+from worldmodel.vision import reference as ref
+from worldmodel.vision import robots
+from worldmodel.vision.camera import (
+    BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError,
+)
+from worldmodel.core.roots import NoRootError
 
 from ._refs import MEDIUM, heights
 

@@ -1,4 +1,4 @@
-"""Tests of :mod:`worldmodel.refinement` and the coupled prediction -- chapter 5.4, "the
+"""Tests of :mod:`worldmodel.further.refinement` and the coupled prediction -- chapter 5.4, "the
 package learns from Codac" (beyond the thesis).
 
 Properties that can fail: the interval inclusion tests of (4.12)/(4.13) and (4.28)-(4.30)
@@ -18,11 +18,11 @@ import math
 import numpy as np
 import pytest
 
-from worldmodel import localization as loc
-from worldmodel import refinement as rf
-from worldmodel import solver_comparison as sc
-from worldmodel.geometry import Pose2D
-from worldmodel.intervals import BoxUnion
+from worldmodel.localization import constraint_locator as loc
+from worldmodel.further import refinement as rf
+from worldmodel.further import solver_comparison as sc
+from worldmodel.core.geometry import Pose2D
+from worldmodel.constraints.intervals import BoxUnion
 
 
 def _problem(kind: str, seed: int) -> sc.Problem:

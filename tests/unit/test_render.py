@@ -1,4 +1,4 @@
-"""Tests of worldmodel.render: the synthetic camera images of §2.4 and their ground truth.
+"""Tests of worldmodel.vision.render: the synthetic camera images of §2.4 and their ground truth.
 
 Independent references: every pixel's viewing ray is built here from OpenCV's pinhole
 convention (``K^-1 (u, v, 1)`` turned into the robot frame) and intersected with the ground
@@ -16,10 +16,10 @@ import math
 import numpy as np
 import pytest
 
-from worldmodel import render, robots
-from worldmodel.camera import Camera, CameraIntrinsics, CameraPose
-from worldmodel.field import AIBO_2005, SPL_2010
-from worldmodel.geometry import Pose2D
+from worldmodel.vision import render, robots
+from worldmodel.vision.camera import Camera, CameraIntrinsics, CameraPose
+from worldmodel.core.field import AIBO_2005, SPL_2010
+from worldmodel.core.geometry import Pose2D
 
 from ._refs import C_CV, cv_project
 

@@ -1,4 +1,4 @@
-"""Tests of worldmodel.robots: the specification tables B.1-B.3 of thesis appendix B.
+"""Tests of worldmodel.vision.robots: the specification tables B.1-B.3 of thesis appendix B.
 
 The expected values are typed in from the thesis text (appendix B), not read from the module.
 """
@@ -12,8 +12,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from worldmodel import robots
-from worldmodel.camera import Camera
+from worldmodel.vision import robots
+from worldmodel.vision.camera import Camera
 
 from ._refs import CHEAP
 

@@ -1,4 +1,4 @@
-"""Tests of worldmodel.roots: Newton's method (A.1) and the scipy-based root finder.
+"""Tests of worldmodel.core.roots: Newton's method (A.1) and the scipy-based root finder.
 
 Reference roots: the Dottie number (cos x = x), pi and 2 pi for sin, closed-form roots of
 polynomials, and scipy.optimize.brentq run directly by the test.
@@ -13,7 +13,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy import optimize
 
-from worldmodel.roots import NoRootError, find_root, newton_iterates
+from worldmodel.core.roots import NoRootError, find_root, newton_iterates
 
 from ._refs import CHEAP
 

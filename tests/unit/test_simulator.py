@@ -1,4 +1,4 @@
-"""Tests of worldmodel.simulator -- the abstract simulator of thesis §4.3.1.
+"""Tests of worldmodel.simulation.simulator -- the abstract simulator of thesis §4.3.1.
 
 The references are computed here, independently of the module: the view from the camera
 numbers typed in from tables B.1/B.2 and plain trigonometry, field lines from their end points
@@ -19,11 +19,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from worldmodel import simulator as sim
-from worldmodel.field import AIBO_2005, SPL_2010
-from worldmodel.geometry import Pose2D, relative_motion
-from worldmodel.percepts import LandmarkPercept, LinePercept, Tolerances
-from worldmodel.robots import A_SERIES, AIBO_ERS7, NAO_V3
+from worldmodel.simulation import simulator as sim
+from worldmodel.core.field import AIBO_2005, SPL_2010
+from worldmodel.core.geometry import Pose2D, relative_motion
+from worldmodel.localization.percepts import (
+    LandmarkPercept, LinePercept, Tolerances,
+)
+from worldmodel.vision.robots import A_SERIES, AIBO_ERS7, NAO_V3
 
 from ._refs import CHEAP, MEDIUM, pose_matrix
 

@@ -1,4 +1,4 @@
-"""Tests of :mod:`worldmodel.solver_comparison` -- chapter 5.4 (beyond the thesis): the
+"""Tests of :mod:`worldmodel.further.solver_comparison` -- chapter 5.4 (beyond the thesis): the
 package's box covers of the percept constraints (4.12), (4.13), (4.28)-(4.30) and the
 prediction (4.31)-(4.34) against Codac's contractors and pavings on identical problems.
 
@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from worldmodel import solver_comparison as sc  # noqa: E402
-from worldmodel.intervals import BoxUnion  # noqa: E402
+from worldmodel.further import solver_comparison as sc
+from worldmodel.constraints.intervals import BoxUnion
 
 # not pytest.importorskip("codac"): a bare import of codac switches the whole test process to
 # upward rounding; the package's guarded import does not (test at the end)

@@ -1,4 +1,4 @@
-"""Tests of worldmodel.walk: the walking robot whose joints lie (thesis §2.4, §2.2.5).
+"""Tests of worldmodel.vision.walk: the walking robot whose joints lie (thesis §2.4, §2.2.5).
 
 The sway is recovered from the output by a least-squares sinusoid fit and a periodogram
 written here (not the model's formulas); the neck chain against (2.38)/(2.39) typed in from
@@ -13,8 +13,8 @@ import math
 import numpy as np
 import pytest
 
-from worldmodel import walk
-from worldmodel.camera import CameraPose
+from worldmodel.vision import walk
+from worldmodel.vision.camera import CameraPose
 
 DEG = math.pi / 180
 QUIET = walk.Gait(neck_noise=0.0, seen_fraction=0.0)

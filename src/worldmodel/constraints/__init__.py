@@ -10,7 +10,7 @@ What is here
 ------------
 * :class:`Constraint` -- the abstract set ``C ⊆ R^k``: :meth:`~Constraint.contains`,
   the Euclidean distance ``d(p, C)`` (3.5)/(3.8) and the minimal conservative interval
-  propagation ``d_minc(D, C)`` (Def. 3.4.1) on a :class:`~worldmodel.intervals.BoxUnion`.
+  propagation ``d_minc(D, C)`` (Def. 3.4.1) on a :class:`~worldmodel.constraints.intervals.BoxUnion`.
   Concrete sets with *exact* distance and *exact* ``d_minc``: :class:`UnionConstraint`
   (a union of boxes, (3.26)) and :class:`BoxConstraint`, :class:`DiscConstraint`,
   :class:`RingConstraint`, :class:`HalfPlaneConstraint`, :class:`HyperplaneConstraint`,
@@ -59,23 +59,27 @@ Thesis notes (verified)
 Modules
 -------
 The package follows the thesis' sections: :mod:`~worldmodel.constraints.sets` (§3.1, the sets
-and nets), :mod:`~worldmodel.constraints.measures` (§3.2, distances, IK, Amb) and
-:mod:`~worldmodel.constraints.propagation` (§3.3-§3.4, BSCP, MCI, the checks). Everything public
-is importable from ``worldmodel.constraints`` itself.
+and nets), :mod:`~worldmodel.constraints.measures` (§3.2, distances, IK, Amb),
+:mod:`~worldmodel.constraints.propagation` (§3.3-§3.4, BSCP, MCI, the checks) and
+:mod:`~worldmodel.constraints.intervals` (§3.4, boxes and unions of boxes, soft-cut, the
+interval hull: the sets chapter 4 computes with). The sets, measures and propagation are
+importable from ``worldmodel.constraints`` itself; the intervals from their module.
 """
 
 from __future__ import annotations
 
-from .measures import IKResult, ambiguity, hausdorff, inconsistency, set_distance, solution_sample
-from .propagation import (
-    MCIResult, bscp, example_nonconvergent, is_conservative, is_locally_consistent, mci,
-    propagate_intersection, propagate_minc, propagate_soft, select_random, select_round_robin,
-    simplify, stop_after, stop_when_stationary, stop_when_unchanged,
+from worldmodel.constraints.measures import (
+    IKResult, ambiguity, hausdorff, inconsistency, set_distance, solution_sample,
 )
-from .sets import (
+from worldmodel.constraints.propagation import (
+    MCIResult, bscp, example_nonconvergent, is_conservative, is_locally_consistent, mci,
+    propagate_intersection, propagate_minc, propagate_soft, select_random,
+    select_round_robin, simplify, stop_after, stop_when_stationary, stop_when_unchanged,
+)
+from worldmodel.constraints.sets import (
     BoxConstraint, Constraint, ConstraintNet, DiscConstraint, HalfPlaneConstraint,
-    HyperplaneConstraint, PointConstraint, RingConstraint, SegmentConstraint, SetConstraint,
-    UnionConstraint,
+    HyperplaneConstraint, PointConstraint, RingConstraint, SegmentConstraint,
+    SetConstraint, UnionConstraint,
 )
 
 __all__ = [

@@ -9,8 +9,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from .. import _validate as v
-from ..intervals import BoxUnion
+from worldmodel.core import validation as v
+from worldmodel.constraints.intervals import BoxUnion
 
 Array = NDArray[np.float64]
 BoolArray = NDArray[np.bool_]

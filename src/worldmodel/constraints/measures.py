@@ -10,15 +10,13 @@ from typing import Any, NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _validate as v
-from ..intervals import BoxUnion
-from ._common import (
-    Array, MAX_SAMPLES, _CHUNK, _box_bounds, _grid_nodes, _pairwise_box_gap, _points,
-    _rownorm,
+from worldmodel.core import validation as v
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.constraints._common import (
+    Array, MAX_SAMPLES, _CHUNK, _box_bounds, _grid_nodes, _pairwise_box_gap, _points, _rownorm,
 )
-from .sets import (
-    Constraint, ConstraintNet, HalfPlaneConstraint, PointConstraint, RingConstraint,
-    SegmentConstraint, UnionConstraint, _as_net, _net_bounds,
+from worldmodel.constraints.sets import (
+    Constraint, ConstraintNet, HalfPlaneConstraint, PointConstraint, RingConstraint, SegmentConstraint, UnionConstraint, _as_net, _net_bounds,
 )
 
 

@@ -11,10 +11,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _validate as v
-from ..intervals import BoxUnion
-from ._common import MAX_SAMPLES, _CHUNK, _check_box, _grid_nodes, _points
-from .sets import (
+from worldmodel.core import validation as v
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.constraints._common import (
+    MAX_SAMPLES, _CHUNK, _check_box, _grid_nodes, _points,
+)
+from worldmodel.constraints.sets import (
     Constraint, ConstraintNet, HyperplaneConstraint, PointConstraint, UnionConstraint, _as_net,
 )
 

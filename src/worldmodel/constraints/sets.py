@@ -13,11 +13,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .. import _validate as v
-from ..intervals import BoxUnion
-from ._common import (
-    Array, BoolArray, MAX_SAMPLES, _CHUNK, _EPS, _PAD_ULPS, _box_bounds, _check_box,
-    _circle_points, _grid_by_spacing, _out, _pad_clip, _points, _rownorm, _union, _vector,
+from worldmodel.core import validation as v
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.constraints._common import (
+    Array, BoolArray, MAX_SAMPLES, _CHUNK, _EPS, _PAD_ULPS, _box_bounds, _check_box, _circle_points, _grid_by_spacing, _out, _pad_clip, _points, _rownorm, _union, _vector,
 )
 
 
@@ -1104,7 +1103,7 @@ class ConstraintNet:
         ``IK(C) = 0`` -- computed as ``IK(C) <= tol`` with
         :func:`~worldmodel.constraints.measures.inconsistency`, whose random restarts draw
         from ``rng`` (a :class:`numpy.random.Generator`, as every random function here)."""
-        from .measures import inconsistency     # measures builds on the sets of this module
+        from worldmodel.constraints.measures import inconsistency
         tol = v.positive_scalar("tol", tol, allow_zero=True)
         return inconsistency(self, bounds, rng=rng).value <= tol
 
