@@ -8,7 +8,7 @@
 * The book's own style sheet, ``book/_web/static/worldmodel.css`` (wide displayed equations
   scroll instead of being cut off under their number), is added to every page.
 * MyST-NB adds the ipywidgets state and JavaScript (``nb_ipywidgets_js``) to every page whose
-  notebook created a widget. The book's interactive figures (``plotting.explorer``) render as
+  notebook created a widget. The book's interactive figures (``book.explorer``) render as
   kernel-free HTML on the site (``nb_mime_priority_overrides``), so a page may carry widget
   state without showing a single widget view: there the state and the widget scripts (the
   3.6 MB html-manager bundle, which would render nothing) are dropped.

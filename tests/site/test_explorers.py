@@ -1,6 +1,6 @@
 """The book's interactive figures work on the static site, without a kernel.
 
-Every interactive figure is one ``plotting.explorer`` output: in Jupyter a live widget, on the
+Every interactive figure is one ``book.explorer`` output: in Jupyter a live widget, on the
 site a kernel-free control -- range inputs with labels and readouts, and the precomputed image
 of each position (``nb_mime_priority_overrides`` in _config.yml makes the HTML builder take
 that over the widget view). For every explorer on the built site this moves each slider over

@@ -6,7 +6,7 @@ or 4xx/5xx local request, every font a stylesheet declares is served, every imag
 math typeset by the site's own MathJax 3, and any ipywidgets view rendered from the vendored
 html-manager. Chapter 2.1 is checked in detail (equations (2.1)-(2.14), the five sliders of its
 camera explorer) and screenshotted to _build/screenshots/ch2_1_geometry.png. The interactive
-figures (plotting.explorer) are driven in test_explorers.py.
+figures (book.explorer) are driven in test_explorers.py.
 
 Run `make book` first; `make site` (or `make test`) runs this after the build.
 """

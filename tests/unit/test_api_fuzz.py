@@ -1220,5 +1220,5 @@ class _BrokenRepr:
 ], ids=["ragged", "10**5000", "-10**400", "broken repr", "array", "str array", "dict", "bytes",
         "object", "0-d", "long list", "empty"])
 def test_show_never_raises(make):
-    text = validation._show(make())
+    text = validation.show(make())
     assert isinstance(text, str) and 0 < len(text) <= 120

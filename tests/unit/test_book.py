@@ -21,11 +21,11 @@ def test_glue_text_glues_each_value_and_records_it(monkeypatch):
     calls = []
     monkeypatch.setattr(myst_nb, "glue", lambda key, value, display=True: calls.append(
         (key, value, display)))
-    monkeypatch.setattr(book, "glued", {})
+    monkeypatch.setattr(book.glue, "glued", {})
     book.glue_text(ratio="12.1", n=3)
     # glued for the site (not displayed: the text shows it), recorded for {eval}`glued[...]`
     assert calls == [("ratio", "12.1", False), ("n", 3, False)]
-    assert book.glued == {"ratio": "12.1", "n": 3}
+    assert book.glue.glued == {"ratio": "12.1", "n": 3}
 
 
 def test_glue_figure_refuses_an_unreadable_figure(monkeypatch):

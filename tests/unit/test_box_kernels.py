@@ -221,7 +221,7 @@ def test_components_and_centre_estimate_equal_the_reference_eq_4_2_4():
         b = _random_union(rng, rng.integers(1, 25), spread=1500.0, size=900.0)
         b[:, 2] = np.clip(b[:, 2], -math.pi, math.pi)
         u = BoxUnion(b)
-        lab = bk.components(b, len(b))
+        lab = bk.component_labels(b, len(b))
         ref = loc.components(u)
         got = sorted(tuple(np.flatnonzero(lab == k)) for k in np.unique(lab))
         assert got == sorted(tuple(c) for c in ref)

@@ -159,7 +159,8 @@ def test_inconsistent_net_def_3_1_2():
     assert not net.contains(g).any()
     assert cs.mci(net, BoxUnion.box([-1, -1], [4, 2])).box.is_empty
     ik = cs.inconsistency(net, rng=np.random.default_rng(1))
-    assert abs(ik.value - 1.0) < 1e-9 and not net.is_consistent(rng=np.random.default_rng(0))
+    assert abs(ik.value - 1.0) < 1e-9
+    assert not cs.is_consistent(net, rng=np.random.default_rng(0))
 
 
 # =========================================================================== distances (3.3)-(3.8)
@@ -463,7 +464,7 @@ def test_consistent_iff_P0_nonempty_cor_3_2_1(c1, r1, c2, r2):
     assume(abs(dist - r1 - r2) > 1e-3)
     net = cs.ConstraintNet([cs.DiscConstraint(c1, r1), cs.DiscConstraint(c2, r2)])
     meets = dist <= r1 + r2
-    assert net.is_consistent(rng=np.random.default_rng(1)) == meets
+    assert cs.is_consistent(net, rng=np.random.default_rng(1)) == meets
     if meets:      # a common point: on the centre line at distance min(r1, dist) from c1
         u = (c2 - c1) / dist if dist > 0 else np.array([1.0, 0.0])
         q = c1 + u * min(r1, dist)

@@ -145,11 +145,14 @@ def test_soft_cut_locator_marks_what_it_used():
     assert soft and all(len(u) > 0 and any(u) for u in soft)
 
 
-def test_recovery_time():
+def test_recovery_time_checks_every_window_up_to_the_last():
+    # the kidnapping experiment of chapter 4.2 (and §5.3): with hold=4 the only window below
+    # the bound is the log's last one (frames 8-11) -- the chapter's old copy, which looped
+    # over range(len(err) - hold), never checked it and gave None
     err = np.array([0, 0, 900, 900, 100, 100, 100, 900, 100, 100, 100, 100], float)
-    assert inconsistency.recovery_time(err, 2, hold=3) == 2
-    assert inconsistency.recovery_time(err, 2, hold=4) == 6
-    assert inconsistency.recovery_time(err, 2, hold=20) is None
+    assert harness.recovery_time(err, 2, hold=3) == 2
+    assert harness.recovery_time(err, 2, hold=4) == 6
+    assert harness.recovery_time(err, 2, hold=20) is None
 
 
 # ------------------------------------------------------------------ §5.2 parameters
@@ -214,10 +217,10 @@ A = BoxUnion.box([0, 0, 0], [1, 1, 0.1])
      "false_line_rate"),
     (lambda: inconsistency.inconsistency_log(np.random.default_rng(0), noise="laplace"), "noise"),
     (lambda: inconsistency.inconsistency_log(np.random.default_rng(0), target="moon"), "target"),
-    (lambda: inconsistency.recovery_time([1.0, math.inf], 0), "position_errors"),
-    (lambda: inconsistency.recovery_time([1.0, 2.0], 2), "start"),
-    (lambda: inconsistency.recovery_time([1.0, 2.0], 0, bound=0.0), "bound"),
-    (lambda: inconsistency.recovery_time([1.0, 2.0], 0, hold=0), "hold"),
+    (lambda: harness.recovery_time([1.0, math.inf], 0), "position_errors"),
+    (lambda: harness.recovery_time([1.0, 2.0], 2), "start"),
+    (lambda: harness.recovery_time([1.0, 2.0], 0, bound=0.0), "bound"),
+    (lambda: harness.recovery_time([1.0, 2.0], 0, hold=0), "hold"),
     (lambda: inconsistency.inconsistency_run("log", "all"), "log"),
     (lambda: inconsistency.inconsistency_run(LOG, "none"), "method"),
     (lambda: inconsistency.summarize_inconsistency([]), "rows"),

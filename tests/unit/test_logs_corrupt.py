@@ -369,7 +369,7 @@ def test_false_positive_may_be_omitted(good_log, good_lines):
 @pytest.mark.parametrize("literal, shown", [
     ("true", "True"), ("false", "False"), ("1.0", "1.0"), ("1e0", "1.0"), ("2", "2"),
     ("0", "0"), ("-1", "-1"), ('"1"', "'1'"), ("null", "None"), ("[1]", "[1]"),
-    ("NaN", "nan"), ("1" + "0" * 399, "an integer of 400 digits"),
+    ("NaN", "nan"), ("1" + "0" * 399, "<an integer of 400 digits>"),
     ("1" * 5000, "an integer literal of 5000 digits"),
 ])
 def test_version_must_be_the_integer_1(good_lines, scratch, literal, shown):
@@ -419,7 +419,7 @@ def test_frames_in_order(good_lines, scratch):
     assert_refused(scratch, mutate(good_lines, 5, setter(("index",), -3)), 5,
                    "frame index -3 out of order, expected 3")
     assert_refused(scratch, substitute(good_lines, 5, '"index": 3', '"index": ' + "9" * 400), 5,
-                   "frame index an integer of 400 digits out of order")
+                   "frame index <an integer of 400 digits> out of order")
 
 
 # =========================================================================== numbers
@@ -476,7 +476,7 @@ def test_huge_integer_in_the_odometry_and_header(good_lines, scratch):
     damaged = substitute(good_lines, 4, json.dumps(odo),
                          json.dumps(odo).replace(repr(odo[0]), "1" + "0" * 400, 1))
     assert_refused(scratch, damaged, 4, "frame 2 field 'odometry'[0] (x)",
-                   "got an integer of 401 digits")
+                   "got <an integer of 401 digits>")
     # n_frames = 10**400: the file holds 5 frames -- reported at the last line
     assert_refused(scratch, substitute(good_lines, 1, '"n_frames": 5', '"n_frames": 1' + "0" * 400),
                    6, "the header announces 1000")

@@ -21,7 +21,7 @@ from worldmodel.vision import robots
 from worldmodel.vision.camera import (
     BehindCameraError, Camera, CameraIntrinsics, CameraPose, HorizonError,
 )
-from worldmodel.core.roots import NoRootError
+from worldmodel.core.exceptions import NoRootError
 
 from ._refs import MEDIUM, heights
 

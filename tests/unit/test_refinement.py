@@ -183,11 +183,11 @@ def test_refined_volume_falls_with_the_width(kind):
         for w in (400.0, 200.0, 100.0):
             out = sc.refined_solve(pr, w)
             if prev is not None:
-                assert sc._sum_volume(out) <= sc._sum_volume(prev) * (1 + 1e-12)
+                assert out.volume("sum") <= prev.volume("sum") * (1 + 1e-12)
                 if kind != "d":
                     assert _inside_some(out, prev, 1e-9).all()
             prev = out
-        assert sc._sum_volume(prev) < sc._sum_volume(sc.package_solve(pr, 0))
+        assert prev.volume("sum") < sc.package_solve(pr, 0).volume("sum")
 
 
 def test_odometry_box_test_never_drops_a_solution():

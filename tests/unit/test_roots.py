@@ -13,7 +13,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy import optimize
 
-from worldmodel.core.roots import NoRootError, find_root, newton_iterates
+from worldmodel.core.roots import find_root, newton_iterates
+from worldmodel.core.exceptions import NoRootError
 
 from ._refs import CHEAP
 

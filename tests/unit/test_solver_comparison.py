@@ -80,7 +80,7 @@ def test_finer_package_cover_is_not_looser():
     """eq-4-12, eq-4-13: a finer landmark cell gives a cover of smaller volume that still
     contains the truth (the ring-and-cone cover converges from outside)."""
     pr = _problem("a", 3)
-    vols = [sc._sum_volume(sc.package_solve(pr, lv)) for lv in (0, 1, 2)]
+    vols = [sc.package_solve(pr, lv).volume("sum") for lv in (0, 1, 2)]
     assert vols[0] >= vols[1] >= vols[2] > 0
 
 

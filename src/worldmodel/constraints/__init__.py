@@ -69,7 +69,7 @@ importable from ``worldmodel.constraints`` itself; the intervals from their modu
 from __future__ import annotations
 
 from worldmodel.constraints.measures import (
-    IKResult, ambiguity, hausdorff, inconsistency, set_distance, solution_sample,
+    IKResult, ambiguity, hausdorff, inconsistency, is_consistent, set_distance, solution_sample,
 )
 from worldmodel.constraints.propagation import (
     MCIResult, bscp, example_nonconvergent, is_conservative, is_locally_consistent, mci,
@@ -97,6 +97,7 @@ __all__ = [
     "set_distance",
     "hausdorff",
     "inconsistency",
+    "is_consistent",
     "IKResult",
     "ambiguity",
     "solution_sample",

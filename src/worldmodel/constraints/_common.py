@@ -100,7 +100,7 @@ def _box_bounds(name: str, bounds: Any, k: int | None = None) -> tuple[Array, Ar
             j = bad[0]
             raise ValueError(f"{name}: lower > upper on axis {j} ({lo[j]!r} > {hi[j]!r})")
     if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi))):
-        raise ValueError(f"{name} must be bounded (finite), got {v._show(np.stack((lo, hi), -1))}")
+        raise ValueError(f"{name} must be bounded (finite), got {v.show(np.stack((lo, hi), -1))}")
     return lo, hi
 
 
@@ -119,7 +119,7 @@ def _grid_by_spacing(lo: Array, hi: Array, h: float, what: str = "spacing") -> A
         total = float(np.prod(counts_f))
     if not total <= MAX_SAMPLES:                     # also for inf (a huge region, a tiny h)
         raise ValueError(f"{what} = {h!r} gives {total:.3g} grid nodes over the region "
-                         f"{v._show(np.stack((lo, hi), -1))} (the set within bounds), more than "
+                         f"{v.show(np.stack((lo, hi), -1))} (the set within bounds), more than "
                          f"MAX_SAMPLES = {MAX_SAMPLES}; use a larger {what}")
     return _grid_nodes(lo, hi, counts_f.astype(np.int64).tolist())
 

@@ -37,7 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 from worldmodel.core import validation as v
 
 __all__ = [
-    "BoxUnion", "hull_union", "merge_condition", "enlargement_factor",
+    "BoxUnion", "as_box_union", "hull_union", "merge_condition", "enlargement_factor",
     "caption_factor", "algorithm3_printed", "MERGE_RTOL",
 ]
 
@@ -101,7 +101,7 @@ class BoxUnion:
     __slots__ = ("_bounds", "_axes")
 
     def __init__(self, bounds: ArrayLike, *, allow_unbounded: bool = False) -> None:
-        arr = np.array(v._real_array("bounds", bounds), dtype=float)     # a copy
+        arr = np.array(v.real_array("bounds", bounds), dtype=float)     # a copy
         allow_unbounded = v.flag("allow_unbounded", allow_unbounded)
         if arr.ndim != 3 or arr.shape[2] != 2 or arr.shape[1] < 1:
             raise ValueError(f"bounds must have shape (n, k, 2) with k >= 1, got {arr.shape}")
@@ -192,7 +192,7 @@ class BoxUnion:
                 lower, upper = item
             except (TypeError, ValueError):
                 raise ValueError(f"boxes[{idx}] must be a BoxUnion or a pair (lower, upper), "
-                                 f"got {v._show(item)}") from None
+                                 f"got {v.show(item)}") from None
             try:
                 parts.append(cls.box(lower, upper).bounds)
             except ValueError as exc:
@@ -216,12 +216,12 @@ class BoxUnion:
         ``BoxUnion.universe([-np.inf] * 3, [np.inf] * 3)`` is all of R^3; finite bounds give a
         bounded universe (e.g. the field). This is the start value ``D <- U`` of Algorithm 2.
         """
-        a = np.atleast_1d(v._real_array("lower", lower))
-        b = np.atleast_1d(v._real_array("upper", upper))
+        a = np.atleast_1d(v.real_array("lower", lower))
+        b = np.atleast_1d(v.real_array("upper", upper))
         for name, arr in (("lower", a), ("upper", b)):
             if np.isnan(arr).any():
                 raise ValueError(f"{name} must not contain NaN (infinite bounds are allowed), "
-                                 f"got {v._show(arr)}")
+                                 f"got {v.show(arr)}")
         if a.ndim != 1 or b.ndim != 1 or a.shape != b.shape or a.size < 1:
             raise ValueError(f"lower and upper must be vectors of the same length k >= 1, got "
                              f"shapes {a.shape} and {b.shape}")
@@ -600,7 +600,7 @@ class BoxUnion:
         they overflowed (a union with infinite bounds is not a valid BoxUnion)."""
         if self.is_bounded and not np.all(np.isfinite(bounds)):
             (name, value), = argument.items()
-            raise ValueError(f"{name} = {v._show(value)} is too large: the {what} boxes would "
+            raise ValueError(f"{name} = {v.show(value)} is too large: the {what} boxes would "
                              f"have bounds beyond the float range (|x| < 1.8e308)")
         return bounds
 
@@ -627,7 +627,7 @@ class BoxUnion:
         """
         f = self._vector("factor", factor)
         if np.any(f < 0):
-            raise ValueError(f"factor must be >= 0, got {v._show(f)}")
+            raise ValueError(f"factor must be >= 0, got {v.show(f)}")
         c = self.centres
         with np.errstate(over="ignore", invalid="ignore"):
             half = 0.5 * self.widths * f
@@ -649,7 +649,7 @@ class BoxUnion:
         bad = lo > hi
         if bad.any():
             i, j = np.argwhere(bad)[0]
-            raise ValueError(f"margin {v._show(m)} shrinks box {i} below zero width on "
+            raise ValueError(f"margin {v.show(m)} shrinks box {i} below zero width on "
                              f"axis {j}")
         return BoxUnion._from_lu(lo, hi)
 
@@ -906,3 +906,14 @@ def algorithm3_printed(boxes: BoxUnion, delta: float, measure: Measure = "area",
     if not lo:
         return BoxUnion.empty(boxes.k)
     return BoxUnion._from_lu(np.array(lo), np.array(hi))
+
+
+def as_box_union(name: str, value: object, *, k: int | None = None) -> BoxUnion:
+    """``value`` if it is a :class:`BoxUnion` (of dimension ``k``, if given), else a
+    ``ValueError`` that names the argument ``name`` -- the check of every public function that
+    takes a union of boxes (a pose set is ``k = 3``: x, y, alpha)."""
+    what = "a BoxUnion" if k is None else (
+        "a BoxUnion over (x, y, alpha) (k = 3)" if k == 3 else f"a BoxUnion of dimension {k}")
+    if not isinstance(value, BoxUnion) or (k is not None and value.k != k):
+        raise ValueError(f"{name} must be {what}, got {v.show(value)}")
+    return value

@@ -21,14 +21,15 @@ from worldmodel.constraints.sets import (
 
 
 __all__ = [
-    "set_distance", "hausdorff", "inconsistency", "IKResult", "ambiguity", "solution_sample",
+    "set_distance", "hausdorff", "inconsistency", "is_consistent", "IKResult", "ambiguity",
+    "solution_sample",
 ]
 
 # ====================================================================== distances between sets
 
 
 def _spacing_for(c: Constraint, samples: int, bounds: Any) -> float:
-    lo, hi = c._region(bounds)
+    lo, hi = c.sample_region(bounds)
     w = np.maximum(hi - lo, 0.0)
     diag = float(np.linalg.norm(w))
     if diag == 0:
@@ -38,9 +39,9 @@ def _spacing_for(c: Constraint, samples: int, bounds: Any) -> float:
 
 def _annulus_params(c: Constraint) -> tuple[Array, float, float] | None:
     if isinstance(c, RingConstraint):
-        return c._c, c._r_in, c._r_out
+        return c.centre, c.r_in, c.r_out
     if isinstance(c, PointConstraint) and c.k == 2:
-        return c._p, 0.0, 0.0
+        return c.p, 0.0, 0.0
     return None
 
 
@@ -73,8 +74,8 @@ def _seg_seg_distance_raw(a1: Array, b1: Array, a2: Array, b2: Array) -> float:
     best = float(_rownorm((a1 + s * d1 - (a2 + t * d2))[None])[0])
     # guard the clamped solution with the four end-point distances (exact fall-back)
     s1, s2 = SegmentConstraint(a1, b1), SegmentConstraint(a2, b2)
-    ends = min(s2._distance_raw(np.stack((a1, b1))).min(),
-               s1._distance_raw(np.stack((a2, b2))).min())
+    ends = min(s2.distance_unchecked(np.stack((a1, b1))).min(),
+               s1.distance_unchecked(np.stack((a2, b2))).min())
     return min(best, float(ends))
 
 
@@ -82,24 +83,25 @@ def _exact_set_distance(c: Constraint, d: Constraint) -> float | None:
     """Closed forms of (3.5) where available, else None."""
     for x, y in ((c, d), (d, c)):
         if isinstance(x, PointConstraint):
-            return float(y._distance_raw(x._p[None])[0])
+            return float(y.distance_unchecked(x.p[None])[0])
     ac, ad = _annulus_params(c), _annulus_params(d)
     if ac is not None and ad is not None:
         (c1, a1, b1), (c2, a2, b2) = ac, ad
         dist = float(np.hypot(*(c1 - c2)))
         return max(0.0, dist - b1 - b2, a1 - dist - b2, a2 - dist - b1)
     for x, y in ((c, d), (d, c)):
-        if isinstance(x, RingConstraint) and x._r_in == 0:       # a disc against anything
-            return max(0.0, float(y._distance_raw(x._c[None])[0]) - x._r_out)
+        if isinstance(x, RingConstraint) and x.r_in == 0:       # a disc against anything
+            return max(0.0, float(y.distance_unchecked(x.centre[None])[0]) - x.r_out)
     if isinstance(c, UnionConstraint) and isinstance(d, UnionConstraint):
-        return float(_pairwise_box_gap(c._lo, c._hi, d._lo, d._hi).min())
+        return float(_pairwise_box_gap(c.boxes.lower, c.boxes.upper, d.boxes.lower,
+                                        d.boxes.upper).min())
     if isinstance(c, SegmentConstraint) and isinstance(d, SegmentConstraint):
-        return _seg_seg_distance(c._a, c._b, d._a, d._b)
+        return _seg_seg_distance(c.a, c.b, d.a, d.b)
     for x, y in ((c, d), (d, c)):
         if isinstance(x, HalfPlaneConstraint):
-            m = y._min_linear(x._n)
+            m = y.min_linear(x.normal)
             if m is not None:
-                return max(0.0, m - x._c) / x._norm
+                return max(0.0, m - x.offset) / float(np.linalg.norm(x.normal))
             if isinstance(y, HalfPlaneConstraint):      # not anti-parallel: they intersect
                 return 0.0
     return None
@@ -162,9 +164,9 @@ def set_distance(C: Constraint, D: Constraint, *, samples: int = 4096,
     sc, sd = C.sample(hc, bounds), D.sample(hd, bounds)
     best = math.inf
     if len(sc):
-        best = min(best, float(D._distance_raw(sc).min()))
+        best = min(best, float(D.distance_unchecked(sc).min()))
     if len(sd):
-        best = min(best, float(C._distance_raw(sd).min()))
+        best = min(best, float(C.distance_unchecked(sd).min()))
     if not math.isfinite(best):
         raise ValueError("set_distance: no samples of C or D inside bounds")
     return best
@@ -175,7 +177,7 @@ def _as_sampled(name: str, x: Any, k: int | None, h: float | None, samples: int,
     """Samples of ``x`` and a function giving the exact distance to ``x``."""
     if isinstance(x, Constraint):
         hh = h if h is not None else _spacing_for(x, samples, bounds)
-        return x.sample(hh, bounds), x._distance_raw, x.k
+        return x.sample(hh, bounds), x.distance_unchecked, x.k
     pts = v.finite_array(name, x, ndim=(2,))
     if pts.shape[0] == 0:
         raise ValueError(f"{name} must contain at least one point")
@@ -207,17 +209,18 @@ def hausdorff(C: Constraint | ArrayLike, D: Constraint | ArrayLike, *, samples: 
         _check_pair(C, D)
         if method == "auto":
             if (isinstance(C, RingConstraint) and isinstance(D, RingConstraint)
-                    and C._r_in == 0 and D._r_in == 0):
-                return float(np.hypot(*(C._c - D._c))) + abs(C._r_out - D._r_out)
+                    and C.r_in == 0 and D.r_in == 0):
+                return float(np.hypot(*(C.centre - D.centre))) + abs(C.r_out - D.r_out)
             if (isinstance(C, UnionConstraint) and isinstance(D, UnionConstraint)
                     and C.boxes.n == 1 and D.boxes.n == 1 and C.is_bounded and D.is_bounded):
                 # sup over box 1 of d(., box 2) separates per axis: max(l2 - l1, u1 - u2, 0)
-                l1, u1, l2, u2 = C._lo[0], C._hi[0], D._lo[0], D._hi[0]
+                l1, u1 = C.boxes.lower[0], C.boxes.upper[0]
+                l2, u2 = D.boxes.lower[0], D.boxes.upper[0]
                 one = np.maximum(np.maximum(l2 - l1, u1 - u2), 0.0)
                 two = np.maximum(np.maximum(l1 - l2, u2 - u1), 0.0)
                 return float(max(np.linalg.norm(one), np.linalg.norm(two)))
             if isinstance(C, PointConstraint) and isinstance(D, PointConstraint):
-                return float(_rownorm((C._p - D._p)[None])[0])
+                return float(_rownorm((C.p - D.p)[None])[0])
     sc, dist_c, kc = _as_sampled("C", C, None, h, samples, bounds)
     if isinstance(D, Constraint) and D.k != kc:
         raise ValueError(f"dimension mismatch: C has k = {kc}, D has k = {D.k}")
@@ -309,7 +312,7 @@ def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None,
     fatol = 1e-3 * xatol
 
     def f(x: Array) -> float:
-        return float(net._distance_raw(x[None, :])[0])
+        return float(net.distance_unchecked(x[None, :])[0])
 
     begin: list[Array] = []
     best_x, best_v = None, math.inf
@@ -318,7 +321,7 @@ def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None,
     if grid:
         counts = [grid if w[j] > 0 else 1 for j in range(k)]
         nodes = _grid_nodes(lo, hi, counts)
-        vals = net._distance_raw(nodes)
+        vals = net.distance_unchecked(nodes)
         j = int(np.argmin(vals))
         best_x, best_v = nodes[j].copy(), float(vals[j])
         from scipy.ndimage import minimum_filter
@@ -414,6 +417,33 @@ def _diameter(pts: Array, hull_threshold: int) -> float:
 
 
 @v.returns_finite
+def is_consistent(net: ConstraintNet | Sequence[Constraint], bounds: Any = None, *,
+                  rng: np.random.Generator, tol: float = 1e-9) -> bool:
+    r"""Consistency by Corollary 3.2.1: ``C`` is consistent iff ``P_C(0) ≠ ∅``, i.e. iff
+    ``IK(C) = 0`` -- computed as ``IK(C) <= tol`` with :func:`inconsistency`, whose random
+    restarts draw from ``rng``.
+
+    Parameters
+    ----------
+    net
+        A :class:`~worldmodel.constraints.sets.ConstraintNet` (or a list of constraints).
+    bounds
+        Where to look for solutions, as for :func:`inconsistency` (needed if a constraint is
+        unbounded).
+    rng
+        The :class:`numpy.random.Generator` of the restarts.
+    tol
+        How small ``IK`` must be to count as zero (>= 0).
+
+    Returns
+    -------
+    bool
+        True if the net has a solution (up to ``tol``).
+    """
+    tol = v.positive_scalar("tol", tol, allow_zero=True)
+    return inconsistency(net, bounds, rng=rng).value <= tol
+
+
 def ambiguity(P: ArrayLike | BoxUnion, *, hull_threshold: int = 3000) -> float:
     r"""Ambiguity ``Amb(P) = max{d(p, p') | p, p' ∈ P}`` (3.14), Def. 3.2.3; ``Amb(∅) = -1``.
 
@@ -482,4 +512,4 @@ def solution_sample(net: ConstraintNet | Sequence[Constraint], s: float, bounds:
         pts = rng.uniform(lo, hi, size=(n, net.k))
     if isinstance(bounds, BoxUnion) and bounds.n > 1:
         pts = pts[np.asarray(bounds.contains(pts), dtype=bool)]
-    return pts[net._distance_raw(pts) <= s + tol]
+    return pts[net.distance_unchecked(pts) <= s + tol]

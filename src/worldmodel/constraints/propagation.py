@@ -79,7 +79,7 @@ def bscp(D0: Any, net: ConstraintNet | Sequence[Constraint], select: Select,
             try:
                 history.append(propagate(D0, c))
             except ValueError as exc:
-                raise ValueError(f"D0 = {v._show(D0)} is refused by propagate: {exc}") from None
+                raise ValueError(f"D0 = {v.show(D0)} is refused by propagate: {exc}") from None
         else:
             history.append(propagate(history[-1], c))
         if stop(i, history) or i >= max_steps:
@@ -106,7 +106,7 @@ def _box_representation(C: Constraint) -> BoxUnion | None:
     if isinstance(C, UnionConstraint):
         return C.boxes
     if isinstance(C, PointConstraint):
-        return BoxUnion(np.stack((C._p, C._p), -1)[None])
+        return BoxUnion(np.stack((C.p, C.p), -1)[None])
     return None
 
 
@@ -328,7 +328,7 @@ def is_locally_consistent(D: BoxUnion, C: Constraint, *, samples: int = 33,
         pts[:, :, i] = values[:, None]
         if others:
             pts[:, :, others] = sl[None]
-        d = C._distance_raw(pts.reshape(-1, k)).reshape(values.size, sl.shape[0])
+        d = C.distance_unchecked(pts.reshape(-1, k)).reshape(values.size, sl.shape[0])
         if not np.all(d.min(axis=1) <= t_tol):
             return False
     return True
@@ -343,7 +343,7 @@ def is_conservative(propagate: Propagate, D: BoxUnion, C: Constraint, points: Ar
     D = _check_box("D", D, C.k)
     pts, _ = _points("points", points, C.k)
     tol = v.positive_scalar("tol", tol, allow_zero=True)
-    sel = pts[np.asarray(D.contains(pts), dtype=bool) & C._contains_raw(pts, tol)]
+    sel = pts[np.asarray(D.contains(pts), dtype=bool) & C.contains_unchecked(pts, tol)]
     if len(sel) == 0:
         return True
     res = propagate(D, C)

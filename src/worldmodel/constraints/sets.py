@@ -63,7 +63,7 @@ class Constraint(ABC):
         """
         pts, single = _points("points", points, self._k)
         tol = v.positive_scalar("tol", tol, allow_zero=True)
-        return _out(self._contains_raw(pts, tol), single)
+        return _out(self.contains_unchecked(pts, tol), single)
 
     def distance(self, points: ArrayLike) -> Any:
         r"""Euclidean distance ``d(p, C) = inf_{c ∈ C} d~(p, c)``, (3.5) with (3.7)/(3.8).
@@ -82,7 +82,7 @@ class Constraint(ABC):
         """
         pts, single = _points("points", points, self._k)
         with np.errstate(over="ignore", invalid="ignore"):
-            out = self._distance_raw(pts)
+            out = self.distance_unchecked(pts)
         return _out(v.finite_result(out, "the distance d(p, C) (3.5)", points=pts), single)
 
     def propagate_box(self, box: BoxUnion) -> BoxUnion:
@@ -129,16 +129,19 @@ class Constraint(ABC):
         ``(k, 2)`` array).
         """
         h = v.positive_scalar("spacing", spacing)
-        lo, hi = self._region(bounds)
+        lo, hi = self.sample_region(bounds)
         if np.any(lo > hi):
             return np.empty((0, self._k))
         return self._sample_raw(h, lo, hi)
 
-    # ------------------------------------------------------------------ internals
+    # ---------------------------------------------------------- the unchecked protocol
+    # The fast forms the measures and propagation of this package call in their loops, on
+    # points they have already validated: no argument is checked (the checked forms are
+    # distance() and contains()).
 
     @abstractmethod
-    def _distance_raw(self, pts: Array) -> Array:
-        """Distances of validated ``(m, k)`` points."""
+    def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated ``(m, k)`` float points (no check; see :meth:`distance`)."""
 
     @abstractmethod
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
@@ -148,14 +151,19 @@ class Constraint(ABC):
     def _bbox(self) -> tuple[Array, Array]:
         """Bounding box corners (may be infinite)."""
 
-    def _contains_raw(self, pts: Array, tol: float) -> BoolArray:
-        return self._distance_raw(pts) <= tol
+    def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
+        """Membership of validated ``(m, k)`` points within ``tol`` (no check; see
+        :meth:`contains`)."""
+        return self.distance_unchecked(pts) <= tol
 
-    def _min_linear(self, n: Array) -> float | None:
-        """``min_{x ∈ C} n . x`` (support function) if known in closed form, else None."""
+    def min_linear(self, n: Array) -> float | None:
+        """``min_{x ∈ C} n . x`` (the support function in direction ``-n``) if known in closed
+        form, else None; ``n`` a ``(k,)`` float vector, unchecked."""
         return None
 
-    def _region(self, bounds: Any) -> tuple[Array, Array]:
+    def sample_region(self, bounds: Any) -> tuple[Array, Array]:
+        """The box :meth:`sample` covers: the bounding box, cut to ``bounds``; raises
+        ``ValueError`` if it is unbounded and ``bounds`` is None."""
         lo, hi = self._bbox()
         if bounds is not None:
             blo, bhi = _box_bounds("bounds", bounds, self._k)
@@ -166,7 +174,7 @@ class Constraint(ABC):
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
         nodes = _grid_by_spacing(lo, hi, h)
-        return nodes[self._contains_raw(nodes, 0.0)]
+        return nodes[self.contains_unchecked(nodes, 0.0)]
 
 
 # ====================================================================== unions of boxes
@@ -208,7 +216,7 @@ class UnionConstraint(Constraint):
     def __repr__(self) -> str:
         return f"{type(self).__name__}({self._boxes!r})"
 
-    def _distance_raw(self, pts: Array) -> Array:
+    def distance_unchecked(self, pts: Array) -> Array:
         m = pts.shape[0]
         n, k = self._lo.shape
         lo_t, hi_t = self._lo.T, self._hi.T                     # (k, n)
@@ -235,9 +243,9 @@ class UnionConstraint(Constraint):
             out[s:s + step] = res
         return out
 
-    def _contains_raw(self, pts: Array, tol: float) -> BoolArray:
+    def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
         if tol > 0.0:
-            return self._distance_raw(pts) <= tol
+            return self.distance_unchecked(pts) <= tol
         n, k = self._lo.shape
         lo_t, hi_t = self._lo.T, self._hi.T
         out = np.empty(pts.shape[0], dtype=bool)
@@ -279,7 +287,7 @@ class UnionConstraint(Constraint):
     def _bbox(self) -> tuple[Array, Array]:
         return self._lo.min(axis=0), self._hi.max(axis=0)
 
-    def _min_linear(self, n: Array) -> float | None:
+    def min_linear(self, n: Array) -> float | None:
         with np.errstate(invalid="ignore"):
             t = np.where(n > 0, n * self._lo, np.where(n < 0, n * self._hi, 0.0))
         return float(t.sum(axis=1).min())
@@ -443,7 +451,7 @@ class RingConstraint(Constraint):
     def _rho(self, pts: Array) -> Array:
         return np.hypot(pts[:, 0] - self._c[0], pts[:, 1] - self._c[1])
 
-    def _distance_raw(self, pts: Array) -> Array:
+    def distance_unchecked(self, pts: Array) -> Array:
         rho = self._rho(pts)
         return np.maximum(np.maximum(self._r_in - rho, rho - self._r_out), 0.0)
 
@@ -453,7 +461,7 @@ class RingConstraint(Constraint):
     def _bbox(self) -> tuple[Array, Array]:
         return self._c - self._r_out, self._c + self._r_out
 
-    def _min_linear(self, n: Array) -> float | None:
+    def min_linear(self, n: Array) -> float | None:
         return float(n @ self._c - self._r_out * np.linalg.norm(n))
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
@@ -491,9 +499,9 @@ def _normal_norm(n: Array) -> float:
     with np.errstate(over="ignore"):
         norm = float(np.linalg.norm(n))
     if norm == 0:
-        raise ValueError(f"normal must be non-zero, got {v._show(n)}")
+        raise ValueError(f"normal must be non-zero, got {v.show(n)}")
     if not norm ** 2 < math.inf:
-        raise ValueError(f"normal is too large: |normal|^2 overflows, got {v._show(n)} (scale "
+        raise ValueError(f"normal is too large: |normal|^2 overflows, got {v.show(n)} (scale "
                          "the normal and the offset down together)")
     return norm
 
@@ -550,10 +558,10 @@ class HalfPlaneConstraint(Constraint):
     def __repr__(self) -> str:
         return f"HalfPlaneConstraint(normal={self._n.tolist()}, offset={self._c:g})"
 
-    def _distance_raw(self, pts: Array) -> Array:
+    def distance_unchecked(self, pts: Array) -> Array:
         return np.maximum(pts @ self._n - self._c, 0.0) / self._norm
 
-    def _contains_raw(self, pts: Array, tol: float) -> BoolArray:
+    def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
         return pts @ self._n - self._c <= tol * self._norm
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
@@ -591,7 +599,7 @@ class HalfPlaneConstraint(Constraint):
                 lo[j] = self._c / self._n[j]
         return lo, hi
 
-    def _min_linear(self, n: Array) -> float | None:
+    def min_linear(self, n: Array) -> float | None:
         # min of n.x over the half-space is finite only if n = -alpha * normal, alpha >= 0
         nn = float(np.linalg.norm(n))
         if nn == 0:
@@ -603,7 +611,7 @@ class HalfPlaneConstraint(Constraint):
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
         nodes = _grid_by_spacing(lo, hi, h)
-        inside = nodes[self._contains_raw(nodes, 0.0)]
+        inside = nodes[self.contains_unchecked(nodes, 0.0)]
         # the boundary hyperplane within the region, by projecting the nodes onto it
         plane = HyperplaneConstraint(self._n, self._c, bounds=np.stack((lo, hi), -1),
                                      _check=False)
@@ -694,17 +702,17 @@ class HyperplaneConstraint(Constraint):
         with np.errstate(over="ignore"):
             return np.clip(pts - lam[:, None] * n, lo, hi)
 
-    def _distance_raw(self, pts: Array) -> Array:
+    def distance_unchecked(self, pts: Array) -> Array:
         if not self._bounded:
             return np.abs(pts @ self._n - self._c) / self._norm
         return _rownorm(self._project(pts) - pts)
 
-    def _contains_raw(self, pts: Array, tol: float) -> BoolArray:
+    def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
         inb = np.all((pts >= self._blo) & (pts <= self._bhi), axis=1)
         exact = inb & (pts @ self._n == self._c)
         if tol == 0.0:
             return exact
-        return exact | (self._distance_raw(pts) <= tol)
+        return exact | (self.distance_unchecked(pts) <= tol)
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
         n, c = self._n, self._c
@@ -747,7 +755,7 @@ class HyperplaneConstraint(Constraint):
         res = self.propagate_box(box)
         return res.lower[0], res.upper[0]
 
-    def _min_linear(self, n: Array) -> float | None:
+    def min_linear(self, n: Array) -> float | None:
         if self._bounded:
             return None
         nn = float(np.linalg.norm(n))
@@ -790,7 +798,7 @@ class SegmentConstraint(Constraint):
             self._l2 = float(self._d @ self._d)
         if not math.isfinite(self._l2):
             raise ValueError(f"a and b are too far apart: |b - a|^2 overflows (a = "
-                             f"{v._show(self._a)}, b = {v._show(self._b)})")
+                             f"{v.show(self._a)}, b = {v.show(self._b)})")
         self._k = self._a.size
 
     @property
@@ -811,7 +819,7 @@ class SegmentConstraint(Constraint):
             t = np.clip((pts - self._a) @ self._d / self._l2, 0.0, 1.0)
         return self._a + t[:, None] * self._d
 
-    def _distance_raw(self, pts: Array) -> Array:
+    def distance_unchecked(self, pts: Array) -> Array:
         return _rownorm(pts - self._closest(pts))
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
@@ -840,7 +848,7 @@ class SegmentConstraint(Constraint):
     def _bbox(self) -> tuple[Array, Array]:
         return np.minimum(self._a, self._b), np.maximum(self._a, self._b)
 
-    def _min_linear(self, n: Array) -> float | None:
+    def min_linear(self, n: Array) -> float | None:
         return float(min(n @ self._a, n @ self._b))
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
@@ -869,13 +877,13 @@ class PointConstraint(Constraint):
     def __repr__(self) -> str:
         return f"PointConstraint({self._p.tolist()})"
 
-    def _distance_raw(self, pts: Array) -> Array:
+    def distance_unchecked(self, pts: Array) -> Array:
         return _rownorm(pts - self._p)
 
-    def _contains_raw(self, pts: Array, tol: float) -> BoolArray:
+    def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
         if tol == 0.0:
             return np.all(pts == self._p, axis=1)
-        return self._distance_raw(pts) <= tol
+        return self.distance_unchecked(pts) <= tol
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
         ok = np.all((lo <= self._p) & (self._p <= hi), axis=1)
@@ -885,7 +893,7 @@ class PointConstraint(Constraint):
     def _bbox(self) -> tuple[Array, Array]:
         return self._p.copy(), self._p.copy()
 
-    def _min_linear(self, n: Array) -> float | None:
+    def min_linear(self, n: Array) -> float | None:
         return float(n @ self._p)
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
@@ -952,21 +960,21 @@ class SetConstraint(Constraint):
             raise ValueError(f"predicate must return booleans, got dtype {out.dtype}")
         return out
 
-    def _contains_raw(self, pts: Array, tol: float) -> BoolArray:
+    def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
         inb = np.all((pts >= self._blo) & (pts <= self._bhi), axis=1)
         res = np.zeros(pts.shape[0], dtype=bool)
         if inb.any():
             res[inb] = self._eval(pts[inb])
         if tol > 0:
-            res |= self._distance_raw(pts) <= tol
+            res |= self.distance_unchecked(pts) <= tol
         return res
 
-    def _distance_raw(self, pts: Array) -> Array:
+    def distance_unchecked(self, pts: Array) -> Array:
         if self._tree is None:
             from scipy.spatial import cKDTree
             self._tree = cKDTree(self._nodes)
         d, _ = self._tree.query(pts)
-        inside = self._contains_raw(pts, 0.0)
+        inside = self.contains_unchecked(pts, 0.0)
         return np.where(inside, 0.0, np.asarray(d, dtype=float))
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
@@ -1073,20 +1081,20 @@ class ConstraintNet:
         tol = v.positive_scalar("tol", tol, allow_zero=True)
         out = np.ones(pts.shape[0], dtype=bool)
         for c in self._cs:
-            out &= c._contains_raw(pts, tol)
+            out &= c.contains_unchecked(pts, tol)
         return _out(out, single)
 
-    def _distance_raw(self, pts: Array) -> Array:
-        out = self._cs[0]._distance_raw(pts)
+    def distance_unchecked(self, pts: Array) -> Array:
+        out = self._cs[0].distance_unchecked(pts)
         for c in self._cs[1:]:
-            out = out + c._distance_raw(pts)
+            out = out + c.distance_unchecked(pts)
         return out
 
     def distance(self, points: ArrayLike) -> Any:
         r"""``d^(p, C) = sum_i d(p, C_i)`` (3.9), Def. 3.2.1."""
         pts, single = _points("points", points, self._k)
         with np.errstate(over="ignore", invalid="ignore"):
-            out = self._distance_raw(pts)
+            out = self.distance_unchecked(pts)
         return _out(v.finite_result(out, "the distance d^(p, C) (3.9)", points=pts), single)
 
     def in_P(self, points: ArrayLike, s: float, *, tol: float = 0.0) -> Any:
@@ -1095,17 +1103,7 @@ class ConstraintNet:
         pts, single = _points("points", points, self._k)
         s = v.finite_scalar("s", s)
         tol = v.positive_scalar("tol", tol, allow_zero=True)
-        return _out(self._distance_raw(pts) <= s + tol, single)
-
-    def is_consistent(self, bounds: Any = None, *, rng: np.random.Generator,
-                      tol: float = 1e-9) -> bool:
-        r"""Consistency by Korollar 3.2.1: ``C`` is consistent iff ``P_C(0) ≠ ∅``, i.e. iff
-        ``IK(C) = 0`` -- computed as ``IK(C) <= tol`` with
-        :func:`~worldmodel.constraints.measures.inconsistency`, whose random restarts draw
-        from ``rng`` (a :class:`numpy.random.Generator`, as every random function here)."""
-        from worldmodel.constraints.measures import inconsistency
-        tol = v.positive_scalar("tol", tol, allow_zero=True)
-        return inconsistency(self, bounds, rng=rng).value <= tol
+        return _out(self.distance_unchecked(pts) <= s + tol, single)
 
 
 def _as_net(net: Any) -> ConstraintNet:

@@ -3,9 +3,9 @@
 Bad *input* (a wrong type, a value out of range, NaN) raises a plain :class:`ValueError` that
 names the argument. The classes here are the documented *domain* errors: the input is valid,
 but the thesis' formula has no result for it. Every one subclasses :class:`ValueError`, so code
-that treats all refusals alike can catch that. The modules that raise them re-export them
-(``worldmodel.vision.camera.HorizonError`` is this ``HorizonError``), and the most common are also at
-the package's top level.
+that treats all refusals alike can catch that. This module is their one import path:
+``from worldmodel.core.exceptions import HorizonError`` (the modules that raise them do not
+re-export them).
 
 =====================  ==========================================================  ==========
 exception              raised when                                                 by
@@ -17,7 +17,7 @@ NoRootError            no root in the admissible range, or no convergence (A.1) 
 AmbiguousRootError     several roots: the data do not decide                        reference
 DegenerateCornerError  the projected corner angle does not depend on the tilt       reference
 NotInViewError         the reference object is not completely inside the image      error_analysis
-NotDetectedError       a detector finds no such object in the image                 perception
+NotDetectedError       a detector finds no such object in the image                 detection 
 =====================  ==========================================================  ==========
 """
 

@@ -136,14 +136,14 @@ class LineLandmark:
         a = v.finite_array("p1", p1, ndim=(1,), last=2)
         b = v.finite_array("p2", p2, ndim=(1,), last=2)
         if np.allclose(a, b):
-            raise ValueError(f"p1 and p2 must differ, got {v._show(a)} twice")
+            raise ValueError(f"p1 and p2 must differ, got {v.show(a)} twice")
         with np.errstate(over="ignore", invalid="ignore"):
             beta = math.atan2(b[1] - a[1], b[0] - a[0])
             n, e = nu(beta), eta(beta)
             params = (float(e @ a), float(n @ a), float(n @ b))
         if not (all(map(math.isfinite, params)) and math.isfinite(params[2] - params[1])):
             raise ValueError(f"p1 and p2 are too large: the line's parameters (4.14) overflow "
-                             f"(p1 = {v._show(a)}, p2 = {v._show(b)})")
+                             f"(p1 = {v.show(a)}, p2 = {v.show(b)})")
         return cls(params[0], beta, params[1], params[2], name=name, kind=kind)
 
     @property
@@ -203,7 +203,7 @@ class LineLandmark:
         try:
             return self.point(v.finite_result(u, "nu^T p (4.21)", x=xx, y=yy))
         except ValueError:
-            raise ValueError(f"x = {v._show(xx)}, y = {v._show(yy)} are too large: the foot "
+            raise ValueError(f"x = {v.show(xx)}, y = {v.show(yy)} are too large: the foot "
                              "point (4.21) overflows") from None
 
     def local(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike
@@ -341,7 +341,7 @@ class Field:
         object.__setattr__(self, "landmarks", marks)
         if not isinstance(self.source, dict) or not all(
                 isinstance(k, str) and isinstance(x, str) for k, x in self.source.items()):
-            raise ValueError(f"source must be a dict of strings, got {v._show(self.source)}")
+            raise ValueError(f"source must be a dict of strings, got {v.show(self.source)}")
 
     @property
     def domain(self) -> tuple[Array, Array]:

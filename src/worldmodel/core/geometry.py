@@ -30,7 +30,8 @@ from worldmodel.core import validation as v
 __all__ = [
     "rot_x", "rot_y", "rot_y_righthanded", "rot_z", "rot_2d", "rotation_xyz",
     "homogeneous", "camera_transform_printed", "camera_transform", "transform_points",
-    "normalize_angle", "wrap_angle", "wrap_scalar", "atan2_cases", "Pose2D", "odometry",
+    "normalize_angle", "wrap_angle", "wrap_scalar", "cos_range", "cos_range_scalar",
+    "atan2_cases", "Pose2D", "odometry",
     "relative_motion", "MAX_STEP",
 ]
 
@@ -194,6 +195,35 @@ def wrap_angle(angle: ArrayLike) -> Array | float:
     # np.mod can round up to exactly 2 pi just above pi: keep the half-open range
     out = np.where(out <= -np.pi, out + 2.0 * np.pi, out)
     return float(out) if out.ndim == 0 else out
+
+
+def cos_range_scalar(lo: float, hi: float) -> tuple[float, float]:
+    """The exact ``(min, max)`` of cos over the angle interval ``[lo, hi]`` (``lo <= hi``), for
+    one interval, unchecked -- the form the compiled kernels take (:mod:`worldmodel.core.jit`
+    compiles it). The range of sin is that of cos over ``[lo - pi/2, hi - pi/2]``."""
+    two_pi = 2.0 * math.pi
+    if hi - lo >= two_pi:
+        return -1.0, 1.0
+    c0, c1 = math.cos(lo), math.cos(hi)
+    mn, mx = min(c0, c1), max(c0, c1)
+    if math.floor(hi / two_pi) >= math.ceil(lo / two_pi):                 # 2 pi k inside
+        mx = 1.0
+    if math.floor((hi - math.pi) / two_pi) >= math.ceil((lo - math.pi) / two_pi):
+        mn = -1.0
+    return mn, mx
+
+
+def cos_range(lo: ArrayLike, hi: ArrayLike) -> tuple[Array, Array]:
+    """:func:`cos_range_scalar` over arrays of intervals ``[lo, hi]``, unchecked and
+    vectorised: the exact ``(min, max)`` of cos over each."""
+    lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
+    two_pi = 2.0 * np.pi
+    full = (hi - lo) >= two_pi
+    c_lo, c_hi = np.cos(lo), np.cos(hi)
+    mn, mx = np.minimum(c_lo, c_hi), np.maximum(c_lo, c_hi)
+    has_max = np.floor(hi / two_pi) >= np.ceil(lo / two_pi)
+    has_min = np.floor((hi - np.pi) / two_pi) >= np.ceil((lo - np.pi) / two_pi)
+    return np.where(has_min | full, -1.0, mn), np.where(has_max | full, 1.0, mx)
 
 
 def normalize_angle(angle: ArrayLike) -> Array | float:

@@ -22,7 +22,7 @@ from typing import Any, TypeVar
 
 import numba
 
-__all__ = ["JIT_OPTIONS", "njit"]
+__all__ = ["JIT_OPTIONS", "njit", "wrap_scalar", "cos_range_scalar"]
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -33,3 +33,12 @@ JIT_OPTIONS: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "num
 def njit(func: F) -> F:
     """``numba.njit`` with :data:`JIT_OPTIONS` (used as a plain decorator)."""
     return numba.njit(**JIT_OPTIONS)(func)  # type: ignore[no-any-return]
+
+
+# the compiled twins of core.geometry's scalar helpers, one per process for all kernels
+from worldmodel.core import geometry as _geometry  # noqa: E402 - after njit
+
+#: :func:`worldmodel.core.geometry.wrap_scalar`, compiled: an angle to (-pi, pi]
+wrap_scalar = njit(_geometry.wrap_scalar)
+#: :func:`worldmodel.core.geometry.cos_range_scalar`, compiled
+cos_range_scalar = njit(_geometry.cos_range_scalar)

@@ -19,7 +19,7 @@ from scipy import optimize
 from worldmodel.core import validation as v
 from worldmodel.core.exceptions import NoRootError
 
-__all__ = ["NoRootError", "newton_iterates", "find_root"]
+__all__ = ["newton_iterates", "find_root"]
 
 #: The largest number of iterations of :func:`newton_iterates` and :func:`find_root`.
 MAX_ITER = 1_000_000

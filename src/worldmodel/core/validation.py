@@ -53,6 +53,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "pose_domain",
+    "show",
+    "real_array",
     "is_bool",
     "finite_scalar",
     "positive_scalar",
@@ -84,7 +87,7 @@ _REPR.maxother = 60
 _REPR.maxlong = 40
 
 
-def _show(value: Any) -> str:
+def show(value: Any) -> str:
     """A short text for ``value`` in an error message (at most 120 characters); never raises."""
     try:
         text = _show_unchecked(value)
@@ -99,6 +102,8 @@ def _show(value: Any) -> str:
 def _show_unchecked(value: Any) -> str:
     if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 128:
         digits = int(value.bit_length() * math.log10(2)) + 1
+        if digits < 4000:          # exact below Python's limit of int -> str conversions
+            return f"{'-' if value < 0 else ''}<an integer of {len(str(abs(value)))} digits>"
         return f"{'-' if value < 0 else ''}<an integer of about {digits} digits>"
     if isinstance(value, np.ndarray):
         if value.dtype == object or value.ndim == 0:
@@ -127,9 +132,9 @@ def _not_a_number(name: str, value: Any) -> str | None:
     if isinstance(value, (bool, np.bool_)):
         return f"{name} must be a real number, not a bool, got {value!r}"
     if isinstance(value, (str, bytes, np.str_, np.bytes_)):
-        return f"{name} must be a real number, not a string, got {_show(value)}"
+        return f"{name} must be a real number, not a string, got {show(value)}"
     if isinstance(value, (complex, np.complexfloating)):
-        return f"{name} must be a real number, not a complex one, got {_show(value)}"
+        return f"{name} must be a real number, not a complex one, got {show(value)}"
     return None
 
 
@@ -148,18 +153,18 @@ def _real(name: str, value: Any) -> float:
             if value.dtype == object:
                 return _real(name, value.item())
             raise ValueError(f"{name} must be a real number, got an array of dtype "
-                             f"{value.dtype} ({_show(value)})")
+                             f"{value.dtype} ({show(value)})")
         return float(value)
     if isinstance(value, (list, tuple, set, dict)):
         raise ValueError(f"{name} must be a scalar (a real number), got a "
-                         f"{type(value).__name__} {_show(value)}")
+                         f"{type(value).__name__} {show(value)}")
     try:
         return float(value)
     except OverflowError:
         raise ValueError(f"{name} must be a finite real number (within the float range, "
-                         f"|x| < 1.8e308), got {_show(value)}") from None
+                         f"|x| < 1.8e308), got {show(value)}") from None
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a finite real number, got {_show(value)}") from None
+        raise ValueError(f"{name} must be a finite real number, got {show(value)}") from None
 
 
 def finite_scalar(name: str, value: Any) -> float:
@@ -209,10 +214,10 @@ def integer(name: str, value: Any, *, minimum: int | None = None,
     if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iu":
         value = value.item()
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise ValueError(f"{name} must be {want}, got {_show(value)}"
+        raise ValueError(f"{name} must be {want}, got {show(value)}"
                          + (" (a bool)" if is_bool(value) else ""))
     if (minimum is not None and value < minimum) or (maximum is not None and value > maximum):
-        raise ValueError(f"{name} must be {want}, got {_show(value)}")
+        raise ValueError(f"{name} must be {want}, got {show(value)}")
     return int(value)
 
 
@@ -220,7 +225,7 @@ def flag(name: str, value: Any) -> bool:
     """A switch: ``True``/``False`` (or a ``numpy.bool_``), returned as ``bool``; anything
     else -- ``1``, ``"yes"``, an array -- is a ValueError naming ``name``."""
     if not isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be True or False, got {_show(value)}")
+        raise ValueError(f"{name} must be True or False, got {show(value)}")
     return bool(value)
 
 
@@ -229,7 +234,7 @@ def choice(name: str, value: Any, options: Sequence[str]) -> str:
     if not isinstance(value, str) or value not in options:
         allowed = ", ".join(map(repr, options[:-1])) + f" or {options[-1]!r}" \
             if len(options) > 1 else repr(options[0])
-        raise ValueError(f"{name} must be {allowed}, got {_show(value)}")
+        raise ValueError(f"{name} must be {allowed}, got {show(value)}")
     return value
 
 
@@ -237,7 +242,7 @@ def text(name: str, value: Any, *, nonempty: bool = False) -> str:
     """A string (a name, a colour, a description); ``nonempty`` refuses ``""``."""
     if not isinstance(value, str):
         raise ValueError(f"{name} must be a {'non-empty ' if nonempty else ''}string, got "
-                         f"{type(value).__name__} {_show(value)}")
+                         f"{type(value).__name__} {show(value)}")
     if nonempty and not value:
         raise ValueError(f"{name} must be a non-empty string, got {value!r}")
     return value
@@ -257,7 +262,7 @@ def instance(name: str, value: Any, cls: type | tuple[type, ...], what: str | No
 def function(name: str, value: Any) -> Any:
     """``value`` if it is callable (a function, a model, a predicate)."""
     if not callable(value):
-        raise ValueError(f"{name} must be callable, got {type(value).__name__} {_show(value)}")
+        raise ValueError(f"{name} must be callable, got {type(value).__name__} {show(value)}")
     return value
 
 
@@ -268,7 +273,7 @@ def sequence(name: str, value: Any, what: str = "a sequence") -> list[Any]:
     from collections.abc import Iterable, Mapping
     if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Iterable) or (
             isinstance(value, np.ndarray) and value.ndim == 0):
-        raise ValueError(f"{name} must be {what}, got {type(value).__name__} {_show(value)}")
+        raise ValueError(f"{name} must be {what}, got {type(value).__name__} {show(value)}")
     try:
         return list(value)
     except Exception as exc:        # an iterator that fails: say so, by name
@@ -282,7 +287,7 @@ def generator(name: str, value: Any) -> np.random.Generator:
     if not isinstance(value, np.random.Generator):
         raise ValueError(f"{name} must be a numpy.random.Generator (e.g. "
                          f"numpy.random.default_rng(seed)), got {type(value).__name__} "
-                         f"{_show(value)}")
+                         f"{show(value)}")
     return value
 
 
@@ -296,10 +301,10 @@ def _scan_non_numbers(name: str, value: Any, depth: int = 0) -> None:
         elif isinstance(item, (bool, np.bool_, str, bytes, np.str_, np.bytes_, complex,
                                np.complexfloating)):
             raise ValueError(f"{name} must be an array of real numbers, got an entry "
-                             f"{_show(item)} in {_show(value)}")
+                             f"{show(item)} in {show(value)}")
 
 
-def _real_array(name: str, value: Any) -> NDArray[np.float64]:
+def real_array(name: str, value: Any) -> NDArray[np.float64]:
     """``value`` as a float array (entries possibly inf/NaN); ValueError naming ``name``
     unless it is an array of real numbers (see the module docs)."""
     if isinstance(value, np.ndarray):
@@ -315,7 +320,7 @@ def _real_array(name: str, value: Any) -> NDArray[np.float64]:
         except (ValueError, TypeError, OverflowError):
             raise ValueError(f"{name} must be a rectangular array of real numbers, got a "
                              f"ragged or unconvertible {type(value).__name__} "
-                             f"{_show(value)}") from None
+                             f"{show(value)}") from None
     kind = raw.dtype.kind
     if kind == "f" and raw.dtype == np.float64:
         return raw
@@ -323,23 +328,23 @@ def _real_array(name: str, value: Any) -> NDArray[np.float64]:
         return raw.astype(np.float64)
     if kind == "b":
         raise ValueError(f"{name} must be an array of real numbers, not of bools, got "
-                         f"{_show(raw)}")
+                         f"{show(raw)}")
     if kind == "O":
         for item in raw.flat:
             why = _not_a_number(name, item)
             if why is not None:
                 raise ValueError(f"{name} must be an array of real numbers, got an entry "
-                                 f"{_show(item)}")
+                                 f"{show(item)}")
         try:
             return raw.astype(np.float64)
         except OverflowError:
             raise ValueError(f"{name} must contain only finite numbers (within the float "
-                             f"range), got {_show(raw)}") from None
+                             f"range), got {show(raw)}") from None
         except (TypeError, ValueError):
             raise ValueError(f"{name} must be an array of real numbers, got "
-                             f"{_show(raw)}") from None
+                             f"{show(raw)}") from None
     raise ValueError(f"{name} must be an array of real numbers, got dtype {raw.dtype} "
-                     f"({_show(raw)})")
+                     f"({show(raw)})")
 
 
 def _shape_text(shape: tuple[int | None, ...]) -> str:
@@ -364,7 +369,7 @@ def finite_array(name: str, value: ArrayLike, *, last: int | None = None,
     nonempty
         Refuse an array without entries.
     """
-    arr = _real_array(name, value)
+    arr = real_array(name, value)
     if ndim is not None and arr.ndim not in ndim:
         raise ValueError(
             f"{name} must have {' or '.join(map(str, ndim))} dimension(s), got shape {arr.shape}"
@@ -377,7 +382,7 @@ def finite_array(name: str, value: ArrayLike, *, last: int | None = None,
     if nonempty and arr.size == 0:
         raise ValueError(f"{name} must not be empty, got shape {arr.shape}")
     if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must contain only finite numbers, got {_show(arr)}")
+        raise ValueError(f"{name} must contain only finite numbers, got {show(arr)}")
     return arr
 
 
@@ -386,7 +391,7 @@ def rotation_matrix(name: str, value: ArrayLike, *, dim: int = 3,
     """A ``dim x dim`` orthonormal matrix with determinant +1."""
     arr = finite_array(name, value, shape=(dim, dim))
     if not np.allclose(arr @ arr.T, np.eye(dim), atol=atol) or np.linalg.det(arr) < 0:
-        raise ValueError(f"{name} must be a rotation (orthonormal, det +1), got {_show(arr)}")
+        raise ValueError(f"{name} must be a rotation (orthonormal, det +1), got {show(arr)}")
     return arr
 
 
@@ -403,11 +408,11 @@ def pair(name: str, value: Any, what: str = "a pair") -> tuple[Any, Any]:
     unchecked; a ValueError naming ``name`` if it is not a sequence of exactly two items."""
     if isinstance(value, (str, bytes, np.str_, np.bytes_)) or not isinstance(
             value, (Sequence, np.ndarray)):
-        raise ValueError(f"{name} must be {what}, got {_show(value)}")
+        raise ValueError(f"{name} must be {what}, got {show(value)}")
     try:
         a, b = value
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be {what}, got {_show(value)}") from None
+        raise ValueError(f"{name} must be {what}, got {show(value)}") from None
     return a, b
 
 
@@ -416,7 +421,7 @@ def positive_array(name: str, value: ArrayLike, *, unit: str = "") -> NDArray[np
     arr = finite_array(name, value)
     if np.any(arr <= 0):
         suffix = f" ({unit})" if unit else ""
-        raise ValueError(f"{name} must be > 0{suffix}, got {_show(arr)}")
+        raise ValueError(f"{name} must be > 0{suffix}, got {show(arr)}")
     return arr
 
 
@@ -445,7 +450,7 @@ def finite_result(value: Any, what: str, **arguments: Any) -> Any:
     """
     if _all_finite(value):
         return value
-    args = ", ".join(f"{k} = {_show(a)}" for k, a in arguments.items())
+    args = ", ".join(f"{k} = {show(a)}" for k, a in arguments.items())
     raise ValueError(f"{what}: not finite (floating-point overflow) for {args}: the "
                      f"arguments are too large or too small for this computation")
 
@@ -467,7 +472,7 @@ def returns_finite(func: Callable[..., Any]) -> Callable[..., Any]:
             shown = {k: a for k, a in bound.arguments.items() if k != "self"}
         except TypeError:                                  # pragma: no cover - bad call
             shown = dict(enumerate(args))
-        text = ", ".join(f"{k} = {_show(a)}" for k, a in shown.items())
+        text = ", ".join(f"{k} = {show(a)}" for k, a in shown.items())
         return ValueError(f"{func.__name__}: {why} for {text}: the arguments are too large or "
                           f"too small for this computation")
 
@@ -492,7 +497,7 @@ def returns_finite(func: Callable[..., Any]) -> Callable[..., Any]:
 def broadcast(**arrays: ArrayLike) -> tuple[NDArray[np.float64], ...]:
     """The arrays broadcast against each other; a ValueError naming them and their shapes if
     they cannot be."""
-    arrs = [_real_array(k, a) for k, a in arrays.items()]
+    arrs = [real_array(k, a) for k, a in arrays.items()]
     try:
         return tuple(np.broadcast_arrays(*arrs))
     except ValueError:
@@ -505,3 +510,16 @@ def float_or_array(x: Any) -> "float | NDArray[np.float64]":
     """A 0-d result as a Python float, anything else as a float array."""
     arr = np.asarray(x, dtype=float)
     return float(arr) if arr.ndim == 0 else arr
+
+
+def pose_domain(name: str, domain: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """``(lower, upper)`` of a pose domain, two length-3 vectors ``(x, y, alpha)`` with
+    ``lower <= upper`` (such as ``Field.domain``); else a ``ValueError`` naming ``name``."""
+    lower, upper = pair(name, domain, "a pair (lower, upper) of (x, y, alpha) bounds, e.g. "
+                                      "Field.domain")
+    lo = finite_array(f"{name}[0]", lower, ndim=(1,), last=3)
+    hi = finite_array(f"{name}[1]", upper, ndim=(1,), last=3)
+    if np.any(lo > hi):
+        j = int(np.flatnonzero(lo > hi)[0])
+        raise ValueError(f"{name}: lower > upper on axis {j} ({lo[j]!r} > {hi[j]!r})")
+    return lo, hi

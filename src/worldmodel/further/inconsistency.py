@@ -49,7 +49,7 @@ from worldmodel.localization.percepts import Percept, Tolerances
 
 __all__ = [
     "METHODS", "NO_SWITCH", "soft_cut_circular", "SoftCutLocator", "inconsistency_locator",
-    "inconsistency_log", "recovery_time", "inconsistency_run", "summarize_inconsistency",
+    "inconsistency_log", "inconsistency_run", "summarize_inconsistency",
 ]
 
 Array = NDArray[np.float64]
@@ -87,7 +87,7 @@ def soft_cut_circular(a: BoxUnion, b: BoxUnion, lam: float) -> BoxUnion:
     for name, u in (("a", a), ("b", b)):
         if not isinstance(u, BoxUnion) or u.k != 3:
             raise ValueError(f"{name} must be a BoxUnion over (x, y, alpha) (k = 3), got "
-                             f"{v._show(u)}")
+                             f"{v.show(u)}")
     lam = v.in_range("lam", lam, 0.0, 1.0)
     if a.is_empty or b.is_empty:
         return BoxUnion.empty(3)
@@ -236,29 +236,13 @@ def inconsistency_log(rng: np.random.Generator, n_frames: int = 160, *,
     return simulator.kidnap_scenario(rng, n, kidnap_frame=kf, target=tgt, perception=per)
 
 
-def recovery_time(position_errors: Sequence[float] | Array, start: int, *,
-                  bound: float = 500.0, hold: int = 10) -> int | None:
-    """Frames after ``start`` (the kidnapping) until the position error stays below ``bound``
-    (mm) for ``hold`` frames in a row (as in chapter 4.2); None if it never does within the
-    log."""
-    err = v.finite_array("position_errors", position_errors, ndim=(1,), nonempty=True)
-    start = v.integer("start", start, minimum=0, maximum=len(err) - 1)
-    bound = v.positive_scalar("bound", bound)
-    hold = v.integer("hold", hold, minimum=1, maximum=MAX_STUDY_FRAMES)
-    e = err[start:] < bound
-    for i in range(len(e) - hold + 1):
-        if e[i:i + hold].all():
-            return i
-    return None
-
-
 def inconsistency_run(log: Log, method: str, **kwargs: Any) -> dict[str, Any]:
     """Replay ``log`` into the locator of ``method`` (:func:`inconsistency_locator`) and count.
 
     Returns a dict: ``method``; ``n_false``/``false_rejected`` (false percepts, and those not
     used in the belief); ``n_true``/``true_rejected``; ``coverage`` (share of frames whose set
     holds the truth), ``coverage_before`` (before the kidnapping) and ``coverage_after``;
-    ``recovery`` (:func:`recovery_time` from the kidnapping, or None; None also if the log has
+    ``recovery`` (:func:`worldmodel.simulation.harness.recovery_time` from the kidnapping, or None; None also if the log has
     no kidnapping); ``switched`` (frames in which the IDR switch fired); ``error_after``
     (median position error from the kidnapping on, mm); ``median_step_ms``. Percepts that
     the IDR switch takes in count as rejected in that frame (the locator marks as used only
@@ -291,7 +275,7 @@ def inconsistency_run(log: Log, method: str, **kwargs: Any) -> dict[str, Any]:
             "coverage": float(cov.mean()),
             "coverage_before": float(cov[:k].mean()) if k > 0 else math.nan,
             "coverage_after": float(cov[k:].mean()) if k < len(cov) else math.nan,
-            "recovery": recovery_time(run.position_errors, k) if kid else None,
+            "recovery": ex.recovery_time(run.position_errors, k) if kid else None,
             "switched": int(sum(switched)),
             "error_after": float(np.median(run.position_errors[k:])) if kid else math.nan,
             "median_step_ms": 1000.0 * float(np.median(run.step_times))}

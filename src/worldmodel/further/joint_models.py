@@ -40,9 +40,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
-from worldmodel.core.geometry import Pose2D
+from worldmodel.core.geometry import Pose2D, cos_range_scalar
 from worldmodel.constraints.intervals import BoxUnion
-from worldmodel.localization.constraint_locator import ConstraintLocator
+from worldmodel.localization.constraint_locator import ConstraintLocator, xy_area
 from worldmodel.simulation.logs import Log
 from worldmodel.simulation.simulator import World
 from worldmodel.vision.walk import Body, Gait
@@ -149,17 +149,9 @@ def percept_ranges(distance: float, bearing: float, *, distance_tol: float = 0.1
 
 def _cos_sin_range(t_lo: float, t_hi: float) -> tuple[float, float, float, float]:
     """Exact ranges of cos and sin over the angle interval ``[t_lo, t_hi]``."""
-    if t_hi - t_lo >= TWO_PI:
-        return -1.0, 1.0, -1.0, 1.0
-    c = [math.cos(t_lo), math.cos(t_hi)]
-    s = [math.sin(t_lo), math.sin(t_hi)]
-    k0 = math.ceil(t_lo / HALF_PI)
-    k1 = math.floor(t_hi / HALF_PI)
-    for k in range(k0, k1 + 1):
-        m = k % 4
-        c.append((1.0, 0.0, -1.0, 0.0)[m])
-        s.append((0.0, 1.0, 0.0, -1.0)[m])
-    return min(c), max(c), min(s), max(s)
+    c0, c1 = cos_range_scalar(t_lo, t_hi)
+    s0, s1 = cos_range_scalar(t_lo - HALF_PI, t_hi - HALF_PI)
+    return c0, c1, s0, s1
 
 
 def sector_bounds(r_range: tuple[float, float], t_range: tuple[float, float],
@@ -419,10 +411,6 @@ class WindowResult:
     iterations: int
 
 
-def _xy_area(p: BoxUnion) -> float:
-    if p.is_empty:
-        return 0.0
-    return BoxUnion(p.bounds[:, :2]).union_volume()
 
 
 def window_models(pose_sets: Sequence[BoxUnion],
@@ -490,7 +478,7 @@ def window_models(pose_sets: Sequence[BoxUnion],
         if not changed:
             break
     return WindowResult(seq, joint, tuple(cur), grid.area(seq), grid.area(joint),
-                        sum(_xy_area(p) for p in poses), sum(_xy_area(p) for p in cur),
+                        sum(xy_area(p) for p in poses), sum(xy_area(p) for p in cur),
                         done)
 
 
@@ -820,7 +808,7 @@ def joint_run(log: Log, locator: ConstraintLocator,
         kept = locator.boxes
         poses.append(kept)
         contracted.append(kept if fb else after)
-        pose_area[k] = _xy_area(kept)
+        pose_area[k] = xy_area(kept)
         pose_in[k] = locator.contains(frame.truth)
         ball_area[k] = grid.area(mask)
         if truth_ball is not None:

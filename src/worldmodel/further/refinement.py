@@ -63,11 +63,10 @@ from numpy.typing import ArrayLike, NDArray
 from worldmodel.core import validation as v
 from worldmodel.core.jit import njit
 from worldmodel.core.field import Field, LineLandmark
-from worldmodel.core.geometry import Pose2D
-from worldmodel.constraints.intervals import BoxUnion
-from worldmodel.localization.constraint_locator import _cos_range
+from worldmodel.core.geometry import Pose2D, cos_range, wrap_angle
+from worldmodel.constraints.intervals import BoxUnion, as_box_union
 from worldmodel.localization.percept_constraints import (
-    _rect_corners, _side_ranges, wrap_alpha_boxes,
+    line_rectangle_corners, line_side_ranges, wrap_alpha_boxes,
 )
 from worldmodel.localization.percepts import (
     LandmarkPercept, LinePercept, Percept, Tolerances,
@@ -110,11 +109,6 @@ _FULL = 10.0          # a direction range this wide (rad) stands for the full ci
 # ---------------------------------------------------------------- validation
 
 
-def _boxes(name: str, boxes: Any) -> BoxUnion:
-    if not isinstance(boxes, BoxUnion) or boxes.k != 3:
-        raise ValueError(f"{name} must be a BoxUnion over (x, y, alpha) (k = 3), got "
-                         f"{v._show(boxes)}")
-    return boxes
 
 
 def _field(field: Any) -> Field:
@@ -146,7 +140,7 @@ def _bound(bound: Any) -> Array:
     b = v.finite_array("bound", bound, shape=(3,))
     if np.any(b < 0) or np.any(b[:2] > 1e6) or b[2] > math.pi:
         raise ValueError(f"bound must be (e_x, e_y, e_alpha) with 0 <= e_x, e_y <= 1e6 mm "
-                         f"and 0 <= e_alpha <= pi, got {v._show(b)}")
+                         f"and 0 <= e_alpha <= pi, got {v.show(b)}")
     return b.astype(float)
 
 
@@ -225,7 +219,7 @@ def _polar(b: Array, xp: float, yp: float, s: float
     phi_c = np.arctan2(yp - 0.5 * (YL + YH), xp - 0.5 * (XL + XH))
     corners = np.stack([np.arctan2(yp - cy, xp - cx) for cx in (XL, XH) for cy in (YL, YH)],
                        axis=-1)
-    delta = np.mod(corners - phi_c[:, None] + math.pi, _TWO_PI) - math.pi
+    delta = wrap_angle(corners - phi_c[:, None])
     f_lo = np.where(contains, phi_c - _FULL, phi_c + delta.min(axis=1) - REL_SLACK)
     f_hi = np.where(contains, phi_c + _FULL, phi_c + delta.max(axis=1) + REL_SLACK)
     return dmin, dmax, f_lo, f_hi, contains
@@ -266,7 +260,7 @@ def _landmark_contract(b: Array, xp: float, yp: float, d_lo: float, d_hi: float,
     r1 = np.maximum(r1, r0)
     # positions P - rho (cos phi, sin phi), rho in [r0, r1], phi in [p0, p1]
     for j, shift in ((0, 0.0), (1, math.pi / 2)):
-        cmin, cmax = _cos_range(p0 - shift, p1 - shift)
+        cmin, cmax = cos_range(p0 - shift, p1 - shift)
         lo = np.minimum(r0 * cmin, r1 * cmin)
         hi = np.maximum(r0 * cmax, r1 * cmax)
         c = xp if j == 0 else yp
@@ -318,7 +312,7 @@ def landmark_box_test(percept: LandmarkPercept, field: Field, tol: Tolerances,
         ``int8`` status per box: ``1`` inside, ``-1`` outside, ``0`` undecided.
     """
     pc = v.instance("percept", percept, LandmarkPercept)
-    f, t, bx = _field(field), _tol(tol), _boxes("boxes", boxes)
+    f, t, bx = _field(field), _tol(tol), as_box_union("boxes", boxes, k=3)
     return _status(_landmark_parts(pc, f, t), bx.bounds)
 
 
@@ -344,7 +338,7 @@ def _linear_range(b: Array, cx: float, cy: float) -> tuple[Array, Array]:
 
 def _line_side(pc: LinePercept, ln: LineLandmark, tol: Tolerances, side: int
                ) -> tuple[tuple[float, float], tuple[float, float], float] | None:
-    g, u = _side_ranges(pc, ln, tol, side)
+    g, u = line_side_ranges(pc, ln, tol, side)
     if u[0] > u[1]:
         return None
     return g, u, ln.beta + side * math.pi / 2 - pc.beta
@@ -387,7 +381,7 @@ def _line_contract(b: Array, ln: LineLandmark, g: tuple[float, float],
     out[:, 2, 0] = np.where(ok, a0, b[:, 2, 0])
     out[:, 2, 1] = np.where(ok, a1, b[:, 2, 1])
     if ln.is_axis_parallel:             # the rectangle of (4.28)/(4.30) is a box
-        corners = _rect_corners(ln, g, u)
+        corners = line_rectangle_corners(ln, g, u)
         out[:, :2, 0] = np.maximum(out[:, :2, 0], corners.min(axis=0) - s)
         out[:, :2, 1] = np.minimum(out[:, :2, 1], corners.max(axis=0) + s)
     ok &= np.all(out[:, :, 0] <= out[:, :, 1], axis=1)
@@ -437,7 +431,7 @@ def line_box_test(percept: LinePercept, field: Field, tol: Tolerances, boxes: Bo
         A :class:`~worldmodel.constraints.intervals.BoxUnion` over ``(x, y, alpha)``.
     """
     pc = v.instance("percept", percept, LinePercept)
-    f, t, bx = _field(field), _tol(tol), _boxes("boxes", boxes)
+    f, t, bx = _field(field), _tol(tol), as_box_union("boxes", boxes, k=3)
     return _status(_line_parts(pc, f, t), bx.bounds)
 
 
@@ -517,7 +511,7 @@ def contract_boxes(percept: Percept, field: Field, tol: Tolerances, boxes: BoxUn
     order.
     """
     pc = _percept("percept", percept)
-    f, t, bx = _field(field), _tol(tol), _boxes("boxes", boxes)
+    f, t, bx = _field(field), _tol(tol), as_box_union("boxes", boxes, k=3)
     if bx.is_empty:
         return bx
     b = bx.bounds
@@ -624,7 +618,7 @@ def refine_frame(boxes: BoxUnion, percepts: Sequence[Percept], field: Field,
         The box budget: when bisecting would exceed it, the undecided boxes are kept as they
         are (the result stays an outer cover).
     """
-    bx = _boxes("boxes", boxes)
+    bx = as_box_union("boxes", boxes, k=3)
     pcs = _percepts("percepts", percepts)
     f, t, w = _field(field), _tol(tol), _width(width)
     mb, a_s = _max_boxes(max_boxes), _alpha_scale(alpha_scale)
@@ -658,8 +652,8 @@ def _pull_back_bounds(b: Array, o: Pose2D, bound: Array, k: int) -> Array:
     e = a_lo[:, None] + (a_hi - a_lo)[:, None] * frac[None, :]
     e[:, 0], e[:, -1] = a_lo, a_hi
     s0, s1 = e[:, :-1], e[:, 1:]                                       # (n, k)
-    cmin, cmax = _cos_range(s0 + phi, s1 + phi)
-    smin, smax = _cos_range(s0 + phi - math.pi / 2, s1 + phi - math.pi / 2)
+    cmin, cmax = cos_range(s0 + phi, s1 + phi)
+    smin, smax = cos_range(s0 + phi - math.pi / 2, s1 + phi - math.pi / 2)
     pad = REL_SLACK * (np.abs(b[:, :2, :]).sum(axis=(1, 2)) + r + bound[:2].sum())[:, None]
     out = np.empty((n, k, 3, 2))
     # p = q - e - R(p_alpha) o: x_p = x_q - e_x - r cos(p_alpha + phi)
@@ -700,7 +694,7 @@ def pull_back(boxes: BoxUnion, odometry: Pose2D, bound: ArrayLike, *,
     heading_pieces
         Slices of the heading (1 .. 1024).
     """
-    bx, o = _boxes("boxes", boxes), _motion(odometry)
+    bx, o = as_box_union("boxes", boxes, k=3), _motion(odometry)
     bd, k = _bound(bound), _heading_pieces(heading_pieces)
     if bx.is_empty:
         return bx
@@ -810,8 +804,8 @@ class _Odometry:
         h = np.where(ok[:, None, None], h, 0.0)
         o, b = self.o, self.bound
         r, phi = math.hypot(o.x, o.y), math.atan2(o.y, o.x)
-        cmin, cmax = _cos_range(h[:, 2, 0] + phi, h[:, 2, 1] + phi)
-        smin, smax = _cos_range(h[:, 2, 0] + phi - math.pi / 2, h[:, 2, 1] + phi - math.pi / 2)
+        cmin, cmax = cos_range(h[:, 2, 0] + phi, h[:, 2, 1] + phi)
+        smin, smax = cos_range(h[:, 2, 0] + phi - math.pi / 2, h[:, 2, 1] + phi - math.pi / 2)
         pad = REL_SLACK * (np.abs(h[:, :2, :]).sum(axis=(1, 2)) + r + b[:2].sum())
         out = q.copy()
         out[:, 0, 0] = np.maximum(q[:, 0, 0], h[:, 0, 0] + r * cmin - b[0] - pad)
@@ -848,7 +842,7 @@ class _Odometry:
             mid = 0.5 * (lo + hi)
             ok &= (mid >= self.lo[j] + s) & (mid <= self.hi[j] - s)
             c[:, j, 0] = c[:, j, 1] = mid
-        c[:, 2, 0] = c[:, 2, 1] = np.mod(ca + math.pi, _TWO_PI) - math.pi
+        c[:, 2, 0] = c[:, 2, 1] = wrap_angle(ca)
         for p in self.parts:
             if not ok.any():
                 break
@@ -886,7 +880,7 @@ def odometry_box_test(boxes: BoxUnion, previous: BoxUnion,
     heading_pieces
         Slices of the pulled-back heading (1 .. 1024).
     """
-    bx, prev = _boxes("boxes", boxes), _boxes("previous", previous)
+    bx, prev = as_box_union("boxes", boxes, k=3), as_box_union("previous", previous, k=3)
     pcs = _percepts("previous_percepts", previous_percepts)
     o, bd = _motion(odometry), _bound(bound)
     f, t, k = _field(field), _tol(tol), _heading_pieces(heading_pieces)
@@ -936,9 +930,9 @@ def refine_odometry(boxes: BoxUnion, percepts: Sequence[Percept], previous: BoxU
     alpha_scale, max_boxes
         As in :func:`refine_frame`.
     """
-    bx = _boxes("boxes", boxes)
+    bx = as_box_union("boxes", boxes, k=3)
     pcs = _percepts("percepts", percepts)
-    prev = _boxes("previous", previous)
+    prev = as_box_union("previous", previous, k=3)
     ppcs = _percepts("previous_percepts", previous_percepts)
     o, bd = _motion(odometry), _bound(bound)
     f, t, w = _field(field), _tol(tol), _width(width)

@@ -682,9 +682,6 @@ def _sample_boxes(boxes: BoxUnion, n: int, rng: np.random.Generator
     return pts, 1.0 / np.maximum(count, 1)
 
 
-def _sum_volume(boxes: BoxUnion) -> float:
-    return float(np.prod(boxes.upper - boxes.lower, axis=1).sum()) if boxes.n else 0.0
-
 
 @dataclass(frozen=True)
 class ExactEstimate:
@@ -722,14 +719,14 @@ def exact_samples(problem: Problem, outer: BoxUnion, n: int, rng: np.random.Gene
     """
     pr = _problem(problem)
     if not isinstance(outer, BoxUnion) or outer.k != 3:
-        raise ValueError(f"outer must be a BoxUnion over (x, y, alpha), got {v._show(outer)}")
+        raise ValueError(f"outer must be a BoxUnion over (x, y, alpha), got {v.show(outer)}")
     n = v.integer("n", n, minimum=1, maximum=10**7)
     rng = v.generator("rng", rng)
     if outer.is_empty:
         return ExactEstimate(np.zeros((0, 3)), 0.0, n)
     pts, w = _sample_boxes(outer, n, rng)
     inside = exact_member(pr, pts)
-    vol = _sum_volume(outer) * float(np.mean(w * inside))
+    vol = outer.volume("sum") * float(np.mean(w * inside))
     return ExactEstimate(pts[inside], vol, n)
 
 
@@ -741,12 +738,12 @@ def measure(problem: Problem, boxes: BoxUnion, exact: ExactEstimate,
     ``exact_inside`` (share of the exact-set points inside the result; 1.0 for a sound
     solver), ``volume`` (of the union of the boxes, mm^2 rad, by ``n_volume`` samples unless
     the boxes are disjoint), ``volume_ratio`` (volume / exact volume), ``boxes``,
-    ``components`` (connected components, :func:`worldmodel.localization.constraint_kernels.components`: touching
+    ``components`` (connected components, :func:`worldmodel.localization.constraint_kernels.component_labels`: touching
     boxes connected, headings periodic) and ``components_exact`` (those holding exact points).
     """
     pr = _problem(problem)
     if not isinstance(boxes, BoxUnion) or boxes.k != 3:
-        raise ValueError(f"boxes must be a BoxUnion over (x, y, alpha), got {v._show(boxes)}")
+        raise ValueError(f"boxes must be a BoxUnion over (x, y, alpha), got {v.show(boxes)}")
     v.instance("exact", exact, ExactEstimate)
     rng = v.generator("rng", rng)
     n_volume = v.integer("n_volume", n_volume, minimum=1, maximum=10**7)
@@ -757,10 +754,10 @@ def measure(problem: Problem, boxes: BoxUnion, exact: ExactEstimate,
     b = np.ascontiguousarray(boxes.bounds)
     t = pr.truth
     truth = float(bk.contains_pose(b, boxes.n, t.x, t.y, t.alpha))
-    vsum = _sum_volume(boxes)
+    vsum = boxes.volume("sum")
     _, w = _sample_boxes(boxes, n_volume, rng)
     vol = vsum * float(np.mean(w))
-    labels = bk.components(b, boxes.n)
+    labels = bk.component_labels(b, boxes.n)
     first = _first_box(b, np.ascontiguousarray(exact.points)) if len(exact.points) else (
         np.zeros(0, dtype=np.int64))
     held = np.unique(labels[first[first >= 0]]) if first.size else np.zeros(0)
@@ -815,7 +812,7 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
         out = refined_solve(pr, w)
         results.append(("refined", float(w), out, 1000.0 * (time.perf_counter() - t0)))
     nonempty = [r for r in results if not r[2].is_empty]
-    tight = min(nonempty, key=lambda r: _sum_volume(r[2]))[2] if nonempty else (
+    tight = min(nonempty, key=lambda r: r[2].volume("sum"))[2] if nonempty else (
         BoxUnion.empty(3))
     exact = exact_samples(pr, tight, n_samples, rng)
     rows = []
@@ -860,7 +857,7 @@ def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     groups: dict[tuple[str, str, float], list[dict[str, Any]]] = {}
     for r in rs:
         if not isinstance(r, dict) or not {"kind", "solver", "resolution"} <= set(r):
-            raise ValueError(f"rows must be rows of compare_solvers, got {v._show(r)}")
+            raise ValueError(f"rows must be rows of compare_solvers, got {v.show(r)}")
         groups.setdefault((r["kind"], r["solver"], float(r["resolution"])), []).append(r)
     out = []
     order = {"package": 0, "codac": 1, "refined": 2}

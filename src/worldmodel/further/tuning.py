@@ -67,7 +67,7 @@ class SearchSpace:
         arr = v.finite_array(name, x, ndim=(1,), last=len(self.names))
         if np.any(arr < self.lower) or np.any(arr > self.upper):
             raise ValueError(f"{name} must lie within the bounds {self.bounds} of "
-                             f"{self.names}, got {v._show(arr)}")
+                             f"{self.names}, got {v.show(arr)}")
         return arr
 
 

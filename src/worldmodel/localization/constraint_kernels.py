@@ -19,9 +19,9 @@ What is compiled, and which thesis formula it computes:
   (the prediction's hull: cells outside it cannot meet the prediction);
 * :func:`intersect`, :func:`meets` -- (3.28) for two unions, and the test for a non-empty
   intersection with early exit;
-* :func:`reduce_boxes` -- the box budget: boxes inside another are dropped, then the pair
+* :func:`reduce_box_array` -- the box budget: boxes inside another are dropped, then the pair
   whose interval hull (3.40) adds the least volume is merged, until the budget holds;
-* :func:`components`, :func:`centre_estimate` -- connected components and the estimate of
+* :func:`component_labels`, :func:`centre_estimate` -- connected components and the estimate of
   §4.2.4 (centre of the largest component);
 * :func:`constraint_step` -- one whole step: prediction, percept constraints, greedy
   (Algorithm 4) or consistent integration (Algorithm 5, as printed or with a maximal
@@ -40,13 +40,12 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from worldmodel.core.jit import njit
-from worldmodel.core.geometry import wrap_scalar as _wrap_scalar
+from worldmodel.core.jit import cos_range_scalar, njit, wrap_scalar
 
 __all__ = [
-    "constraint_step", "predict_boxes", "enlarge_boxes", "line_table", "line_cover",
-    "landmark_cover", "intersect", "meets", "sum_volume", "remove_contained", "reduce_boxes",
-    "components", "centre_estimate", "contains_pose", "point_filter", "wrap_angle", "PAD_ULPS",
+    "constraint_step", "predict_boxes", "enlarge_box_array", "line_table", "line_cover",
+    "landmark_cover", "intersect", "meets", "sum_volume", "remove_contained", "reduce_box_array",
+    "component_labels", "centre_estimate", "contains_pose", "point_filter", "PAD_ULPS",
 ]
 
 Array = NDArray[np.float64]
@@ -103,22 +102,6 @@ N_INFO = 14          # then one "used" flag and one "consistent" flag per percep
 # ====================================================================== scalar helpers
 
 
-#: :func:`worldmodel.core.geometry.wrap_scalar`, compiled: an angle to (-pi, pi]
-wrap_angle = njit(_wrap_scalar)
-
-
-@njit
-def _cos_range(lo: float, hi: float) -> tuple[float, float]:
-    """Exact ``(min, max)`` of cos over ``[lo, hi]``."""
-    if hi - lo >= TWO_PI:
-        return -1.0, 1.0
-    c0, c1 = math.cos(lo), math.cos(hi)
-    mn, mx = min(c0, c1), max(c0, c1)
-    if math.floor(hi / TWO_PI) >= math.ceil(lo / TWO_PI):
-        mx = 1.0
-    if math.floor((hi - PI) / TWO_PI) >= math.ceil((lo - PI) / TWO_PI):
-        mn = -1.0
-    return mn, mx
 
 
 @njit
@@ -196,8 +179,8 @@ def predict_boxes(boxes: Array, n: int, dx: float, dy: float, da: float, lam: Ar
         x0, x1 = boxes[i, 0, 0], boxes[i, 0, 1]
         y0, y1 = boxes[i, 1, 0], boxes[i, 1, 1]
         a0, a1 = boxes[i, 2, 0], boxes[i, 2, 1]
-        cmin, cmax = _cos_range(a0 + phi, a1 + phi)
-        smin, smax = _cos_range(a0 + phi - HALF_PI, a1 + phi - HALF_PI)
+        cmin, cmax = cos_range_scalar(a0 + phi, a1 + phi)
+        smin, smax = cos_range_scalar(a0 + phi - HALF_PI, a1 + phi - HALF_PI)
         pad = PAD_ULPS * EPS * (abs(x0) + abs(x1) + abs(y0) + abs(y1) + r)
         pad_a = PAD_ULPS * EPS * (PI + abs(a0) + abs(a1) + abs(da))
         nx0 = x0 + r * cmin - pad
@@ -222,7 +205,7 @@ def predict_boxes(boxes: Array, n: int, dx: float, dy: float, da: float, lam: Ar
 
 
 @njit
-def enlarge_boxes(boxes: Array, n: int, lam: Array, margin: Array, dlo: Array, dhi: Array
+def enlarge_box_array(boxes: Array, n: int, lam: Array, margin: Array, dlo: Array, dhi: Array
                   ) -> tuple[Array, int]:
     """``increaseBoundaries`` of Algorithm 5: :func:`predict_boxes` without a motion."""
     return predict_boxes(boxes, n, 0.0, 0.0, 0.0, lam, margin, dlo, dhi)
@@ -398,7 +381,7 @@ def landmark_cover(distance: float, bearing: float, colour: float, landmarks: Ar
                     dmax = -math.inf
                     for cx in (xl, xh):
                         for cy in (yl, yh):
-                            dd = wrap_angle(math.atan2(yp - cy, xp - cx) - phi_c)
+                            dd = wrap_scalar(math.atan2(yp - cy, xp - cx) - phi_c)
                             dmin = min(dmin, dd)
                             dmax = max(dmax, dd)
                     a0 = phi_c + dmin - bearing - eps_b - pad_a
@@ -655,7 +638,7 @@ def _merge_round(b: Array, m: int, target: int, window: int) -> tuple[Array, int
 
 
 @njit
-def reduce_boxes(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, float]:
+def reduce_box_array(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, float]:
     r"""Keep a union within ``max_boxes`` boxes, conservatively, adding little volume.
 
     Boxes contained in others are dropped (the union is unchanged). Then, while there are
@@ -755,7 +738,7 @@ def _find(parent: NDArray[np.int64], i: int) -> int:
 
 
 @njit
-def components(b: Array, n: int) -> NDArray[np.int64]:
+def component_labels(b: Array, n: int) -> NDArray[np.int64]:
     """Component label (the smallest box index of its component) of each of ``b[:n]``:
     closed boxes that touch are connected, and headings are periodic (a box ending at +pi
     touches one starting at -pi)."""
@@ -798,7 +781,7 @@ def _circular_hull_centre(b: Array, idx: NDArray[np.int64], w: Array) -> float:
         for q in range(m):
             s += w[q] * 0.5 * (b[idx[q], 2, 0] + b[idx[q], 2, 1])
             sw += w[q]
-        return wrap_angle(s / sw)
+        return wrap_scalar(s / sw)
     ref = 0.5 * (b[idx[kmax], 2, 0] + b[idx[kmax], 2, 1])
     lo = math.inf
     hi = -math.inf
@@ -808,8 +791,8 @@ def _circular_hull_centre(b: Array, idx: NDArray[np.int64], w: Array) -> float:
         lo = min(lo, b[idx[q], 2, 0] - shift)
         hi = max(hi, b[idx[q], 2, 1] - shift)
     if hi - lo >= TWO_PI:
-        return wrap_angle(ref)
-    return wrap_angle(0.5 * (lo + hi))
+        return wrap_scalar(ref)
+    return wrap_scalar(0.5 * (lo + hi))
 
 
 @njit
@@ -818,7 +801,7 @@ def centre_estimate(b: Array, n: int) -> tuple[float, float, float, Array]:
     component (by the sum of its boxes' volumes, widths floored at 1e-12), the heading taken
     on the circle. Also returns that component's ``(3, 2)`` hull (heading unwrapped about
     the centre)."""
-    lab = components(b, n)
+    lab = component_labels(b, n)
     vol = np.empty(n)
     for i in range(n):
         vol[i] = (max(b[i, 0, 1] - b[i, 0, 0], 1e-12) * max(b[i, 1, 1] - b[i, 1, 0], 1e-12)
@@ -932,7 +915,7 @@ def _ekf_update(m: Array, P: Array, H: Array, r: Array, R: Array) -> float:
     d2 = r[0] * (Si[0, 0] * r[0] + Si[0, 1] * r[1]) + r[1] * (Si[1, 0] * r[0] + Si[1, 1] * r[1])
     m[0] += K[0, 0] * r[0] + K[0, 1] * r[1]
     m[1] += K[1, 0] * r[0] + K[1, 1] * r[1]
-    m[2] = wrap_angle(m[2] + K[2, 0] * r[0] + K[2, 1] * r[1])
+    m[2] = wrap_scalar(m[2] + K[2, 0] * r[0] + K[2, 1] * r[1])
     A = np.eye(3)                                  # I - K H
     for a in range(3):
         for c in range(3):
@@ -972,7 +955,7 @@ def _line_residual(m: Array, row: Array, table: Array, sig_d: float, sig_b: floa
         b_ = s * (table[l, 3] - u)
         tl0, tl1 = min(a_, b_), max(a_, b_)
         rd = (d - abs(g0)) / sig_d
-        rb = wrap_angle(beta - (lb + s * HALF_PI - m[2])) / sig_b
+        rb = wrap_scalar(beta - (lb + s * HALF_PI - m[2])) / sig_b
         out0 = max(0.0, (tl0 - eps_t) - t0) / sig_t
         out1 = max(0.0, t1 - (tl1 + eps_t)) / sig_t
         c = rd * rd + rb * rb + out0 * out0 + out1 * out1
@@ -1029,7 +1012,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
         F[1, 2] = c * dx - s * dy
         m[0] += c * dx - s * dy
         m[1] += s * dx + c * dy
-        m[2] = wrap_angle(m[2] + da)
+        m[2] = wrap_scalar(m[2] + da)
         dist = math.hypot(dx, dy)
         q_xy = fp[F_MOTION] / math.sqrt(3.0) + fp[F_MOTION + 2] * dist
         q_a = (fp[F_MOTION + 1] / math.sqrt(3.0) + fp[F_MOTION + 3] * abs(da)
@@ -1086,7 +1069,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
             H[0, 0], H[0, 1], H[0, 2] = -s * etx, -s * ety, 0.0
             H[1, 0], H[1, 1], H[1, 2] = 0.0, 0.0, -1.0
             r[0] = row[1] - abs(g0)
-            r[1] = wrap_angle(row[2] - (table[l, 1] + s * HALF_PI - m[2]))
+            r[1] = wrap_scalar(row[2] - (table[l, 1] + s * HALF_PI - m[2]))
             R[0, 0], R[1, 1] = sd * sd, sig_b * sig_b
         else:                                        # a landmark
             sd = sig_ld_a + sig_ld_b * row[1]
@@ -1098,7 +1081,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
                 ddx, ddy = landmarks[j, 0] - m[0], landmarks[j, 1] - m[1]
                 rr = math.hypot(ddx, ddy)
                 e_d = (row[1] - rr) / sd
-                e_b = wrap_angle(row[2] - (math.atan2(ddy, ddx) - m[2])) / sig_lb
+                e_b = wrap_scalar(row[2] - (math.atan2(ddy, ddx) - m[2])) / sig_lb
                 c2 = e_d * e_d + e_b * e_b
                 if c2 < best:
                     best, bx, by = c2, landmarks[j, 0], landmarks[j, 1]
@@ -1110,7 +1093,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
             H[0, 0], H[0, 1], H[0, 2] = -ddx / rr, -ddy / rr, 0.0
             H[1, 0], H[1, 1], H[1, 2] = ddy / rr2, -ddx / rr2, -1.0
             r[0] = row[1] - rr
-            r[1] = wrap_angle(row[2] - (math.atan2(ddy, ddx) - m[2]))
+            r[1] = wrap_scalar(row[2] - (math.atan2(ddy, ddx) - m[2]))
             R[0, 0], R[1, 1] = sd * sd, sig_lb * sig_lb
         _ekf_update(m, P, H, r, R)
     # 4. project into the belief
@@ -1134,7 +1117,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
             if dd < dmin:
                 dmin = dd
                 best_p[:] = p
-        m[0], m[1], m[2] = best_p[0], best_p[1], wrap_angle(best_p[2])
+        m[0], m[1], m[2] = best_p[0], best_p[1], wrap_scalar(best_p[2])
     state[1:4] = m
     state[4:13] = P.reshape(9)
     return m[0], m[1], m[2]
@@ -1164,7 +1147,7 @@ def _chain(s: Array, ns: int, c: Array, nc: int, cap: int, keep: int) -> tuple[A
     """``s n c``, reduced to ``keep`` boxes when it has more than ``cap`` (conservative)."""
     t, nt = intersect(s, ns, c, nc)
     if nt > cap:
-        t, nt, _ = reduce_boxes(t, nt, keep)
+        t, nt, _ = reduce_box_array(t, nt, keep)
     return t, nt
 
 
@@ -1346,7 +1329,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
                     new, nnew = s, ns
                     found = True
         if not found:                                # increaseBoundaries
-            new, nnew = enlarge_boxes(pred, npred, fp[F_GROW:F_GROW + 3],
+            new, nnew = enlarge_box_array(pred, npred, fp[F_GROW:F_GROW + 3],
                                       fp[F_GROW_MARGIN:F_GROW_MARGIN + 3], dlo, dhi)
             used[:] = False
             accepted = False
@@ -1390,14 +1373,14 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
                     s, ns = t, nt
         dom_vol = (dhi[0] - dlo[0]) * (dhi[1] - dlo[1]) * (dhi[2] - dlo[2])
         if ns > 0 and sum_volume(s, ns) < 0.5 * dom_vol:
-            s, ns, _ = reduce_boxes(s, ns, ip[I_MAX_BOXES])
+            s, ns, _ = reduce_box_array(s, ns, ip[I_MAX_BOXES])
             new, nnew = _concat(new, nnew, s, ns)
             switched = True
             for w in range(W):
                 history[w, 0], history[w, 1] = -1, -1
     # ---- the box budget
     info[O_N_PRE] = nnew
-    out, nout, added = reduce_boxes(new, nnew, ip[I_MAX_BOXES])
+    out, nout, added = reduce_box_array(new, nnew, ip[I_MAX_BOXES])
     info[O_ADDED] = added
     # ---- estimates
     cx, cy, ca, hull = centre_estimate(out, nout)

@@ -48,7 +48,7 @@ import itertools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Literal
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -56,8 +56,8 @@ from numpy.typing import ArrayLike, NDArray
 from worldmodel.core import validation as v
 from worldmodel.localization import constraint_kernels as bk
 from worldmodel.core.field import Field
-from worldmodel.core.geometry import MAX_STEP, Pose2D, normalize_angle
-from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.core.geometry import MAX_STEP, Pose2D, cos_range, normalize_angle
+from worldmodel.constraints.intervals import BoxUnion, as_box_union
 from worldmodel.localization.particle_filter import MotionNoise
 from worldmodel.localization.percept_constraints import (
     MAX_PIECES, percept_boxes, wrap_alpha_boxes,
@@ -84,11 +84,6 @@ MAX_COUNT = 2 ** 40
 MAX_WINDOW = 1_000_000
 
 
-def _check_boxes(name: str, boxes: object) -> BoxUnion:
-    if not isinstance(boxes, BoxUnion) or boxes.k != 3:
-        raise ValueError(f"{name} must be a BoxUnion over (x, y, alpha) (k = 3), got "
-                         f"{v._show(boxes)}")
-    return boxes
 
 
 def _check_pose(name: str, pose: object) -> Pose2D:
@@ -105,31 +100,14 @@ def _check_motion(name: str, o: Pose2D) -> Pose2D:
     return o
 
 
-def _domain(name: str, domain: Any) -> tuple[Array, Array]:
-    lower, upper = v.pair(name, domain, "a pair (lower, upper) of (x, y, alpha) bounds, e.g. "
-                                        "Field.domain")
-    return (v.finite_array(f"{name}[0]", lower, ndim=(1,), last=3),
-            v.finite_array(f"{name}[1]", upper, ndim=(1,), last=3))
-
-
-def _cos_range(lo: Array, hi: Array) -> tuple[Array, Array]:
-    """Exact ``(min, max)`` of cos over each interval ``[lo, hi]`` (vectorised)."""
-    full = (hi - lo) >= TWO_PI
-    c_lo, c_hi = np.cos(lo), np.cos(hi)
-    mn, mx = np.minimum(c_lo, c_hi), np.maximum(c_lo, c_hi)
-    has_max = np.floor(hi / TWO_PI) >= np.ceil(lo / TWO_PI)                   # 2 pi k inside
-    has_min = np.floor((hi - math.pi) / TWO_PI) >= np.ceil((lo - math.pi) / TWO_PI)
-    mx = np.where(has_max | full, 1.0, mx)
-    mn = np.where(has_min | full, -1.0, mn)
-    return mn, mx
 
 
 def _moved_bounds(boxes: BoxUnion, o: Pose2D) -> Array:
     """The moved boxes of :func:`move_boxes` as ``(n, 3, 2)`` bounds, headings not wrapped."""
     lo, hi = boxes.lower, boxes.upper
     r, phi = math.hypot(o.x, o.y), math.atan2(o.y, o.x)
-    cmin, cmax = _cos_range(lo[:, 2] + phi, hi[:, 2] + phi)
-    smin, smax = _cos_range(lo[:, 2] + phi - math.pi / 2, hi[:, 2] + phi - math.pi / 2)
+    cmin, cmax = cos_range(lo[:, 2] + phi, hi[:, 2] + phi)
+    smin, smax = cos_range(lo[:, 2] + phi - math.pi / 2, hi[:, 2] + phi - math.pi / 2)
     # outward rounding: a few ulps of the problem's scale (as the percept boxes)
     pad = bk.PAD_ULPS * bk.EPS * (np.abs(lo[:, 0]) + np.abs(hi[:, 0]) + np.abs(lo[:, 1])
                                   + np.abs(hi[:, 1]) + r)
@@ -153,7 +131,7 @@ def move_boxes(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     pose out: every moved member of C lies in C' (4.31). Headings are wrapped back into
     [-pi, pi] (a box crossing +-pi is split).
     """
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     o = _check_motion("odometry", odometry)
     if boxes.is_empty:
         return boxes
@@ -167,7 +145,7 @@ def move_boxes_printed(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     the component-wise min/max of the two moved corners. Not conservative when the box has a
     heading interval (see the module docstring); kept for the errata page.
     """
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     o = _check_motion("odometry", odometry)
     if boxes.is_empty:
         return boxes
@@ -191,7 +169,7 @@ def move_boxes_printed_world(boxes: BoxUnion, p: Pose2D, q: Pose2D) -> BoxUnion:
     the errata page.
     """
     from worldmodel.core.geometry import odometry as world_odometry
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     o = world_odometry(_check_pose("p", p), _check_pose("q", q))
     if boxes.is_empty:
         return boxes
@@ -209,9 +187,9 @@ def _per_axis(name: str, value: ArrayLike, minimum: float, what: str = "") -> Ar
     arr = v.finite_array(name, value, ndim=(0, 1))
     if arr.ndim == 1 and arr.size != 3:
         raise ValueError(f"{name} must be a scalar or have 3 entries (x, y, alpha), got "
-                         f"{v._show(arr)}")
+                         f"{v.show(arr)}")
     if np.any(arr < minimum):
-        raise ValueError(f"{name} must be >= {minimum:g}{what}, got {v._show(arr)}")
+        raise ValueError(f"{name} must be >= {minimum:g}{what}, got {v.show(arr)}")
     return np.broadcast_to(arr, (3,)).astype(float)
 
 
@@ -226,8 +204,8 @@ def _margin(name: str, margin: ArrayLike) -> Array:
 def clip_to_domain(boxes: BoxUnion, domain: tuple[ArrayLike, ArrayLike]) -> BoxUnion:
     """Intersect with the domain box (carpet x [-pi, pi]); headings wider than 2 pi become the
     full circle."""
-    boxes = _check_boxes("boxes", boxes)
-    dlo, dhi = _domain("domain", domain)
+    boxes = as_box_union("boxes", boxes, k=3)
+    dlo, dhi = v.pose_domain("domain", domain)
     if boxes.is_empty:
         return boxes
     b = wrap_alpha_boxes(boxes.bounds.copy()).bounds.copy()
@@ -246,16 +224,16 @@ def enlarge_boxes(boxes: BoxUnion, lam: ArrayLike, margin: ArrayLike = 0.0,
     factor per variable or from the motion; an additive ``margin`` lets a box that is very
     small still grow by the odometry's absolute error. Clipped to ``domain`` if given.
     """
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     f, m = _lam("lam", lam), _margin("margin", margin)
     if domain is not None:
-        _domain("domain", domain)
+        v.pose_domain("domain", domain)
     if boxes.is_empty:
         return boxes
     try:
         out = boxes.scale_about_centre(f).enlarge(m)
     except ValueError:
-        raise ValueError(f"lam = {v._show(f)}, margin = {v._show(m)} enlarge the boxes beyond "
+        raise ValueError(f"lam = {v.show(f)}, margin = {v.show(m)} enlarge the boxes beyond "
                          "the float range") from None
     if domain is not None:
         return clip_to_domain(out, domain)
@@ -265,7 +243,7 @@ def enlarge_boxes(boxes: BoxUnion, lam: ArrayLike, margin: ArrayLike = 0.0,
 def enlarge_boxes_printed(boxes: BoxUnion, lam: float) -> BoxUnion:
     r"""(4.34) as printed: ``I' = [lam a, lam b]`` -- a scaling about the origin (kept for the
     errata page; it moves a box that is not centred on the origin)."""
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     f = v.finite_scalar("lam", lam)
     if f < 1:
         raise ValueError(f"lam must be >= 1, got {f!r}")
@@ -313,12 +291,12 @@ def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
     clipped to the whole box's prediction. The union of the pieces contains every moved and
     enlarged pose of the box and lies inside the thesis' prediction (``k = 1``, the default).
     """
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     o = _check_motion("odometry", odometry)
     f, m = _lam("lam", lam), _margin("margin", margin)
     k = v.integer("heading_pieces", heading_pieces, minimum=1, maximum=MAX_HEADING_PIECES)
     if domain is not None:
-        dlo, dhi = _domain("domain", domain)
+        dlo, dhi = v.pose_domain("domain", domain)
     if boxes.is_empty:
         return boxes
     b = _moved_bounds(boxes, o)
@@ -361,10 +339,10 @@ def greedy_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
     Returns the new belief :math:`C^B_t` and, per constraint, whether it was used. The result
     depends on the order of the constraints (the text's point).
     """
-    cb = _check_boxes("prediction", prediction)
+    cb = as_box_union("prediction", prediction, k=3)
     used = []
     for i, c in enumerate(v.sequence("constraints", constraints, "a sequence of BoxUnion")):
-        s = cb.intersect(_check_boxes(f"constraints[{i}]", c))
+        s = cb.intersect(as_box_union(f"constraints[{i}]", c, k=3))
         ok = not s.is_empty
         if ok:
             cb = s
@@ -407,7 +385,7 @@ def increase_boundaries(boxes: BoxUnion, factor: ArrayLike = 1.2, margin: ArrayL
     except ValueError as exc:
         if "lam" not in str(exc):
             raise
-        raise ValueError(f"factor = {v._show(f)}, margin = {v._show(m)} enlarge the boxes "
+        raise ValueError(f"factor = {v.show(f)}, margin = {v.show(m)} enlarge the boxes "
                          "beyond the float range") from None
 
 
@@ -466,15 +444,15 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
     The intersection ``C^_t n S`` is computed from the prediction outwards (the same set as
     ``S`` first, but the box counts stay small).
     """
-    pred = _check_boxes("prediction", prediction)
+    pred = as_box_union("prediction", prediction, k=3)
     v.choice("subset", subset, ("all", "maximal"))
-    cons = [_check_boxes(f"constraints[{i}]", c)
+    cons = [as_box_union(f"constraints[{i}]", c, k=3)
             for i, c in enumerate(v.sequence("constraints", constraints, "a sequence of BoxUnion"))]
     budget = v.integer("budget", budget, minimum=0)
     _lam("factor", factor)
     _margin("margin", margin)
     if domain is not None:
-        _domain("domain", domain)
+        v.pose_domain("domain", domain)
     consistent = tuple(not pred.intersect(c).is_empty for c in cons)
     n = len(cons)
     if n == 0:
@@ -512,7 +490,7 @@ def idr(n_inconsistent: int, n_consistent: int) -> float:
     try:
         return n_inconsistent / n_consistent
     except OverflowError:                       # 10**400 / 1: beyond the float range
-        raise ValueError(f"n_inconsistent / n_consistent = {v._show(n_inconsistent)} / "
+        raise ValueError(f"n_inconsistent / n_consistent = {v.show(n_inconsistent)} / "
                          f"{n_consistent} is beyond the float range") from None
 
 
@@ -522,7 +500,7 @@ def idr(n_inconsistent: int, n_consistent: int) -> float:
 def components(boxes: BoxUnion) -> list[NDArray[np.intp]]:
     """Connected components of a union of boxes (closed boxes; touching boxes are connected;
     headings are periodic, so a box ending at +pi touches one starting at -pi)."""
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     n = boxes.n
     if n == 0:
         return []
@@ -573,7 +551,7 @@ def estimate_pose(boxes: BoxUnion) -> Pose2D:
     ValueError
         For an empty belief (there is no estimate).
     """
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     if boxes.is_empty:
         raise ValueError("boxes is empty: an empty belief has no position estimate")
     comps = components(boxes)
@@ -589,7 +567,7 @@ def estimate_pose(boxes: BoxUnion) -> Pose2D:
 def xy_area(boxes: BoxUnion) -> float:
     """Area (mm^2) of the union's projection onto the field -- the quality measure of the
     Nao experiment (figure 4.11)."""
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     if boxes.is_empty:
         return 0.0
     return BoxUnion(boxes.bounds[:, :2, :]).union_volume()
@@ -605,7 +583,7 @@ def reduce_boxes(boxes: BoxUnion, max_boxes: int) -> tuple[BoxUnion, float]:
     still too many, the pair of boxes whose interval hull (3.40) adds the least volume to
     their union, ``|H_I(C, D)| - |C| - |D| + |C n D|`` (volumes regularised by 1 mm, 1 mm,
     1 mrad per side so that flat boxes count), is replaced by the hull, until the budget
-    holds (:func:`worldmodel.localization.constraint_kernels.reduce_boxes`).
+    holds (:func:`worldmodel.localization.constraint_kernels.reduce_box_array`).
 
     Unlike Algorithm 3 with (3.41), which compares the hull of an *already grown* box with
     ``delta`` times its union with the next one -- so that merges cascade and a ring of a
@@ -620,12 +598,12 @@ def reduce_boxes(boxes: BoxUnion, max_boxes: int) -> tuple[BoxUnion, float]:
     added
         The volume the merges added (mm^2 rad), an upper bound of the growth of the union.
     """
-    boxes = _check_boxes("boxes", boxes)
+    boxes = as_box_union("boxes", boxes, k=3)
     max_boxes = v.integer("max_boxes", max_boxes, minimum=1, maximum=MAX_COUNT)
     if boxes.n == 0:
         return boxes, 0.0
     b = np.ascontiguousarray(boxes.bounds, dtype=float).copy()
-    out, n, added = bk.reduce_boxes(b, boxes.n, max_boxes)
+    out, n, added = bk.reduce_box_array(b, boxes.n, max_boxes)
     return BoxUnion._trusted(out[:n].copy()), float(added)
 
 
@@ -840,7 +818,7 @@ class ConstraintLocator:
             p = np.array(init.as_tuple())
             start = clip_to_domain(BoxUnion.box(p, p), self.domain)
         else:
-            start = clip_to_domain(_check_boxes("initial", init), self.domain)
+            start = clip_to_domain(as_box_union("initial", init, k=3), self.domain)
         if start.is_empty:
             raise ValueError("initial must meet the field's domain (the carpet x [-pi, pi]), "
                              f"got {init!r}")
@@ -872,7 +850,7 @@ class ConstraintLocator:
         ValueError
             If ``boxes`` is not a :class:`BoxUnion` with k = 3 or does not meet the domain.
         """
-        start = clip_to_domain(_check_boxes("boxes", boxes), self.domain)
+        start = clip_to_domain(as_box_union("boxes", boxes, k=3), self.domain)
         if start.is_empty:
             raise ValueError("boxes must meet the field's domain (the carpet x [-pi, pi]), "
                              "got an empty set")

@@ -147,10 +147,10 @@ def circular_mean(angles: ArrayLike, weights: ArrayLike | None = None) -> float:
     w = np.ones_like(a) if weights is None else v.finite_array("weights", weights,
                                                                  shape=a.shape)
     if np.any(w < 0):
-        raise ValueError(f"weights must be >= 0, got {v._show(w)}")
+        raise ValueError(f"weights must be >= 0, got {v.show(w)}")
     s, c = float(w @ np.sin(a)), float(w @ np.cos(a))
     if math.hypot(s, c) <= 1e-12 * max(float(w.sum()), 1e-300):
-        raise ValueError(f"angles have no circular mean (the resultant vanishes), got {v._show(a)}")
+        raise ValueError(f"angles have no circular mean (the resultant vanishes), got {v.show(a)}")
     return math.atan2(s, c)
 
 
@@ -158,7 +158,7 @@ def effective_sample_size(weights: ArrayLike) -> float:
     """``1 / sum(w_i^2)`` of the normalised ``weights`` (n for equal weights, 1 for one)."""
     w = v.finite_array("weights", weights, ndim=(1,))
     if w.size == 0 or np.any(w < 0) or w.sum() <= 0:
-        raise ValueError(f"weights must be >= 0 with a positive sum, got {v._show(w)}")
+        raise ValueError(f"weights must be >= 0 with a positive sum, got {v.show(w)}")
     w = w / w.sum()
     return float(1.0 / (w @ w))
 
@@ -175,7 +175,7 @@ def systematic_resample(weights: ArrayLike, rng: np.random.Generator,
     """
     w = v.finite_array("weights", weights, ndim=(1,))
     if w.size == 0 or np.any(w < 0) or not w.sum() > 0:
-        raise ValueError(f"weights must be >= 0 with a positive sum, got {v._show(w)}")
+        raise ValueError(f"weights must be >= 0 with a positive sum, got {v.show(w)}")
     v.generator("rng", rng)
     m = w.size if n is None else v.integer("n", n, minimum=1, maximum=MAX_PARTICLES)
     # cumulative weights scaled to [0, m]; the last one is m exactly, so no pointer falls off
@@ -352,7 +352,7 @@ class Resampling:
                            v.integer("candidate_factor", self.candidate_factor, minimum=1, maximum=MAX_PARTICLES))
         j = v.finite_array("jitter", self.jitter, ndim=(1,), last=3)
         if np.any(j < 0):
-            raise ValueError(f"jitter must be >= 0 (mm, mm, rad), got {v._show(j)}")
+            raise ValueError(f"jitter must be >= 0 (mm, mm, rad), got {v.show(j)}")
         object.__setattr__(self, "jitter", tuple(float(x) for x in j))
         g = v.finite_scalar("guard_likelihood", self.guard_likelihood)
         if not 0.0 < g < 1.0:
@@ -532,7 +532,7 @@ def _spread(name: str, value: Any) -> Array:
     s = v.finite_array(name, value, ndim=(1,), last=3)
     if np.any(s < 0) or np.any(s > MAX_SPREAD):
         raise ValueError(f"{name} must be >= 0 and <= {MAX_SPREAD:g} (mm, mm, rad), got "
-                         f"{v._show(s)}")
+                         f"{v.show(s)}")
     return s
 
 
@@ -601,13 +601,13 @@ class ParticleFilter:
         self.resampling = self._param("resampling", resampling, Resampling)
         bw = v.finite_array("bandwidth", bandwidth, ndim=(1,), last=2)
         if np.any(bw <= 0):
-            raise ValueError(f"bandwidth must be two positive numbers (mm, rad), got {v._show(bw)}")
+            raise ValueError(f"bandwidth must be two positive numbers (mm, rad), got {v.show(bw)}")
         self.bandwidth = (float(bw[0]), float(bw[1]))
         self.switch_ratio = v.finite_scalar("switch_ratio", switch_ratio)
         bw2 = np.array(self.bandwidth) ** 2
         if not (np.all(np.isfinite(bw2)) and np.all(bw2 > 0)):
             raise ValueError(f"bandwidth must be two positive numbers whose squares are finite "
-                             f"and non-zero (mm, rad), got {v._show(bw)}")
+                             f"and non-zero (mm, rad), got {v.show(bw)}")
         if self.switch_ratio < 1.0:
             raise ValueError(f"switch_ratio must be >= 1, got {self.switch_ratio!r}")
 
@@ -701,13 +701,13 @@ class ParticleFilter:
         v.integer("particles' count", p.shape[0], minimum=1, maximum=MAX_PARTICLES)
         if np.any(np.abs(p[:, :2]) > MAX_FIELD_SIZE):
             raise ValueError(f"particles must lie within MAX_FIELD_SIZE = {MAX_FIELD_SIZE:g} mm "
-                             f"of the field's centre, got {v._show(p)}")
+                             f"of the field's centre, got {v.show(p)}")
         if weights is None:
             w = np.full(p.shape[0], 1.0 / p.shape[0])
         else:
             w = v.finite_array("weights", weights, shape=(p.shape[0],))
             if np.any(w < 0):
-                raise ValueError(f"weights must be >= 0, got {v._show(w)}")
+                raise ValueError(f"weights must be >= 0, got {v.show(w)}")
             s = w.sum()
             w = w / s if s > 0 and np.isfinite(s) else np.full(p.shape[0], 1.0 / p.shape[0])
         p = np.array(p, dtype=np.float64, order="C")            # a C-contiguous copy
@@ -736,7 +736,7 @@ class ParticleFilter:
         if pose is None:
             if spread is not None:
                 raise ValueError("spread needs a pose: reset(pose=Pose2D(...), spread=...), "
-                                 f"got spread={v._show(spread)} without a pose")
+                                 f"got spread={v.show(spread)} without a pose")
             p = self._uniform(self.n)
         else:
             if not isinstance(pose, Pose2D):

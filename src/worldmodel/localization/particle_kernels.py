@@ -51,8 +51,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from worldmodel.core.jit import njit
-from worldmodel.core.geometry import wrap_scalar as _wrap_scalar
+from worldmodel.core.jit import njit, wrap_scalar
 from worldmodel.localization.percepts import LANDMARK, LINE
 
 Array = NDArray[np.float64]
@@ -107,8 +106,6 @@ def segment_table(segments: Array) -> Array:
 # ======================================================================= scalar helpers
 
 
-#: :func:`worldmodel.core.geometry.wrap_scalar`, compiled: an angle to (-pi, pi]
-wrap_angle = njit(_wrap_scalar)
 
 
 @njit
@@ -180,14 +177,14 @@ def predict(p: Array, dx: float, dy: float, da: float, uni: Array, gauss: Array,
         y = p[i, 1] + (s * ux + c * uy)
         p[i, 0] = min(max(x, lo[0]), hi[0])
         p[i, 1] = min(max(y, lo[1]), hi[1])
-        p[i, 2] = wrap_angle(a + ua)
+        p[i, 2] = wrap_scalar(a + ua)
     if has_track:
         a = track[2]
         c = math.cos(a)
         s = math.sin(a)
         track[0] += c * dx - s * dy
         track[1] += s * dx + c * dy
-        track[2] = wrap_angle(a + da)
+        track[2] = wrap_scalar(a + da)
 
 
 # ======================================================================= sensor model
@@ -509,12 +506,12 @@ def reset_candidates(packed: Array, lms: Array, sp: Array, uni: Array, gauss_e: 
             if lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]:
                 out[i, 0] = x
                 out[i, 1] = y
-                out[i, 2] = wrap_angle(phi - packed[q, 2] + sp[S_LM_BEARING] * gauss_b[i])
+                out[i, 2] = wrap_scalar(phi - packed[q, 2] + sp[S_LM_BEARING] * gauss_b[i])
                 ok = True
         if not ok:
             for j in range(3):
                 out[i, j] = lo[j] + (hi[j] - lo[j]) * uni[3 + j, i]
-            out[i, 2] = wrap_angle(out[i, 2])
+            out[i, 2] = wrap_scalar(out[i, 2])
     return out
 
 
@@ -594,7 +591,7 @@ def sensor_reset(packed: Array, segs: Array, lms: Array, sp: Array, uni: Array,
             out[i, j] = cand[pick[i], j] + gauss[2 * m + 3 * i + j] * jitter[j]
         out[i, 0] = min(max(out[i, 0], lo[0]), hi[0])
         out[i, 1] = min(max(out[i, 1], lo[1]), hi[1])
-        out[i, 2] = wrap_angle(out[i, 2])
+        out[i, 2] = wrap_scalar(out[i, 2])
     return out
 
 

@@ -103,7 +103,7 @@ __all__ = [
     "in_landmark_constraint", "landmark_boxes",
     "in_line_constraint", "line_boxes", "line_percept_boxes",
     "LineRegionSide", "line_position_region",
-    "percept_boxes", "wrap_alpha_boxes",
+    "percept_boxes", "wrap_alpha_boxes", "line_side_ranges", "line_rectangle_corners",
 ]
 
 Array = NDArray[np.float64]
@@ -157,7 +157,7 @@ def _landmark_xy(landmark: Any) -> tuple[float, float]:
     try:
         arr = v.finite_array("landmark", landmark, ndim=(1,), last=2)
     except ValueError:
-        shown = type(landmark).__name__ if hasattr(landmark, "__dict__") else v._show(landmark)
+        shown = type(landmark).__name__ if hasattr(landmark, "__dict__") else v.show(landmark)
         raise ValueError(f"landmark must be a PointLandmark or a finite position (x, y), got "
                          f"{shown}") from None
     return float(arr[0]), float(arr[1])
@@ -174,27 +174,17 @@ def _eval_model(g: Callable[[Array], ArrayLike], pts: Array) -> Array:
     except Exception as exc:          # the model cannot take these points: say which, by name
         raise ValueError(f"g failed on points of shape {pts.shape} ({type(exc).__name__}: "
                          f"{exc}); points must be what g takes") from None
-    out = v._real_array("g(points)", raw)
+    out = v.real_array("g(points)", raw)
     if out.shape != (pts.shape[0],):
         raise ValueError(f"g must map an (m, k) array to shape (m,); for m = {pts.shape[0]} "
                          f"it returned shape {out.shape}")
     if not np.all(np.isfinite(out)):
         bad = int(np.flatnonzero(~np.isfinite(out))[0])
         raise ValueError(f"g must return finite values, got {out[bad]!r} at points[{bad}] = "
-                         f"{v._show(pts[bad])}")
+                         f"{v.show(pts[bad])}")
     return out
 
 
-def _domain(name: str, domain: Any) -> tuple[Array, Array]:
-    """``(lower, upper)`` of the pose domain, two length-3 vectors with lower <= upper."""
-    lower, upper = v.pair(name, domain, "a pair (lower, upper) of (x, y, alpha) bounds, e.g. "
-                                        "Field.domain")
-    lo = v.finite_array(f"{name}[0]", lower, ndim=(1,), last=3)
-    hi = v.finite_array(f"{name}[1]", upper, ndim=(1,), last=3)
-    if np.any(lo > hi):
-        j = int(np.flatnonzero(lo > hi)[0])
-        raise ValueError(f"{name}: lower > upper on axis {j} ({lo[j]!r} > {hi[j]!r})")
-    return lo, hi
 
 
 #: the largest number of parts of an oblique line's cover (:func:`line_boxes`)
@@ -544,9 +534,12 @@ def in_line_constraint(percept: LinePercept, landmark: LineLandmark, poses: Arra
     return _out(ok, single)
 
 
-def _side_ranges(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, s: int
+def line_side_ranges(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, s: int
                  ) -> tuple[tuple[float, float], tuple[float, float]]:
-    """``(g0_lo, g0_hi), (u_lo, u_hi)`` of the position rectangle on side ``s`` (u may be empty)."""
+    """The position rectangle of a line percept on side ``s`` (+1 or -1) of ``landmark``, in
+    the line's coordinates (4.28)-(4.30): ``(g0_lo, g0_hi), (u_lo, u_hi)`` -- the signed
+    distance ``g0`` to the line within the distance tolerance, and the foot ``u`` along it
+    (``u_lo > u_hi``: empty, the percept is longer than the line allows)."""
     eps_d = tol.line_distance(percept.d)
     g_hi = percept.d + eps_d
     g_lo = max(0.0, percept.d - eps_d)
@@ -558,7 +551,7 @@ def _side_ranges(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, 
                             percept.t_min + landmark.t_max + e_t)
 
 
-def _rect_corners(landmark: LineLandmark, g: tuple[float, float] | Array,
+def line_rectangle_corners(landmark: LineLandmark, g: tuple[float, float] | Array,
                   u: tuple[float, float] | Array) -> Array:
     """World corners of ``{g0 in g, u in u}``, ``p = u nu + (d - g0) eta`` (4 corners x 2).
 
@@ -610,7 +603,7 @@ def line_boxes(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, do
     _check_type("percept", percept, LinePercept)
     _check_type("landmark", landmark, LineLandmark)
     _check_type("tol", tol, Tolerances)
-    lo, hi = _domain("domain", domain)
+    lo, hi = v.pose_domain("domain", domain)
     k_req = _pieces(pieces)
     k = 1 if landmark.is_axis_parallel else k_req
     scale = (float(np.max(np.abs(np.concatenate((lo[:2], hi[:2]))))) + abs(landmark.d)
@@ -621,13 +614,13 @@ def line_boxes(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, do
     pad_a = _PAD_ULPS * _EPS * math.pi
     parts = []
     for s in (1, -1):
-        g, u = _side_ranges(percept, landmark, tol, s)
+        g, u = line_side_ranges(percept, landmark, tol, s)
         if u[0] > u[1]:
             continue
         e = np.linspace(u[0], u[1], k + 1)
         e[0], e[-1] = u[0], u[1]
         us = np.stack((e[:-1], e[1:]), axis=-1)                       # (k, 2)
-        corners = _rect_corners(landmark, g, us)                     # (k, 4, 2)
+        corners = line_rectangle_corners(landmark, g, us)                     # (k, 4, 2)
         plo = corners.min(axis=1) - pad
         phi = corners.max(axis=1) + pad
         c = landmark.beta + s * math.pi / 2 - percept.beta
@@ -796,15 +789,15 @@ def line_position_region(percept: LinePercept, landmark: LineLandmark, tol: Tole
         raise ValueError(f"margin = {m!r} is too large: the drawn bands overflow")
     out = []
     for s in (1, -1):
-        g, u = _side_ranges(percept, landmark, tol, s)
+        g, u = line_side_ranges(percept, landmark, tol, s)
         du = (min(landmark.t_min, u[0]) - m, max(landmark.t_max, u[1]) + m)
         dg = (0.0, reach + m) if s > 0 else (-(reach + m), 0.0)
         nonempty = u[0] <= u[1]
         out.append(LineRegionSide(s, (float(g[0]) + 0.0, float(g[1]) + 0.0),
                                   (float(u[0]), float(u[1])),
-                                  _rect_corners(landmark, g, du),
-                                  _rect_corners(landmark, dg, u) if nonempty else None,
-                                  _rect_corners(landmark, g, u) if nonempty else None,
+                                  line_rectangle_corners(landmark, g, du),
+                                  line_rectangle_corners(landmark, dg, u) if nonempty else None,
+                                  line_rectangle_corners(landmark, g, u) if nonempty else None,
                                   du, dg))
     return out[0], out[1]
 

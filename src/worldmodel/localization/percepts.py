@@ -84,11 +84,11 @@ class LinePercept:
         a = v.finite_array("q1", q1, ndim=(1,), last=2)
         b = v.finite_array("q2", q2, ndim=(1,), last=2)
         if np.allclose(a, b):
-            raise ValueError(f"q1 and q2 must differ, got {v._show(a)} twice")
+            raise ValueError(f"q1 and q2 must differ, got {v.show(a)} twice")
         if max(np.max(np.abs(a)), np.max(np.abs(b))) > MAX_PERCEPT_DISTANCE:
             raise ValueError(f"q1 and q2 must lie within MAX_PERCEPT_DISTANCE = "
-                             f"{MAX_PERCEPT_DISTANCE:g} mm of the robot, got q1 = {v._show(a)}, "
-                             f"q2 = {v._show(b)}")
+                             f"{MAX_PERCEPT_DISTANCE:g} mm of the robot, got q1 = {v.show(a)}, "
+                             f"q2 = {v.show(b)}")
         direction = math.atan2(b[1] - a[1], b[0] - a[0])
         n_dir = np.array([math.cos(direction), math.sin(direction)])
         normal = np.array([-n_dir[1], n_dir[0]])

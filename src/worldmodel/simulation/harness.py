@@ -42,7 +42,7 @@ from worldmodel.localization.percepts import Percept
 
 __all__ = [
     "Locator", "DeadReckoning", "Replay", "replay", "compare", "warm_up", "time_stats",
-    "mean_ci", "summarize", "Summary", "step_cost_scaling",
+    "mean_ci", "summarize", "Summary", "step_cost_scaling", "recovery_time",
 ]
 
 Array = NDArray[np.float64]
@@ -246,7 +246,7 @@ def time_stats(step_times: Sequence[float] | Array) -> dict[str, float]:
     t = v.finite_array("step_times", step_times, nonempty=True).ravel()
     if np.any(t < 0) or np.any(t > MAX_TIME):
         raise ValueError(f"step_times must be durations in [0, {MAX_TIME:g}] s, got "
-                         f"{v._show(t)}")
+                         f"{v.show(t)}")
     t = 1000.0 * t
     return {"median_ms": float(np.median(t)), "p90_ms": float(np.percentile(t, 90)),
             "p99_ms": float(np.percentile(t, 99)), "max_ms": float(t.max())}
@@ -392,3 +392,43 @@ def step_cost_scaling(rng: np.random.Generator, *, percepts: Sequence[int] = (1,
             return BoxUnion(np.stack((lo, lo + [100.0, 100.0, 0.1]), axis=-1))
         run("boxes", int(m), 4, scattered)
     return out
+
+
+def recovery_time(position_errors: Sequence[float] | Array, start: int, *,
+                  bound: float = 500.0, hold: int = 10) -> int | None:
+    """Frames after ``start`` (a kidnapping) until the position error stays below ``bound``
+    for ``hold`` frames in a row: the recovery time of chapter 4.2's kidnapping experiment.
+
+    Parameters
+    ----------
+    position_errors : array_like, shape (n,)
+        The position error (mm) in each frame of a replayed log
+        (:attr:`Replay.position_errors`).
+    start : int
+        The frame of the kidnapping, ``0 <= start < n``.
+    bound : float, optional
+        The error (mm) the estimate must stay below, positive.
+    hold : int, optional
+        For how many consecutive frames, at least 1. The last window checked is the one
+        ending with the log's last frame.
+
+    Returns
+    -------
+    int or None
+        The first ``i >= 0`` with ``position_errors[start + i : start + i + hold] < bound``
+        everywhere; None if there is none within the log.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range (errors not finite, ``start`` outside the log).
+    """
+    err = v.finite_array("position_errors", position_errors, ndim=(1,), nonempty=True)
+    start = v.integer("start", start, minimum=0, maximum=len(err) - 1)
+    bound = v.positive_scalar("bound", bound)
+    hold = v.integer("hold", hold, minimum=1, maximum=10**7)
+    e = err[start:] < bound
+    for i in range(len(e) - hold + 1):
+        if e[i:i + hold].all():
+            return i
+    return None

@@ -249,17 +249,6 @@ _BOUNDS = {"mm": (MAX_COORDINATE, "1e6 mm"), "rad": (MAX_ANGLE, "1e3 rad"),
 _JSON_SPACE = " \t\r\n"
 
 
-def _show(value: Any) -> str:
-    """A short repr for error messages (a huge integer by its number of digits)."""
-    if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10 ** 30:
-        return f"an integer of {len(str(abs(value)))} digits"
-    try:
-        text = repr(value)
-    except RecursionError:
-        return f"a {type(value).__name__} nested too deeply to show"
-    return text if len(text) <= 100 else f"{text[:80]}... ({len(text)} characters)"
-
-
 def _valid_text(s: str) -> bool:
     """False for a str that UTF-8 cannot hold (a lone surrogate, e.g. from ``"\\ud800"``)."""
     try:
@@ -317,7 +306,7 @@ def _json_problem(value: Any, name: str) -> str | None:
             return f"{where} is {val!r}, more than Python converts"
         elif isinstance(val, str):
             if not _valid_text(val):
-                return f"{where} is not valid Unicode text (a lone surrogate), got {_show(val)}"
+                return f"{where} is not valid Unicode text (a lone surrogate), got {v.show(val)}"
         elif isinstance(val, (dict, list)):
             if depth >= MAX_METADATA_DEPTH:
                 where = where if len(where) <= 120 else where[:100] + "..."
@@ -326,8 +315,8 @@ def _json_problem(value: Any, name: str) -> str | None:
             for key, item in (val.items() if isinstance(val, dict) else enumerate(val)):
                 if isinstance(key, str) and not _valid_text(key):
                     return (f"{where} has a key that is not valid Unicode text (a lone "
-                            f"surrogate): {_show(key)}")
-                children.append((item, f"{where}[{_show(key)}]", depth + 1))
+                            f"surrogate): {v.show(key)}")
+                children.append((item, f"{where}[{v.show(key)}]", depth + 1))
             stack.extend(reversed(children))
     return None
 
@@ -361,7 +350,7 @@ class _Reader:
     def only(self, obj: Mapping[str, Any], allowed: tuple[str, ...], what: str) -> None:
         for key in obj:
             if key not in allowed:
-                raise self.fail(f"{what} has unknown field {_show(key)} (version 1 allows "
+                raise self.fail(f"{what} has unknown field {v.show(key)} (version 1 allows "
                                 f"{', '.join(map(repr, allowed))})")
 
     def bounded(self, val: Any, name: str, unit: str) -> float:
@@ -370,7 +359,7 @@ class _Reader:
         if (isinstance(val, bool) or not isinstance(val, (int, float))
                 or not -bound <= val <= bound):
             raise self.fail(f"{name} must be a finite number with |value| <= {text}, "
-                            f"got {_show(val)}")
+                            f"got {v.show(val)}")
         return float(val)
 
     def number(self, obj: Mapping[str, Any], key: str, what: str, unit: str) -> float:
@@ -379,14 +368,14 @@ class _Reader:
     def boolean(self, obj: Mapping[str, Any], key: str, what: str) -> bool:
         val = self.get(obj, key, what)
         if not isinstance(val, bool):
-            raise self.fail(f"{what} field {key!r} must be true or false, got {_show(val)}")
+            raise self.fail(f"{what} field {key!r} must be true or false, got {v.show(val)}")
         return val
 
     def pose(self, obj: Mapping[str, Any], key: str, what: str) -> Pose2D:
         val = self.get(obj, key, what)
         if not isinstance(val, list) or len(val) != 3:
             raise self.fail(f"{what} field {key!r} must be a list of 3 numbers [x, y, alpha], "
-                            f"got {_show(val)}")
+                            f"got {v.show(val)}")
         x, y, a = (self.bounded(val[j], f"{what} field {key!r}[{j}] ({part})", unit)
                    for j, (part, unit) in enumerate((("x", "mm"), ("y", "mm"), ("alpha", "rad"))))
         return Pose2D(x, y, a)
@@ -394,10 +383,10 @@ class _Reader:
     def percept(self, obj: Any, i: int) -> Percept:
         what = f"percept {i}"
         if not isinstance(obj, dict):
-            raise self.fail(f"{what} must be a JSON object, got {_show(obj)}")
+            raise self.fail(f"{what} must be a JSON object, got {v.show(obj)}")
         kind = self.get(obj, "type", what)
         if kind not in ("line", "landmark") or not isinstance(kind, str):
-            raise self.fail(f"{what} has unknown type {_show(kind)} (allowed: 'line', "
+            raise self.fail(f"{what} has unknown type {v.show(kind)} (allowed: 'line', "
                             f"'landmark')")
         self.only(obj, _LINE_FIELDS if kind == "line" else _LANDMARK_FIELDS, what)
         fp = self.boolean(obj, "false_positive", what) if "false_positive" in obj else False
@@ -410,7 +399,7 @@ class _Reader:
             colour = self.get(obj, "colour", what)
             if isinstance(colour, str) and not _valid_text(colour):
                 raise self.fail(f"{what} field 'colour' is not valid Unicode text (a lone "
-                                f"surrogate), got {_show(colour)}")
+                                f"surrogate), got {v.show(colour)}")
             lm_kind = self.get(obj, "kind", what)
             return LandmarkPercept(colour, self.number(obj, "distance", what, "mm"),
                                    self.number(obj, "bearing", what, "rad"), lm_kind,
@@ -460,23 +449,23 @@ class _LogParser:
 
     def _header(self, r: _Reader, head: Any) -> None:
         if not isinstance(head, dict) or head.get("format") != LOG_FORMAT:
-            got = (_show(head.get("format")) if "format" in head else "no 'format' field") \
-                if isinstance(head, dict) else _show(head)
+            got = (v.show(head.get("format")) if "format" in head else "no 'format' field") \
+                if isinstance(head, dict) else v.show(head)
             raise r.fail(f"not a worldmodel log: the header must have \"format\": "
                          f"\"{LOG_FORMAT}\", got {got}")
         version = r.get(head, "version", "the header")
         if type(version) is not int or version != LOG_VERSION:      # not true, not 1.0
-            raise r.fail(f"unsupported log version {_show(version)} (the header field "
+            raise r.fail(f"unsupported log version {v.show(version)} (the header field "
                          f"'version' must be the JSON integer {LOG_VERSION}; this reader knows "
                          f"version {LOG_VERSION})")
         r.only(head, _HEADER_FIELDS, "the header")
         n_expected = r.get(head, "n_frames", "the header")
         if isinstance(n_expected, bool) or not isinstance(n_expected, int) or n_expected < 0:
             raise r.fail(f"header field 'n_frames' must be an integer >= 0, got "
-                         f"{_show(n_expected)}")
+                         f"{v.show(n_expected)}")
         meta = r.get(head, "metadata", "the header")
         if not isinstance(meta, dict):
-            raise r.fail(f"header field 'metadata' must be a JSON object, got {_show(meta)}")
+            raise r.fail(f"header field 'metadata' must be a JSON object, got {v.show(meta)}")
         problem = _json_problem(meta, "header field 'metadata'")
         if problem:
             raise r.fail(problem)
@@ -486,12 +475,12 @@ class _LogParser:
         k = len(self.frames)
         what = f"frame {k}"
         if not isinstance(obj, dict):
-            raise r.fail(f"{what} must be a JSON object, got {_show(obj)}")
+            raise r.fail(f"{what} must be a JSON object, got {v.show(obj)}")
         index = r.get(obj, "index", what)
         if isinstance(index, bool) or not isinstance(index, int):
-            raise r.fail(f"{what} field 'index' must be an integer, got {_show(index)}")
+            raise r.fail(f"{what} field 'index' must be an integer, got {v.show(index)}")
         if index != k:
-            raise r.fail(f"frame index {_show(index)} out of order, expected {k}")
+            raise r.fail(f"frame index {v.show(index)} out of order, expected {k}")
         r.only(obj, _FRAME_FIELDS, what)
         time = r.number(obj, "time", what, "s")
         if not time > self.prev_time:
@@ -503,7 +492,7 @@ class _LogParser:
         kidnapped = r.boolean(obj, "kidnapped", what)
         ps = r.get(obj, "percepts", what)
         if not isinstance(ps, list):
-            raise r.fail(f"{what} field 'percepts' must be a list, got {_show(ps)}")
+            raise r.fail(f"{what} field 'percepts' must be a list, got {v.show(ps)}")
         percepts = tuple(r.percept(p, i) for i, p in enumerate(ps))
         try:
             frame = Frame(index, time, odometry, percepts, truth, pan, kidnapped)
@@ -587,7 +576,7 @@ def _file_name(path: Any, allowed: str) -> str:
     if not isinstance(name, str):
         hint = (" (file descriptors are not accepted)"
                 if isinstance(path, int) and not isinstance(path, bool) else "")
-        raise ValueError(f"path must be {allowed}, got {type(path).__name__} {_show(path)}"
+        raise ValueError(f"path must be {allowed}, got {type(path).__name__} {v.show(path)}"
                          f"{hint}")
     if not name:
         raise ValueError("path must not be an empty string")
@@ -606,17 +595,17 @@ def _write_text_file(log: Log, fh: Any) -> None:
             isinstance(fh, (io.RawIOBase, io.BufferedIOBase))
             or "b" in str(getattr(fh, "mode", ""))):
         raise ValueError(f"path must be a text file (opened with mode 'w' and "
-                         f"encoding='utf-8'), got the binary file {_show(fh)}")
+                         f"encoding='utf-8'), got the binary file {v.show(fh)}")
     if getattr(fh, "closed", False) is True:
-        raise ValueError(f"path must be an open file, got the closed file {_show(fh)}")
+        raise ValueError(f"path must be an open file, got the closed file {v.show(fh)}")
     text = "".join(line + "\n" for line in _iter_lines(log))    # all checks before writing
     try:
         fh.write(text)
     except TypeError as exc:
         raise ValueError(f"path must be a text file whose write() takes a str, got "
-                         f"{_show(fh)} ({exc})") from None
+                         f"{v.show(fh)} ({exc})") from None
     except UnicodeEncodeError as exc:
-        raise ValueError(f"path: the text file {_show(fh)} cannot encode the log (encoding "
+        raise ValueError(f"path: the text file {v.show(fh)} cannot encode the log (encoding "
                          f"{getattr(fh, 'encoding', None)!r}; open it with encoding='utf-8'): "
                          f"{exc.reason}") from None
 
@@ -678,7 +667,7 @@ def write_log(log: Log, path: str | os.PathLike[str] | TextIO, *,
     """
     _check_log(log)
     if not isinstance(overwrite, (bool, np.bool_)):
-        raise ValueError(f"overwrite must be True or False, got {_show(overwrite)}")
+        raise ValueError(f"overwrite must be True or False, got {v.show(overwrite)}")
     if _is_file_object(path):
         _write_text_file(log, path)
         return

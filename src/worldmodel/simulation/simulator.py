@@ -66,7 +66,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
-from worldmodel.vision.camera import Camera, HorizonError
+from worldmodel.core.sequences import longest_true_run
+from worldmodel.vision.camera import Camera
+from worldmodel.core.exceptions import HorizonError
 from worldmodel.core.field import (
     FIELDS, MAX_FIELD_SIZE, SPL_2010, AIBO_2005, Field, LineLandmark,
 )
@@ -465,7 +467,7 @@ def circle_path(centre: ArrayLike, radius: float, n_frames: int, speed: float | 
                                       p + sign * math.pi / 2), float(pan))
                      for p, pan in zip(phi, pans))
     except ValueError:                   # a position beyond the float range
-        raise ValueError(f"centre = {v._show(c)} and radius = {r!r}: the circle's poses are "
+        raise ValueError(f"centre = {v.show(c)} and radius = {r!r}: the circle's poses are "
                          "not finite (floating-point overflow)") from None
 
 
@@ -492,7 +494,7 @@ def waypoint_path(waypoints: ArrayLike, step: float, *, pan_amplitude: float = 0
         lengths = np.hypot(seg[:, 0], seg[:, 1])
     if not math.isfinite(float(np.sum(lengths))):
         raise ValueError(f"waypoints are too far apart: the path's length overflows, got "
-                         f"{v._show(w)}")
+                         f"{v.show(w)}")
     if float(np.sum(lengths)) / st >= MAX_FRAMES:
         raise ValueError(f"step = {st!r} gives more than MAX_FRAMES = {MAX_FRAMES} frames along "
                          f"the waypoints (a path of {float(np.sum(lengths)):.3g} mm)")
@@ -721,17 +723,6 @@ def _samples(fld: Field, step: float, include_circle: bool) -> _LineSamples:
     return got
 
 
-def _longest_run(mask: NDArray[np.bool_]) -> tuple[int, int] | None:
-    """``(start, stop)`` of the longest run of True (first one on ties), or None."""
-    if not mask.any():
-        return None
-    m = np.concatenate(([False], mask, [False])).astype(np.int8)
-    d = np.diff(m)
-    starts, stops = np.flatnonzero(d == 1), np.flatnonzero(d == -1)
-    i = int(np.argmax(stops - starts))
-    return int(starts[i]), int(stops[i])
-
-
 def _to_local(pose: Pose2D, pts: Array) -> Array:
     return (pts - np.array([pose.x, pose.y])) @ rot_2d(pose.alpha)
 
@@ -746,7 +737,7 @@ def _exact_percepts(world: World, pose: Pose2D, view: ViewModel, perception: Per
     lines: list[LinePercept] = []
     for i, ln in enumerate(smp.lines):
         a, b = smp.bounds[i], smp.bounds[i + 1]
-        run = _longest_run(vis[a:b])
+        run = longest_true_run(vis[a:b])
         if run is None:
             continue
         ta, tb = smp.t[a + run[0]], smp.t[a + run[1] - 1]
@@ -781,7 +772,7 @@ def _false_line(view: ViewModel, perception: Perception, rng: np.random.Generato
         n = max(2, math.ceil(length / perception.sample_step) + 1)
         s = np.linspace(-length / 2, length / 2, n)
         pts = c + s[:, None] * u
-        run = _longest_run(view.visible(pts))
+        run = longest_true_run(view.visible(pts))
         if run is None:
             continue
         q1, q2 = pts[run[0]], pts[run[1] - 1]
@@ -1130,7 +1121,7 @@ def circle_scenario(rng: np.random.Generator, n_frames: int = 300, *,
                        pan_period=pan_period)
     xy = np.array([(f.pose.x, f.pose.y) for f in path])
     if np.any(np.abs(xy) > MAX_FIELD_SIZE):
-        raise ValueError(f"centre = {v._show(np.asarray(centre))} and radius = {radius!r}: the "
+        raise ValueError(f"centre = {v.show(np.asarray(centre))} and radius = {radius!r}: the "
                          f"circle must lie within MAX_FIELD_SIZE = {MAX_FIELD_SIZE:g} mm of the "
                          "field's centre")
     return simulate(world, path, _perception(perception), _odometry_noise(odometry_noise),

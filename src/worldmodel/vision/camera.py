@@ -36,7 +36,7 @@ from worldmodel.core.geometry import (
 )
 
 __all__ = [
-    "HorizonError", "BehindCameraError", "CameraIntrinsics", "CameraPose", "Camera",
+    "CameraIntrinsics", "CameraPose", "Camera",
     "pinhole_project", "pixel_to_camera", "pixel_to_camera_printed", "ground_intersection",
     "horizon_plane",
 ]
@@ -79,7 +79,7 @@ def pinhole_project(point_camera: ArrayLike, f: float) -> Array:
     x = p[..., 0]
     if np.any(x <= 0):
         raise BehindCameraError(
-            f"point_camera must lie in front of the camera (x > 0), got x = {v._show(x)}"
+            f"point_camera must lie in front of the camera (x > 0), got x = {v.show(x)}"
         )
     with np.errstate(over="ignore", invalid="ignore"):
         out = ff / x[..., None] * p
@@ -166,7 +166,7 @@ def ground_intersection(omega: ArrayLike, rotation: ArrayLike, p_tilde: ArrayLik
     if np.any(bad):
         raise HorizonError(
             f"{int(np.count_nonzero(bad))} ray(s) lie on or above the horizon "
-            f"((R p~)_z = {v._show(np.round(dz[bad] / length[bad], 9) + 0.0)} of the ray's length, "
+            f"((R p~)_z = {v.show(np.round(dz[bad] / length[bad], 9) + 0.0)} of the ray's length, "
             f"not below -{HORIZON_EPS:g}): no ground point"
         )
     with np.errstate(over="ignore", invalid="ignore"):
@@ -346,7 +346,7 @@ class Camera:
         x = pc[..., 0]
         if np.any(x <= 0):
             raise BehindCameraError(
-                f"points_robot must lie in front of the camera, got camera x = {v._show(x)}"
+                f"points_robot must lie in front of the camera, got camera x = {v.show(x)}"
             )
         k = self.intrinsics
         with np.errstate(over="ignore", invalid="ignore"):

@@ -45,8 +45,10 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
+from worldmodel.core.sequences import longest_true_run, true_runs
 from worldmodel.core.exceptions import NotDetectedError
 from worldmodel.vision.camera import Camera
+from worldmodel.vision.opencv import cv2_module as _cv2
 
 __all__ = [
     "COLOUR_CLASSES", "colour_mask", "BallDetection", "detect_ball", "DetectedLine",
@@ -67,15 +69,6 @@ COLOUR_CLASSES: dict[str, tuple[tuple[tuple[int, int], ...], int, int, int, int]
     "white": (((0, 179),), 0, 60, 190, 255),
     "dark": (((0, 179),), 0, 90, 0, 110),
 }
-
-
-def _cv2():
-    try:
-        import cv2
-    except ImportError as exc:           # pragma: no cover - the stack pins opencv
-        raise ImportError("worldmodel.vision.detection needs OpenCV: pip install "
-                          "opencv-python-headless (pinned in requirements.txt)") from exc
-    return cv2
 
 
 def _image(image) -> NDArray[np.uint8]:
@@ -826,14 +819,7 @@ def detect_posts(image: NDArray[np.uint8], colour: str, *,
         has = comp.any(axis=0)
         bottom = np.where(has, bh - 1 - np.argmax(comp[::-1], axis=0), -1)
         tall = bottom >= 0.6 * bh
-        runs, start = [], None
-        for j in range(bw + 1):
-            if j < bw and tall[j]:
-                start = j if start is None else start
-            elif start is not None:
-                runs.append((start, j))
-                start = None
-        for a, b in runs:
+        for a, b in true_runs(tall):
             cols = comp[:, a:b]
             width = cols.sum(axis=1)
             med = float(np.median(width[width > 0])) if np.any(width > 0) else 0.0
@@ -942,14 +928,7 @@ def detect_robot(image: NDArray[np.uint8], *, min_pixels: int = 20) -> RobotDete
     has = comp.any(axis=0)
     bottom = np.where(has, bh - 1 - np.argmax(comp[::-1], axis=0), -1)
     base = bottom >= bottom.max() - max(2.0, 0.1 * bh)
-    runs, start = [], None
-    for j in range(bw + 1):
-        if j < bw and base[j]:
-            start = j if start is None else start
-        elif start is not None:
-            runs.append((start, j))
-            start = None
-    a, b = max(runs, key=lambda r: r[1] - r[0])
+    a, b = longest_true_run(base)
     u = x0 + (a + b) / 2
     f = img.astype(np.float32)
     lum = 0.299 * f[..., 0] + 0.587 * f[..., 1] + 0.114 * f[..., 2]

@@ -183,7 +183,7 @@ def _deviation(estimator: Callable[..., float], beta_true: ArrayLike, d: ArrayLi
     flat = np.asarray(gamma) + np.asarray(delta) <= 0
     if np.any(flat):
         raise ValueError(f"d must be small enough for the landmark to have an image: at d = "
-                         f"{v._show(dd[flat])} mm its angular size gamma + delta rounds to 0")
+                         f"{v.show(dd[flat])} mm its angular size gamma + delta rounds to 0")
     estimate = _elementwise(estimator, gamma, delta, hh, HH)
     return v.float_or_array(np.abs(b - estimate))
 
@@ -288,7 +288,7 @@ def _check_fits(dd: Array, hh: float, HH: float, th: float) -> tuple[Array, Arra
         raise ValueError(
             f"d must be >= {d_min:.6g} mm: nearer, the landmark (H = {HH:g}, h = {hh:g}) does not "
             f"fit into the vertical field of view fov_v = {math.degrees(th):g} deg; got d = "
-            f"{v._show(dd[too_big])}"
+            f"{v.show(dd[too_big])}"
         )
     return a_top, a_foot
 
@@ -745,7 +745,7 @@ def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float
         default tilt: it does not fit into the vertical view at this distance).
     ValueError
         For a bad argument. Errors of the methods themselves (e.g.
-        :class:`~worldmodel.core.roots.NoRootError`) propagate.
+        :class:`~worldmodel.core.exceptions.NoRootError`) propagate.
     """
     v.choice("method", method, sorted(_MEASUREMENTS))
     spec = _resolve_robot(robot)
@@ -800,7 +800,7 @@ def _pixel_sensitivity(method: str, spec: RobotSpec, dd: float, hh: float, tilt:
         raise NotInViewError(
             f"the {method} method's object (size {obj:g} mm at d = {dd:g} mm) is not completely "
             f"in the image of the {spec.name} at tilt {math.degrees(true_tilt):.4g} deg "
-            f"(pixels {v._show(pixels)}, image {k.width}x{k.height})"
+            f"(pixels {v.show(pixels)}, image {k.width}x{k.height})"
         )
     base = estimate(pixels)
     dist0 = _ground_distance(cam, base, foot_pixel)

@@ -52,7 +52,8 @@ from worldmodel.core.exceptions import (
     AmbiguousRootError, DegenerateCornerError,
 )
 from worldmodel.core.geometry import rot_2d
-from worldmodel.core.roots import NoRootError, find_root
+from worldmodel.core.roots import find_root
+from worldmodel.core.exceptions import NoRootError
 
 __all__ = [
     # errors
@@ -325,7 +326,7 @@ def ball_observation(camera: Camera, centre_robot: ArrayLike, rho: float) -> Bal
     try:
         pc = camera.to_camera(c)
     except ValueError:
-        raise ValueError(f"centre_robot = {v._show(c)} is too large: its camera coordinates "
+        raise ValueError(f"centre_robot = {v.show(c)} is too large: its camera coordinates "
                          "overflow") from None
     with np.errstate(over="ignore"):
         dist = float(np.linalg.norm(c - camera.pose.omega))
@@ -365,7 +366,7 @@ def measured_image_height(x: ArrayLike, y: ArrayLike, roll: ArrayLike) -> Array 
     yy = v.finite_array("y", y)
     th = v.finite_array("roll", roll)
     if np.any(np.abs(th) > math.pi):
-        raise ValueError(f"roll must lie in [-pi, pi], got {v._show(th[np.abs(th) > math.pi])}")
+        raise ValueError(f"roll must lie in [-pi, pi], got {v.show(th[np.abs(th) > math.pi])}")
     xx, yy, th = v.broadcast(x=xx, y=yy, roll=th)
     with np.errstate(over="ignore", invalid="ignore"):
         out = xx * np.sin(th) + yy * np.cos(th)
@@ -422,7 +423,7 @@ def tilt_from_ball_ignoring_roll_printed(alpha: float, x: float, y: float, roll:
 def _pixels3(pixels: ArrayLike) -> Array:
     p = v.finite_array("pixels", pixels, shape=(3, 2))    # p1 = the corner point, p2, p3
     if (np.allclose(p[0], p[1]) or np.allclose(p[0], p[2]) or np.allclose(p[1], p[2])):
-        raise ValueError(f"pixels must be three distinct points, got {v._show(p)}")
+        raise ValueError(f"pixels must be three distinct points, got {v.show(p)}")
     return p
 
 
@@ -438,7 +439,7 @@ def _project_literal(omega: Array, d: Array) -> Array:
     on = np.abs(dz) <= HORIZON_EPS * length
     if np.any(on):
         raise HorizonError(f"{int(np.count_nonzero(on))} ray(s) lie in the horizon plane "
-                           f"((R p~)_z = {v._show(dz[on])}): (2.14) is singular")
+                           f"((R p~)_z = {v.show(dz[on])}): (2.14) is singular")
     out = omega - (omega[2] / dz)[..., None] * d
     out[..., 2] = 0.0
     return out
@@ -567,7 +568,7 @@ def corner_decomposition(vv: ArrayLike, w: ArrayLike) -> tuple[float, float]:
     a_ = v.finite_array("v", vv, ndim=(1,), last=2)
     b_ = v.finite_array("w", w, ndim=(1,), last=2)
     if not np.any(b_) or not np.any(a_):
-        raise ValueError(f"v and w must be non-zero, got v = {v._show(a_)}, w = {v._show(b_)}")
+        raise ValueError(f"v and w must be non-zero, got v = {v.show(a_)}, w = {v.show(b_)}")
     with np.errstate(over="ignore", invalid="ignore", divide="ignore", under="ignore"):
         nw = float(np.linalg.norm(b_))
         out = (float(a_ @ (rot_2d(HALF_PI) @ b_)) / nw, float(a_ @ b_) / nw) if nw > 0 \
@@ -630,7 +631,7 @@ def order_corner_points(p1: ArrayLike, p2: ArrayLike, p3: ArrayLike, *,
     cross = float(bis[0] * e2[1] - bis[1] * e2[0])          # > 0: p2 counter-clockwise of bisector
     scale = n2 * float(np.linalg.norm(bis)) if np.any(bis) else 0.0
     if scale == 0.0 or abs(cross) <= 1e-12 * scale:
-        raise ValueError(f"p1, p2, p3 must not be collinear, got {v._show(np.stack([a, b, c]))}")
+        raise ValueError(f"p1, p2, p3 must not be collinear, got {v.show(np.stack([a, b, c]))}")
     if frame == "pixel":
         cross = -cross
     return (a, b, c) if cross > 0 else (a, c, b)
@@ -713,7 +714,7 @@ def corner_profile(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilts: Array
     v.instance("intrinsics", intrinsics, CameraIntrinsics, "CameraIntrinsics")
     tt = v.finite_array("tilts", tilts, ndim=(0, 1))
     if np.any(np.abs(tt) >= HALF_PI):
-        raise ValueError(f"tilts must lie in (-pi/2, pi/2), got {v._show(tt)}")
+        raise ValueError(f"tilts must lie in (-pi/2, pi/2), got {v.show(tt)}")
     h = v.positive_scalar("height", height)
     behind = v.flag("allow_behind", allow_behind)
     rays = _camera_rays(intrinsics, p, v.in_range("roll", roll, -math.pi, math.pi))
@@ -1061,7 +1062,7 @@ def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
     if np.any(bad):
         raise ValueError(
             "beta_true must lie in (arctan(h/d) - pi/2, pi/2 - arctan((H-h)/d)) so that the "
-            f"landmark's top and foot are in front of the camera, got {v._show(b[bad])} rad"
+            f"landmark's top and foot are in front of the camera, got {v.show(b[bad])} rad"
         )
     return v.float_or_array(gamma), v.float_or_array(delta)
 
@@ -1307,8 +1308,8 @@ def roll_from_horizon_points(p_left: ArrayLike, p_right: ArrayLike, fx: float, f
     ffx = v.positive_scalar("fx", fx)
     ffy = v.positive_scalar("fy", fy)
     if not b[0] > a[0]:
-        raise ValueError(f"p_right must lie right of p_left (larger u), got p_left = {v._show(a)}, "
-                         f"p_right = {v._show(b)}")
+        raise ValueError(f"p_right must lie right of p_left (larger u), got p_left = {v.show(a)}, "
+                         f"p_right = {v.show(b)}")
     return math.atan2(-(b[1] - a[1]) / ffy, (b[0] - a[0]) / ffx)
 
 

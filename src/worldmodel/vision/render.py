@@ -48,6 +48,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
 from worldmodel.vision.camera import Camera
+from worldmodel.vision.opencv import cv2_module as _cv2
 from worldmodel.core.field import MAX_FIELD_SIZE, Field
 from worldmodel.core.geometry import Pose2D, rot_2d
 
@@ -82,15 +83,6 @@ MAX_CANVAS_PIXELS = 40_000_000
 NEAR_PLANE = 1.0
 
 
-def _cv2():
-    try:
-        import cv2
-    except ImportError as exc:           # pragma: no cover - the stack pins opencv
-        raise ImportError("worldmodel.vision.render needs OpenCV: pip install opencv-python-headless "
-                          "(pinned in requirements.txt)") from exc
-    return cv2
-
-
 # =========================================================================== the scene
 
 
@@ -98,7 +90,7 @@ def _ground_xy(name: str, value: ArrayLike) -> tuple[float, float]:
     p = v.finite_array(name, value, shape=(2,))
     if np.any(np.abs(p) > MAX_FIELD_SIZE):
         raise ValueError(f"{name} must lie within MAX_FIELD_SIZE = {MAX_FIELD_SIZE:g} mm of the "
-                         f"origin, got {v._show(p)}")
+                         f"origin, got {v.show(p)}")
     return float(p[0]), float(p[1])
 
 

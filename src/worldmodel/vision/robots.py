@@ -70,7 +70,7 @@ class RobotSpec:
         object.__setattr__(self, "weight_kg", v.positive_scalar("weight_kg", self.weight_kg))
         if not isinstance(self.notes, dict) or not all(
                 isinstance(k, str) and isinstance(x, str) for k, x in self.notes.items()):
-            raise ValueError(f"notes must be a dict of strings, got {v._show(self.notes)}")
+            raise ValueError(f"notes must be a dict of strings, got {v.show(self.notes)}")
 
     @property
     def width(self) -> int:

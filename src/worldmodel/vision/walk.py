@@ -331,7 +331,7 @@ def walk(body: Body, gait: Gait, *, duration: float, fps: float, rng: np.random.
     else:
         heads = v.finite_array("head_tilt", head_tilt, shape=(n,))
         if np.any(np.abs(heads) > 1.4):
-            raise ValueError(f"head_tilt must lie in [-1.4, 1.4] rad, got {v._show(heads)}")
+            raise ValueError(f"head_tilt must lie in [-1.4, 1.4] rad, got {v.show(heads)}")
     g = gait
     t = np.arange(n) / rate
     ph_p, ph_r, ph_s = rng.uniform(0.0, 2 * math.pi, 3)

@@ -1,4 +1,4 @@
-"""plotting.readability / check_figure: the check every glued figure of the book passes.
+"""book.readability / check_figure: the check every glued figure of the book passes.
 
 Each rule is shown to fail on a figure that breaks it and to pass on one that keeps it; the
 display scale is cross-checked against the PNG matplotlib actually writes.
@@ -16,7 +16,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from worldmodel import plotting
+from worldmodel import book, plotting
 
 
 @pytest.fixture(autouse=True)
@@ -35,75 +35,75 @@ def _good(width=7.0):
 
 
 def test_column_wide_figure_passes():
-    r = plotting.readability(_good())
+    r = book.readability(_good())
     assert r.ok, r.problems
-    assert r.min_text_px >= plotting.MIN_TEXT_PX
+    assert r.min_text_px >= book.MIN_TEXT_PX
 
 
 def test_wide_figure_is_shrunk_and_fails():
     # 12 in at 100 dpi, cropped to its tight box, is ~1000 px: shown at about 0.67, the
     # 10 pt tick labels (13.9 px at full size) become ~9.3 px
-    r = plotting.readability(_good(width=12.0))
+    r = book.readability(_good(width=12.0))
     assert r.scale < 0.7
     assert not r.ok and any("display size" in p for p in r.problems)
     with pytest.raises(ValueError, match="not readable"):
-        plotting.check_figure(_good(width=12.0), "wide")
+        book.check_figure(_good(width=12.0), "wide")
 
 
 def test_scale_matches_the_saved_png():
     fig = _good(width=11.0)
-    r = plotting.readability(fig)
+    r = book.readability(fig)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", bbox_inches="tight")
     width = Image.open(io.BytesIO(buf.getvalue())).size[0]
     assert abs(r.png_width - width) <= 3
-    assert r.scale == pytest.approx(plotting.COLUMN_PX / width, rel=0.01)
+    assert r.scale == pytest.approx(book.COLUMN_PX / width, rel=0.01)
 
 
 def test_small_text_fails():
     fig = _good()
     fig.axes[0].legend(["curve"], fontsize=6)
-    r = plotting.readability(fig)
+    r = book.readability(fig)
     assert any("legend" in p for p in r.problems)
 
 
 def test_axis_without_label_fails():
     fig = _good()
     fig.axes[0].set_ylabel("")
-    assert any("y axis has no label" in p for p in plotting.readability(fig).problems)
+    assert any("y axis has no label" in p for p in book.readability(fig).problems)
 
 
 def test_label_without_unit_fails_and_units_pass():
     fig = _good()
     ax = fig.axes[0]
     ax.set_xlabel("distance")
-    assert any("names no unit" in p for p in plotting.readability(fig).problems)
+    assert any("names no unit" in p for p in book.readability(fig).problems)
     for label in ("x (mm)", "tilt β [°]", "time per step (ms)", "area (m²)", "share (%)",
                   r"$\cos\varphi$ [–]", "speed (mm/s)", "time (frame)"):
         ax.set_xlabel(label)
-        assert plotting.readability(fig).ok, label
+        assert book.readability(fig).ok, label
 
 
 def test_categorical_axis_needs_label_not_unit():
     fig, ax = plt.subplots(figsize=(7, 3))
     ax.bar(["ball", "corner", "horizon"], [1, 2, 3])
     ax.set_ylabel("error (mm)")
-    assert any("x axis has no label" in p for p in plotting.readability(fig).problems)
+    assert any("x axis has no label" in p for p in book.readability(fig).problems)
     ax.set_xlabel("method")
-    assert plotting.readability(fig).ok
+    assert book.readability(fig).ok
 
 
 def test_drawings_are_exempt_from_labels_but_not_from_size():
     fig, ax = plt.subplots(figsize=(7, 3))
     ax.plot([0, 1], [0, 1])
     plotting.mark_diagram(ax)
-    assert plotting.readability(fig).ok
+    assert book.readability(fig).ok
     ax.text(0.5, 0.5, "tiny", fontsize=5)
-    assert not plotting.readability(fig).ok
+    assert not book.readability(fig).ok
     fig2, ax2 = plt.subplots(figsize=(7, 3))
     ax2.set_axis_off()
     ax2.text(0.1, 0.1, "a sketch")
-    assert plotting.readability(fig2).ok
+    assert book.readability(fig2).ok
 
 
 def test_colliding_texts_fail():
@@ -111,7 +111,7 @@ def test_colliding_texts_fail():
     ax = fig.axes[0]
     ax.text(500, 1.0, "first label", fontsize=12)
     ax.text(520, 1.0, "second label", fontsize=12)
-    assert any("overlap" in p for p in plotting.readability(fig).problems)
+    assert any("overlap" in p for p in book.readability(fig).problems)
 
 
 def test_explorer_default_image_is_checked():
@@ -121,13 +121,13 @@ def test_explorer_default_image_is_checked():
         ax.set_xlabel("x (mm)")
         ax.set_ylabel("y (mm)")
 
-    ok = plotting.explorer(draw, figsize=(7.0, 3.0), a=plotting.Slider("a", [1.0, 2.0], 1.0))
-    assert plotting.check_figure(ok, "ok") is ok
-    wide = plotting.explorer(draw, figsize=(13.0, 3.0), a=plotting.Slider("a", [1.0, 2.0], 1.0))
+    ok = book.explorer(draw, figsize=(7.0, 3.0), a=book.Slider("a", [1.0, 2.0], 1.0))
+    assert book.check_figure(ok, "ok") is ok
+    wide = book.explorer(draw, figsize=(13.0, 3.0), a=book.Slider("a", [1.0, 2.0], 1.0))
     with pytest.raises(ValueError, match="'wide'"):
-        plotting.check_figure(wide, "wide")
+        book.check_figure(wide, "wide")
 
 
 def test_check_figure_rejects_other_objects():
     with pytest.raises(ValueError, match="not a matplotlib figure"):
-        plotting.check_figure("figure.png", "name")
+        book.check_figure("figure.png", "name")

@@ -1,37 +1,22 @@
-"""The book's own tooling: what the chapters call to publish a figure or a number, to show
-progress, and to find the repository. Nothing computational imports this module.
-
-A chapter is read twice -- by Sphinx for the site and the PDF, and by jupyterlab-myst when a
-student reruns it (``make lab``) -- and shows the same in both:
-
-* :func:`glue_figure` glues a figure for the site's ``{figure}`` directive (with ``:name:``,
-  no image) and shows it in the cell's own output for JupyterLab;
-* :func:`glue_text` glues the values the text shows with ``{eval}`` (a name the chapter binds,
-  or ``glued["key"]`` for a key made in a loop, :data:`glued`); JupyterLab evaluates the same
-  expression in the kernel (``book/_ext/shared_forms.py`` is the site's side);
-* :func:`progress` shows how far a long loop is, in a notebook;
-* :func:`repository_root` finds the repository's files from a chapter, wherever it runs.
-"""
+"""Publishing a figure or a number of a chapter: glued for the site, shown in the notebook."""
 
 from __future__ import annotations
 
-import os
 import pathlib
-from collections.abc import Iterable, Iterator, Sized
-from typing import TypeVar
 
 import matplotlib.pyplot as plt
 
-__all__ = ["glue_figure", "glue_text", "glued", "progress", "repository_root"]
+from worldmodel.book.figure_check import check_figure
+from worldmodel.book.interactive import WIDGET_VIEW_MIME, Explorer
 
-T = TypeVar("T")
+__all__ = ["glue_figure", "glue_text", "glued", "repository_root"]
 
 
 def glue_figure(name: str, figure) -> None:
     """Glue a figure of the book under ``name`` and show it in the cell's own output.
 
-    ``figure`` is a matplotlib figure or an :class:`~worldmodel.plotting.Explorer` (checked by
-    :func:`~worldmodel.plotting.check_figure`, so the build fails on an unreadable one), or a rich display object
+    ``figure`` is a matplotlib figure or an :class:`~worldmodel.book.interactive.Explorer` (checked by
+    :func:`~worldmodel.book.figure_check.check_figure`, so the build fails on an unreadable one), or a rich display object
     such as ``IPython.display.Markdown`` (a table shown as a numbered figure).
 
     The chapter's ``{figure}`` directive with ``:name: <name>`` and no image pastes the glued
@@ -44,16 +29,14 @@ def glue_figure(name: str, figure) -> None:
     from IPython.display import display
     from myst_nb import glue
 
-    from worldmodel.plotting import _WIDGET_VIEW, Explorer, check_figure
-
     is_display_object = any(hasattr(figure, f"_repr_{kind}_")
                             for kind in ("markdown", "html", "latex"))
     if not (is_display_object and not isinstance(figure, (plt.Figure, Explorer))):
         check_figure(figure, name)
     glue(name, figure, display=False)
     if isinstance(figure, Explorer):
-        view = figure._repr_mimebundle_(include={_WIDGET_VIEW, "text/plain"})
-        if _WIDGET_VIEW in view:  # ipywidgets installed
+        view = figure._repr_mimebundle_(include={WIDGET_VIEW_MIME, "text/plain"})
+        if WIDGET_VIEW_MIME in view:  # ipywidgets installed
             display(view, raw=True)
         else:
             display(figure)
@@ -101,45 +84,3 @@ def repository_root() -> pathlib.Path:
     raise FileNotFoundError(
         f"no book repository (a directory with _toc.yml and src/worldmodel) above {here} "
         f"or {package}")
-
-
-
-def _in_kernel() -> bool:
-    try:
-        from IPython import get_ipython
-    except ImportError:
-        return False
-    shell = get_ipython()
-    return shell is not None and getattr(shell, "kernel", None) is not None
-
-
-def progress(items: Iterable[T], what: str, *, total: int | None = None,
-             min_items: int = 2) -> Iterator[T]:
-    """``items``, one by one, with a progress bar in a notebook ("what: 3 of 20").
-
-    For a loop of a chapter that takes more than a few seconds (seeds of an experiment, the
-    positions an interactive figure precomputes). Outside a Jupyter kernel, while the book is
-    built (``WORLDMODEL_BOOK_BUILD`` set, as `make book` does: the site has no use for a
-    bar), with fewer than ``min_items`` items, or without ipywidgets, it only passes ``items``
-    through. The bar ends as "what: 20 of 20" (no times: a rerun shows the same)."""
-    n = total if total is not None else (len(items) if isinstance(items, Sized) else None)
-    bar = None
-    if (n is not None and n >= min_items and _in_kernel()
-            and not os.environ.get("WORLDMODEL_BOOK_BUILD")):
-        try:
-            import ipywidgets as widgets
-            from IPython.display import display
-        except ImportError:
-            pass
-        else:
-            bar = widgets.IntProgress(value=0, min=0, max=n, description=f"{what}: 0 of {n}",
-                                      style={"description_width": "initial"},
-                                      layout=widgets.Layout(width="28em"))
-            display(bar)
-    for k, item in enumerate(items, start=1):
-        yield item
-        if bar is not None:
-            bar.value = k
-            bar.description = f"{what}: {k} of {n}"
-    if bar is not None:
-        bar.bar_style = "success"

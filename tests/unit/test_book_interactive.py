@@ -1,4 +1,4 @@
-"""plotting.explorer: one interactive figure, live in Jupyter and kernel-free on the static site.
+"""book.explorer: one interactive figure, live in Jupyter and kernel-free on the static site.
 
 The book's interactive figures (fig-2-6, fig-2-9, fig-2-12, fig-3-1, fig-3-5, fig-3-6, the camera
 explorer of chapter 2.1 and the log explorer of chapter 4.3) are explorers; the site test
@@ -22,8 +22,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from worldmodel import plotting
-from worldmodel.plotting import Slider
+from worldmodel import book, plotting
+from worldmodel.book import Slider
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
@@ -52,7 +52,7 @@ def _data(html: str) -> dict:
 
 
 def test_mimebundle_has_widget_view_html_and_png():
-    e = plotting.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 2))
+    e = book.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 2))
     bundle = e._repr_mimebundle_()
     assert {"text/plain", "text/html", "image/png", WIDGET_VIEW} <= set(bundle)
     view = bundle[WIDGET_VIEW]
@@ -61,12 +61,12 @@ def test_mimebundle_has_widget_view_html_and_png():
     assert png == e.png
     w, h = Image.open(io.BytesIO(png)).size
     assert 100 < w <= 300 and 100 < h <= 200                  # within figsize x dpi
-    assert {"explorer", "Slider", "Explorer"} <= set(plotting.__all__)
+    assert {"explorer", "Slider", "Explorer"} <= set(book.__all__)
 
 
 def test_html_one_range_per_slider_one_image_per_position_axes():
     draw = Recorder()
-    e = plotting.explorer(draw, figsize=(3, 2),
+    e = book.explorer(draw, figsize=(3, 2),
                           a=Slider("alpha [°]", [1, 2, 3, 4], 2),
                           b=Slider("b", ["x", "y", "z"], "x"))
     html = e.html
@@ -86,7 +86,7 @@ def test_html_one_range_per_slider_one_image_per_position_axes():
 
 
 def test_html_is_self_contained():
-    e = plotting.explorer(Recorder(), figsize=(3, 2), a=Slider("a <b>", [1, 2], 1))
+    e = book.explorer(Recorder(), figsize=(3, 2), a=Slider("a <b>", [1, 2], 1))
     html = e.html
     assert not re.search(r"https?://", html)
     assert "://" not in html
@@ -99,7 +99,7 @@ def test_html_is_self_contained():
 
 def test_draw_is_called_with_the_documented_values_axes():
     draw = Recorder()
-    plotting.explorer(draw, figsize=(3, 2), a=Slider("a", [1, 2, 3], 2), b=Slider("b", [10, 20], 20))
+    book.explorer(draw, figsize=(3, 2), a=Slider("a", [1, 2, 3], 2), b=Slider("b", [10, 20], 20))
     assert draw.calls == [
         {"a": 2, "b": 20},                               # the defaults first
         {"a": 1, "b": 20}, {"a": 3, "b": 20},            # a's other positions, b at its default
@@ -109,7 +109,7 @@ def test_draw_is_called_with_the_documented_values_axes():
 
 def test_grid_mode_draws_every_combination():
     draw = Recorder()
-    e = plotting.explorer(draw, figsize=(3, 2), static="grid",
+    e = book.explorer(draw, figsize=(3, 2), static="grid",
                           a=Slider("a", [1, 2, 3], 2), b=Slider("b", [10, 20], 20))
     assert draw.calls == [{"a": a, "b": b} for a in (1, 2, 3) for b in (10, 20)]
     data = _data(e.html)
@@ -125,7 +125,7 @@ def test_every_image_has_one_size_cropped_to_the_drawn_area():
         ax.set_title("x" * n)                            # wider titles at larger n
         ax.set_aspect("equal")                           # leaves blank space that is cropped
 
-    e = plotting.explorer(draw, figsize=(6, 3), n=plotting.Slider("n", [1, 5, 40], 1))
+    e = book.explorer(draw, figsize=(6, 3), n=book.Slider("n", [1, 5, 40], 1))
     sizes = {Image.open(io.BytesIO(p)).size for p in e.images}
     assert len(sizes) == 1
     (w, h), = sizes
@@ -135,14 +135,14 @@ def test_every_image_has_one_size_cropped_to_the_drawn_area():
 
 
 def test_identical_images_are_stored_once():
-    e = plotting.explorer(lambda fig, a: fig.subplots().plot([0, 1]), figsize=(3, 2),
+    e = book.explorer(lambda fig, a: fig.subplots().plot([0, 1]), figsize=(3, 2),
                           a=Slider("a", [1, 2, 3], 1))
     assert len(e.images) == 1 and set(e.index.values()) == {0}
     assert len(e.index) == 3
 
 
 def test_static_image_is_the_default_position():
-    e = plotting.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 3))
+    e = book.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 3))
     src = re.search(r'<img class="wm-explorer-image" src="([^"]+)"', e.html).group(1)
     assert src == "data:image/png;base64," + base64.b64encode(e.png).decode()
     assert e.png == e.render(a=3)
@@ -150,7 +150,7 @@ def test_static_image_is_the_default_position():
 
 def test_live_widget_redraws_on_change():
     draw = Recorder()
-    e = plotting.explorer(draw, figsize=(3, 2), a=Slider("a", [1, 2, 3], 2, live=(0, 5, 1)),
+    e = book.explorer(draw, figsize=(3, 2), a=Slider("a", [1, 2, 3], 2, live=(0, 5, 1)),
                           b=Slider("b", [0.5, 1.5], 0.5))
     box = e.widget
     row, image, status = box.children
@@ -174,7 +174,7 @@ def test_glue_figure_also_shows_the_figure_in_the_cell(monkeypatch):
     monkeypatch.setattr(IPython.display, "display", lambda obj, **kw: shown.append((obj, kw)))
     monkeypatch.setattr(plotting, "check_figure", lambda figure, name: figure)
     from worldmodel import book
-    e = plotting.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 2))
+    e = book.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 2))
     book.glue_figure("fig_test", e)
     glued = [b for b, _ in shown if any(k.startswith("application/papermill") for k in b)]
     live = [(b, kw) for b, kw in shown if WIDGET_VIEW in b]
@@ -196,7 +196,7 @@ def test_live_widget_shows_draw_errors():
             raise RuntimeError("no figure for a > 2")
         fig.subplots().plot([0, a])
 
-    e = plotting.explorer(draw, figsize=(3, 2), a=Slider("a", [1, 2], 1, live=(0, 5, 0.5)))
+    e = book.explorer(draw, figsize=(3, 2), a=Slider("a", [1, 2], 1, live=(0, 5, 0.5)))
     slider = e.widget.children[0].children[0]
     assert isinstance(slider, widgets.FloatSlider) and slider.readout_format == ".1f"
     slider.value = 3.0
@@ -206,18 +206,18 @@ def test_live_widget_shows_draw_errors():
 def test_ipywidgets_sliders_are_accepted():
     w = widgets.FloatSlider(value=1.0, min=0.0, max=2.0, step=0.5, description="w")
     draw = Recorder()
-    e = plotting.explorer(draw, figsize=(3, 2), w=w)
+    e = book.explorer(draw, figsize=(3, 2), w=w)
     assert e.sliders["w"].values == (0.0, 0.5, 1.0, 1.5, 2.0)
     assert e.sliders["w"].default == 1.0 and e.sliders["w"].label == "w"
     assert e.widget.children[0].children[0] is w         # the given widget is the live control
     sel = widgets.SelectionSlider(options=[("low", 1), ("high", 2)], value=2, description="s")
-    e2 = plotting.explorer(Recorder(), figsize=(3, 2), s=sel)
+    e2 = book.explorer(Recorder(), figsize=(3, 2), s=sel)
     assert _data(e2.html)["readouts"] == [["low", "high"]]
 
 
 def test_figures_are_closed():
     before = len(plt.get_fignums())
-    e = plotting.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 2))
+    e = book.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 2))
     e.render(a=1)
     assert len(plt.get_fignums()) == before
 
@@ -225,7 +225,7 @@ def test_figures_are_closed():
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        (dict(d=[1, 2, 3]), r"slider 'd' must be a plotting\.Slider"),
+        (dict(d=[1, 2, 3]), r"slider 'd' must be a worldmodel\.book\.Slider"),
         (dict(d=(1, 2)), r"slider 'd'"),
         (dict(tilt=widgets.Text("x")), r"slider 'tilt'"),
         (dict(), r"at least one slider"),
@@ -239,12 +239,12 @@ def test_figures_are_closed():
 )
 def test_bad_explorer_arguments_name_the_argument(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        plotting.explorer(Recorder(), **kwargs)
+        book.explorer(Recorder(), **kwargs)
 
 
 def test_draw_must_be_callable():
     with pytest.raises(ValueError, match="draw must be callable"):
-        plotting.explorer("not a function", a=Slider("a", [1, 2], 1))
+        book.explorer("not a function", a=Slider("a", [1, 2], 1))
 
 
 @pytest.mark.parametrize(
