@@ -283,21 +283,15 @@ def _wait_state(page, path: str, condition: str, timeout: int = UI_TIMEOUT):
 
 
 def _open_by_double_click(page, path: str) -> None:
-    """Double-click `path` in the file browser: first its folder (from the root, by the
-    breadcrumbs' home), then the file."""
+    """Double-click `path` in the file browser, shown at its folder (the file browser starts in
+    book/; another folder is opened through JupyterLab's own command)."""
     from playwright.sync_api import TimeoutError as PlaywrightTimeoutError
 
     folder, name = path.rsplit("/", 1)
-
-    def listing_shows(text: str):
-        return page.locator(".jp-DirListing-item").filter(has=page.locator(
-            ".jp-DirListing-itemText", has_text=re.compile(rf"^{re.escape(text)}$")))
-
     crumbs = page.locator(".jp-FileBrowser .jp-BreadCrumbs")
     if not crumbs.inner_text().replace(" ", "").rstrip("/").endswith(folder):
-        page.locator(".jp-FileBrowser .jp-BreadCrumbs-home").click()
-        page.wait_for_timeout(800)
-        listing_shows(folder).dblclick()
+        page.evaluate("(p) => jupyterapp.commands.execute('filebrowser:go-to-path', {path: p})",
+                      f"/{folder}/")
     try:
         page.wait_for_function(
             """(folder) => {
@@ -307,8 +301,11 @@ def _open_by_double_click(page, path: str) -> None:
     except PlaywrightTimeoutError:
         pytest.fail(f"the file browser does not show {folder}/ (breadcrumbs "
                     f"{crumbs.inner_text()!r})", pytrace=False)
-    page.wait_for_timeout(800)  # the listing of the new folder settles
-    listing_shows(name).dblclick()
+    item = page.locator(".jp-DirListing-item").filter(has=page.locator(
+        ".jp-DirListing-itemText", has_text=re.compile(rf"^{re.escape(name)}$")))
+    item.wait_for()
+    page.wait_for_timeout(500)  # the listing of the folder settles
+    item.dblclick()
     page.wait_for_function(f"(path) => !!({_FIND})(path)", arg=path)
 
 

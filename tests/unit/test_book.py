@@ -28,6 +28,38 @@ def test_glue_text_glues_each_value_and_records_it(monkeypatch):
     assert book.glued == {"ratio": "12.1", "n": 3}
 
 
+def test_glue_figure_also_shows_the_figure_in_the_cell(monkeypatch):
+    # the glued output is for the site only (prefixed mime types: Jupyter shows nothing), so a
+    # glued figure is displayed in the cell too, for JupyterLab: an explorer as its live
+    # widget, a static figure as itself (and then closed, so the inline backend shows it once)
+    import IPython.display
+    import myst_nb
+
+    from worldmodel import plotting
+
+    glued, shown = [], []
+    monkeypatch.setattr(myst_nb, "glue", lambda key, value, display=True: glued.append(
+        (key, value, display)))
+    monkeypatch.setattr(IPython.display, "display", lambda obj, **kw: shown.append((obj, kw)))
+    monkeypatch.setattr(plotting, "check_figure", lambda figure, name: figure)
+
+    def draw(fig, a):
+        fig.subplots().plot([0, a], [0, 1])
+
+    e = plotting.explorer(draw, figsize=(3, 2), a=plotting.Slider("a", [1, 2, 3], 2))
+    book.glue_figure("fig-test", e)
+    assert glued == [("fig-test", e, False)]
+    (bundle, kw), = shown
+    widget_view = "application/vnd.jupyter.widget-view+json"
+    assert kw == {"raw": True} and set(bundle) == {widget_view, "text/plain"}
+    assert bundle[widget_view]["model_id"] == e.widget.model_id
+    fig = plt.figure()
+    fig.subplots().plot([0, 1])
+    book.glue_figure("fig-static", fig)
+    assert glued[-1] == ("fig-static", fig, False) and shown[-1][0] is fig
+    assert not plt.fignum_exists(fig.number)
+
+
 def test_glue_figure_refuses_an_unreadable_figure(monkeypatch):
     import myst_nb
 

@@ -164,32 +164,6 @@ def test_live_widget_redraws_on_change():
     assert image.value == e.render(a=4, b=0.5) and status.value == ""
 
 
-def test_glue_figure_also_shows_the_figure_in_the_cell(monkeypatch):
-    # the glued output is for the book only (prefixed mime types: Jupyter shows nothing), so a
-    # glued figure is displayed in the cell too, for JupyterLab: an explorer as its live
-    # widget, a static figure as itself
-    import IPython.display
-
-    shown = []
-    monkeypatch.setattr(IPython.display, "display", lambda obj, **kw: shown.append((obj, kw)))
-    monkeypatch.setattr(plotting, "check_figure", lambda figure, name: figure)
-    from worldmodel import book
-    e = plotting.explorer(Recorder(), figsize=(3, 2), a=Slider("a", [1, 2, 3], 2))
-    book.glue_figure("fig_test", e)
-    glued = [b for b, _ in shown if any(k.startswith("application/papermill") for k in b)]
-    live = [(b, kw) for b, kw in shown if WIDGET_VIEW in b]
-    assert len(glued) == 1 and len(live) == 1            # myst_nb's glue, then the widget
-    bundle, kw = live[0]
-    assert kw == {"raw": True} and set(bundle) == {WIDGET_VIEW, "text/plain"}
-    assert bundle[WIDGET_VIEW]["model_id"] == e.widget.model_id
-    fig = plt.figure()
-    fig.subplots().plot([0, 1])
-    book.glue_figure("fig_static", fig)          # glued, then shown as itself, then closed
-    assert len(shown) == 4 and shown[3][0] is fig
-    assert any(k.startswith("application/papermill") for k in shown[2][0])
-    assert not plt.fignum_exists(fig.number)
-
-
 def test_live_widget_shows_draw_errors():
     def draw(fig, a):
         if a > 2:
