@@ -87,11 +87,21 @@ sphinx:
     latex_numbers: book/_ext
     solutions: book/_ext
     shared_forms: book/_ext
+    api_reference: book/_ext
   extra_extensions:
+    # the API reference (book/api): autodoc reads the installed package's docstrings,
+    # numpydoc renders their Parameters/Returns/Raises sections
+    - sphinx.ext.autodoc
+    - numpydoc
     - sphinx_proof
     - sphinx_exercise
     - sphinx-mathjax-offline
   config:
+    autodoc_typehints: none
+    autodoc_member_order: bysource
+    numpydoc_show_class_members: false
+    numpydoc_class_members_toctree: false
+    numpydoc_xref_param_type: false
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"

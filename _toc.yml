@@ -34,8 +34,21 @@ parts:
       - file: exercises/ex_4_2_algorithms
       - file: exercises/ex_4_3_experiments
       - file: exercises/ex_a_foundations
+  - caption: The library
+    chapters:
+      - file: book/quickstart
+      - file: book/package
+      - file: book/api/index
+        sections:
+          - file: book/api/core
+          - file: book/api/vision
+          - file: book/api/constraints
+          - file: book/api/localization
+          - file: book/api/simulation
+          - file: book/api/further
+          - file: book/api/plotting
+          - file: book/api/book
   - caption: Back matter
     chapters:
-      - file: book/package
       - file: book/errata
       - file: book/bibliography

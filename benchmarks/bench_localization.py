@@ -87,13 +87,13 @@ def part1(n_seeds: int) -> dict:
         rep = {}
         for name, rs in runs.items():
             s = ex.summarize(rs, SKIP)
-            t = s.times
+            t = s.times_ms
             cov = f"{s.coverage[0]:7.1%}" if s.coverage else " " * 7
             print(f"{name:22s} {t['median_ms']:7.3f} {t['p90_ms']:7.3f} {t['p99_ms']:7.3f} "
-                  f"{t['max_ms']:7.2f}  {s.position_error[0]:7.1f} ± {s.position_error[1]:4.1f} "
-                  f"{s.heading_error[0]:6.2f} ± {s.heading_error[1]:3.1f} {cov}")
-            rep[name] = {"times_ms": t, "position_error_mm": s.position_error,
-                         "heading_error_deg": s.heading_error, "coverage": s.coverage}
+                  f"{t['max_ms']:7.2f}  {s.position_error_mm[0]:7.1f} ± {s.position_error_mm[1]:4.1f} "
+                  f"{s.heading_error_deg[0]:6.2f} ± {s.heading_error_deg[1]:3.1f} {cov}")
+            rep[name] = {"times_ms": t, "position_error_mm": s.position_error_mm,
+                         "heading_error_deg": s.heading_error_deg, "coverage": s.coverage}
         ratios = [np.median(m.step_times) / np.median(c.step_times)
                   for m, c in zip(runs["MCPF 100"], runs["constraints (point)"])]
         print(f"ratio MCPF / constraints of the median step times, per log: median "

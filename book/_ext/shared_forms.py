@@ -8,7 +8,7 @@ both:
 ``{eval}`name```
     An inline value. In JupyterLab, jupyterlab-myst evaluates the expression in the kernel
     when the Markdown cell is run. On the site, this role evaluates it against the values the
-    page *glued* (``plotting.glue_text(name=name)`` in a cell above): the expression may be a
+    page *glued* (``book.glue_text(name=name)`` in a cell above): the expression may be a
     name, a subscript of one with a constant (``rows["tracking"]``) or an f-string over those
     (``f"{ratio:.1f}"``); nothing else (no calls), so that what the site shows is what the
     kernel shows. MyST-NB's own ``eval`` role needs a live kernel while Sphinx parses
@@ -17,7 +17,7 @@ both:
 
 ````{figure}```` without an argument, with ``:name:``
     A numbered figure whose content is the glued output of the same name
-    (``plotting.glue_figure("fig-3-2", fig)``). jupyterlab-myst renders the caption below the
+    (``book.glue_figure("fig-3-2", fig)``). jupyterlab-myst renders the caption below the
     figure cell, whose output shows the figure; here the glued output is pasted into the
     figure (MyST-NB's ``glue:figure``). With an argument, ``figure`` is the usual image figure.
 

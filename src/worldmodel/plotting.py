@@ -9,6 +9,8 @@ are the book's tooling, in :mod:`worldmodel.book`; nothing computational imports
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
 import matplotlib.pyplot as plt
 import numpy as np
@@ -17,6 +19,10 @@ from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.vision.camera import Camera, pinhole_project
 from worldmodel.core.exceptions import HorizonError
+from worldmodel.core.sequences import true_runs
+
+if TYPE_CHECKING:
+    from worldmodel.constraints.intervals import BoxUnion
 
 __all__ = [
     "ground_grid_polylines", "project_polyline", "draw_image_frame", "draw_camera_view",
@@ -30,6 +36,8 @@ __all__ = [
     "draw_traces", "draw_aibo_figure", "draw_area_timeline", "draw_coverage_vs_tolerance",
     "draw_scaling", "mark_diagram", "is_diagram", "DETECTION_STYLE", "draw_camera_image",
     "draw_image_line", "draw_detections", "draw_ground_image", "draw_distance_traces",
+    "draw_corner_residuals", "draw_implicit_residuals", "draw_intercept_deviation",
+    "draw_soft_cuts", "draw_interval_hulls",
 ]
 
 Array = NDArray[np.float64]
@@ -574,6 +582,170 @@ def draw_neck_geometry(phi: float, H: float, l1: float, l2: float, theta: float)
     return fig
 
 
+# --------------------------------------------------------------------------- §2.2-2.3 curves
+
+
+def draw_corner_residuals(fig: plt.Figure, tilts: ArrayLike, cosine: ArrayLike,
+                          oriented: ArrayLike, *, true_tilt_deg: float, distance: float,
+                          height: float = 150.0) -> plt.Figure:
+    r"""Figure 2.6: the two residuals of a projected corner as functions of the camera tilt.
+
+    Left, the unoriented residual :math:`\cos\varphi(\beta)` (2.21); right, the oriented
+    residual :math:`\pi/2 - \mathrm{atan2}(a, b)` (2.27); both with the true tilt marked.
+    NaN values are drawn as gaps.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The (empty) figure to draw into, e.g. the one :func:`worldmodel.book.explorer` passes.
+    tilts : array_like, shape (n,)
+        The tilts :math:`\beta` (rad) at which the residuals are evaluated; drawn in degrees.
+    cosine : array_like, shape (n,)
+        :math:`\cos\varphi(\beta)` at each tilt (NaN where it is undefined).
+    oriented : array_like, shape (n,)
+        The oriented residual (rad) at each tilt (NaN where a point has no ground point);
+        drawn in degrees.
+    true_tilt_deg : float
+        The camera's true tilt (degrees), marked by a dotted vertical line.
+    distance : float
+        How far ahead the corner lies (mm), for the title.
+    height : float, optional
+        The camera's height above the ground (mm), for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``, with two axes.
+    """
+    ax0, ax1 = fig.subplots(1, 2)
+    for ax, y, title, ylabel in (
+            (ax0, cosine, "unoriented (2.21)", r"$\cos\varphi(\beta)$ [–]"),
+            (ax1, np.degrees(oriented), "oriented (2.27)",
+             r"$\pi/2 - \mathrm{atan2}(a, b)$ [°]")):
+        ax.plot(np.degrees(tilts), y)
+        ax.axhline(0, color="k", lw=0.8)
+        ax.axvline(true_tilt_deg, color="C3", ls=":", label=f"true tilt {true_tilt_deg:.0f}°")
+        ax.set_xlabel("tilt β [°]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        ax.legend(loc="best")
+    fig.suptitle(f"corner {distance:.0f} mm ahead, camera {height:.0f} mm high")
+    fig.tight_layout()
+    return fig
+
+
+def draw_implicit_residuals(fig: plt.Figure, tilts: ArrayLike, f_values: ArrayLike,
+                            g_values: ArrayLike, f_roots: Sequence[float],
+                            g_roots: Sequence[float], *, true_tilt_deg: float, distance: float,
+                            landmark_height: float, height: float) -> plt.Figure:
+    r"""Figure 2.9: the residuals :math:`f(\beta)` (2.36) and :math:`g(\beta)` (2.37) of the
+    implicit tilt from a landmark, with their roots.
+
+    The right panel's vertical range is cut at the 75th percentile of :math:`g`, which grows
+    steeply towards the poles of tan; the roots are marked on the zero line.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The (empty) figure to draw into, e.g. the one :func:`worldmodel.book.explorer` passes.
+    tilts : array_like, shape (n,)
+        The tilts :math:`\beta` (rad) at which the residuals are evaluated; drawn in degrees.
+    f_values : array_like, shape (n,)
+        :math:`f(\beta)` (rad²), NaN outside its domain.
+    g_values : array_like, shape (n,)
+        :math:`g(\beta)` (mm²).
+    f_roots, g_roots : sequence of float
+        The roots (rad) of the expressions squared in :math:`f` and :math:`g`.
+    true_tilt_deg : float
+        The camera's true tilt (degrees), marked by a dotted vertical line.
+    distance, landmark_height, height : float
+        The landmark's distance d, its height :math:`h_R` and the camera's height h (mm), for
+        the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``, with two axes.
+    """
+    ax0, ax1 = fig.subplots(1, 2)
+    ax0.plot(np.degrees(tilts), f_values)
+    ax1.plot(np.degrees(tilts), g_values)
+    for ax, name, ylabel in ((ax0, "f (2.36)", "f(β) [rad²]"), (ax1, "g (2.37)", "g(β) [mm²]")):
+        ax.axvline(true_tilt_deg, color="C3", ls=":", label=f"true tilt {true_tilt_deg:.0f}°")
+        ax.set_xlabel("tilt β [°]")
+        ax.set_ylabel(ylabel)
+        ax.set_title(name)
+        ax.legend()
+    ax1.set_ylim(0, float(np.nanpercentile(g_values, 75)))
+    for ax, roots in ((ax0, f_roots), (ax1, g_roots)):
+        for r in roots:
+            ax.plot(np.degrees(r), 0, "o", color="C3", ms=6, clip_on=False)
+    fig.suptitle(f"d = {distance:.0f} mm, $h_R$ = {landmark_height:.0f} mm, "
+                 f"h = {height:.0f} mm")
+    fig.tight_layout()
+    return fig
+
+
+def draw_intercept_deviation(fig: plt.Figure, tilts: ArrayLike, deviation: ArrayLike,
+                             visible: tuple[float, float], distances: ArrayLike,
+                             max_deviation: ArrayLike, max_deviation_printed: ArrayLike, *,
+                             distance: float, height: float, landmark_height: float,
+                             fov_deg: float) -> plt.Figure:
+    r"""Figure 2.12: the deviation of the intercept method's tilt from the true tilt.
+
+    Top: :math:`|\beta^* - \beta(\beta^*)|` (2.45) over the true tilt :math:`\beta^*` at one
+    distance, the tilts at which the whole landmark is in view (2.46) shaded. Bottom: the
+    largest deviation in view against the distance, for the derived and for the printed
+    (symmetric) range of (2.46), with the thesis' bound of 0.5°.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The (empty) figure to draw into, e.g. the one :func:`worldmodel.book.explorer` passes.
+    tilts : array_like, shape (n,)
+        The true tilts :math:`\beta^*` (rad) of the top panel; drawn in degrees.
+    deviation : array_like, shape (n,)
+        The deviation (rad) at each tilt; drawn in degrees.
+    visible : (float, float)
+        The lowest and highest tilt (rad) at which the landmark is fully in view.
+    distances : array_like, shape (m,)
+        The distances d (mm) of the bottom panel.
+    max_deviation, max_deviation_printed : array_like, shape (m,)
+        The largest deviation in view (rad) at each distance, with the derived and with the
+        printed tilt range; drawn in degrees.
+    distance : float
+        The top panel's distance d (mm), also marked in the bottom panel.
+    height, landmark_height : float
+        The camera's height h and the landmark's height H (mm), for the title.
+    fov_deg : float
+        The camera's vertical opening angle (degrees), for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``, with two axes.
+    """
+    ax0, ax1 = fig.subplots(2, 1)
+    ax0.plot(np.degrees(tilts), np.degrees(deviation), label="|β* − β(β*)| (2.45)")
+    ax0.axvspan(math.degrees(visible[0]), math.degrees(visible[1]), color="C2", alpha=0.15,
+                label="landmark fully in view (2.46, derived)")
+    ax0.set_xlabel("true tilt β* [°]")
+    ax0.set_ylabel("deviation [°]")
+    ax0.set_title(f"d = {distance:.0f} mm, H = {landmark_height:.0f} mm, h = {height:.0f} mm, "
+                  f"FOV {fov_deg:.0f}°")
+    ax0.legend(loc="upper center")
+    ax1.plot(distances, np.degrees(max_deviation), label="visible range (2.46) derived")
+    ax1.plot(distances, np.degrees(max_deviation_printed), ls="--",
+             label="symmetric range, (2.46) as printed")
+    ax1.axhline(0.5, color="C3", ls=":", label="0.5° (thesis' bound)")
+    ax1.axvline(distance, color="0.5", lw=0.8)
+    ax1.set_xlabel("distance d [mm]")
+    ax1.set_ylabel("largest deviation in view [°]")
+    ax1.legend(loc="center right")
+    fig.tight_layout()
+    return fig
+
+
 # --------------------------------------------------------------------------- diagrams
 
 def mark_diagram(ax: Axes) -> Axes:
@@ -721,6 +893,92 @@ def shade_field(ax: Axes, values: ArrayLike, extent: tuple[float, float, float, 
     if label:
         ax.figure.colorbar(im, ax=ax, label=label)   # the axes' own figure, not plt.gcf()
     return im
+
+
+def draw_soft_cuts(fig: plt.Figure, a: BoxUnion, b: BoxUnion, cuts: Sequence[BoxUnion],
+                   intersection: BoxUnion, lams: Sequence[float]) -> plt.Figure:
+    r"""Figure 3.5: soft-cuts :math:`A \cap_\lambda B` (3.30) of two interval constraints, one
+    panel per :math:`\lambda`, each with the ordinary intersection :math:`A \cap B` inside.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The (empty) figure to draw into, e.g. the one :func:`worldmodel.book.explorer` passes.
+    a, b : BoxUnion
+        The two-dimensional constraints A and B (grey).
+    cuts : sequence of BoxUnion
+        The soft-cut :math:`A \cap_\lambda B` for each of ``lams`` (black).
+    intersection : BoxUnion
+        :math:`A \cap B` (orange).
+    lams : sequence of float
+        The interpolation parameters :math:`\lambda`, for the panels' titles.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``, with one axes per :math:`\lambda` and a common legend below them.
+    """
+    axes = np.atleast_1d(fig.subplots(1, len(lams), sharey=True))
+    for ax, lam, cut in zip(axes, lams, cuts):
+        draw_boxes(ax, a, facecolor="0.6", alpha=0.5, label="A")
+        draw_boxes(ax, b, facecolor="0.4", alpha=0.5, label="B")
+        draw_boxes(ax, cut, facecolor="k", alpha=0.8, label=r"$A \cap_\lambda B$")
+        draw_boxes(ax, intersection, facecolor="C1", alpha=0.9, label=r"$A \cap B$")
+        ax.set_xlim(-0.2, 3.2)
+        ax.set_ylim(-0.2, 2.7)
+        ax.set_aspect("equal")
+        ax.set_title(f"λ = {lam:g}")
+        ax.set_xlabel("$p_x$ [–]")
+    axes[0].set_ylabel("$p_y$ [–]")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=4)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    return fig
+
+
+def draw_interval_hulls(fig: plt.Figure, pairs: Mapping[str, tuple[BoxUnion, BoxUnion]],
+                        hulls: Mapping[str, BoxUnion], ratios: Mapping[str, float],
+                        merges: Mapping[str, bool], delta: float) -> plt.Figure:
+    r"""Figure 3.6: pairs of interval constraints and their interval hull (def. 3.4.3), solid
+    where the hull merges them by (3.41), dashed where they are kept apart.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The (empty) figure to draw into, e.g. the one :func:`worldmodel.book.explorer` passes.
+    pairs : mapping of str to (BoxUnion, BoxUnion)
+        The two-dimensional constraints A (blue) and B (green) of each panel, by its name
+        ("a)", ...); one panel per pair, in order.
+    hulls : mapping of str to BoxUnion
+        The interval hull of each pair.
+    ratios : mapping of str to float
+        The enlargement factor :math:`Amb(H)/Amb(A \cup B)` of each pair, for the titles.
+    merges : mapping of str to bool
+        Whether each pair is merged (the factor is at most ``delta``).
+    delta : float
+        The maximal enlargement factor :math:`\delta`, for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig``, with one axes per pair.
+    """
+    axes = fig.subplots(1, len(pairs), squeeze=False)[0]
+    for ax, (name, (a, b)) in zip(axes, pairs.items()):
+        merged = merges[name]
+        draw_boxes(ax, a, facecolor="C0", alpha=0.4)
+        draw_boxes(ax, b, facecolor="C2", alpha=0.4)
+        draw_boxes(ax, hulls[name], facecolor="none", edgecolor="C3" if merged else "0.6",
+                   alpha=1, lw=2, ls="-" if merged else "--")
+        ax.set_xlim(-0.3, 3.3)
+        ax.set_ylim(-0.3, 2.8)
+        ax.set_aspect("equal")
+        ax.axis("off")
+        ax.set_title(f"{name} ratio {ratios[name]:.2f}:\n"
+                     + ("merged" if merged else "kept apart"))
+    fig.suptitle(f"merged where the ratio Amb(H)/Amb(A∪B) ≤ δ = {delta:g}")
+    fig.tight_layout()
+    return fig
 
 
 # --------------------------------------------------------------------------- chapter 4
@@ -1203,14 +1461,8 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
     empty = (nc == 0) & (ni == 0)
     for mask, colour, alpha in ((empty, "0.6", 0.12), (rejected, "C1", 0.3)):
         for ax in axes:
-            start = None
-            for k in range(len(t) + 1):
-                q = k < len(t) and mask[k]
-                if q and start is None:
-                    start = k
-                if not q and start is not None:
-                    ax.axvspan(start - 0.5, k - 0.5, color=colour, alpha=alpha, lw=0)
-                    start = None
+            for start, stop in true_runs(np.asarray(mask, dtype=bool)):
+                ax.axvspan(start - 0.5, stop - 0.5, color=colour, alpha=alpha, lw=0)
     axes[0].plot(t, area, color="k", lw=1.2)
     axes[0].plot(t[rejected], area[rejected], "o", color="C1", ms=4,
                  label="all percepts rejected")
@@ -1234,4 +1486,58 @@ def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent:
     axes[2].set_xlabel("time (frame)")
     axes[2].legend(loc="upper right", framealpha=0.85, ncol=2)
     fig.tight_layout()
+    return fig
+
+
+# --------------------------------------------------------------------------- the package
+
+def draw_layer_diagram(rows: Sequence[Sequence[str]], imports: Mapping[tuple[str, str], int],
+                       captions: Mapping[str, str] | None = None) -> plt.Figure:
+    """The package's layers: one box per part, the top row first, and an arrow from each part
+    to each part it imports directly, as wide as the number of module imports along it.
+
+    Parameters
+    ----------
+    rows : sequence of sequence of str
+        The parts, row by row from the top (:func:`worldmodel.book.package_map.layer_rows`).
+    imports : mapping of (str, str) to int
+        ``(importing part, imported part)`` -> number of module imports, the arrows to draw
+        (:func:`worldmodel.book.package_map.direct_imports`).
+    captions : mapping of str to str, optional
+        A second line for a part's box (e.g. the thesis chapter it holds).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The diagram (a drawing: its axes carry no quantity).
+    """
+    captions = dict(captions or {})
+    n_rows = len(rows)
+    fig, ax = plt.subplots(figsize=(7.0, 0.95 * n_rows + 0.2))
+    ax.set_axis_off()
+    ax.set_xlim(0.0, 1.0)
+    ax.set_ylim(0.0, 1.0)
+    boxes = {}
+    for r, row in enumerate(rows):
+        for c, part in enumerate(row):
+            text = f"{part}\n{captions[part]}" if part in captions else part
+            boxes[part] = ax.text((c + 0.5) / len(row), 1.0 - (r + 0.5) / n_rows, text,
+                                  ha="center", va="center", fontsize=12, zorder=2,
+                                  bbox=dict(boxstyle="round,pad=0.4", fc="white", ec="k",
+                                            lw=1.0))
+    biggest = max(imports.values(), default=1)
+    half = 0.3 / n_rows                              # a box's half-height, axes units
+    for (a, b), n in imports.items():
+        if a in boxes and b in boxes:
+            (xa, ya), (xb, yb) = boxes[a].get_position(), boxes[b].get_position()
+            # an arrow that would cross a box of a row between bows outwards, around it
+            past = any(abs(x - (xa + (xb - xa) * (ya - y) / (ya - yb))) < 0.15
+                       for p, (x, y) in ((p, t.get_position()) for p, t in boxes.items())
+                       if min(ya, yb) < y < max(ya, yb) and p not in (a, b))
+            side = 1.0 if (xa + xb) / 2 > 0.5 else -1.0
+            bend = 0.0 if not past else 0.5 * side * (1 if xb < xa else -1)
+            ax.annotate("", xy=(xb, yb + half), xytext=(xa, ya - half), zorder=1,
+                        arrowprops=dict(arrowstyle="-|>", color="0.3", mutation_scale=16,
+                                        lw=0.8 + 2.2 * n / biggest, shrinkA=0, shrinkB=0,
+                                        connectionstyle=f"arc3,rad={bend}"))
     return fig

@@ -87,6 +87,33 @@ def test_code_fits_the_column(path):
                       f"characters, e.g. cell {wide[0][0]}: {wide[0][2]!r}")
 
 
+#: the longest function a chapter or exercise cell may define (def line to last line): longer
+#: experiment or drawing code belongs in the package, with its tests
+MAX_FUNCTION_LINES = 15
+
+
+def long_functions(source: str) -> list[tuple[str, int]]:
+    """``(name, lines)`` of each function in ``source`` longer than MAX_FUNCTION_LINES."""
+    return [(n.name, n.end_lineno - n.lineno + 1) for n in ast.walk(_tree(source))
+            if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))
+            and n.end_lineno - n.lineno + 1 > MAX_FUNCTION_LINES]
+
+
+def test_long_functions_are_found():
+    body = "\n".join(f"    x{i} = {i}" for i in range(15))
+    assert long_functions(f"def f():\n{body}\n") == [("f", 16)]
+    assert long_functions("def g():\n    return 1\n") == []
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_chapter_functions_are_short(path):
+    """No chapter or exercise cell defines a function over 15 lines: the chapters call the
+    package, where experiment code lives with its tests."""
+    long = [f"cell {i}: {name} ({n} lines)" for i, c in enumerate(_cells(path))
+            for name, n in long_functions(c.source)]
+    assert not long, f"{path.name}: " + "; ".join(long)
+
+
 @pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
 def test_setup_cell_is_folded(path):
     cells = _cells(path)

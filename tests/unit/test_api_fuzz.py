@@ -72,6 +72,9 @@ EXEMPT_MODULES = {
                            "computational API",
     "worldmodel.book": "the chapters' tooling (glue for the site, progress bars); not a "
                        "computational API, covered by test_book.py",
+    "worldmodel.vision.experiments": "covered by its own tests (test_vision_experiments.py: "
+                                     "every argument's ValueError); its functions render "
+                                     "and detect whole walks, too slow for the walk's sweep",
     "worldmodel.simulation.logs": "covered by its own tests (test_logs.py, test_logs_corrupt.py)",
     "worldmodel.further.inconsistency": "covered by its own tests (test_further_work.py: every "
                                "argument's ValueError); its functions replay whole logs or "
@@ -90,6 +93,16 @@ EXEMPT = {
     # abstract or structural types
     "constraints.sets.Constraint": "abstract base class; its methods are walked on every "
                                    "concrete subclass",
+    # the constraint protocol's unchecked hot path (the checked forms distance, contains,
+    # sample are walked); propagation and measures call these on validated arrays
+    **{f"constraints.sets.{c}.{m}": "unchecked protocol method on validated arrays "
+       "(documented so); the checked form is walked"
+       for c in ("UnionConstraint", "BoxConstraint", "RingConstraint", "DiscConstraint",
+                 "HalfPlaneConstraint", "HyperplaneConstraint", "SegmentConstraint",
+                 "PointConstraint", "SetConstraint")
+       for m in ("distance_unchecked", "contains_unchecked", "min_linear")},
+    "constraints.sets.ConstraintNet.distance_unchecked": "unchecked protocol method on "
+        "validated arrays (documented so); the checked form is walked",
     "simulation.harness.Locator": "a typing.Protocol (what replay() drives); no behaviour",
     "localization.percepts.Percept": "a typing.Union alias of LinePercept and LandmarkPercept",
     # result records: built by the package from validated values and returned; their
@@ -121,6 +134,16 @@ EXEMPT = {
                             "form",
     "core.geometry.wrap_angle": "the unchecked vectorised wrap of the hot paths (documented so); "
                            "geometry.normalize_angle is the checked form",
+    "core.geometry.cos_range": "the unchecked vectorised cosine range of the hot paths "
+                               "(documented so); its callers validate the intervals",
+    "core.geometry.cos_range_scalar": "plain math code the compiled kernels take (numba): no "
+                                      "checks inside",
+    "localization.percept_constraints.line_side_ranges": "the unchecked (4.28)-(4.30) step "
+        "of line_boxes and of further.refinement, which validate the percept first",
+    "localization.percept_constraints.line_rectangle_corners": "the unchecked corner map of "
+        "line_boxes and of further.refinement, which validate first",
+    "constraints.intervals.as_box_union": "an argument check itself (its ValueError naming "
+                                          "the argument is its result; test_intervals.py)",
     # callables that take callables: their arguments are functions of the caller's; the
     # registry gives valid ones, but a bad *function* cannot be told from a good one before
     # it is called -- the returned closures are walked through the functions that use them
@@ -154,7 +177,7 @@ def _public_modules() -> list[str]:
     for info in pkgutil.walk_packages(worldmodel.__path__, "worldmodel."):
         if any(part.startswith("_") for part in info.name.split(".")):
             continue
-        if info.name not in EXEMPT_MODULES:
+        if not any(info.name == m or info.name.startswith(m + ".") for m in EXEMPT_MODULES):
             names.append(info.name)
     return sorted(names)
 
@@ -615,6 +638,19 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "localization.percept_constraints.line_position_region": {"landmark": lambda: SPL.lines[0]},
     "localization.percept_constraints.wrap_alpha_boxes": {
         "bounds": lambda: np.array([[[0.0, 1.0], [0.0, 1.0], [3.0, 3.5]]])},
+    # pixel-level ball entry (§2.2.1 from pixels)
+    "vision.measurements.ball_from_pixels": {"intrinsics": lambda: AIBO.intrinsics(),
+                                             "centre": lambda: (200.0, 150.0),
+                                             "radius": lambda: 12.0},
+    "vision.measurements.tilt_from_ball_pixels": {"intrinsics": lambda: AIBO.intrinsics(),
+                                                  "centre": lambda: (200.0, 150.0),
+                                                  "radius": lambda: 12.0, "h": lambda: 150.0,
+                                                  "rho": lambda: 45.0},
+    # runs and the recovery time
+    "core.sequences.true_runs": {"mask": lambda: np.array([True, True, False, True])},
+    "core.sequences.longest_true_run": {"mask": lambda: np.array([True, True, False, True])},
+    "simulation.harness.recovery_time": {"position_errors": lambda: [900.0, 100.0, 100.0],
+                                         "start": lambda: 0, "hold": lambda: 2},
     # localization
     "localization.constraint_locator.enlarge_boxes": {"lam": lambda: 1.2},
     "localization.constraint_locator.enlarge_boxes_printed": {"lam": lambda: 1.2},
@@ -660,7 +696,7 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "simulation.simulator.ViewModel.with_pan": {"pan": lambda: 0.2},
     "simulation.simulator.SensorNoise.apply_landmark": {"p": _landmark_percept},
     "simulation.simulator.SensorNoise.apply_line": {"p": _line_percept},
-    "simulation.simulator.SensorNoise.landmark_distance_scale": {"distance": lambda: 2000.0},
+    "simulation.simulator.SensorNoise.landmark_d_scale": {"distance": lambda: 2000.0},
     "simulation.simulator.SensorNoise.line_d_scale": {"d": lambda: 1000.0},
     "simulation.simulator.Perception.exact": {"**": lambda: {"sample_step": 40.0}},
     "simulation.simulator.OdometryNoise.exact": {"**": lambda: {"drift_scale": 0.01}},

@@ -533,8 +533,10 @@ def test_replay_dead_reckoning_errors_computed_independently(kidnap_log):
     assert res.step_times.shape == (len(log),) and np.all(res.step_times >= 0)
     assert res.name == "DeadReckoning"
     summ = res.summary()
-    assert summ["mean_position_error"] == pytest.approx(res.position_errors.mean())
-    assert summ["max_step_time"] == pytest.approx(res.step_times.max())
+    assert summ["mean_position_error_mm"] == pytest.approx(res.position_errors.mean())
+    assert summ["max_step_ms"] == pytest.approx(1e3 * res.step_times.max())
+    assert summ["mean_heading_error_deg"] == pytest.approx(
+        math.degrees(np.abs(res.heading_errors).mean()))
 
 
 def test_exact_odometry_dead_reckoning_has_no_error():
@@ -592,3 +594,27 @@ def test_replay_bad_input(scan_log):
         harness.replay([], Recorder())
     with pytest.raises(ValueError, match="observe"):
         harness.replay(scan_log, Recorder(), observe=3)
+
+
+def test_read_log_reads_an_open_file_as_write_log_writes_one(tmp_path):
+    """read_log takes what write_log takes: a text stream, and also a binary file, read from
+    the current position and left open; a closed or write-only file is refused by name."""
+    log = sim.circle_scenario(np.random.default_rng(5), n_frames=4)
+    text = io.StringIO()
+    logs.write_log(log, text)
+    text.seek(0)
+    back = logs.read_log(text)
+    assert not text.closed and len(back.frames) == len(log.frames)
+    assert [f.truth for f in back.frames] == [f.truth for f in log.frames]
+    path = tmp_path / "run.jsonl"
+    logs.write_log(log, path)
+    with open(path, "rb") as fh:
+        assert logs.read_log(fh).frames == back.frames
+    with open(path, encoding="utf-8") as fh:
+        assert logs.read_log(fh).frames == back.frames
+    closed = io.StringIO("x")
+    closed.close()
+    with pytest.raises(ValueError, match="path must be an open file"):
+        logs.read_log(closed)
+    with pytest.raises(ValueError, match="line 1"):
+        logs.read_log(io.StringIO("not json\n"))

@@ -336,3 +336,42 @@ def test_detectors_refuse_what_is_no_image():
             detection.detect_ball(bad)
     with pytest.raises(ValueError, match="colour"):
         detection.detect_posts(np.zeros((20, 20, 3), np.uint8), "red")
+
+
+def _exact_circle(k, obs):
+    """The pixel circle of a sphere's silhouette, from the cone geometry alone: along the line
+    to the principal point the silhouette spans the normalized radii tan(psi -+ alpha)
+    (psi: the centre ray's angle from the optical axis), so its centre there is their mean
+    and its radius half their difference (an independent computation, not the package's)."""
+    psi, phi = math.atan(math.hypot(obs.x, obs.y)), math.atan2(obs.y, obs.x)
+    near, far = math.tan(psi - obs.alpha), math.tan(psi + obs.alpha)
+    rc, a = (near + far) / 2, (far - near) / 2
+    return (k.cx + k.fx * rc * math.cos(phi), k.cy - k.fy * rc * math.sin(phi)), k.fx * a
+
+
+@pytest.mark.parametrize("ahead", [300.0, 600.0, 1500.0])
+def test_tilt_from_ball_pixels_is_exact_and_the_naive_route_is_not_eq_2_18(ahead):
+    """eq-2-17, eq-2-18 from pixels: a ball straight ahead (the 2D model of fig-2-4) seen as
+    its exact pixel circle gives the camera's true tilt through tilt_from_ball_pixels; reading
+    alpha = atan(r/f) and gamma = atan(y_c/f) off the circle instead errs (the silhouette of
+    an off-axis sphere is stretched; by 0.02 to 0.4 deg in these views)."""
+    k = dataclasses.replace(K_AIBO, fy=K_AIBO.fx)          # square pixels: a circle
+    cam = Camera(k, CameraPose(height=150.0, tilt=0.35))
+    obs = reference.ball_observation(cam, [ahead, 0.0, RHO], RHO)
+    centre, radius = _exact_circle(k, obs)
+    tilt = measurements.tilt_from_ball_pixels(k, centre, radius, 150.0, RHO)
+    assert abs(tilt - 0.35) < 1e-9
+    got = measurements.ball_from_pixels(k, centre, radius)
+    assert abs(got.alpha - obs.alpha) < 1e-12 and abs(got.gamma - obs.gamma) < 1e-12
+    naive = reference.tilt_from_ball(math.atan(radius / k.fx),
+                                     math.atan((k.cy - centre[1]) / k.fy), 150.0, RHO)
+    assert abs(naive - 0.35) > 1e-5
+
+
+def test_ball_from_pixels_names_bad_arguments():
+    with pytest.raises(ValueError, match="radius"):
+        measurements.ball_from_pixels(K_AIBO, (100.0, 80.0), 0.0)
+    with pytest.raises(ValueError, match="centre"):
+        measurements.ball_from_pixels(K_AIBO, (100.0, math.nan), 5.0)
+    with pytest.raises(ValueError, match="intrinsics"):
+        measurements.ball_from_pixels("aibo", (100.0, 80.0), 5.0)

@@ -433,10 +433,10 @@ def test_uniform_noise_defaults_inside_default_tolerances():
     for d in (0.0, 3000.0, 6000.0):
         e = n.line_d_scale(d)
         assert e <= t.line_distance(max(0.0, d - e)) and e <= t.line_distance(d + e)
-        e = n.landmark_distance_scale(d)
+        e = n.landmark_d_scale(d)
         assert e <= t.landmark_distance(max(1.0, d - e))
     assert n.line_beta <= t.line_beta and n.line_t <= t.line_t
-    assert n.landmark_bearing <= t.landmark_beta
+    assert n.landmark_beta <= t.landmark_beta
 
 
 def test_default_tolerances_are_k_sigma_of_the_default_noise_eq_4_3():
@@ -448,10 +448,10 @@ def test_default_tolerances_are_k_sigma_of_the_default_noise_eq_4_3():
     assert dataclasses.astuple(made) == pytest.approx(dataclasses.astuple(t), rel=1e-12)
     for d in (0.0, 1000.0, 4000.0):
         assert t.line_distance(d) == pytest.approx(t.k_sigma * n.line_d_scale(d))
-        assert t.landmark_distance(d) == pytest.approx(t.k_sigma * n.landmark_distance_scale(d))
+        assert t.landmark_distance(d) == pytest.approx(t.k_sigma * n.landmark_d_scale(d))
     assert t.line_beta == pytest.approx(t.k_sigma * n.line_beta)
     assert t.line_t == pytest.approx(t.k_sigma * n.line_t)
-    assert t.landmark_beta == pytest.approx(t.k_sigma * n.landmark_bearing)
+    assert t.landmark_beta == pytest.approx(t.k_sigma * n.landmark_beta)
     wide = t.scaled(2.0)
     assert wide.k_sigma == 2 * t.k_sigma and wide.line_distance(500) == 2 * t.line_distance(500)
 

@@ -210,7 +210,7 @@ def readability(fig: plt.Figure, *, png_width: float | None = None,
        texts -- is at least ``min_text_px`` (:data:`MIN_TEXT_PX`) at display size: a text of
        ``s`` pt is ``s * dpi / 72 * scale`` px.
     2. **Axis labels.** Every axis (x, y, and z of a 3-D axes) that shows tick labels has a
-       label. Axes drawn with ``set_axis_off()`` and axes marked with :func:`mark_diagram`
+       label. Axes drawn with ``set_axis_off()`` and axes marked with :func:`~worldmodel.plotting.mark_diagram`
        are drawings and exempt; an axis without tick labels (a shared axis, ticks removed)
        needs none.
     3. **Units.** The label of a numeric axis ends with its unit in parentheses or brackets,

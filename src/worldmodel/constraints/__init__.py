@@ -25,8 +25,8 @@ What is here
   the numerical checks :func:`is_locally_consistent` (Def. 3.3.2) and :func:`is_conservative`
   (Def. 3.3.3); the non-convergence example (3.21)-(3.24), :func:`example_nonconvergent`.
 
-Conventions
------------
+Conventions of the sets
+-----------------------
 * Points are ``(m, k)`` arrays; a single ``(k,)`` point gives a scalar (0-d) result. For
   ``k = 1`` pass ``(m, 1)``.
 * All sets are closed. Thin sets (segments, hyperplanes, points) contain a floating-point point

@@ -6,8 +6,8 @@ component-wise (3.25). A constraint that is a finite union of boxes is an elemen
 :class:`BoxUnion` stores such a cover as one float array ``bounds`` of shape ``(n, k, 2)``
 (``bounds[i, j] = (lower, upper)`` of box ``i`` on axis ``j``).
 
-Conventions
------------
+Conventions of the boxes
+------------------------
 * Boxes are **closed**; degenerate boxes (``lower == upper`` on some axes, e.g. points) are
   allowed. Two boxes that only touch therefore intersect in a degenerate box.
 * ``n = 0`` is the empty union; every operation accepts it.

@@ -277,7 +277,7 @@ class PointLandmark:
         return np.array([self.x, self.y])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Field:
     """A soccer field: its lines, point landmarks and the region a robot can stand on.
 
@@ -312,6 +312,11 @@ class Field:
     penalty_depth: float
     penalty_width: float
     source: dict[str, str] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        # short, so that signatures with a field as default stay readable (help(World))
+        return (f"Field({self.name!r}: {self.length:g} x {self.width:g} mm, "
+                f"{len(self.lines)} lines, {len(self.landmarks)} landmarks)")
 
     def __post_init__(self) -> None:
         v.text("name", self.name)

@@ -14,7 +14,10 @@ __all__ = ["true_runs", "longest_true_run"]
 
 
 def _mask(mask: ArrayLike) -> np.ndarray:
-    m = np.asarray(mask)
+    try:
+        m = np.asarray(mask)
+    except ValueError:                       # ragged
+        raise ValueError("mask must be a 1-d boolean array, got a ragged sequence") from None
     if m.ndim != 1 or m.dtype != np.bool_:
         raise ValueError(f"mask must be a 1-d boolean array, got {m.dtype} array of shape "
                          f"{m.shape}")

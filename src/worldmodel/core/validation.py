@@ -35,8 +35,8 @@ The checks
   ``inf``/``NaN`` (``1.7e308`` squared, a division by ``5e-324``);
 * :func:`broadcast`, :func:`float_or_array` -- shape helpers.
 
-Every message names the argument, shows the value (:func:`_show`) and says what is allowed.
-:func:`_show` formats any value for a message and never raises, whatever it is given.
+Every message names the argument, shows the value (:func:`show`) and says what is allowed.
+:func:`show` formats any value for a message and never raises, whatever it is given.
 """
 
 from __future__ import annotations

@@ -167,7 +167,7 @@ def evaluate(kind: Literal["constraint", "particle"], x: Sequence[float] | Array
     for lg, s in zip(logs, seeds):
         run = ex.replay(lg, make_locator(kind, x, seed=s))
         summ = run.summary(skip)
-        errs.append(summ["mean_position_error"])
+        errs.append(summ["mean_position_error_mm"])
         covs.append(summ.get("coverage", math.nan))
         times.append(run.step_times[skip:])
     return {"error": float(np.mean(errs)),

@@ -647,7 +647,7 @@ def reduce_box_array(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, 
     ranked by what they *add*, measured on the boxes as they are, so one merge never licenses
     the next (the cascade of a growing hull checked against (3.41)). Nearest partners are
     kept per box in a cost matrix, so a merge costs O(n). A union of more than ``1.5 max_boxes`` boxes is first
-    brought down to that size by coarse rounds (:func:`_merge_round`: the same cost, partners
+    brought down to that size by coarse rounds (``_merge_round``: the same cost, partners
     among the Z-order neighbours), so that large unions cost O(n log n), not O(n^2).
 
     Returns the boxes, their number and the plain volume the merges added (an upper bound of
@@ -980,7 +980,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
        belief was reset or the predicted pose lies outside the belief by more than the gate,
        or the belief is still wide;
     3. *update* with every percept the constraint integration used: a line is matched to the
-       field line that explains it best (:func:`_line_residual`), a landmark to the nearest
+       field line that explains it best (``_line_residual``), a landmark to the nearest
        landmark of its colour; the residuals of distance and direction are weighted with
        ``sigma = eps / k`` (``k`` the tolerance factor), outliers beyond the chi^2 gate are
        skipped (an extended Kalman filter, sequential updates, Joseph form);

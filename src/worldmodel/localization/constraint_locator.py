@@ -900,7 +900,8 @@ class ConstraintLocator:
                              cell=self.cell)
 
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
-        """One prediction + correction step; returns the estimate (:attr:`estimator`)."""
+        """One prediction + correction step; returns the estimate (by the ``estimator`` the
+        locator was made with)."""
         o = _check_motion("odometry", odometry)
         if isinstance(percepts, (str, bytes)) or not isinstance(percepts, Sequence):
             raise ValueError("percepts must be a sequence of LinePercept/LandmarkPercept, got "

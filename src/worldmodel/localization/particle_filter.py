@@ -929,7 +929,7 @@ class ParticleFilter:
         mean shift is run from the densest one. With hysteresis: the mode tracked from the
         previous estimate (moved by the odometry) is kept unless the densest mode is
         ``switch_ratio`` times denser, so a few fresh injections do not make the estimate
-        jump. :attr:`cluster_weight` is the weight within two kernel widths of the result.
+        jump. ``cluster_weight`` is the weight within two kernel widths of the result.
         (Compiled: :func:`~worldmodel.localization.particle_kernels.estimate`.)
         """
         if self._estimate is not None:

@@ -56,6 +56,14 @@ from worldmodel.localization.percepts import LANDMARK, LINE
 
 Array = NDArray[np.float64]
 
+__all__ = [
+    "sensor_params", "segment_table", "fold", "log_add_exp", "predict", "loglik",
+    "update_weights", "reset_candidates", "k_smallest", "draw_distinct", "sensor_reset",
+    "systematic_indices", "replace_lightest", "density", "self_density", "mean_shift",
+    "estimate", "S_HEIGHT", "S_LM_BEARING", "S_LM_ELEVATION", "S_LINE_BEARING",
+    "S_LINE_ELEVATION", "S_LINE_DIRECTION", "S_FLOOR", "N_SPARAMS", "CANDIDATE_WEIGHT_FLOOR",
+]
+
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
@@ -231,8 +239,8 @@ def loglik(poses: Array, packed: Array, segs: Array, lms: Array, sp: Array) -> A
 
     Returns
     -------
-    ``(m,)`` log-likelihoods, finite and <= 0 for finite input (``floor > 0``: >= ``k
-    log(floor)``).
+    ``(m,)`` log-likelihoods, finite and <= 0 for finite input (``floor > 0``:
+    >= ``k log(floor)``).
     """
     m = poses.shape[0]
     k = packed.shape[0]

@@ -203,15 +203,15 @@ class Tolerances:
         """``k_sigma`` times the standard deviations of a noise model.
 
         ``noise`` is anything with the attributes of :class:`~worldmodel.simulation.simulator.SensorNoise`
-        (``line_d``, ``line_d_relative``, ``line_beta``, ``line_t``, ``landmark_distance``,
-        ``landmark_distance_relative``, ``landmark_bearing``). Zero sigmas give the smallest
+        (``line_d``, ``line_d_relative``, ``line_beta``, ``line_t``, ``landmark_d``,
+        ``landmark_d_relative``, ``landmark_beta`` -- the names of this class's fields). Zero sigmas give the smallest
         tolerance ``1e-9`` (a constraint needs ``eps > 0``).
         """
         k = v.positive_scalar("k_sigma", k_sigma)
         try:
             vals = [float(getattr(noise, a)) for a in (
-                "line_d", "line_d_relative", "line_beta", "line_t", "landmark_distance",
-                "landmark_distance_relative", "landmark_bearing")]
+                "line_d", "line_d_relative", "line_beta", "line_t", "landmark_d",
+                "landmark_d_relative", "landmark_beta")]
         except (AttributeError, TypeError, ValueError):
             raise ValueError("noise must have the attributes of simulator.SensorNoise, got "
                              f"{type(noise).__name__}") from None

@@ -123,9 +123,26 @@ class Replay:
     def summary(self, skip: int = 0) -> dict[str, float]:
         """Errors and times of this run after the first ``skip`` frames.
 
-        Mean/median/max position error (mm), mean |heading error| (rad), mean/median/max
-        step time (s) and, for a set-valued locator, the share of frames whose set contains
-        the truth.
+        The units are in the keys, as in :func:`time_stats` and :class:`Summary`:
+        ``mean_position_error_mm``, ``median_position_error_mm``, ``max_position_error_mm``;
+        ``mean_heading_error_deg`` (of the absolute heading error); ``mean_step_ms``,
+        ``median_step_ms``, ``max_step_ms``; and, for a set-valued locator, ``coverage`` (the
+        share of frames whose set contains the truth).
+
+        Parameters
+        ----------
+        skip : int, optional
+            Frames left out at the start (the locator settling), ``0 <= skip < len(self)``.
+
+        Returns
+        -------
+        dict of str to float
+            The statistics above.
+
+        Raises
+        ------
+        ValueError
+            If ``skip`` is negative or not smaller than the number of frames.
         """
         skip = v.integer("skip", skip, minimum=0)
         if len(self) <= skip:
@@ -133,12 +150,13 @@ class Replay:
                              f"got {skip}")
         pe, he = self.position_errors[skip:], np.abs(self.heading_errors[skip:])
         st = self.step_times[skip:]
-        out = {"mean_position_error": float(pe.mean()),
-               "median_position_error": float(np.median(pe)),
-               "max_position_error": float(pe.max()),
-               "mean_heading_error": float(he.mean()),
-               "mean_step_time": float(st.mean()), "median_step_time": float(np.median(st)),
-               "max_step_time": float(st.max())}
+        ms = 1e3 * st
+        out = {"mean_position_error_mm": float(pe.mean()),
+               "median_position_error_mm": float(np.median(pe)),
+               "max_position_error_mm": float(pe.max()),
+               "mean_heading_error_deg": math.degrees(float(he.mean())),
+               "mean_step_ms": float(ms.mean()), "median_step_ms": float(np.median(ms)),
+               "max_step_ms": float(ms.max())}
         if self.coverage is not None:
             out["coverage"] = float(np.mean(self.coverage[skip:]))
         return out
@@ -272,16 +290,17 @@ def mean_ci(values: Sequence[float] | Array, level: float = 0.95) -> tuple[float
 class Summary:
     """Statistics of one locator over many runs (:func:`summarize`).
 
-    ``position_error`` and ``heading_error`` are (mean, 95 % half-width) over the runs of each
-    run's mean error after ``skip`` frames (mm, degrees); ``coverage`` likewise (a share, or
-    None); ``times`` the percentiles of all step times pooled (:func:`time_stats`, after the
-    skip as well); ``runs`` the number of runs.
+    ``position_error_mm`` and ``heading_error_deg`` are (mean, 95 % half-width) over the runs
+    of each run's mean error after ``skip`` frames; ``coverage`` likewise (a share, or None);
+    ``times_ms`` the percentiles of all step times pooled (:func:`time_stats`, after the skip
+    as well); ``runs`` the number of runs. Units are in the names, as in
+    :meth:`Replay.summary`.
     """
 
-    position_error: tuple[float, float]
-    heading_error: tuple[float, float]
+    position_error_mm: tuple[float, float]
+    heading_error_deg: tuple[float, float]
     coverage: tuple[float, float] | None
-    times: dict[str, float]
+    times_ms: dict[str, float]
     runs: int
     skip: int
 
@@ -293,8 +312,8 @@ def summarize(runs: Sequence[Replay], skip: int = 30) -> Summary:
         raise ValueError("runs must be a non-empty sequence of Replay")
     skip = v.integer("skip", skip, minimum=0)
     sums = [r.summary(skip) for r in runs]
-    pe = mean_ci([s["mean_position_error"] for s in sums])
-    he = mean_ci([math.degrees(s["mean_heading_error"]) for s in sums])
+    pe = mean_ci([s["mean_position_error_mm"] for s in sums])
+    he = mean_ci([s["mean_heading_error_deg"] for s in sums])
     cov = (mean_ci([s["coverage"] for s in sums])
            if all("coverage" in s for s in sums) else None)
     times = time_stats(np.concatenate([r.step_times[skip:] for r in runs]))

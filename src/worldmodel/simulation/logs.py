@@ -78,7 +78,7 @@ import os
 import secrets
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any, TextIO
+from typing import Any, BinaryIO, TextIO
 
 import numpy as np
 from numpy.typing import NDArray
@@ -590,6 +590,11 @@ def _is_file_object(obj: Any) -> bool:
             and callable(getattr(obj, "write", None)))
 
 
+def _is_readable_file(obj: Any) -> bool:
+    return (not isinstance(obj, (str, bytes, bytearray, os.PathLike))
+            and callable(getattr(obj, "read", None)))
+
+
 def _write_text_file(log: Log, fh: Any) -> None:
     if not isinstance(fh, io.TextIOBase) and (
             isinstance(fh, (io.RawIOBase, io.BufferedIOBase))
@@ -718,11 +723,21 @@ def log_from_lines(lines: Iterable[str]) -> Log:
     return parser.finish()
 
 
-def read_log(path: str | os.PathLike[str]) -> Log:
+def read_log(path: str | os.PathLike[str] | TextIO | BinaryIO) -> Log:
     """Read a log written by :func:`write_log`.
 
-    ``path`` is a file name (``str`` or ``os.PathLike``); file descriptors and other objects
-    are refused with a ``ValueError``.
+    Parameters
+    ----------
+    path : str, os.PathLike or file object
+        A file name, or an open file as :func:`write_log` takes one: a text file (opened
+        with ``encoding="utf-8"``, or an :class:`io.StringIO`) or a binary one (mode ``"rb"``,
+        :class:`io.BytesIO`), read from its current position to the end and left open. File
+        descriptors and other objects are refused with a ``ValueError``.
+
+    Returns
+    -------
+    Log
+        The log, validated.
 
     Raises
     ------
@@ -732,13 +747,26 @@ def read_log(path: str | os.PathLike[str]) -> Log:
         UTF-8, invalid JSON, a wrong format or version, a missing, unknown, duplicated or
         ill-typed field, a number that is not finite or out of bounds, frames out of order
         or not strictly increasing in time, a blank line before the end, or a frame count
-        that disagrees with the header.
+        that disagrees with the header. Also for a closed file, or a file opened for writing
+        only.
     OSError
         If the file cannot be read.
     """
-    name = _file_name(path, "a file name (str or os.PathLike)")
-    with open(name, "rb") as fh:
-        data = fh.read()
+    if _is_readable_file(path):
+        if getattr(path, "closed", False) is True:
+            raise ValueError(f"path must be an open file, got the closed file {v.show(path)}")
+        got = path.read()
+        if isinstance(got, str):
+            data = got.encode("utf-8", errors="surrogateescape")
+        elif isinstance(got, (bytes, bytearray)):
+            data = bytes(got)
+        else:
+            raise ValueError(f"path must be a file whose read() gives str or bytes, got "
+                             f"{type(got).__name__} from {v.show(path)}")
+    else:
+        name = _file_name(path, "a file name (str or os.PathLike) or an open file")
+        with open(name, "rb") as fh:
+            data = fh.read()
     parser = _LogParser()
     for no, raw in enumerate(data.split(b"\n"), start=1):
         text: str | ValueError

@@ -553,10 +553,10 @@ class SensorNoise:
         Direction ``beta`` of a line, rad (default 0.05).
     line_t
         Each end ``t_min``, ``t_max`` independently, mm (default 50); the two are re-sorted.
-    landmark_distance, landmark_distance_relative
-        Landmark distance: ``landmark_distance + landmark_distance_relative * distance``
+    landmark_d, landmark_d_relative
+        Landmark distance: ``landmark_d + landmark_d_relative * distance``
         (default 50 mm + 5 %); clipped to >= 1 mm.
-    landmark_bearing
+    landmark_beta
         Landmark bearing, rad (default 0.03).
 
     With ``"uniform"`` the defaults lie inside the default
@@ -569,14 +569,14 @@ class SensorNoise:
     line_d_relative: float = 0.02
     line_beta: float = 0.05
     line_t: float = 50.0
-    landmark_distance: float = 50.0
-    landmark_distance_relative: float = 0.05
-    landmark_bearing: float = 0.03
+    landmark_d: float = 50.0
+    landmark_d_relative: float = 0.05
+    landmark_beta: float = 0.03
 
     def __post_init__(self) -> None:
         v.choice("model", self.model, ("none", "gaussian", "uniform"))
-        for name in ("line_d", "line_d_relative", "line_beta", "line_t", "landmark_distance",
-                     "landmark_distance_relative", "landmark_bearing"):
+        for name in ("line_d", "line_d_relative", "line_beta", "line_t", "landmark_d",
+                     "landmark_d_relative", "landmark_beta"):
             object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name),
                                                              allow_zero=True))
 
@@ -585,10 +585,10 @@ class SensorNoise:
         dd = v.positive_scalar("d", d, allow_zero=True)
         return v.finite_result(self.line_d + self.line_d_relative * dd, "the sigma", d=dd)
 
-    def landmark_distance_scale(self, distance: float) -> float:
+    def landmark_d_scale(self, distance: float) -> float:
         """The sigma (or bound) of a landmark distance ``distance``."""
         dd = v.positive_scalar("distance", distance, allow_zero=True)
-        return v.finite_result(self.landmark_distance + self.landmark_distance_relative * dd,
+        return v.finite_result(self.landmark_d + self.landmark_d_relative * dd,
                                "the sigma", distance=dd)
 
     def _draw(self, rng: np.random.Generator, scales: ArrayLike) -> Array:
@@ -615,7 +615,7 @@ class SensorNoise:
         _rng(rng)
         if self.model == "none":
             return p
-        e = self._draw(rng, [self.landmark_distance_scale(p.distance), self.landmark_bearing])
+        e = self._draw(rng, [self.landmark_d_scale(p.distance), self.landmark_beta])
         return LandmarkPercept(p.colour, max(p.distance + e[0], 1.0), p.bearing + e[1], p.kind,
                                p.false_positive)
 

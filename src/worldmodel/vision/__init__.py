@@ -14,14 +14,16 @@ objects (*Visuelle Distanzbestimmung anhand von Referenzobjekten*).
   image (ball, lines, corners, grid, goal posts, another robot);
 * :mod:`~worldmodel.vision.measurements` -- §2.4: from detections to the angles and distances
   the methods of §2.2 take;
-* :mod:`~worldmodel.vision.experiments` -- the experiments of §2.4, as chapter 2.4 runs them.
+* :mod:`~worldmodel.vision.experiments` -- the experiments of §2.4, as chapter 2.4 runs them;
+* :mod:`~worldmodel.vision.opencv` -- OpenCV, imported on first use.
 
 The renderer and the detectors need OpenCV; they are imported only when used.
 """
 
 import importlib
 
-__all__ = ["camera", "detection", "error_analysis", "measurements", "reference", "render", "robots", "walk"]
+__all__ = ["camera", "robots", "reference", "error_analysis", "walk", "render", "detection",
+           "measurements", "experiments", "opencv"]
 
 
 def __getattr__(name: str):

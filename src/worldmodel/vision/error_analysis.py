@@ -78,7 +78,7 @@ __all__ = [
     "visible_tilt_range", "visible_tilt_range_printed", "visible_tilt_range_literal",
     "MaxDeviation", "max_intercept_deviation",
     "roll_tilt_error",
-    "NotInViewError", "BALL_RADIUS", "LANDMARK_HEIGHT", "CORNER_ARM", "PixelSensitivity",
+    "BALL_RADIUS", "LANDMARK_HEIGHT", "CORNER_ARM", "PixelSensitivity",
     "pixel_sensitivity", "sensitivity_table",
 ]
 
@@ -522,8 +522,9 @@ def roll_tilt_error(x: ArrayLike, roll: ArrayLike, y: ArrayLike = 1.0,
     Returns
     -------
     The error (rad), a float for scalar input. It equals
-    ``|tilt_from_ball_ignoring_roll(alpha, x, y, roll, f, h, rho) -
-    tilt_from_ball_ignoring_roll(alpha, x, y, 0, f, h, rho)|`` of :mod:`worldmodel.vision.reference`
+    the absolute difference of ``tilt_from_ball_ignoring_roll(alpha, x, y, roll, f, h, rho)``
+    and ``tilt_from_ball_ignoring_roll(alpha, x, y, 0, f, h, rho)`` of
+    :mod:`worldmodel.vision.reference`
     for every ball (alpha, h, rho) -- the tests check that.
     """
     ff = v.positive_scalar("f", f)

@@ -3,7 +3,8 @@ r"""From detections to the quantities the methods of §2.2 take: angles and dist
 :mod:`worldmodel.vision.detection` finds the reference objects in an image, in pixels; this
 module turns what it found into the inputs of :mod:`worldmodel.vision.reference`:
 
-* :func:`ball_measurement` inverts the projection of a sphere (the silhouette of a ball off
+* :func:`ball_measurement` (and :func:`ball_from_pixels` for a circle fitted to the ball,
+  :func:`tilt_from_ball_pixels` for the tilt from it) inverts the projection of a sphere (the silhouette of a ball off
   the optical axis is an ellipse, elongated along the line to the principal point) into the
   angular radius :math:`\alpha` of (2.17) and the centre's elevation :math:`\gamma` of (2.18);
   :func:`size_distance` and :func:`bearing_distance` are the two distances of §2.4.2 (by the
@@ -25,11 +26,11 @@ from worldmodel.core import validation as v
 from worldmodel.vision.camera import Camera, CameraIntrinsics
 from worldmodel.vision.detection import BallDetection, PostDetection
 from worldmodel.vision.reference import (
-    BallObservation, distance_from_angular_radius, horizon_point_on_post, roll_from_horizon_points,
+    BallObservation, distance_from_angular_radius, tilt_from_ball, horizon_point_on_post, roll_from_horizon_points,
 )
 
 __all__ = [
-    "ball_measurement", "size_distance", "bearing_distance", "post_angles", "HorizonEstimate",
+    "ball_measurement", "ball_from_pixels", "tilt_from_ball_pixels", "size_distance", "bearing_distance", "post_angles", "HorizonEstimate",
     "horizon_from_posts",
 ]
 
@@ -57,15 +58,22 @@ def ball_measurement(intrinsics: CameraIntrinsics, detection: BallDetection) -> 
     """
     k = v.instance("intrinsics", intrinsics, CameraIntrinsics)
     d = v.instance("detection", detection, BallDetection)
-    X = (d.centre[0] - k.cx) / k.fx
-    Y = (k.cy - d.centre[1]) / k.fy
+    return _sphere_silhouette(k, d.centre, d.axes, d.angle)
+
+
+def _sphere_silhouette(k: CameraIntrinsics, centre: ArrayLike, axes: tuple[float, float],
+                       angle: float) -> BallObservation:
+    """:func:`ball_measurement` on an ellipse given by its pixel centre, semi-axes and the
+    angle (rad) of its first axis."""
+    X = (float(centre[0]) - k.cx) / k.fx
+    Y = (k.cy - float(centre[1])) / k.fy
     rc = math.hypot(X, Y)
     phi = math.atan2(Y, X) if rc > 1e-12 else 0.0
     ep = np.array([k.fx * math.cos(phi), -k.fy * math.sin(phi)])     # pixel direction
     e = ep / np.linalg.norm(ep)
-    u1 = np.array([math.cos(d.angle), math.sin(d.angle)])
+    u1 = np.array([math.cos(angle), math.sin(angle)])
     u2 = np.array([-u1[1], u1[0]])
-    half = 1.0 / math.sqrt((e @ u1) ** 2 / d.axes[0] ** 2 + (e @ u2) ** 2 / d.axes[1] ** 2)
+    half = 1.0 / math.sqrt((e @ u1) ** 2 / axes[0] ** 2 + (e @ u2) ** 2 / axes[1] ** 2)
     a = half / float(np.linalg.norm(ep))
     p, m = math.atan(rc + a), math.atan(rc - a)
     psi, alpha = (p + m) / 2, (p - m) / 2
@@ -73,6 +81,88 @@ def ball_measurement(intrinsics: CameraIntrinsics, detection: BallDetection) -> 
         raise ValueError(f"detection gives no angular radius in (0, pi/2): {alpha!r}")
     x, y = math.tan(psi) * math.cos(phi), math.tan(psi) * math.sin(phi)
     return BallObservation(alpha=alpha, gamma=math.atan(y), x=x, y=y)
+
+
+def ball_from_pixels(intrinsics: CameraIntrinsics, centre: ArrayLike, radius: float
+                     ) -> BallObservation:
+    r"""The angular radius and centre direction of a ball seen as a circle of pixels.
+
+    The pixel-level entry to the ball method of §2.2.1: a detector that fits a circle to the
+    ball (centre and radius in pixels) gives, through :func:`ball_measurement`'s inversion of
+    the sphere's projection, the :math:`lpha` of (2.17) and :math:`\gamma` of (2.18) that
+    :func:`~worldmodel.vision.reference.tilt_from_ball` takes. The radius is read as the
+    silhouette's half-extent along the line to the principal point (where the ellipse of an
+    off-axis ball is longest).
+
+    This is the right route, not ``alpha = arctan(radius / f)`` and ``gamma = arctan(y_c / f)``
+    from the circle's centre ``y_c``: the image of a sphere off the optical axis is stretched
+    (``tan`` is not linear), so the silhouette's centre is not the image of the ball's centre
+    and its pixel radius is not ``f tan(alpha)``. For an Aibo camera at 150 mm with tilt
+    0.35 rad and a ball straight ahead at 0.3, 0.6 and 1.5 m, the naive route's tilt errs by
+    0.02 deg, 0.38 deg and 0.35 deg (``tests/unit/test_perception.py``): small as the
+    stretch is, the arccos of (2.18) magnifies an error in a small angular radius.
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's pixel geometry (focal lengths and principal point, pixels).
+    centre : array_like, shape (2,)
+        The circle's centre ``(u, v)`` in pixels (``u`` right, ``v`` down).
+    radius : float
+        The circle's radius in pixels, positive.
+
+    Returns
+    -------
+    BallObservation
+        ``alpha`` (angular radius, rad), ``gamma`` (elevation of the centre above the optical
+        axis, rad), and the centre's normalized image coordinates ``x`` (right), ``y`` (up).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite or out of range, or the circle gives no angular radius
+        in (0, pi/2) (a radius too large for the field of view).
+    """
+    k = v.instance("intrinsics", intrinsics, CameraIntrinsics)
+    c = v.finite_array("centre", centre, ndim=(1,), last=2)
+    r = v.positive_scalar("radius", radius)
+    return _sphere_silhouette(k, c, (r, r), 0.0)
+
+
+def tilt_from_ball_pixels(intrinsics: CameraIntrinsics, centre: ArrayLike, radius: float,
+                          h: float, rho: float) -> float:
+    r"""The camera tilt from a ball seen as a circle of pixels: (2.18) from pixels.
+
+    :func:`ball_from_pixels`, then :func:`~worldmodel.vision.reference.tilt_from_ball` with its
+    :math:`lpha` and :math:`\gamma`. The 2D model of fig. 2.4 is assumed as there: the camera
+    is not rolled, and the ball is near the image's central column.
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's pixel geometry.
+    centre : array_like, shape (2,)
+        The ball's circle centre ``(u, v)``, pixels.
+    radius : float
+        Its radius, pixels, positive.
+    h : float
+        Camera height above the ground, mm, positive.
+    rho : float
+        Ball radius, mm, positive.
+
+    Returns
+    -------
+    float
+        The tilt (positive looks down), rad.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if no tilt fits (see :func:`ball_from_pixels` and
+        :func:`~worldmodel.vision.reference.tilt_from_ball`).
+    """
+    obs = ball_from_pixels(intrinsics, centre, radius)
+    return tilt_from_ball(obs.alpha, obs.gamma, h, rho)
 
 
 @v.returns_finite

@@ -56,8 +56,6 @@ from worldmodel.core.roots import find_root
 from worldmodel.core.exceptions import NoRootError
 
 __all__ = [
-    # errors
-    "DegenerateCornerError", "AmbiguousRootError",
     # §2.2.1
     "distance_from_angular_radius", "tilt_from_distance", "tilt_from_distance_printed",
     "tilt_from_ball", "tilt_from_ball_printed", "BallObservation", "ball_observation",

@@ -26,7 +26,7 @@ from worldmodel.vision.camera import (
 __all__ = ["RobotSpec", "AIBO_ERS7", "NAO_V3", "A_SERIES", "ROBOTS", "get_robot"]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class RobotSpec:
     """One robot's entry of appendix B (tables B.1-B.3).
 
@@ -50,6 +50,11 @@ class RobotSpec:
     camera_height_mm: float | None
     table: str
     notes: dict[str, str] = field(default_factory=dict)
+
+    def __repr__(self) -> str:
+        # short, so that signatures with a robot as default stay readable (help(World))
+        w, h = self.resolution
+        return f"RobotSpec({self.key!r}: {self.name}, camera {w} x {h} px)"
 
     def __post_init__(self) -> None:
         for name in ("key", "name", "maker", "system", "cpu", "ram", "table"):

@@ -1,0 +1,31 @@
+"""The shared core of the package: what every part of the thesis builds on.
+
+* :mod:`~worldmodel.core.geometry` -- rotations (2.3)-(2.6), homogeneous transforms
+  (2.7)/(2.8), planar poses and odometry (A.2)-(A.5), angles and atan2 (A.6)-(A.8);
+* :mod:`~worldmodel.core.roots` -- solving ``f(x) = 0`` (appendix A.1: Newton and a bracketing
+  solver);
+* :mod:`~worldmodel.core.field` -- the soccer fields of chapter 4 as data, and the geometry of
+  line landmarks (4.14)-(4.27);
+* :mod:`~worldmodel.core.exceptions` -- the package's errors: a geometric impossibility (a pixel
+  on or above the horizon, a point behind the camera), no root, nothing detected;
+* :mod:`~worldmodel.core.validation` -- the argument checks of the public API (a
+  ``ValueError`` that names the argument, its value and the allowed range);
+* :mod:`~worldmodel.core.jit` -- the numba options of the compiled kernels.
+
+Nothing in the core imports another part of the package.
+"""
+
+import importlib
+
+__all__ = ["exceptions", "field", "geometry", "jit", "roots", "validation"]
+
+
+def __getattr__(name: str):
+    """The modules, imported when first used (PEP 562)."""
+    if name in __all__:
+        return importlib.import_module(f"{__name__}.{name}")
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -1,0 +1,930 @@
+r"""The constraint method against a modern interval solver (chapter 5.4, beyond the thesis).
+
+The thesis (§4.2) covers each percept constraint by boxes built for the purpose and
+propagates them by intersecting unions of boxes. Today a researcher would state the same
+constraints as equations and let an interval constraint-programming library contract and
+pave them: `Codac <https://codac.io>`_ (contractors, separators, pavings; pinned to 2.1.2).
+This module poses four problems identically for both and measures the results:
+
+* ``"a"`` -- a pylon seen at a distance and a bearing on the four-legged field: the ring
+  (4.12) intersected with the bearing condition (4.13);
+* ``"b"`` -- one line percept on the SPL field, (4.28)-(4.30): any of the field's lines may
+  have been seen, so the set has many parts;
+* ``"c"`` -- a goal post and two line percepts in one frame (the intersection);
+* ``"d"`` -- frame, odometry, frame: a goal post seen before and after a step whose error is
+  bounded by a box in world coordinates (the margin of (4.33)); the result is the set at the
+  second frame.
+
+Both solvers get the same pose domain (the carpet times [-pi, pi]), the same tolerances
+:class:`~worldmodel.localization.percepts.Tolerances` and the same percepts:
+
+* the package (:func:`package_solve`): :func:`~worldmodel.localization.percept_constraints.percept_boxes`
+  with landmark cells of side ``400 / 2**level`` mm and ``2**level`` pieces per oblique line,
+  intersected with :meth:`~worldmodel.constraints.intervals.BoxUnion.intersect`, and for ``"d"``
+  :func:`~worldmodel.localization.constraint_locator.predict` with the odometry bound as its margin;
+* Codac (:func:`codac_solve`): one :class:`codac.CtcInverse` per landmark or line and side
+  of the line (the exact relations, angles compared through ``atan2(sin, cos)`` so that no
+  wrapping is needed), joined by :class:`codac.CtcUnion` (which landmark / which line) and
+  :class:`codac.CtcInter` (the percepts of a frame), and paved by :func:`codac.pave` down to
+  boxes of width ``eps`` (mm in x and y, mrad in the heading). For ``"d"`` the first frame's
+  constraints are pulled back through the odometry with an interval constant for the error.
+
+The exact set is estimated by dense sampling (:func:`exact_samples`): points drawn uniformly
+from the tightest result, kept where the exact predicates
+(:func:`~worldmodel.localization.percept_constraints.in_landmark_constraint`,
+:func:`~worldmodel.localization.percept_constraints.in_line_constraint`) hold; for ``"d"`` the existence of
+an odometry error is tested on a grid of errors, so the estimate there is slightly too small.
+:func:`measure` gives the truth's containment, the volume against the exact estimate, the
+connected components and how many of them hold exact points; :func:`compare_solvers` does it
+for one problem at every resolution of each solver, :func:`study` for many random truths,
+:func:`summarize_study` and :func:`format_table` make the table of chapter 5.4.
+
+Beyond both, :func:`refined_solve` is the package learning from Codac
+(:mod:`worldmodel.further.refinement`): it starts from the package's coarsest covers and refines only
+where the constraint's border runs, and for ``"d"`` it pulls each box of the second frame
+back through the odometry and cuts it to what the refined first frame's set allows there. :func:`compare_solvers` and :func:`study` add its rows (solver ``"refined"``) for
+the widths ``refined_widths``.
+
+Codac is imported only when :func:`codac_solve` runs, so the rest of the package does not
+need it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from worldmodel.core import validation as v
+from worldmodel.localization import constraint_kernels as bk
+from worldmodel.core.jit import njit
+from worldmodel.core.field import AIBO_2005, SPL_2010, Field, LineLandmark
+from worldmodel.core.geometry import Pose2D, wrap_angle
+from worldmodel.constraints.intervals import BoxUnion
+from worldmodel.localization.constraint_locator import predict
+from worldmodel.localization.percept_constraints import (
+    in_landmark_constraint, in_line_constraint, percept_boxes,
+)
+from worldmodel.localization.percepts import (
+    LandmarkPercept, LinePercept, Percept, Tolerances,
+)
+from worldmodel.further.refinement import refine_frame, refine_odometry
+
+__all__ = [
+    "KINDS", "PROBLEM_NAMES", "PACKAGE_LEVELS", "CODAC_EPS", "Problem", "make_problem",
+    "exact_member", "package_solve", "codac_solve", "exact_samples", "measure",
+    "compare_solvers", "study", "summarize_study", "format_table", "package_resolution",
+    "ExactEstimate", "plot_summary", "REFINED_WIDTHS", "refined_solve",
+]
+
+Array = NDArray[np.float64]
+
+#: the four problems of chapter 5.4
+KINDS = ("a", "b", "c", "d")
+#: what each problem is
+PROBLEM_NAMES = {
+    "a": "pylon distance ring plus bearing",
+    "b": "one line percept on the SPL field",
+    "c": "a goal post and two lines in one frame",
+    "d": "frame, odometry, frame",
+}
+#: the package's resolution levels: landmark cell 400 / 2**level mm, 2**level line pieces
+PACKAGE_LEVELS = (0, 1, 2, 3)
+#: Codac's paving widths (mm in x and y, mrad in the heading)
+CODAC_EPS = (400.0, 200.0, 100.0)
+#: widths of the package's boundary-refining solver (:func:`refined_solve`; same units)
+REFINED_WIDTHS = (200.0, 100.0, 50.0)
+#: heading slices of the refined solver's coupled prediction and pull-back (problem "d")
+HEADING_PIECES = 4
+#: the odometry error bound of problem "d" (world frame: mm, mm, rad)
+ODOMETRY_BOUND = (40.0, 40.0, 0.05)
+#: the share of each tolerance the random noise uses (the truth lies strictly inside)
+NOISE_SHARE = 0.9
+#: grid points per axis of the odometry error in the exact test of problem "d"
+ERROR_GRID = 5
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One localization problem posed to both solvers.
+
+    Attributes
+    ----------
+    kind
+        ``"a"``, ``"b"``, ``"c"`` or ``"d"`` (:data:`PROBLEM_NAMES`).
+    field
+        The :class:`~worldmodel.core.field.Field`; the pose domain is ``field.domain``.
+    tol
+        The tolerances epsilon of every constraint.
+    truth
+        The true pose (at the last frame); it satisfies every constraint.
+    percepts
+        The (last) frame's percepts.
+    previous
+        For ``"d"``: the first frame's percepts (else empty).
+    odometry
+        For ``"d"``: the measured step (robot frame) between the frames.
+    odometry_bound
+        For ``"d"``: the error bound ``(e_x, e_y, e_alpha)``: the pose at the second frame is
+        ``p @ odometry + e`` with ``|e| <= odometry_bound`` (world frame).
+    previous_truth
+        For ``"d"``: the true pose at the first frame.
+    """
+
+    kind: str
+    field: Field
+    tol: Tolerances
+    truth: Pose2D
+    percepts: tuple[Percept, ...]
+    previous: tuple[Percept, ...] = ()
+    odometry: Pose2D | None = None
+    odometry_bound: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    previous_truth: Pose2D | None = None
+
+
+def _kind(kind: Any) -> str:
+    return v.choice("kind", kind, KINDS)
+
+
+def _problem(problem: Any) -> Problem:
+    return v.instance("problem", problem, Problem)
+
+
+# ---------------------------------------------------------------- random problems
+
+
+def _landmark_percept(field: Field, lm: Any, pose: Pose2D, tol: Tolerances,
+                      rng: np.random.Generator) -> LandmarkPercept | None:
+    d = math.hypot(lm.x - pose.x, lm.y - pose.y)
+    b = float(wrap_angle(math.atan2(lm.y - pose.y, lm.x - pose.x) - pose.alpha))
+    e_d = NOISE_SHARE * (tol.landmark_d + tol.landmark_d_relative * d) / (
+        1.0 + tol.landmark_d_relative)
+    e_b = NOISE_SHARE * tol.landmark_beta
+    p = LandmarkPercept(lm.colour, max(1.0, d + rng.uniform(-e_d, e_d)),
+                        b + rng.uniform(-e_b, e_b))
+    ok = bool(in_landmark_constraint(p, (lm.x, lm.y), np.array(pose.as_tuple()), tol))
+    return p if ok else None
+
+
+def _line_percept(line: LineLandmark, pose: Pose2D, tol: Tolerances,
+                  rng: np.random.Generator, max_distance: float = 2500.0
+                  ) -> LinePercept | None:
+    d, b, t0, t1 = (float(np.asarray(q).ravel()[0])
+                    for q in line.local(pose.x, pose.y, pose.alpha))
+    if d > max_distance or t1 - t0 < 400.0:
+        return None
+    seen = rng.uniform(300.0, min(1500.0, t1 - t0))
+    s0 = rng.uniform(t0, t1 - seen)
+    e_d = NOISE_SHARE * (tol.line_d + tol.line_d_relative * d) / (
+        1.0 + tol.line_d_relative)
+    e_b, e_t = NOISE_SHARE * tol.line_beta, NOISE_SHARE * tol.line_t
+    a0, a1 = sorted((s0 + rng.uniform(-e_t, e_t), s0 + seen + rng.uniform(-e_t, e_t)))
+    p = LinePercept(max(0.0, d + rng.uniform(-e_d, e_d)), b + rng.uniform(-e_b, e_b),
+                    a0, a1)
+    ok = bool(in_line_constraint(p, line, np.array(pose.as_tuple()), tol))
+    return p if ok else None
+
+
+def _random_pose(field: Field, rng: np.random.Generator, inset: float = 200.0) -> Pose2D:
+    hx, hy = field.length / 2 - inset, field.width / 2 - inset
+    return Pose2D(rng.uniform(-hx, hx), rng.uniform(-hy, hy), rng.uniform(-math.pi, math.pi))
+
+
+def _facing(field: Field, lm: Any, rng: np.random.Generator, d_range: tuple[float, float]
+            ) -> Pose2D | None:
+    """A random pose that sees ``lm`` at a distance in ``d_range``, bearing within 1 rad."""
+    p = _random_pose(field, rng)
+    d = math.hypot(lm.x - p.x, lm.y - p.y)
+    if not d_range[0] <= d <= d_range[1]:
+        return None
+    a = math.atan2(lm.y - p.y, lm.x - p.x) - rng.uniform(-1.0, 1.0)
+    return Pose2D(p.x, p.y, float(wrap_angle(a)))
+
+
+def _lines_seen(field: Field, pose: Pose2D, tol: Tolerances, rng: np.random.Generator,
+                n: int) -> list[LinePercept] | None:
+    order = rng.permutation(len(field.lines))
+    out: list[LinePercept] = []
+    for i in order:
+        p = _line_percept(field.lines[int(i)], pose, tol, rng)
+        if p is not None:
+            out.append(p)
+            if len(out) == n:
+                return out
+    return None
+
+
+def make_problem(kind: str, rng: np.random.Generator, *, tol: Tolerances | None = None,
+                 max_tries: int = 10_000) -> Problem:
+    """A random problem of ``kind`` whose true pose satisfies every constraint.
+
+    The truth is drawn uniformly on the field (headings such that the landmark is within
+    1 rad of the view); each measurement is the exact one plus uniform noise within
+    :data:`NOISE_SHARE` of its tolerance, and is kept only if the exact predicate holds for
+    the truth (so the noise is within the bounds by construction).
+
+    Parameters
+    ----------
+    kind
+        ``"a"``, ``"b"``, ``"c"`` or ``"d"``.
+    rng
+        The random generator.
+    tol
+        Tolerances (default :class:`~worldmodel.localization.percepts.Tolerances`).
+    max_tries
+        Random draws before giving up (>= 1).
+
+    Raises
+    ------
+    ValueError
+        For a bad argument, or if no problem was found within ``max_tries`` draws.
+    """
+    kind = _kind(kind)
+    rng = v.generator("rng", rng)
+    tol = Tolerances() if tol is None else v.instance("tol", tol, Tolerances)
+    max_tries = v.integer("max_tries", max_tries, minimum=1, maximum=10**7)
+    for _ in range(max_tries):
+        if kind == "a":
+            lm = AIBO_2005.landmarks[int(rng.integers(len(AIBO_2005.landmarks)))]
+            pose = _facing(AIBO_2005, lm, rng, (500.0, 3500.0))
+            if pose is None:
+                continue
+            p = _landmark_percept(AIBO_2005, lm, pose, tol, rng)
+            if p is not None:
+                return Problem("a", AIBO_2005, tol, pose, (p,))
+        elif kind == "b":
+            pose = _random_pose(SPL_2010, rng)
+            lines = _lines_seen(SPL_2010, pose, tol, rng, 1)
+            if lines is not None:
+                return Problem("b", SPL_2010, tol, pose, tuple(lines))
+        elif kind == "c":
+            lm = SPL_2010.landmarks_of_colour("yellow")[int(rng.integers(2))]
+            pose = _facing(SPL_2010, lm, rng, (500.0, 4000.0))
+            if pose is None:
+                continue
+            post = _landmark_percept(SPL_2010, lm, pose, tol, rng)
+            lines = _lines_seen(SPL_2010, pose, tol, rng, 2)
+            if post is not None and lines is not None:
+                return Problem("c", SPL_2010, tol, pose, (post, *lines))
+        else:
+            problem = _odometry_problem(tol, rng)
+            if problem is not None:
+                return problem
+    raise ValueError(f"max_tries = {max_tries}: no problem of kind {kind!r} found")
+
+
+def _odometry_problem(tol: Tolerances, rng: np.random.Generator) -> Problem | None:
+    posts = SPL_2010.landmarks_of_colour("yellow")
+    lm1 = posts[int(rng.integers(2))]
+    p1 = _facing(SPL_2010, lm1, rng, (800.0, 4000.0))
+    if p1 is None:
+        return None
+    o = Pose2D(rng.uniform(150.0, 400.0), rng.uniform(-80.0, 80.0), rng.uniform(-0.3, 0.3))
+    moved = p1 @ o
+    bound = np.array(ODOMETRY_BOUND)
+    e = rng.uniform(-NOISE_SHARE * bound, NOISE_SHARE * bound)
+    q = Pose2D(moved.x + e[0], moved.y + e[1], float(wrap_angle(moved.alpha + e[2])))
+    lo, hi = SPL_2010.domain
+    if not (lo[0] <= q.x <= hi[0] and lo[1] <= q.y <= hi[1]):
+        return None
+    lm2 = min(posts, key=lambda lm: abs(wrap_angle(
+        math.atan2(lm.y - q.y, lm.x - q.x) - q.alpha)))
+    if abs(wrap_angle(math.atan2(lm2.y - q.y, lm2.x - q.x) - q.alpha)) > 1.2:
+        return None
+    f1 = _landmark_percept(SPL_2010, lm1, p1, tol, rng)
+    f2 = _landmark_percept(SPL_2010, lm2, q, tol, rng)
+    if f1 is None or f2 is None:
+        return None
+    return Problem("d", SPL_2010, tol, q, (f2,), (f1,), o,
+                   (float(bound[0]), float(bound[1]), float(bound[2])), p1)
+
+
+# ---------------------------------------------------------------- exact predicates
+
+
+def _frame_member(field: Field, tol: Tolerances, percepts: Sequence[Percept], p: Array
+                  ) -> NDArray[np.bool_]:
+    ok = np.ones(p.shape[0], dtype=bool)
+    for pc in percepts:
+        hit = np.zeros(p.shape[0], dtype=bool)
+        if isinstance(pc, LandmarkPercept):
+            for lm in field.landmarks_of_colour(pc.colour):
+                hit |= np.asarray(in_landmark_constraint(pc, (lm.x, lm.y), p, tol))
+        else:
+            for ln in field.lines:
+                hit |= np.asarray(in_line_constraint(pc, ln, p, tol))
+        ok &= hit
+    return ok
+
+
+def _pull_back(q: Array, o: Pose2D, e: Array) -> Array:
+    """Poses ``p`` with ``p @ o + e = q`` (world-frame error ``e``), for each row of ``q``."""
+    pa = q[:, 2] - e[2] - o.alpha
+    c, s = np.cos(pa), np.sin(pa)
+    px = q[:, 0] - e[0] - (c * o.x - s * o.y)
+    py = q[:, 1] - e[1] - (s * o.x + c * o.y)
+    return np.stack((px, py, np.asarray(wrap_angle(pa), dtype=float)), axis=-1)
+
+
+def exact_member(problem: Problem, poses: ArrayLike) -> NDArray[np.bool_]:
+    """Whether poses lie in the exact set of ``problem`` (thesis (4.12), (4.13), (4.28)-(4.30)).
+
+    Every percept of the frame must be explained by some landmark of its colour or some field
+    line; for ``"d"`` the pose must also come from a pose of the first frame's set through
+    the odometry with an error in the bound, standing on the carpet (the domain) then too --
+    tested on a grid of
+    :data:`ERROR_GRID` errors per axis (an inner approximation of the existence).
+
+    Parameters
+    ----------
+    problem
+        The :class:`Problem`.
+    poses
+        ``(m, 3)`` poses ``(x, y, alpha)``.
+    """
+    pr = _problem(problem)
+    p = v.finite_array("poses", poses, shape=(None, 3))
+    ok = _frame_member(pr.field, pr.tol, pr.percepts, p)
+    if pr.kind == "d" and pr.odometry is not None:
+        prev = np.zeros(p.shape[0], dtype=bool)
+        b = np.array(pr.odometry_bound)
+        axes = [np.linspace(-b[j], b[j], ERROR_GRID) for j in range(3)]
+        for ex in axes[0]:
+            for ey in axes[1]:
+                for ea in axes[2]:
+                    todo = ok & ~prev
+                    if not todo.any():
+                        break
+                    pb = _pull_back(p[todo], pr.odometry, np.array([ex, ey, ea]))
+                    on = pr.field.contains(pb[:, 0], pb[:, 1])
+                    prev[np.flatnonzero(todo)] |= on & _frame_member(
+                        pr.field, pr.tol, pr.previous, pb)
+        ok &= prev
+    return ok
+
+
+# ---------------------------------------------------------------- the package
+
+
+def package_resolution(level: int) -> tuple[float, int]:
+    """``(cell, pieces)`` of a package resolution level: landmark cells of ``400 / 2**level``
+    mm, ``2**level`` pieces per oblique line (level 0 .. 6)."""
+    lv = v.integer("level", level, minimum=0, maximum=6)
+    return 400.0 / 2 ** lv, 2 ** lv
+
+
+def _package_frame(pr: Problem, percepts: Sequence[Percept], cell: float, pieces: int,
+                   start: BoxUnion | None) -> BoxUnion:
+    out = start
+    for pc in percepts:
+        boxes = percept_boxes(pc, pr.field, pr.tol, pieces=pieces, cell=cell)
+        out = boxes if out is None else out.intersect(boxes)
+        if out.is_empty:
+            break
+    assert out is not None
+    return out
+
+
+def package_solve(problem: Problem, level: int, *, heading_pieces: int = 1) -> BoxUnion:
+    """The package's outer approximation of the problem's set (boxes in ``(x, y, alpha)``).
+
+    Percept covers (:func:`~worldmodel.localization.percept_constraints.percept_boxes`) at the resolution
+    :func:`package_resolution` of ``level``, intersected; for ``"d"`` the first frame's set is
+    moved with :func:`~worldmodel.localization.constraint_locator.predict` (``lam = 1``, the odometry bound as
+    the margin, clipped to the domain) and intersected with the second frame's covers.
+    ``heading_pieces > 1`` (beyond the thesis) moves each box in that many heading slices
+    (the coupled prediction of :func:`~worldmodel.localization.constraint_locator.predict`); the default 1 is
+    the thesis' prediction.
+    """
+    pr = _problem(problem)
+    cell, pieces = package_resolution(level)
+    k = v.integer("heading_pieces", heading_pieces, minimum=1, maximum=1024)
+    if pr.kind == "d" and pr.odometry is not None:
+        first = _package_frame(pr, pr.previous, cell, pieces, None)
+        pred = predict(first, pr.odometry, 1.0, np.array(pr.odometry_bound),
+                       pr.field.domain, heading_pieces=k)
+        return _package_frame(pr, pr.percepts, cell, pieces, pred)
+    return _package_frame(pr, pr.percepts, cell, pieces, None)
+
+
+def refined_solve(problem: Problem, width: float, *,
+                  heading_pieces: int = HEADING_PIECES, alpha_scale: float = 0.0
+                  ) -> BoxUnion:
+    """The package's boundary-refining outer approximation (beyond the thesis).
+
+    Start from :func:`package_solve` at level 0 (cells of 400 mm, one piece per oblique
+    line) and refine it with :func:`~worldmodel.further.refinement.refine_frame` down to ``width``
+    (mm in x and y, mrad in the heading, as Codac's ``eps``): boxes certainly inside the
+    constraints are kept whole, boxes certainly outside dropped, the others contracted and
+    bisected. For ``"d"`` the first frame's level-0 set is refined the same way, and the
+    level-0 result is refined with :func:`~worldmodel.further.refinement.refine_odometry`, which
+    pulls each box back through the odometry (in ``heading_pieces`` heading slices) and
+    cuts it to what the refined first frame's set allows. The result lies inside
+    ``package_solve(problem, 0)``.
+
+    Parameters
+    ----------
+    problem
+        The :class:`Problem`.
+    width
+        The resolution (>= 1).
+    heading_pieces
+        Heading slices of the pull-back (problem "d"; 1 .. 1024).
+    alpha_scale
+        The heading's weight in the widths (:func:`~worldmodel.further.refinement.refine_frame`):
+        0 (the default) contracts the headings and bisects the positions only,
+        :data:`ALPHA_SCALE` bisects the heading too, in mrad, as Codac.
+    """
+    pr = _problem(problem)
+    w = v.positive_scalar("width", width)
+    if w < 1.0:
+        raise ValueError(f"width must be >= 1 (mm / mrad), got {w!r}")
+    k = v.integer("heading_pieces", heading_pieces, minimum=1, maximum=1024)
+    start = package_solve(pr, 0)
+    if start.is_empty:
+        return start
+    if pr.kind == "d" and pr.odometry is not None:
+        cell, pieces = package_resolution(0)
+        first = refine_frame(_package_frame(pr, pr.previous, cell, pieces, None),
+                             pr.previous, pr.field, pr.tol, w, alpha_scale=alpha_scale)
+        bound = np.array(pr.odometry_bound)
+        if first.is_empty:
+            return first
+        return refine_odometry(start, pr.percepts, first, pr.previous, pr.odometry, bound,
+                               pr.field, pr.tol, w, heading_pieces=k,
+                               alpha_scale=alpha_scale)
+    return refine_frame(start, pr.percepts, pr.field, pr.tol, w, alpha_scale=alpha_scale)
+
+
+# ---------------------------------------------------------------- Codac
+
+#: heading scale of the Codac variables: alpha is paved in mrad, so that one width ``eps``
+#: means mm in x and y and mrad in the heading
+ALPHA_SCALE = 1000.0
+
+
+def _libm() -> Any:
+    import ctypes
+    import ctypes.util
+
+    name = ctypes.util.find_library("m")
+    return ctypes.CDLL(name) if name else None
+
+
+_LIBM = _libm()
+#: The floating-point rounding mode Codac's interval library sets when it is imported
+#: (upward, for its outward rounding), or None before the first import.
+_CODAC_ROUNDING: list[int] = []
+
+
+def _codac() -> Any:
+    """Import Codac without letting it change the process's rounding mode.
+
+    Codac's interval arithmetic (gaol) switches the FPU to round *upward* when it is imported
+    and leaves it so: every float operation of the process -- numpy, the package's kernels,
+    the tests -- would then round upward. The mode it sets is recorded and the caller's mode
+    restored; :func:`_codac_rounding` sets Codac's mode only while Codac computes."""
+    if _CODAC_ROUNDING:
+        import codac
+        return codac
+    before = _LIBM.fegetround() if _LIBM is not None else None
+    try:
+        import codac
+    except ImportError as exc:  # pragma: no cover - codac is a pinned requirement
+        raise ImportError("codac_solve needs codac (pip install codac==2.1.2)") from exc
+    if _LIBM is not None:
+        _CODAC_ROUNDING.append(int(_LIBM.fegetround()))
+        _LIBM.fesetround(before)
+    return codac
+
+
+class _codac_rounding:
+    """``with _codac_rounding():`` Codac's rounding mode inside, the caller's restored after."""
+
+    def __enter__(self) -> None:
+        self.before = _LIBM.fegetround() if _LIBM is not None else None
+        if _LIBM is not None and _CODAC_ROUNDING:
+            _LIBM.fesetround(_CODAC_ROUNDING[0])
+
+    def __exit__(self, *exc: Any) -> None:
+        if _LIBM is not None:
+            _LIBM.fesetround(self.before)
+
+
+def _union(c: Any, ctcs: list[Any]) -> Any:
+    if len(ctcs) == 1:
+        return ctcs[0]
+    u = c.CtcUnion(ctcs[0], ctcs[1])
+    for k in ctcs[2:]:
+        u |= k
+    return u
+
+
+def _codac_percept(c: Any, pr: Problem, pc: Percept, var: Any, px: Any, py: Any, pa: Any
+                   ) -> Any | None:
+    """A contractor for one percept on the pose expression ``(px, py, pa)`` (pa in rad)."""
+    tol = pr.tol
+    ctcs = []
+    if isinstance(pc, LandmarkPercept):
+        e_d = tol.landmark_distance(pc.distance)
+        for lm in pr.field.landmarks_of_colour(pc.colour):
+            dx, dy = lm.x - px, lm.y - py
+            th = pa + pc.bearing
+            f = c.AnalyticFunction([var], c.vec(
+                c.sqrt(c.sqr(dx) + c.sqr(dy)),
+                c.atan2(-dx * c.sin(th) + dy * c.cos(th), dx * c.cos(th) + dy * c.sin(th))))
+            y = c.IntervalVector([[max(0.0, pc.distance - e_d), pc.distance + e_d],
+                                  [-tol.landmark_beta, tol.landmark_beta]])
+            ctcs.append(c.CtcInverse(f, y))
+    else:
+        e_d = tol.line_distance(pc.d)
+        e_t = tol.line_t
+        for ln in pr.field.lines:
+            sb, cb = math.sin(ln.beta), math.cos(ln.beta)
+            g0 = ln.d + sb * px - cb * py
+            u = cb * px + sb * py
+            for s in (1, -1):
+                ang0 = ln.beta + s * math.pi / 2 - pc.beta
+                if s > 0:
+                    ur = (ln.t_min - pc.t_min - e_t, ln.t_max - pc.t_max + e_t)
+                else:
+                    ur = (pc.t_max + ln.t_min - e_t, pc.t_min + ln.t_max + e_t)
+                if ur[0] > ur[1]:
+                    continue
+                f = c.AnalyticFunction([var], c.vec(
+                    s * g0, u, c.atan2(c.sin(ang0 - pa), c.cos(ang0 - pa))))
+                y = c.IntervalVector([[max(0.0, pc.d - e_d), pc.d + e_d], list(ur),
+                                      [-tol.line_beta, tol.line_beta]])
+                ctcs.append(c.CtcInverse(f, y))
+    return _union(c, ctcs) if ctcs else None
+
+
+def _codac_contractor(c: Any, pr: Problem) -> Any | None:
+    var = c.VectorVar(3)
+    qa = var[2] / ALPHA_SCALE
+    parts = []
+    for pc in pr.percepts:
+        k = _codac_percept(c, pr, pc, var, var[0], var[1], qa)
+        if k is None:
+            return None
+        parts.append(k)
+    if pr.kind == "d" and pr.odometry is not None:
+        o, b = pr.odometry, pr.odometry_bound
+        pa = qa - c.Interval(-b[2], b[2]) - o.alpha
+        px = var[0] - c.Interval(-b[0], b[0]) - (c.cos(pa) * o.x - c.sin(pa) * o.y)
+        py = var[1] - c.Interval(-b[1], b[1]) - (c.sin(pa) * o.x + c.cos(pa) * o.y)
+        lo, hi = pr.field.domain
+        # the robot stood on the carpet at the first frame too
+        parts.append(c.CtcInverse(c.AnalyticFunction([var], c.vec(px, py)),
+                                  c.IntervalVector([[lo[0], hi[0]], [lo[1], hi[1]]])))
+        for pc in pr.previous:
+            k = _codac_percept(c, pr, pc, var, px, py, pa)
+            if k is None:
+                return None
+            parts.append(k)
+    out = parts[0]
+    for k in parts[1:]:
+        out = c.CtcInter(out, k)
+    return out
+
+
+def codac_solve(problem: Problem, eps: float) -> BoxUnion:
+    """Codac's outer approximation of the problem's set, as boxes in ``(x, y, alpha)``.
+
+    The constraints as :class:`codac.CtcInverse` contractors (unions over landmarks of the
+    colour and over field lines and sides, intersections over the percepts; for ``"d"`` the
+    first frame's constraints on the pulled-back pose ``(q - e) @ odometry^-1`` with ``e``
+    an interval constant, and that pose on the carpet), paved by :func:`codac.pave` over the field's domain down to
+    boxes of width ``eps`` (mm in x, y; mrad in alpha). The outer boxes of the paving are
+    returned with alpha in rad.
+
+    Parameters
+    ----------
+    problem
+        The :class:`Problem`.
+    eps
+        Paving width (> 0, at least 1): mm in x and y, mrad in the heading.
+    """
+    pr = _problem(problem)
+    e = v.positive_scalar("eps", eps)
+    if e < 1.0:
+        raise ValueError(f"eps must be >= 1 (mm / mrad; finer pavings do not finish), "
+                         f"got {e!r}")
+    c = _codac()
+    with _codac_rounding():
+        ctc = _codac_contractor(c, pr)
+        if ctc is None:
+            return BoxUnion.empty(3)
+        lo, hi = pr.field.domain
+        x0 = c.IntervalVector([[lo[0], hi[0]], [lo[1], hi[1]],
+                               [lo[2] * ALPHA_SCALE, hi[2] * ALPHA_SCALE]])
+        paving = c.pave(x0, ctc, e)
+        boxes = paving.boxes(c.PavingOut.outer)
+        if not boxes:
+            return BoxUnion.empty(3)
+        arr = np.array([[[bx[j].lb(), bx[j].ub()] for j in range(3)] for bx in boxes])
+    arr[:, 2, :] /= ALPHA_SCALE
+    # outward by the rounding of the division (a few ulps of pi)
+    arr[:, 2, 0] = np.maximum(arr[:, 2, 0] - 8 * bk.EPS * math.pi, -math.pi)
+    arr[:, 2, 1] = np.minimum(arr[:, 2, 1] + 8 * bk.EPS * math.pi, math.pi)
+    return BoxUnion(arr)
+
+
+# ---------------------------------------------------------------- measures
+
+
+@njit
+def _cover_count(b: Array, pts: Array) -> NDArray[np.int64]:
+    """How many of the boxes ``b`` contain each point (closed boxes)."""
+    m, n = pts.shape[0], b.shape[0]
+    out = np.zeros(m, dtype=np.int64)
+    for i in range(m):
+        x, y, a = pts[i, 0], pts[i, 1], pts[i, 2]
+        k = 0
+        for j in range(n):
+            if (b[j, 0, 0] <= x <= b[j, 0, 1] and b[j, 1, 0] <= y <= b[j, 1, 1]
+                    and b[j, 2, 0] <= a <= b[j, 2, 1]):
+                k += 1
+        out[i] = k
+    return out
+
+
+@njit
+def _first_box(b: Array, pts: Array) -> NDArray[np.int64]:
+    """Index of the first box containing each point, -1 if none."""
+    m, n = pts.shape[0], b.shape[0]
+    out = np.full(m, -1, dtype=np.int64)
+    for i in range(m):
+        x, y, a = pts[i, 0], pts[i, 1], pts[i, 2]
+        for j in range(n):
+            if (b[j, 0, 0] <= x <= b[j, 0, 1] and b[j, 1, 0] <= y <= b[j, 1, 1]
+                    and b[j, 2, 0] <= a <= b[j, 2, 1]):
+                out[i] = j
+                break
+    return out
+
+
+def _sample_boxes(boxes: BoxUnion, n: int, rng: np.random.Generator
+                  ) -> tuple[Array, Array]:
+    """``n`` points drawn from the boxes in proportion to their volumes, and the weight
+    ``1 / (boxes containing the point)`` of each (their mean times the summed volume is the
+    union's volume)."""
+    lo, hi = boxes.lower, boxes.upper
+    vol = np.prod(hi - lo, axis=1)
+    idx = rng.choice(boxes.n, size=n, p=vol / vol.sum())
+    pts = lo[idx] + rng.random((n, 3)) * (hi[idx] - lo[idx])
+    count = _cover_count(np.ascontiguousarray(boxes.bounds), pts)
+    return pts, 1.0 / np.maximum(count, 1)
+
+
+
+@dataclass(frozen=True)
+class ExactEstimate:
+    """The exact set of a problem estimated by sampling (:func:`exact_samples`).
+
+    ``points``: ``(m, 3)`` poses of the exact set (drawn from the tightest outer result);
+    ``volume``: the estimated volume of the exact set (mm^2 rad); ``n_samples``: the number
+    of points drawn.
+    """
+
+    points: Array
+    volume: float
+    n_samples: int
+
+
+def exact_samples(problem: Problem, outer: BoxUnion, n: int, rng: np.random.Generator
+                  ) -> ExactEstimate:
+    """Estimate the exact set by dense sampling inside an outer approximation ``outer``.
+
+    ``n`` points are drawn uniformly from the union of ``outer``'s boxes (volume-weighted
+    with a ``1/count`` correction for overlapping boxes); those in the exact set
+    (:func:`exact_member`) are returned and the exact volume is the union's volume times
+    their weighted share. The estimate is unbiased when ``outer`` contains the exact set.
+
+    Parameters
+    ----------
+    problem
+        The :class:`Problem`.
+    outer
+        A BoxUnion (k = 3) containing the exact set, e.g. the tightest solver result.
+    n
+        Number of sample points (1 .. 10**7).
+    rng
+        The random generator.
+    """
+    pr = _problem(problem)
+    if not isinstance(outer, BoxUnion) or outer.k != 3:
+        raise ValueError(f"outer must be a BoxUnion over (x, y, alpha), got {v.show(outer)}")
+    n = v.integer("n", n, minimum=1, maximum=10**7)
+    rng = v.generator("rng", rng)
+    if outer.is_empty:
+        return ExactEstimate(np.zeros((0, 3)), 0.0, n)
+    pts, w = _sample_boxes(outer, n, rng)
+    inside = exact_member(pr, pts)
+    vol = outer.volume("sum") * float(np.mean(w * inside))
+    return ExactEstimate(pts[inside], vol, n)
+
+
+def measure(problem: Problem, boxes: BoxUnion, exact: ExactEstimate,
+            rng: np.random.Generator, n_volume: int = 4000) -> dict[str, float]:
+    """Quality of one solver's result against the truth and the exact set.
+
+    Returns a dict: ``truth`` (1.0 if the result contains the true pose, else 0.0),
+    ``exact_inside`` (share of the exact-set points inside the result; 1.0 for a sound
+    solver), ``volume`` (of the union of the boxes, mm^2 rad, by ``n_volume`` samples unless
+    the boxes are disjoint), ``volume_ratio`` (volume / exact volume), ``boxes``,
+    ``components`` (connected components, :func:`worldmodel.localization.constraint_kernels.component_labels`: touching
+    boxes connected, headings periodic) and ``components_exact`` (those holding exact points).
+    """
+    pr = _problem(problem)
+    if not isinstance(boxes, BoxUnion) or boxes.k != 3:
+        raise ValueError(f"boxes must be a BoxUnion over (x, y, alpha), got {v.show(boxes)}")
+    v.instance("exact", exact, ExactEstimate)
+    rng = v.generator("rng", rng)
+    n_volume = v.integer("n_volume", n_volume, minimum=1, maximum=10**7)
+    if boxes.is_empty:
+        return {"truth": 0.0, "exact_inside": 0.0 if len(exact.points) else 1.0,
+                "volume": 0.0, "volume_ratio": 0.0, "boxes": 0.0, "components": 0.0,
+                "components_exact": 0.0}
+    b = np.ascontiguousarray(boxes.bounds)
+    t = pr.truth
+    truth = float(bk.contains_pose(b, boxes.n, t.x, t.y, t.alpha))
+    vsum = boxes.volume("sum")
+    _, w = _sample_boxes(boxes, n_volume, rng)
+    vol = vsum * float(np.mean(w))
+    labels = bk.component_labels(b, boxes.n)
+    first = _first_box(b, np.ascontiguousarray(exact.points)) if len(exact.points) else (
+        np.zeros(0, dtype=np.int64))
+    held = np.unique(labels[first[first >= 0]]) if first.size else np.zeros(0)
+    inside = float(np.mean(first >= 0)) if first.size else 1.0
+    return {"truth": truth, "exact_inside": inside, "volume": vol,
+            "volume_ratio": vol / exact.volume if exact.volume > 0 else math.inf,
+            "boxes": float(boxes.n), "components": float(np.unique(labels).size),
+            "components_exact": float(held.size)}
+
+
+def compare_solvers(problem: Problem, rng: np.random.Generator, *,
+                    package_levels: Sequence[int] = PACKAGE_LEVELS,
+                    codac_eps: Sequence[float] = CODAC_EPS,
+                    n_samples: int = 4000,
+                    refined_widths: Sequence[float] = ()) -> list[dict[str, Any]]:
+    """The solvers on one problem at every resolution, measured against one exact estimate.
+
+    Each solve is timed (:func:`time.perf_counter`, building the covers or contractors
+    included). The exact set is sampled (``n_samples`` points) inside the result with the
+    smallest summed box volume. Returns one row per solver and resolution: ``solver``
+    (``"package"``, ``"codac"`` or, for each of ``refined_widths``, ``"refined"``:
+    :func:`refined_solve`), ``resolution`` (mm: the package's landmark cell, Codac's and the
+    refined solver's width), ``time_ms`` and the entries of :func:`measure`, plus ``kind``.
+    """
+    pr = _problem(problem)
+    rng = v.generator("rng", rng)
+    levels = [v.integer(f"package_levels[{i}]", x, minimum=0, maximum=6)
+              for i, x in enumerate(v.sequence("package_levels", package_levels))]
+    epss = [v.positive_scalar(f"codac_eps[{i}]", x)
+            for i, x in enumerate(v.sequence("codac_eps", codac_eps))]
+    n_samples = v.integer("n_samples", n_samples, minimum=1, maximum=10**7)
+    widths = [v.positive_scalar(f"refined_widths[{i}]", x)
+              for i, x in enumerate(v.sequence("refined_widths", refined_widths))]
+    for i, x in enumerate(widths):
+        if x < 1.0:
+            raise ValueError(f"refined_widths[{i}] must be >= 1 (mm / mrad), got {x!r}")
+    if not levels and not epss and not widths:
+        raise ValueError("package_levels, codac_eps and refined_widths must not all be "
+                         "empty")
+    results: list[tuple[str, float, BoxUnion, float]] = []
+    for lv in levels:
+        t0 = time.perf_counter()
+        out = package_solve(pr, lv)
+        results.append(("package", package_resolution(lv)[0], out,
+                        1000.0 * (time.perf_counter() - t0)))
+    for e in epss:
+        t0 = time.perf_counter()
+        out = codac_solve(pr, e)
+        results.append(("codac", float(e), out, 1000.0 * (time.perf_counter() - t0)))
+    for w in widths:
+        t0 = time.perf_counter()
+        out = refined_solve(pr, w)
+        results.append(("refined", float(w), out, 1000.0 * (time.perf_counter() - t0)))
+    nonempty = [r for r in results if not r[2].is_empty]
+    tight = min(nonempty, key=lambda r: r[2].volume("sum"))[2] if nonempty else (
+        BoxUnion.empty(3))
+    exact = exact_samples(pr, tight, n_samples, rng)
+    rows = []
+    for solver, res, out, ms in results:
+        row: dict[str, Any] = {"kind": pr.kind, "solver": solver, "resolution": res,
+                               "time_ms": ms}
+        row.update(measure(pr, out, exact, rng))
+        row["exact_volume"] = exact.volume
+        row["exact_points"] = float(len(exact.points))
+        rows.append(row)
+    return rows
+
+
+def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
+          package_levels: Sequence[int] = PACKAGE_LEVELS,
+          codac_eps: Sequence[float] = CODAC_EPS, n_samples: int = 4000,
+          refined_widths: Sequence[float] = ()) -> list[dict[str, Any]]:
+    """:func:`compare_solvers` on ``n_truths`` random problems (:func:`make_problem`) of
+    each of ``kinds``; the rows of all, each with its ``truth_index``."""
+    ks = [_kind(k) for k in v.sequence("kinds", kinds)]
+    n_truths = v.integer("n_truths", n_truths, minimum=1, maximum=100_000)
+    rng = v.generator("rng", rng)
+    rows: list[dict[str, Any]] = []
+    for k in ks:
+        for i in range(n_truths):
+            pr = make_problem(k, rng)
+            for row in compare_solvers(pr, rng, package_levels=package_levels,
+                                       codac_eps=codac_eps, n_samples=n_samples,
+                                       refined_widths=refined_widths):
+                row["truth_index"] = i
+                rows.append(row)
+    return rows
+
+
+def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
+    """One line per problem, solver and resolution: ``truth_pct`` (truth contained, %),
+    ``exact_inside_pct``, ``volume_ratio`` (median over the truths of volume / exact
+    volume), ``components_exact`` and ``components`` (means), ``time_ms`` (median), ``n``."""
+    rs = v.sequence("rows", rows, "a sequence of rows of compare_solvers")
+    if not rs:
+        raise ValueError("rows must not be empty")
+    groups: dict[tuple[str, str, float], list[dict[str, Any]]] = {}
+    for r in rs:
+        if not isinstance(r, dict) or not {"kind", "solver", "resolution"} <= set(r):
+            raise ValueError(f"rows must be rows of compare_solvers, got {v.show(r)}")
+        groups.setdefault((r["kind"], r["solver"], float(r["resolution"])), []).append(r)
+    out = []
+    order = {"package": 0, "codac": 1, "refined": 2}
+    for (k, s, res), g in sorted(groups.items(),
+                                 key=lambda kv: (kv[0][0], order.get(kv[0][1], 2),
+                                                 -kv[0][2])):
+        ratio = [r["volume_ratio"] for r in g if math.isfinite(r["volume_ratio"])]
+        out.append({
+            "kind": k, "solver": s, "resolution": res, "n": len(g),
+            "truth_pct": 100.0 * float(np.mean([r["truth"] for r in g])),
+            "exact_inside_pct": 100.0 * float(np.mean([r["exact_inside"] for r in g])),
+            "volume_ratio": float(np.median(ratio)) if ratio else math.inf,
+            "components_exact": float(np.mean([r["components_exact"] for r in g])),
+            "components": float(np.mean([r["components"] for r in g])),
+            "boxes": float(np.median([r["boxes"] for r in g])),
+            "time_ms": float(np.median([r["time_ms"] for r in g])),
+        })
+    return out
+
+
+def format_table(summary: Sequence[dict[str, Any]]) -> str:
+    """The lines of :func:`summarize_study` as a fixed-width text table."""
+    rs = v.sequence("summary", summary, "rows of summarize_study")
+    head = (f"{'problem':<8}{'solver':<9}{'res mm':>7}{'n':>5}{'truth %':>9}"
+            f"{'vol/exact':>10}{'comp (exact)':>14}{'boxes':>8}{'ms':>9}")
+    lines = [head, "-" * len(head)]
+    for r in rs:
+        comp = f"{r['components']:.1f} ({r['components_exact']:.1f})"
+        lines.append(f"{r['kind']:<8}{r['solver']:<9}{r['resolution']:>7.0f}{r['n']:>5d}"
+                     f"{r['truth_pct']:>9.1f}{r['volume_ratio']:>10.2f}{comp:>14}"
+                     f"{r['boxes']:>8.0f}{r['time_ms']:>9.1f}")
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------- plotting
+
+_PROBLEM_COLOURS = {"a": "C0", "b": "C1", "c": "C2", "d": "C3"}
+_SOLVER_MARKERS = {"package": "o", "codac": "s", "refined": "^"}
+_SOLVER_LINES = {"package": "-", "codac": "--", "refined": ":"}
+
+
+def plot_summary(summary: Sequence[dict[str, Any]]) -> Any:
+    """Figure of chapter 5.4: volume against the exact set over the time per solve.
+
+    One line per problem and solver through its resolutions (circles and solid lines: the
+    package, squares and dashed lines: Codac, triangles and dotted lines: the refined
+    solver). A new 7 x 4.2 inch figure; the caller closes it.
+    """
+    import matplotlib.pyplot as plt
+
+    rs = v.sequence("summary", summary, "rows of summarize_study")
+    if not rs:
+        raise ValueError("summary must not be empty")
+    fig, ax = plt.subplots(figsize=(7.0, 4.2))
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in rs:
+        groups.setdefault((r["kind"], r["solver"]), []).append(r)
+    for (k, s), g in sorted(groups.items()):
+        g = sorted(g, key=lambda r: -r["resolution"])
+        ax.plot([r["time_ms"] for r in g], [r["volume_ratio"] for r in g],
+                color=_PROBLEM_COLOURS.get(k, "k"), marker=_SOLVER_MARKERS.get(s, "x"),
+                ls=_SOLVER_LINES.get(s, "-."), label=f"({k}) {s}")
+    ax.set_xscale("log")
+    ax.set_xlabel("median time per solve (ms)")
+    ax.set_ylabel("volume / exact volume [–]")
+    ax.axhline(1.0, color="0.5", lw=0.8)
+    ax.legend(ncol=2, loc="upper right")
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    return fig

@@ -1,0 +1,243 @@
+r"""Parameters found by an evolutionary search in simulation (chapter 5.2, beyond the thesis).
+
+The thesis' §5.1 ("Weitere Arbeit") suggests "evolutionary methods in simulation" to choose
+the tolerances ε and the enlargement factor δ of the interval hull (3.41). This module runs
+such a search, used by chapter 5.2 of the book and by ``benchmarks/bench_parameters.py``:
+:func:`tune` runs :func:`scipy.optimize.differential_evolution` over a :class:`SearchSpace` --
+the constraint locator's ε scale, the prediction's enlargement λ of (4.33) and its margins,
+or the particle filter's motion and sensor noise -- with the mean position error over
+training logs as the objective; :func:`evaluate` measures a parameter vector on other
+(held-out) logs.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from worldmodel.core import validation as v
+from worldmodel.core.field import SPL_2010
+from worldmodel.further.inconsistency import MAX_STUDY_FRAMES
+from worldmodel.localization.constraint_locator import ConstraintLocator
+from worldmodel.localization.percepts import Tolerances
+from worldmodel.simulation import harness as ex
+from worldmodel.simulation.logs import Log
+
+__all__ = [
+    "SearchSpace", "CONSTRAINT_SPACE", "PARTICLE_SPACE", "parameter_log", "make_locator",
+    "evaluate", "objective", "TuneResult", "tune",
+]
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class SearchSpace:
+    """The parameters a :func:`tune` search varies: their names, bounds and the package's
+    defaults (the start of the search)."""
+
+    kind: str
+    names: tuple[str, ...]
+    lower: tuple[float, ...]
+    upper: tuple[float, ...]
+    default: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        v.choice("kind", self.kind, ("constraint", "particle"))
+        n = len(self.names)
+        if n == 0 or not (len(self.lower) == len(self.upper) == len(self.default) == n):
+            raise ValueError("names, lower, upper and default must have the same length > 0")
+        for name, lo, hi, d in zip(self.names, self.lower, self.upper, self.default):
+            v.text("names", name, nonempty=True)
+            lo, hi = v.ordered_pair(f"lower of {name}", lo, f"upper of {name}", hi)
+            if not lo <= v.finite_scalar(f"default of {name}", d) <= hi:
+                raise ValueError(f"default of {name} must lie in [{lo:g}, {hi:g}], got {d!r}")
+
+    @property
+    def bounds(self) -> list[tuple[float, float]]:
+        return list(zip(self.lower, self.upper))
+
+    def check(self, name: str, x: Sequence[float] | Array) -> Array:
+        """``x`` as a vector of this space, inside the bounds (ValueError naming ``name``)."""
+        arr = v.finite_array(name, x, ndim=(1,), last=len(self.names))
+        if np.any(arr < self.lower) or np.any(arr > self.upper):
+            raise ValueError(f"{name} must lie within the bounds {self.bounds} of "
+                             f"{self.names}, got {v.show(arr)}")
+        return arr
+
+
+#: the constraint locator's parameters: a factor on all tolerances ε, the enlargement λ of
+#: the prediction (4.33) (the thesis' δ), the additive margins per step (mm, rad)
+CONSTRAINT_SPACE = SearchSpace("constraint", ("eps_scale", "lam", "margin_xy", "margin_alpha"),
+                               (0.5, 1.0, 0.0, 0.0), (2.0, 1.3, 60.0, 0.08),
+                               (1.0, 1.0, 15.0, 0.02))
+#: the particle filter's noise parameters: the uniform motion noise per step (mm, rad), the
+#: slip share (translation and rotation alike) and a factor on all sensor-model sigmas
+PARTICLE_SPACE = SearchSpace("particle", ("motion_xy", "motion_angle", "slip", "sensor_scale"),
+                             (0.0, 0.0, 0.0, 0.5), (20.0, 0.02, 0.3, 2.0),
+                             (5.0, 0.005, 0.10, 1.0))
+_SPACES = {"constraint": CONSTRAINT_SPACE, "particle": PARTICLE_SPACE}
+
+
+def parameter_log(rng: np.random.Generator, n_frames: int = 100, *,
+                  false_line_rate: float = 0.15) -> Log:
+    """A log of §5.2: the circle walk of figure 4.9 (default gaussian percept and odometry
+    noise, so percepts outside the tolerances occur) with ``false_line_rate`` spurious lines
+    per frame; the locators start from the whole field."""
+    from worldmodel.simulation import simulator
+    rng = v.generator("rng", rng)
+    n = v.integer("n_frames", n_frames, minimum=2, maximum=MAX_STUDY_FRAMES)
+    rate = v.positive_scalar("false_line_rate", false_line_rate, allow_zero=True)
+    return simulator.circle_scenario(rng, n, perception=simulator.Perception(
+        false_line_rate=rate))
+
+
+def make_locator(kind: Literal["constraint", "particle"], x: Sequence[float] | Array, *,
+                 seed: int = 0, n_particles: int = 100) -> Any:
+    """The locator of ``kind`` with parameters ``x`` of its :class:`SearchSpace`.
+
+    ``"constraint"``: :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` with
+    ``Tolerances().scaled(eps_scale)``, ``lam`` and ``margin = (margin_xy, margin_xy,
+    margin_alpha)``. ``"particle"``: :class:`~worldmodel.localization.particle_filter.ParticleFilter` with
+    ``n_particles``, ``MotionNoise(xy, angle, slip, slip)`` (other fields default) and the
+    default :class:`~worldmodel.localization.particle_filter.SensorModel` with every sigma times
+    ``sensor_scale``; its random numbers come from ``numpy.random.default_rng(seed)``.
+    """
+    from dataclasses import replace
+
+    from worldmodel.localization.particle_filter import (
+        MotionNoise, ParticleFilter, SensorModel,
+    )
+    kind = v.choice("kind", kind, tuple(_SPACES))  # type: ignore[assignment]
+    p = _SPACES[kind].check("x", x)
+    seed = v.integer("seed", seed, minimum=0, maximum=2 ** 63 - 1)
+    n_particles = v.integer("n_particles", n_particles, minimum=1, maximum=100_000)
+    if kind == "constraint":
+        return ConstraintLocator(SPL_2010, Tolerances().scaled(float(p[0])), lam=float(p[1]),
+                                 margin=(float(p[2]), float(p[2]), float(p[3])))
+    s = SensorModel()
+    f = float(p[3])
+    sensor = replace(s, landmark_bearing=s.landmark_bearing * f,
+                     landmark_elevation=s.landmark_elevation * f,
+                     line_bearing=s.line_bearing * f, line_elevation=s.line_elevation * f,
+                     line_direction=s.line_direction * f)
+    motion = MotionNoise(xy=float(p[0]), angle=float(p[1]), slip_translation=float(p[2]),
+                         slip_rotation=float(p[2]))
+    return ParticleFilter(SPL_2010, n_particles, rng=np.random.default_rng(seed),
+                          motion=motion, sensor=sensor)
+
+
+def _logs(name: str, logs: Sequence[Log]) -> list[Log]:
+    out = v.sequence(name, logs, "a non-empty sequence of Log")
+    if not out or not all(isinstance(lg, Log) for lg in out):
+        raise ValueError(f"{name} must be a non-empty sequence of Log")
+    return out
+
+
+def _seeds(name: str, seeds: Sequence[int], n: int) -> list[int]:
+    out = v.sequence(name, seeds, "a sequence of seeds, one per log")
+    if len(out) != n:
+        raise ValueError(f"{name} must have one seed per log ({n}), got {len(out)}")
+    return [v.integer(f"{name}[{i}]", s, minimum=0, maximum=2 ** 63 - 1)
+            for i, s in enumerate(out)]
+
+
+def evaluate(kind: Literal["constraint", "particle"], x: Sequence[float] | Array,
+             logs: Sequence[Log], seeds: Sequence[int] | None = None, *,
+             skip: int = 30) -> dict[str, float]:
+    """Replay each of ``logs`` into :func:`make_locator` ``(kind, x, seed=seeds[i])`` and pool.
+
+    Returns the mean over the logs of each run's mean position error after ``skip`` frames
+    (``error``, mm), the mean share of frames whose set holds the truth (``coverage``, %; NaN
+    for the particle filter) and the median step time over all steps (``step_ms``).
+    """
+    kind = v.choice("kind", kind, tuple(_SPACES))  # type: ignore[assignment]
+    x = _SPACES[kind].check("x", x)
+    logs = _logs("logs", logs)
+    seeds = list(range(len(logs))) if seeds is None else _seeds("seeds", seeds, len(logs))
+    skip = v.integer("skip", skip, minimum=0)
+    if any(len(lg.frames) <= skip for lg in logs):
+        raise ValueError(f"skip must be smaller than every log's number of frames, got {skip}")
+    errs, covs, times = [], [], []
+    for lg, s in zip(logs, seeds):
+        run = ex.replay(lg, make_locator(kind, x, seed=s))
+        summ = run.summary(skip)
+        errs.append(summ["mean_position_error_mm"])
+        covs.append(summ.get("coverage", math.nan))
+        times.append(run.step_times[skip:])
+    return {"error": float(np.mean(errs)),
+            "coverage": 100.0 * float(np.mean(covs)) if kind == "constraint" else math.nan,
+            "step_ms": 1000.0 * float(np.median(np.concatenate(times)))}
+
+
+def objective(kind: Literal["constraint", "particle"], x: Sequence[float] | Array,
+              logs: Sequence[Log], seeds: Sequence[int] | None = None, *,
+              skip: int = 30) -> float:
+    """The training objective of :func:`tune`: the ``error`` of :func:`evaluate` (mm).
+    Deterministic for given seeds (the particle filter's random numbers are fixed)."""
+    return evaluate(kind, x, logs, seeds, skip=skip)["error"]
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """The outcome of :func:`tune`: the space, the best ``x`` and its training objective
+    ``fun``, the start ``x0`` (the defaults) and its objective ``fun0``, the number of
+    objective evaluations ``nfev``, and the seeds the particle filter used per training log."""
+
+    space: SearchSpace
+    x: tuple[float, ...]
+    fun: float
+    x0: tuple[float, ...]
+    fun0: float
+    nfev: int
+    seeds: tuple[int, ...]
+
+
+def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
+         rng: np.random.Generator, *, maxiter: int = 2, popsize: int = 2,
+         skip: int = 30) -> TuneResult:
+    """Differential evolution (:func:`scipy.optimize.differential_evolution`) of the
+    parameters of ``kind`` on the training ``logs``: minimise :func:`objective`.
+
+    The population has ``popsize * 4`` members (latin hypercube; its first member is the
+    package's default, ``x0``), ``maxiter`` generations, no polishing and no early stop, so
+    a search costs exactly ``popsize * 4 * (maxiter + 1)`` evaluations for both kinds -- the
+    same budget. Because DE keeps the best member, ``fun <= fun0`` on the training logs.
+    ``rng`` seeds the search and draws the particle filter's seeds, one per log, fixed for
+    the whole search.
+    """
+    from scipy.optimize import differential_evolution
+    kind = v.choice("kind", kind, tuple(_SPACES))  # type: ignore[assignment]
+    logs = _logs("logs", logs)
+    rng = v.generator("rng", rng)
+    maxiter = v.integer("maxiter", maxiter, minimum=0, maximum=10_000)
+    popsize = v.integer("popsize", popsize, minimum=2, maximum=1_000)
+    skip = v.integer("skip", skip, minimum=0)
+    if any(len(lg.frames) <= skip for lg in logs):
+        raise ValueError(f"skip must be smaller than every log's number of frames, got {skip}")
+    space = _SPACES[kind]
+    seeds = tuple(int(s) for s in rng.integers(0, 2 ** 31, size=len(logs)))
+    x0 = np.array(space.default)
+    cache: dict[tuple[float, ...], float] = {}
+    calls = {"n": 0}
+
+    def f(x: Array) -> float:
+        calls["n"] += 1
+        key = tuple(float(t) for t in np.clip(x, space.lower, space.upper))
+        if key not in cache:
+            cache[key] = objective(kind, key, logs, seeds, skip=skip)
+        return cache[key]
+
+    fun0 = f(x0)
+    calls["n"] = 0
+    res = differential_evolution(f, space.bounds, maxiter=maxiter, popsize=popsize,
+                                 rng=rng, polish=False, tol=0.0, atol=0.0, x0=x0,
+                                 init="latinhypercube", updating="immediate")
+    x = tuple(float(t) for t in np.clip(res.x, space.lower, space.upper))
+    return TuneResult(space, x, float(res.fun), tuple(space.default), float(fun0),
+                      int(calls["n"]), seeds)

@@ -1,0 +1,466 @@
+"""The pinhole camera of thesis §2.1: projection, pixel rays, ground points, the horizon.
+
+Frames (see the book's *Notation and conventions*):
+
+* robot frame: x forward, y left, z up; the ground is the plane z = 0 (§2.1.2);
+* camera frame: x along the optical axis, y left, z up for an unrotated camera (fig. 2.2);
+* pixel coordinates ``(u, v)``: ``u`` grows to the right (columns), ``v`` downwards (rows),
+  the image spans ``[0, width] x [0, height]`` and the principal point is ``(cx, cy)`` --
+  the convention of every image library, OpenCV included.
+
+The camera's orientation is given by three angles with a physical meaning:
+
+* ``tilt`` -- rotation about the camera's y axis; **positive tilts the optical axis down**,
+  the "Neigungswinkel" beta of §2.2;
+* ``roll`` -- rotation about the optical axis, right-handed (positive turns the camera's y
+  axis towards its z axis);
+* ``pan``  -- rotation about the robot's z axis, positive to the left.
+
+The camera-to-robot rotation is ``Rz(pan) @ Ry_rh(tilt) @ Rx(roll)``; its transpose, the
+robot-to-camera rotation, is exactly the thesis' ``R(alpha, beta, gamma)`` of (2.3) with
+``alpha = -roll``, ``beta = tilt`` and ``gamma = -pan`` (with ``Ry`` as printed in (2.5)).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from worldmodel.core import validation as v
+from worldmodel.core.exceptions import BehindCameraError, HorizonError
+from worldmodel.core.geometry import (
+    camera_transform, rot_x, rot_y_righthanded, rot_z, rotation_xyz,
+)
+
+__all__ = [
+    "CameraIntrinsics", "CameraPose", "Camera",
+    "pinhole_project", "pixel_to_camera", "pixel_to_camera_printed", "ground_intersection",
+    "horizon_plane",
+]
+
+Array = NDArray[np.float64]
+
+#: The largest image side, in pixels, of :class:`CameraIntrinsics` (a gigapixel row).
+MAX_PIXELS = 1 << 30
+
+#: Rays whose downward z component is smaller than this (relative to the ray length) count
+#: as lying in the horizon plane: they meet the ground, if at all, farther than ~1e10 camera
+#: heights away.
+HORIZON_EPS = 1e-10
+
+
+# --------------------------------------------------------------------------- formulas
+
+
+def pinhole_project(point_camera: ArrayLike, f: float) -> Array:
+    r"""Central projection of thesis (2.1): :math:`p_I = \frac{f}{x}(x, y, z)`.
+
+    Parameters
+    ----------
+    point_camera
+        Points ``(3,)`` or ``(N, 3)`` in camera coordinates.
+    f
+        Focal length (> 0), in the unit of the result.
+
+    Returns
+    -------
+    The image-plane points ``(f, f y/x, f z/x)``, same shape as the input.
+
+    Raises
+    ------
+    BehindCameraError
+        If a point has ``x <= 0``.
+    """
+    p = v.finite_array("point_camera", point_camera, ndim=(1, 2), last=3)
+    ff = v.positive_scalar("f", f)
+    x = p[..., 0]
+    if np.any(x <= 0):
+        raise BehindCameraError(
+            f"point_camera must lie in front of the camera (x > 0), got x = {v.show(x)}"
+        )
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = ff / x[..., None] * p
+    return v.finite_result(out, "the projection (2.1)", point_camera=p, f=ff)
+
+
+def pixel_to_camera(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
+                    dx: float, dy: float) -> Array:
+    r"""A pixel in camera coordinates, thesis (2.10) corrected for a left-pointing camera y axis.
+
+    .. math:: \tilde p = \bigl(f,\ (c_x - x)\,\delta_x,\ (c_y - y)\,\delta_y\bigr)
+
+    The thesis prints :math:`(x - c_x)\delta_x` as the second component
+    (:func:`pixel_to_camera_printed`); with pixel columns growing to the right and the camera's
+    y axis pointing left, that mirrors the image (see the errata page).
+
+    Parameters
+    ----------
+    u, vv
+        Pixel column(s) and row(s).
+    f
+        Focal length (> 0); ``dx``, ``dy`` the width and height of a pixel (> 0) in the same unit.
+    cx, cy
+        The principal point in pixels.
+    """
+    uu = v.finite_array("u", u)
+    rr = v.finite_array("v", vv)
+    ff = v.positive_scalar("f", f)
+    ddx = v.positive_scalar("dx", dx)
+    ddy = v.positive_scalar("dy", dy)
+    ccx, ccy = v.finite_scalar("cx", cx), v.finite_scalar("cy", cy)
+    uu, rr = v.broadcast(u=uu, v=rr)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = np.stack([np.full(uu.shape, ff), (ccx - uu) * ddx, (ccy - rr) * ddy], axis=-1)
+    return v.finite_result(out, "the camera point (2.10)", u=uu, v=rr, f=ff, cx=ccx, cy=ccy,
+                           dx=ddx, dy=ddy)
+
+
+def pixel_to_camera_printed(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
+                            dx: float, dy: float) -> Array:
+    r"""Thesis (2.10) exactly as printed, :math:`(f, (x - c_x)\delta_x, (c_y - y)\delta_y)` -- for the errata page."""
+    p = pixel_to_camera(u, vv, f, cx, cy, dx, dy)
+    p[..., 1] *= -1.0
+    return p
+
+
+def ground_intersection(omega: ArrayLike, rotation: ArrayLike, p_tilde: ArrayLike) -> Array:
+    r"""Where the viewing ray of a camera point meets the ground, thesis (2.12)-(2.14).
+
+    With :math:`P = R\tilde p + \omega` (2.11), the ray :math:`\omega + t(P - \omega)` meets
+    :math:`z = 0` at :math:`t = -\omega_z/(P_z - \omega_z)` (2.13), so
+
+    .. math:: \tilde P = \omega - \frac{\omega_z}{P_z - \omega_z}\, R\,\tilde p .  \quad (2.14)
+
+    Parameters
+    ----------
+    omega
+        Camera position (optical centre) in robot coordinates; ``omega[2] > 0``.
+    rotation
+        Camera-to-robot rotation ``R``.
+    p_tilde
+        Point(s) ``(3,)`` or ``(N, 3)`` in camera coordinates, e.g. from :func:`pixel_to_camera`.
+
+    Raises
+    ------
+    HorizonError
+        If a ray does not point below the horizon plane (``(R p~)_z >= 0``): such a pixel lies on
+        or above the horizon line and has no ground point.
+    """
+    w = v.finite_array("omega", omega, ndim=(1,), last=3)
+    if w[2] <= 0:
+        raise ValueError(f"omega[2] (camera height) must be > 0, got {w[2]!r}")
+    r = v.rotation_matrix("rotation", rotation)
+    p = v.finite_array("p_tilde", p_tilde, ndim=(1, 2), last=3)
+    # a ray's direction is all that matters: scale each p~ to its largest component, so that
+    # neither a huge nor a tiny (subnormal) p~ overflows or underflows below
+    scale = np.max(np.abs(p), axis=-1, keepdims=True)
+    if np.any(scale == 0):
+        raise ValueError("p_tilde must be non-zero")
+    d = (p / scale) @ r.T                         # R p~ = P - omega, up to a positive factor
+    dz = d[..., 2]
+    length = np.linalg.norm(d, axis=-1)
+    bad = dz >= -HORIZON_EPS * length
+    if np.any(bad):
+        raise HorizonError(
+            f"{int(np.count_nonzero(bad))} ray(s) lie on or above the horizon "
+            f"((R p~)_z = {v.show(np.round(dz[bad] / length[bad], 9) + 0.0)} of the ray's length, "
+            f"not below -{HORIZON_EPS:g}): no ground point"
+        )
+    with np.errstate(over="ignore", invalid="ignore"):
+        t = -w[2] / dz
+        out = w + t[..., None] * d
+    out[..., 2] = 0.0                              # exactly on the ground, no rounding residue
+    return v.finite_result(out, "the ground point (2.14)", omega=w, rotation=r,
+                           p_tilde=p)
+
+
+def horizon_plane(origin: ArrayLike) -> tuple[Array, Array, Array]:
+    r"""The horizon plane of thesis (2.2): :math:`H: O + t(1,0,0) + s(0,1,0)`.
+
+    Returns ``(O, (1, 0, 0), (0, 1, 0))`` -- a point and the two spanning directions of the
+    plane through the optical centre parallel to the ground.
+    """
+    o = v.finite_array("origin", origin, ndim=(1,), last=3)
+    return o.copy(), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+
+
+# --------------------------------------------------------------------------- the camera
+
+
+@dataclass(frozen=True)
+class CameraIntrinsics:
+    """Internal camera parameters in pixels.
+
+    ``fx``, ``fy`` are the focal length divided by the pixel width and height
+    (``f/dx``, ``f/dy`` in (2.10)); ``(cx, cy)`` is the principal point.
+    """
+
+    width: int
+    height: int
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+
+    def __post_init__(self) -> None:
+        for name in ("width", "height"):
+            object.__setattr__(self, name, v.integer(name, getattr(self, name), minimum=1,
+                                                     maximum=MAX_PIXELS))
+        for name in ("fx", "fy"):
+            object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name)))
+        for name in ("cx", "cy"):
+            object.__setattr__(self, name, v.finite_scalar(name, getattr(self, name)))
+
+    @classmethod
+    def from_fov(cls, width: int, height: int, fov_h: float, fov_v: float) -> "CameraIntrinsics":
+        r"""Intrinsics from a resolution and the full opening angles (radians, in (0, pi)).
+
+        The image spans ``[0, width]``; the opening angle is measured edge to edge, so
+        :math:`f_x = \frac{w/2}{\tan(\mathrm{fov}_h/2)}`, likewise :math:`f_y`, and the principal
+        point is the image centre ``(width/2, height/2)``.
+        """
+        w = v.integer("width", width, minimum=1, maximum=MAX_PIXELS)
+        h = v.integer("height", height, minimum=1, maximum=MAX_PIXELS)
+        fh = v.in_range("fov_h", fov_h, 0.0, math.pi, closed=False)
+        fv = v.in_range("fov_v", fov_v, 0.0, math.pi, closed=False)
+        # tan(fov/2) of a subnormal angle rounds to 0, a focal length of inf: refuse by name
+        for name, fov, size in (("fov_h", fh, w), ("fov_v", fv, h)):
+            t = math.tan(fov / 2)
+            if not (t > 0 and math.isfinite((size / 2) / t)):
+                raise ValueError(f"{name} = {fov!r} is too small: the focal length "
+                                 f"({size}/2)/tan({name}/2) is not a finite number of pixels")
+        return cls(w, h, (w / 2) / math.tan(fh / 2), (h / 2) / math.tan(fv / 2), w / 2, h / 2)
+
+    @property
+    def fov_h(self) -> float:
+        """Horizontal opening angle (radians), recomputed from ``fx``."""
+        return 2 * math.atan((self.width / 2) / self.fx)
+
+    @property
+    def fov_v(self) -> float:
+        """Vertical opening angle (radians), recomputed from ``fy``."""
+        return 2 * math.atan((self.height / 2) / self.fy)
+
+    def matrix(self) -> Array:
+        """The 3x3 calibration matrix ``K`` in OpenCV's convention."""
+        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class CameraPose:
+    """Where the camera sits on the robot: optical centre and orientation (see module docs).
+
+    Parameters
+    ----------
+    height
+        Height of the optical centre above the ground (mm, > 0).
+    tilt, roll, pan
+        Orientation angles in radians; ``tilt`` > 0 looks down. ``|tilt| < pi/2``.
+    x, y
+        Horizontal offset of the optical centre in the robot frame (mm).
+    """
+
+    height: float
+    tilt: float = 0.0
+    roll: float = 0.0
+    pan: float = 0.0
+    x: float = 0.0
+    y: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "height", v.positive_scalar("height", self.height))
+        object.__setattr__(self, "tilt", v.in_range("tilt", self.tilt, -math.pi / 2, math.pi / 2,
+                                                    closed=False))
+        object.__setattr__(self, "roll", v.in_range("roll", self.roll, -math.pi, math.pi))
+        object.__setattr__(self, "pan", v.in_range("pan", self.pan, -math.pi, math.pi))
+        object.__setattr__(self, "x", v.finite_scalar("x", self.x))
+        object.__setattr__(self, "y", v.finite_scalar("y", self.y))
+
+    @property
+    def omega(self) -> Array:
+        """The translation vector omega of (2.7)/(2.11): the optical centre in robot coordinates."""
+        return np.array([self.x, self.y, self.height])
+
+    def rotation_camera_to_robot(self) -> Array:
+        """``R`` of (2.11): camera coordinates -> robot directions, ``Rz(pan) Ry_rh(tilt) Rx(roll)``."""
+        return rot_z(self.pan) @ rot_y_righthanded(self.tilt) @ rot_x(self.roll)
+
+    def rotation_robot_to_camera(self) -> Array:
+        """The transpose; equals the thesis' ``R(-roll, tilt, -pan)`` of (2.3)."""
+        return rotation_xyz(-self.roll, self.tilt, -self.pan)
+
+
+@dataclass(frozen=True)
+class Camera:
+    """A pinhole camera on a robot: intrinsics plus pose (thesis §2.1).
+
+    All methods take and return numpy arrays and accept a single point or a stack of points.
+    """
+
+    intrinsics: CameraIntrinsics
+    pose: CameraPose
+    _r: Array = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        v.instance("intrinsics", self.intrinsics, CameraIntrinsics, "CameraIntrinsics")
+        v.instance("pose", self.pose, CameraPose, "CameraPose")
+        object.__setattr__(self, "_r", self.pose.rotation_camera_to_robot())
+
+    # -- frames ------------------------------------------------------------------------
+    @property
+    def rotation(self) -> Array:
+        """Camera-to-robot rotation ``R`` of (2.11)."""
+        return self._r.copy()
+
+    def transform(self) -> Array:
+        """Robot-to-camera homogeneous matrix ``M`` (the corrected (2.7)); see :func:`camera_transform`."""
+        return camera_transform(self._r, self.pose.omega)
+
+    def to_camera(self, points_robot: ArrayLike) -> Array:
+        """Robot coordinates -> camera coordinates, (2.8): ``R^T (x - omega)``."""
+        p = v.finite_array("points_robot", points_robot, ndim=(1, 2), last=3)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = (p - self.pose.omega) @ self._r
+        return v.finite_result(out, "the camera coordinates (2.8)", points_robot=p)
+
+    def to_robot(self, points_camera: ArrayLike) -> Array:
+        """Camera coordinates -> robot coordinates, (2.11): ``R p~ + omega``."""
+        p = v.finite_array("points_camera", points_camera, ndim=(1, 2), last=3)
+        with np.errstate(over="ignore", invalid="ignore"):
+            out = p @ self._r.T + self.pose.omega
+        return v.finite_result(out, "the robot coordinates (2.11)", points_camera=p)
+
+    # -- projection --------------------------------------------------------------------
+    def project(self, points_robot: ArrayLike) -> Array:
+        """Pixel coordinates ``(u, v)`` of robot-frame points, (2.8) then (2.1) then pixels.
+
+        Raises
+        ------
+        BehindCameraError
+            If a point is not in front of the camera.
+        """
+        pc = self.to_camera(points_robot)
+        x = pc[..., 0]
+        if np.any(x <= 0):
+            raise BehindCameraError(
+                f"points_robot must lie in front of the camera, got camera x = {v.show(x)}"
+            )
+        k = self.intrinsics
+        with np.errstate(over="ignore", invalid="ignore"):
+            u = k.cx - k.fx * pc[..., 1] / x
+            w = k.cy - k.fy * pc[..., 2] / x
+            out = np.stack([u, w], axis=-1)
+            if not np.all(np.isfinite(out)):      # f y overflows where y / x does not
+                out = np.stack([k.cx - k.fx * (pc[..., 1] / x), k.cy - k.fy * (pc[..., 2] / x)],
+                               axis=-1)
+        return v.finite_result(out, "the pixel coordinates", points_robot=points_robot)
+
+    def in_image(self, pixels: ArrayLike) -> NDArray[np.bool_]:
+        """Whether pixels lie inside ``[0, width] x [0, height]``."""
+        p = v.finite_array("pixels", pixels, ndim=(1, 2), last=2)
+        k = self.intrinsics
+        return (p[..., 0] >= 0) & (p[..., 0] <= k.width) & (p[..., 1] >= 0) & (p[..., 1] <= k.height)
+
+    def pixel_to_camera(self, pixels: ArrayLike) -> Array:
+        """Pixels -> camera coordinates on the plane x = 1, (2.10) with f = 1, dx = 1/fx, dy = 1/fy."""
+        p = v.finite_array("pixels", pixels, ndim=(1, 2), last=2)
+        k = self.intrinsics
+        return pixel_to_camera(p[..., 0], p[..., 1], 1.0, k.cx, k.cy, 1.0 / k.fx, 1.0 / k.fy)
+
+    def pixel_ray(self, pixels: ArrayLike) -> Array:
+        """Unit viewing-ray direction(s) in robot coordinates, ``R p~ / |R p~|`` (2.11)."""
+        d = self.pixel_to_camera(pixels) @ self._r.T
+        with np.errstate(over="ignore", invalid="ignore"):
+            n = np.linalg.norm(d, axis=-1, keepdims=True)
+            bad = ~np.isfinite(n)
+            if np.any(bad):                       # huge pixels: normalise the scaled ray
+                big = np.max(np.abs(d), axis=-1, keepdims=True)
+                d = np.where(bad, d / big, d)
+                n = np.linalg.norm(d, axis=-1, keepdims=True)
+            out = d / n
+        return v.finite_result(out, "the viewing ray", pixels=pixels)
+
+    def ground_point(self, pixels: ArrayLike) -> Array:
+        """The ground point(s) ``(x, y, 0)`` seen at pixel(s), (2.12)-(2.14).
+
+        Raises
+        ------
+        HorizonError
+            If a pixel lies on or above the horizon line.
+        """
+        return ground_intersection(self.pose.omega, self._r, self.pixel_to_camera(pixels))
+
+    def ground_points(self, pixels: ArrayLike) -> tuple[Array, NDArray[np.bool_]]:
+        """Ground points of those pixels that have one.
+
+        Returns
+        -------
+        points
+            ``(M, 3)`` ground points of the pixels below the horizon, in input order.
+        below
+            Boolean mask of length ``N``: which pixels had a ground point.
+        """
+        p = v.finite_array("pixels", pixels, ndim=(2,), last=2)
+        d = self.pixel_to_camera(p) @ self._r.T
+        below = d[:, 2] < -HORIZON_EPS * np.linalg.norm(d, axis=1)
+        if not np.any(below):
+            return np.empty((0, 3)), below
+        return self.ground_point(p[below]), below
+
+    # -- horizon -----------------------------------------------------------------------
+    def horizon_line(self) -> Array:
+        """Coefficients ``(a, b, c)`` of the horizon line ``a u + b v + c = 0`` in the image (§2.1.3).
+
+        The horizon line is where the horizon plane (2.2) cuts the image plane: the pixels whose
+        ray is horizontal, ``(R p~)_z = 0``. The coefficients are scaled to ``a^2 + b^2 = 1``;
+        ``a u + b v + c > 0`` on the side of the sky.
+        """
+        k = self.intrinsics
+        r0, r1, r2 = self._r[2]                     # z row: (R p~)_z = r0 + r1 (cx-u)/fx + r2 (cy-v)/fy
+        a, b = -r1 / k.fx, -r2 / k.fy
+        c = r0 + r1 * k.cx / k.fx + r2 * k.cy / k.fy
+        n = math.hypot(a, b)
+        if n < 1e-15:
+            raise HorizonError("the image plane is parallel to the horizon plane: no horizon line")
+        return np.array([a, b, c]) / n
+
+    def horizon_segment(self) -> Array | None:
+        """The part of the horizon line inside the image as a ``(2, 2)`` array of endpoints, or None."""
+        a, b, c = self.horizon_line()
+        k = self.intrinsics
+        pts: list[tuple[float, float]] = []
+        if abs(b) > 1e-15:
+            for u in (0.0, float(k.width)):
+                w = -(a * u + c) / b
+                if 0.0 <= w <= k.height:
+                    pts.append((u, w))
+        if abs(a) > 1e-15:
+            for w in (0.0, float(k.height)):
+                u = -(b * w + c) / a
+                if 0.0 <= u <= k.width:
+                    pts.append((u, w))
+        uniq: list[tuple[float, float]] = []
+        for p in pts:
+            if all(math.hypot(p[0] - q[0], p[1] - q[1]) > 1e-9 for q in uniq):
+                uniq.append(p)
+        if len(uniq) < 2:
+            return None
+        uniq.sort()
+        return np.array([uniq[0], uniq[-1]])
+
+    def is_below_horizon(self, pixels: ArrayLike) -> NDArray[np.bool_]:
+        """True for pixels strictly below the horizon line (those with a ground point)."""
+        d = self.pixel_to_camera(pixels) @ self._r.T
+        return d[..., 2] < -HORIZON_EPS * np.linalg.norm(d, axis=-1)
+
+    def with_pose(self, **changes: float) -> "Camera":
+        """A copy with some pose fields replaced, e.g. ``cam.with_pose(tilt=0.3)``."""
+        fields = {name: getattr(self.pose, name) for name in ("height", "tilt", "roll", "pan", "x", "y")}
+        unknown = set(changes) - set(fields)
+        if unknown:
+            raise ValueError(f"unknown pose field(s) {sorted(unknown)}; allowed: {sorted(fields)}")
+        fields.update(changes)
+        return Camera(self.intrinsics, CameraPose(**fields))
