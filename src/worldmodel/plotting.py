@@ -638,11 +638,11 @@ def draw_implicit_residuals(fig: plt.Figure, tilts: ArrayLike, f_values: ArrayLi
                             g_values: ArrayLike, f_roots: Sequence[float],
                             g_roots: Sequence[float], *, true_tilt_deg: float, distance: float,
                             landmark_height: float, height: float) -> plt.Figure:
-    r"""Figure 2.9: the residuals :math:`f(\beta)` (2.36) and :math:`g(\beta)` (2.37) of the
-    implicit tilt from a landmark, with their roots.
+    r"""Figure 2.9: the residuals f (2.36) and g (2.37) of the implicit tilt, with their roots.
 
-    The right panel's vertical range is cut at the 75th percentile of :math:`g`, which grows
-    steeply towards the poles of tan; the roots are marked on the zero line.
+    The tilt from a landmark is a root of :math:`f(\beta)` or :math:`g(\beta)`. The right
+    panel's vertical range is cut at the 75th percentile of :math:`g`, which grows steeply
+    towards the poles of tan; the roots are marked on the zero line.
 
     Parameters
     ----------
@@ -897,8 +897,10 @@ def shade_field(ax: Axes, values: ArrayLike, extent: tuple[float, float, float, 
 
 def draw_soft_cuts(fig: plt.Figure, a: BoxUnion, b: BoxUnion, cuts: Sequence[BoxUnion],
                    intersection: BoxUnion, lams: Sequence[float]) -> plt.Figure:
-    r"""Figure 3.5: soft-cuts :math:`A \cap_\lambda B` (3.30) of two interval constraints, one
-    panel per :math:`\lambda`, each with the ordinary intersection :math:`A \cap B` inside.
+    r"""Figure 3.5: soft-cuts :math:`A \cap_\lambda B` (3.30) of two interval constraints.
+
+    One panel per :math:`\lambda`, each with the ordinary intersection :math:`A \cap B`, which
+    lies inside the soft-cut (3.31).
 
     Parameters
     ----------
@@ -939,8 +941,10 @@ def draw_soft_cuts(fig: plt.Figure, a: BoxUnion, b: BoxUnion, cuts: Sequence[Box
 def draw_interval_hulls(fig: plt.Figure, pairs: Mapping[str, tuple[BoxUnion, BoxUnion]],
                         hulls: Mapping[str, BoxUnion], ratios: Mapping[str, float],
                         merges: Mapping[str, bool], delta: float) -> plt.Figure:
-    r"""Figure 3.6: pairs of interval constraints and their interval hull (def. 3.4.3), solid
-    where the hull merges them by (3.41), dashed where they are kept apart.
+    r"""Figure 3.6: pairs of interval constraints and their interval hull (def. 3.4.3).
+
+    The hull is drawn solid where it merges the pair by (3.41), dashed where the pair is kept
+    apart.
 
     Parameters
     ----------

@@ -134,6 +134,9 @@ EXEMPT = {
                             "form",
     "core.geometry.wrap_angle": "the unchecked vectorised wrap of the hot paths (documented so); "
                            "geometry.normalize_angle is the checked form",
+    "localization.constraint_locator.point_filter_reference": "the numpy reference of the "
+        "compiled point filter on its raw arrays (unchecked by design, as the kernel); "
+        "test_box_kernels.py compares the two frame by frame",
     "core.geometry.cos_range": "the unchecked vectorised cosine range of the hot paths "
                                "(documented so); its callers validate the intervals",
     "core.geometry.cos_range_scalar": "plain math code the compiled kernels take (numba): no "

@@ -350,3 +350,35 @@ def test_relative_motion_steps_of_a_log_are_what_the_kernel_moves():
     out, n = bk.predict_boxes(arr, 1, o.x, o.y, o.alpha, np.ones(3), np.zeros(3), DLO, DHI)
     assert bk.contains_pose(out, n, q.x, q.y, q.alpha)
     assert np.all(out[:n, :2, 1] - out[:n, :2, 0] < 1e-9)
+
+
+@pytest.mark.parametrize("scenario, integration", [("circle", "maximal"), ("kidnap", "greedy"),
+                                                   ("kidnap", "maximal")])
+def test_point_filter_equals_the_numpy_reference(scenario, integration):
+    """§4.4 (beyond the thesis): the compiled point filter (an EKF held inside the
+    constraint) and its independent numpy form point_filter_reference give the same state --
+    pose and covariance -- in every frame of a run, restarts, kidnapping and projections
+    into the belief included."""
+    from worldmodel.localization.constraint_locator import point_filter_reference
+    from worldmodel.localization.percepts import pack_percepts
+    from worldmodel.simulation import simulator
+
+    rng = np.random.default_rng(44)
+    log = (simulator.circle_scenario(rng, n_frames=120) if scenario == "circle"
+           else simulator.kidnap_scenario(rng))
+    lc = loc.ConstraintLocator(SPL_2010, integration=integration, estimator="point")
+    restarts = tracked = 0
+    for frame in log.frames:
+        state = lc._pf.copy()
+        lc.step(frame.odometry, frame.percepts)
+        info, o = lc.info, frame.odometry
+        cx, cy, ca, hull = bk.centre_estimate(lc._b, lc._n)
+        want, _ = point_filter_reference(
+            state, lc._b[:lc._n], o.x, o.y, o.alpha, pack_percepts(frame.percepts, lc._colours),
+            np.array(info.used, dtype=bool), lc._table, lc._landmarks, lc._params,
+            info.switched or info.recovered, np.array([cx, cy, ca]), hull)
+        np.testing.assert_allclose(lc._pf[1:4], want[1:4], rtol=0, atol=1e-6)
+        np.testing.assert_allclose(lc._pf[4:], want[4:], rtol=1e-7, atol=1e-9)
+        restarts += state[0] < 0.5 or info.switched or info.recovered
+        tracked += state[0] > 0.5
+    assert tracked > len(log.frames) // 2 and restarts >= 1

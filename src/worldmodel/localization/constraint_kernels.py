@@ -36,6 +36,7 @@ removes a true pose from a box (the property tests use exact data and zero margi
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import NDArray
@@ -46,6 +47,8 @@ __all__ = [
     "constraint_step", "predict_boxes", "enlarge_box_array", "line_table", "line_cover",
     "landmark_cover", "intersect", "meets", "sum_volume", "remove_contained", "reduce_box_array",
     "component_labels", "centre_estimate", "contains_pose", "point_filter", "PAD_ULPS",
+    "StepParams", "POINT_FILTER_GATE", "POINT_FILTER_RESTART_WIDTH", "MODE_GREEDY", "MODE_ALL",
+    "MODE_MAXIMAL",
 ]
 
 Array = NDArray[np.float64]
@@ -60,30 +63,46 @@ PAD_ULPS = 64.0
 #: (zero width on an axis) still have a size
 REG = (1.0, 1.0, 1e-3)
 
-# indices of the float parameter vector of constraint_step (see localization.py)
-F_LAM = 0            # 3: enlargement factor per axis
-F_MARGIN = 3         # 3: additive enlargement per step
-F_GROW = 6           # 3: factor of increaseBoundaries
-F_GROW_MARGIN = 9    # 3: its margin
-F_DLO = 12           # 3: domain lower
-F_DHI = 15           # 3: domain upper
-F_IDR = 18           # idr threshold
-F_CELL = 19          # landmark cell size
-F_TOL = 20           # 7: line_d, line_d_rel, line_beta, line_t, lm_d, lm_d_rel, lm_beta
-F_SIGMA = 27         # tolerance factor k (eps = k sigma) of the point filter
-F_MOTION = 28        # 5: xy, angle, slip_translation, slip_rotation, slip_drift
-F_GATE = 33          # chi^2 gate of the point filter's association
-F_WIDE = 34          # 2: belief width (mm, rad) above which the point filter restarts
-N_FPARAMS = 36
+#: the chi^2 gate of the point filter's association: a residual (distance, direction) whose
+#: squared Mahalanobis length exceeds it is an outlier (chi^2 with 2 degrees of freedom:
+#: 16 leaves out 0.03 % of correct associations)
+POINT_FILTER_GATE = 16.0
+#: the belief's width (x and y in mm, heading in rad) above which the point filter restarts
+#: at the thesis' estimate instead of tracking: a belief wider than 2 m or 2 rad holds no pose
+#: worth tracking
+POINT_FILTER_RESTART_WIDTH = (2000.0, 2.0)
 
-# indices of the int parameter vector
-I_MODE = 0           # 0 greedy, 1 all (as printed), 2 maximal subset
-I_MAX_BOXES = 1
-I_PIECES = 2
-I_WINDOW = 3
-I_BUDGET = 4         # intersections of the maximal-subset search
-I_CHAIN_CAP = 5      # boxes at which a running intersection is reduced
-N_IPARAMS = 6
+
+class StepParams(NamedTuple):
+    """The parameters of :func:`constraint_step`, a record the compiled code reads by field
+    (numba compiles a named tuple of arrays and numbers).
+    :meth:`~worldmodel.localization.constraint_locator.ConstraintLocator` fills it from its
+    own, validated, parameters."""
+
+    lam: Array                 #: (3,) enlargement factor per axis of the prediction (4.33)
+    margin: Array              #: (3,) additive enlargement per step (mm, mm, rad)
+    grow: Array                #: (3,) factor of increaseBoundaries (Algorithms 4/5)
+    grow_margin: Array         #: (3,) its margin (mm, mm, rad)
+    domain_lo: Array           #: (3,) lower corner of the domain (carpet x [-pi, pi])
+    domain_hi: Array           #: (3,) upper corner
+    idr_threshold: float       #: the IDR (4.35) above which the belief is re-seeded
+    landmark_cell: float       #: the cell size (mm) of the landmark covers (4.12)/(4.13)
+    tolerances: Array          #: (7,) line_d, line_d_rel, line_beta, line_t, lm_d, lm_d_rel, lm_beta
+    k_sigma: float             #: tolerance factor k (eps = k sigma) of the point filter
+    motion: Array              #: (5,) motion noise: xy, angle, slip_translation, slip_rotation, slip_drift
+    gate: float                #: :data:`POINT_FILTER_GATE`
+    restart_width: Array       #: (2,) :data:`POINT_FILTER_RESTART_WIDTH`
+    mode: int                  #: integration: 0 greedy (Alg. 4), 1 all (Alg. 5 as printed), 2 maximal subset
+    max_boxes: int             #: the box budget of the belief
+    pieces: int                #: boxes per line-constraint cover
+    window: int                #: frames of the IDR window
+    budget: int                #: intersections the maximal-subset search may try
+    chain_cap: int             #: boxes at which a running intersection is reduced
+
+
+#: the integration modes of :attr:`StepParams.mode`
+MODE_GREEDY, MODE_ALL, MODE_MAXIMAL = 0, 1, 2
+
 
 # indices of the info vector returned by constraint_step
 O_N_CONS = 0
@@ -967,7 +986,7 @@ def _line_residual(m: Array, row: Array, table: Array, sig_d: float, sig_b: floa
 @njit
 def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: float,
                  percepts: Array, used: NDArray[np.bool_], table: Array, landmarks: Array,
-                 fp: Array, restart: bool, centre: Array, hull: Array
+                 params: StepParams, restart: bool, centre: Array, hull: Array
                  ) -> tuple[float, float, float]:
     r"""A best point inside the constraint (beyond the thesis, which leaves this open, §4.4).
 
@@ -990,19 +1009,21 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
     ``centre`` and ``hull`` are the thesis' estimate and its component's hull
     (:func:`centre_estimate`). Returns the estimate ``(x, y, alpha)``.
     """
-    k_sig = fp[F_SIGMA]
-    sig_d_a, sig_d_b = fp[F_TOL + 0] / k_sig, fp[F_TOL + 1] / k_sig
-    sig_b = fp[F_TOL + 2] / k_sig
-    eps_t = fp[F_TOL + 3]
+    k_sig = params.k_sigma
+    tol = params.tolerances
+    sig_d_a, sig_d_b = tol[0] / k_sig, tol[1] / k_sig
+    sig_b = tol[2] / k_sig
+    eps_t = tol[3]
     sig_t = eps_t / k_sig
-    sig_ld_a, sig_ld_b = fp[F_TOL + 4] / k_sig, fp[F_TOL + 5] / k_sig
-    sig_lb = fp[F_TOL + 6] / k_sig
-    gate = fp[F_GATE]
+    sig_ld_a, sig_ld_b = tol[4] / k_sig, tol[5] / k_sig
+    sig_lb = tol[6] / k_sig
+    gate = params.gate
     m = state[1:4].copy()
     P = state[4:13].copy().reshape(3, 3)
     cx, cy, ca = centre[0], centre[1], centre[2]
-    wide = ((hull[0, 1] - hull[0, 0]) > fp[F_WIDE] or (hull[1, 1] - hull[1, 0]) > fp[F_WIDE]
-            or (hull[2, 1] - hull[2, 0]) > fp[F_WIDE + 1])
+    width = params.restart_width
+    wide = ((hull[0, 1] - hull[0, 0]) > width[0] or (hull[1, 1] - hull[1, 0]) > width[0]
+            or (hull[2, 1] - hull[2, 0]) > width[1])
     init = state[0] > 0.5 and not restart and not wide
     if init:
         # 1. predict: m @ o, P <- F P F^T + G Q G^T
@@ -1014,9 +1035,9 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
         m[1] += s * dx + c * dy
         m[2] = wrap_scalar(m[2] + da)
         dist = math.hypot(dx, dy)
-        q_xy = fp[F_MOTION] / math.sqrt(3.0) + fp[F_MOTION + 2] * dist
-        q_a = (fp[F_MOTION + 1] / math.sqrt(3.0) + fp[F_MOTION + 3] * abs(da)
-               + fp[F_MOTION + 4] * dist)
+        mo = params.motion
+        q_xy = mo[0] / math.sqrt(3.0) + mo[2] * dist
+        q_a = mo[1] / math.sqrt(3.0) + mo[3] * abs(da) + mo[4] * dist
         FP = np.zeros((3, 3))
         for a in range(3):
             for b_ in range(3):
@@ -1127,19 +1148,19 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
 
 
 @njit
-def _percept_cover(row: Array, table: Array, landmarks: Array, fp: Array, ip: Array,
+def _percept_cover(row: Array, table: Array, landmarks: Array, params: StepParams,
                    roi: Array) -> tuple[Array, int, bool]:
     """The box cover of one packed percept (line or landmark) within ``roi``; the flag says
     whether the full cover is non-empty."""
-    dlo, dhi = fp[F_DLO:F_DLO + 3], fp[F_DHI:F_DHI + 3]
+    dlo, dhi, tol = params.domain_lo, params.domain_hi, params.tolerances
     buf = np.empty((64, 3, 2))
     if row[0] < 0.5:
-        eps_d = fp[F_TOL + 0] + fp[F_TOL + 1] * row[1]
-        return line_cover(row[1], row[2], row[3], row[4], table, ip[I_PIECES], eps_d,
-                          fp[F_TOL + 2], fp[F_TOL + 3], dlo, dhi, roi, buf, 0)
-    eps_d = fp[F_TOL + 4] + fp[F_TOL + 5] * row[1]
-    return landmark_cover(row[1], row[2], row[3], landmarks, eps_d, fp[F_TOL + 6],
-                          fp[F_CELL], dlo, dhi, roi, buf, 0)
+        eps_d = tol[0] + tol[1] * row[1]
+        return line_cover(row[1], row[2], row[3], row[4], table, params.pieces, eps_d,
+                          tol[2], tol[3], dlo, dhi, roi, buf, 0)
+    eps_d = tol[4] + tol[5] * row[1]
+    return landmark_cover(row[1], row[2], row[3], landmarks, eps_d, tol[6],
+                          params.landmark_cell, dlo, dhi, roi, buf, 0)
 
 
 @njit
@@ -1152,188 +1173,123 @@ def _chain(s: Array, ns: int, c: Array, nc: int, cap: int, keep: int) -> tuple[A
 
 
 @njit
-def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, percepts: Array,
-                    table: Array, landmarks: Array, fp: Array, ip: Array,
-                    history: NDArray[np.int64], pf_state: Array
-                    ) -> tuple[Array, int, Array, int, Array]:
-    r"""One step of the constraint locator (§4.2) on arrays.
+def _integrate_greedy(pred: Array, npred: int, cov: Array, start: NDArray[np.int64],
+                      counts: NDArray[np.int64], nonempty: NDArray[np.bool_],
+                      used: NDArray[np.bool_], cap: int, keep: int) -> tuple[Array, int, bool]:
+    """Algorithm 4 (greedy): intersect the percepts in turn, each one that leaves the running
+    intersection non-empty; ``used`` marks them. Returns the belief and whether any percept
+    (or none was non-empty) was taken."""
+    new, nnew = pred, npred
+    any_used, n_ne = False, 0
+    for q in range(start.shape[0]):
+        if not nonempty[q]:
+            continue
+        n_ne += 1
+        t, nt = _chain(new, nnew, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
+        if nt > 0:
+            new, nnew = t, nt
+            used[q] = True
+            any_used = True
+    return new, nnew, any_used or n_ne == 0
 
-    Parameters
-    ----------
-    boxes, n
-        The belief :math:`C^B_{t-1}` (``boxes[:n]``).
-    dx, dy, da
-        The odometry increment in the robot frame.
-    percepts
-        The frame's percepts, packed by :func:`worldmodel.localization.percepts.pack_percepts`.
-    table, landmarks
-        The field's :func:`line_table` and :meth:`~worldmodel.core.field.Field.landmark_table`.
-    fp, ip
-        Float and int parameters (the ``F_*`` and ``I_*`` indices of this module).
-    history
-        ``(window, 2)`` counts (inconsistent, consistent) of the last frames, oldest first,
-        rows of ``-1`` unused; updated in place (the IDR window of §4.2.3).
-    pf_state
-        State of :func:`point_filter`, updated in place.
 
-    Returns
-    -------
-    boxes, n
-        The new belief :math:`C^B_t`.
-    prediction, n_prediction
-        The prediction :math:`\hat C^B_t`.
-    info
-        ``N_INFO + 2 P`` numbers: at the ``O_*`` indices counts, flags, the box budget's
-        added volume, the thesis' estimate and the point filter's; then per percept whether
-        it was intersected into the belief (``used``), then whether it meets the prediction
-        (``consistent``), as 0/1.
-    """
-    lam, margin = fp[F_LAM:F_LAM + 3], fp[F_MARGIN:F_MARGIN + 3]
-    dlo, dhi = fp[F_DLO:F_DLO + 3], fp[F_DHI:F_DHI + 3]
-    info = np.zeros(N_INFO + 2 * percepts.shape[0])
-    # ---- prediction (4.31)-(4.34); a belief that left the carpet restarts from all of it
-    pred, npred = predict_boxes(boxes, n, dx, dy, da, lam, margin, dlo, dhi)
-    if npred == 0:
-        pred = np.empty((1, 3, 2))
-        for ax in range(3):
-            pred[0, ax, 0], pred[0, ax, 1] = dlo[ax], dhi[ax]
-        npred = 1
-        info[O_RECOVERED] = 1.0
-    # ---- percept constraints within the prediction's hull
-    roi = np.empty((2, 2))
-    roi[0, 0] = roi[1, 0] = math.inf
-    roi[0, 1] = roi[1, 1] = -math.inf
-    for i in range(npred):
-        for ax in range(2):
-            roi[ax, 0] = min(roi[ax, 0], pred[i, ax, 0])
-            roi[ax, 1] = max(roi[ax, 1], pred[i, ax, 1])
-    P = percepts.shape[0]
-    # every percept's cover in one buffer: percept q owns cov[start[q]:start[q] + counts[q]]
-    cov = np.empty((64 * max(P, 1), 3, 2))
-    start = np.zeros(P, dtype=np.int64)
-    counts = np.zeros(P, dtype=np.int64)
-    nonempty = np.zeros(P, dtype=np.bool_)
-    consistent = np.zeros(P, dtype=np.bool_)
-    total = 0
+@njit
+def _integrate_all(pred: Array, npred: int, cov: Array, start: NDArray[np.int64],
+                   counts: NDArray[np.int64], nonempty: NDArray[np.bool_],
+                   used: NDArray[np.bool_], cap: int, keep: int) -> tuple[Array, int, bool]:
+    """Algorithm 5 as printed: the intersection of all non-empty percepts, or nothing (found
+    False) if it is empty."""
+    s, ns = pred, npred
+    for q in range(start.shape[0]):
+        if not nonempty[q]:
+            continue
+        s, ns = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
+        if ns == 0:
+            return pred, npred, False
+    for q in range(start.shape[0]):
+        used[q] = nonempty[q]
+    return s, ns, True
+
+
+@njit
+def _integrate_maximal(pred: Array, npred: int, cov: Array, start: NDArray[np.int64],
+                       counts: NDArray[np.int64], consistent: NDArray[np.bool_],
+                       used: NDArray[np.bool_], cap: int, keep: int, budget: int
+                       ) -> tuple[Array, int, bool]:
+    """Algorithm 5 with the maximal consistent subset: of the largest subsets of the
+    consistent percepts whose intersection is non-empty, the one of least volume; past the
+    ``budget`` of intersections, greedy over the consistent percepts."""
+    P = start.shape[0]
+    idx = np.empty(P, dtype=np.int64)
+    ni = 0
     for q in range(P):
-        cb, nc, ne = _percept_cover(percepts[q], table, landmarks, fp, ip, roi)
-        cov = _grow(cov, total + nc)
-        cov[total:total + nc] = cb[:nc]
-        start[q], counts[q], nonempty[q] = total, nc, ne
-        total += nc
-        consistent[q] = ne and meets(pred, npred, cb, nc)
-    used = np.zeros(P, dtype=np.bool_)
-    # a running intersection is cut back when it outgrows the cap and twice the prediction
-    # (an intersection that keeps a large prediction's size is left alone)
-    cap = max(ip[I_CHAIN_CAP], 2 * npred)
-    keep = max(ip[I_MAX_BOXES], ip[I_CHAIN_CAP] // 2, npred)
-    mode = ip[I_MODE]
-    accepted = True
-    new = pred
-    nnew = npred
-    n_ne = 0
-    for q in range(P):
-        if nonempty[q]:
-            n_ne += 1
-    if mode == 0:                                    # Algorithm 4, greedy
-        for q in range(P):
-            if not nonempty[q]:
-                continue
-            t, nt = _chain(new, nnew, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
-            if nt > 0:
-                new, nnew = t, nt
-                used[q] = True
-        anyused = False
-        for q in range(P):
-            anyused = anyused or used[q]
-        accepted = anyused or n_ne == 0
-    elif n_ne > 0:
-        found = False
-        if mode == 1:                                # Algorithm 5 as printed: all of them
+        if consistent[q]:
+            idx[ni] = q
+            ni += 1
+    calls = 0
+    over = False
+    for size in range(ni, 0, -1):
+        best_vol = math.inf
+        best_mask = np.zeros(P, dtype=np.bool_)
+        best_s = pred
+        best_n = 0
+        have = False
+        comb = np.arange(size)               # subsets of `size` of idx[:ni], lexicographic
+        while True:
             s, ns = pred, npred
-            for q in range(P):
-                if not nonempty[q]:
-                    continue
+            for t in range(size):
+                q = idx[comb[t]]
                 s, ns = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
+                calls += 1
                 if ns == 0:
                     break
             if ns > 0:
-                new, nnew = s, ns
-                for q in range(P):
-                    used[q] = nonempty[q]
-                found = True
-        else:                                        # the maximal consistent subset
-            idx = np.empty(P, dtype=np.int64)
-            ni = 0
-            for q in range(P):
-                if consistent[q]:
-                    idx[ni] = q
-                    ni += 1
-            calls = 0
-            budget = ip[I_BUDGET]
-            over = False
-            for size in range(ni, 0, -1):
-                best_vol = math.inf
-                best_mask = np.zeros(P, dtype=np.bool_)
-                best_s = pred
-                best_n = 0
-                have = False
-                # subsets of `size` of idx[:ni] in lexicographic order
-                comb = np.arange(size)
-                while True:
-                    s, ns = pred, npred
+                vol = sum_volume(s, ns)
+                if not have or vol < best_vol:
+                    have = True
+                    best_vol, best_s, best_n = vol, s, ns
+                    best_mask[:] = False
                     for t in range(size):
-                        q = idx[comb[t]]
-                        s, ns = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
-                        calls += 1
-                        if ns == 0:
-                            break
-                    if ns > 0:
-                        vol = sum_volume(s, ns)
-                        if not have or vol < best_vol:
-                            have = True
-                            best_vol, best_s, best_n = vol, s, ns
-                            best_mask[:] = False
-                            for t in range(size):
-                                best_mask[idx[comb[t]]] = True
-                    if calls > budget:
-                        over = True
-                        break
-                    # next combination
-                    t = size - 1
-                    while t >= 0 and comb[t] == ni - size + t:
-                        t -= 1
-                    if t < 0:
-                        break
-                    comb[t] += 1
-                    for u in range(t + 1, size):
-                        comb[u] = comb[u - 1] + 1
-                if have:
-                    new, nnew = best_s, best_n
-                    used[:] = best_mask
-                    found = True
-                    break
-                if over:
-                    break
-            if not found:                            # greedy over the consistent ones
-                s, ns = pred, npred
-                anyu = False
-                for t in range(ni):
-                    q = idx[t]
-                    tt, nt = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
-                    if nt > 0:
-                        s, ns = tt, nt
-                        used[q] = True
-                        anyu = True
-                if anyu:
-                    new, nnew = s, ns
-                    found = True
-        if not found:                                # increaseBoundaries
-            new, nnew = enlarge_box_array(pred, npred, fp[F_GROW:F_GROW + 3],
-                                      fp[F_GROW_MARGIN:F_GROW_MARGIN + 3], dlo, dhi)
-            used[:] = False
-            accepted = False
-    # ---- the inconsistent data ratio (4.35) over a window, and the switch of §4.2.3
+                        best_mask[idx[comb[t]]] = True
+            if calls > budget:
+                over = True
+                break
+            t = size - 1                     # the next combination
+            while t >= 0 and comb[t] == ni - size + t:
+                t -= 1
+            if t < 0:
+                break
+            comb[t] += 1
+            for u in range(t + 1, size):
+                comb[u] = comb[u - 1] + 1
+        if have:
+            used[:] = best_mask
+            return best_s, best_n, True
+        if over:
+            break
+    s, ns = pred, npred                      # greedy over the consistent ones
+    anyu = False
+    for t in range(ni):
+        q = idx[t]
+        tt, nt = _chain(s, ns, cov[start[q]:start[q] + counts[q]], counts[q], cap, keep)
+        if nt > 0:
+            s, ns = tt, nt
+            used[q] = True
+            anyu = True
+    return s, ns, anyu
+
+
+@njit
+def _idr_switch(new: Array, nnew: int, percepts: Array, table: Array, landmarks: Array,
+                params: StepParams, nonempty: NDArray[np.bool_],
+                consistent: NDArray[np.bool_], history: NDArray[np.int64], cap: int,
+                keep: int) -> tuple[Array, int, bool, int, int]:
+    """The inconsistent data ratio (4.35) over the window, and the switch of §4.2.3: if it
+    exceeds the threshold, the place the inconsistent percepts point to is added to the
+    belief (and the window cleared). Returns the belief, whether it switched and the frame's
+    counts (consistent, inconsistent)."""
+    P = percepts.shape[0]
+    dlo, dhi = params.domain_lo, params.domain_hi
     n_c = 0
     n_i = 0
     for q in range(P):
@@ -1357,7 +1313,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
     else:
         widr = si / sc
     switched = False
-    if widr > fp[F_IDR] and n_i > 0:
+    if widr > params.idr_threshold and n_i > 0:
         full_roi = np.empty((2, 2))
         full_roi[0, 0], full_roi[0, 1] = dlo[0], dhi[0]
         full_roi[1, 0], full_roi[1, 1] = dlo[1], dhi[1]
@@ -1367,26 +1323,129 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
         ns = 1
         for q in range(P):
             if nonempty[q] and not consistent[q]:
-                cb, nc, _ = _percept_cover(percepts[q], table, landmarks, fp, ip, full_roi)
+                cb, nc, _ = _percept_cover(percepts[q], table, landmarks, params, full_roi)
                 t, nt = _chain(s, ns, cb, nc, cap, keep)
                 if nt > 0:
                     s, ns = t, nt
         dom_vol = (dhi[0] - dlo[0]) * (dhi[1] - dlo[1]) * (dhi[2] - dlo[2])
         if ns > 0 and sum_volume(s, ns) < 0.5 * dom_vol:
-            s, ns, _ = reduce_box_array(s, ns, ip[I_MAX_BOXES])
+            s, ns, _ = reduce_box_array(s, ns, params.max_boxes)
             new, nnew = _concat(new, nnew, s, ns)
             switched = True
             for w in range(W):
                 history[w, 0], history[w, 1] = -1, -1
+    return new, nnew, switched, n_c, n_i
+
+
+@njit
+def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, percepts: Array,
+                    table: Array, landmarks: Array, params: StepParams,
+                    history: NDArray[np.int64], pf_state: Array
+                    ) -> tuple[Array, int, Array, int, Array]:
+    r"""One step of the constraint locator (§4.2) on arrays.
+
+    Parameters
+    ----------
+    boxes, n
+        The belief :math:`C^B_{t-1}` (``boxes[:n]``).
+    dx, dy, da
+        The odometry increment in the robot frame.
+    percepts
+        The frame's percepts, packed by :func:`worldmodel.localization.percepts.pack_percepts`.
+    table, landmarks
+        The field's :func:`line_table` and :meth:`~worldmodel.core.field.Field.landmark_table`.
+    params
+        The step's parameters (:class:`StepParams`).
+    history
+        ``(window, 2)`` counts (inconsistent, consistent) of the last frames, oldest first,
+        rows of ``-1`` unused; updated in place (the IDR window of §4.2.3).
+    pf_state
+        State of :func:`point_filter`, updated in place.
+
+    Returns
+    -------
+    boxes, n
+        The new belief :math:`C^B_t`.
+    prediction, n_prediction
+        The prediction :math:`\hat C^B_t`.
+    info
+        ``N_INFO + 2 P`` numbers: at the ``O_*`` indices counts, flags, the box budget's
+        added volume, the thesis' estimate and the point filter's; then per percept whether
+        it was intersected into the belief (``used``), then whether it meets the prediction
+        (``consistent``), as 0/1.
+    """
+    dlo, dhi = params.domain_lo, params.domain_hi
+    info = np.zeros(N_INFO + 2 * percepts.shape[0])
+    # ---- prediction (4.31)-(4.34); a belief that left the carpet restarts from all of it
+    pred, npred = predict_boxes(boxes, n, dx, dy, da, params.lam, params.margin, dlo, dhi)
+    if npred == 0:
+        pred = np.empty((1, 3, 2))
+        for ax in range(3):
+            pred[0, ax, 0], pred[0, ax, 1] = dlo[ax], dhi[ax]
+        npred = 1
+        info[O_RECOVERED] = 1.0
+    # ---- percept constraints within the prediction's hull
+    roi = np.empty((2, 2))
+    roi[0, 0] = roi[1, 0] = math.inf
+    roi[0, 1] = roi[1, 1] = -math.inf
+    for i in range(npred):
+        for ax in range(2):
+            roi[ax, 0] = min(roi[ax, 0], pred[i, ax, 0])
+            roi[ax, 1] = max(roi[ax, 1], pred[i, ax, 1])
+    P = percepts.shape[0]
+    # every percept's cover in one buffer: percept q owns cov[start[q]:start[q] + counts[q]]
+    cov = np.empty((64 * max(P, 1), 3, 2))
+    start = np.zeros(P, dtype=np.int64)
+    counts = np.zeros(P, dtype=np.int64)
+    nonempty = np.zeros(P, dtype=np.bool_)
+    consistent = np.zeros(P, dtype=np.bool_)
+    total = 0
+    for q in range(P):
+        cb, nc, ne = _percept_cover(percepts[q], table, landmarks, params, roi)
+        cov = _grow(cov, total + nc)
+        cov[total:total + nc] = cb[:nc]
+        start[q], counts[q], nonempty[q] = total, nc, ne
+        total += nc
+        consistent[q] = ne and meets(pred, npred, cb, nc)
+    used = np.zeros(P, dtype=np.bool_)
+    # a running intersection is cut back when it outgrows the cap and twice the prediction
+    # (an intersection that keeps a large prediction's size is left alone)
+    cap = max(params.chain_cap, 2 * npred)
+    keep = max(params.max_boxes, params.chain_cap // 2, npred)
+    # ---- integration: Algorithm 4, or Algorithm 5 (all percepts, or the maximal subset)
+    n_ne = 0
+    for q in range(P):
+        if nonempty[q]:
+            n_ne += 1
+    new, nnew, accepted = pred, npred, True
+    if params.mode == MODE_GREEDY:
+        new, nnew, accepted = _integrate_greedy(pred, npred, cov, start, counts, nonempty,
+                                                used, cap, keep)
+    elif n_ne > 0:
+        if params.mode == MODE_ALL:
+            new, nnew, found = _integrate_all(pred, npred, cov, start, counts, nonempty,
+                                              used, cap, keep)
+        else:
+            new, nnew, found = _integrate_maximal(pred, npred, cov, start, counts,
+                                                  consistent, used, cap, keep,
+                                                  params.budget)
+        if not found:                                # increaseBoundaries
+            new, nnew = enlarge_box_array(pred, npred, params.grow, params.grow_margin,
+                                          dlo, dhi)
+            used[:] = False
+            accepted = False
+    # ---- the inconsistent data ratio (4.35) and the switch of §4.2.3
+    new, nnew, switched, n_c, n_i = _idr_switch(new, nnew, percepts, table, landmarks, params,
+                                                nonempty, consistent, history, cap, keep)
     # ---- the box budget
     info[O_N_PRE] = nnew
-    out, nout, added = reduce_box_array(new, nnew, ip[I_MAX_BOXES])
+    out, nout, added = reduce_box_array(new, nnew, params.max_boxes)
     info[O_ADDED] = added
     # ---- estimates
     cx, cy, ca, hull = centre_estimate(out, nout)
     info[O_CX], info[O_CX + 1], info[O_CX + 2] = cx, cy, ca
     bx, by, ba = point_filter(pf_state, out, nout, dx, dy, da, percepts, used, table,
-                              landmarks, fp, switched or info[O_RECOVERED] > 0.5,
+                              landmarks, params, switched or info[O_RECOVERED] > 0.5,
                               info[O_CX:O_CX + 3], hull)
     info[O_BEST], info[O_BEST + 1], info[O_BEST + 2] = bx, by, ba
     info[O_N_CONS], info[O_N_INC] = n_c, n_i

@@ -56,7 +56,7 @@ from numpy.typing import ArrayLike, NDArray
 from worldmodel.core import validation as v
 from worldmodel.localization import constraint_kernels as bk
 from worldmodel.core.field import Field
-from worldmodel.core.geometry import MAX_STEP, Pose2D, cos_range, normalize_angle
+from worldmodel.core.geometry import MAX_STEP, Pose2D, cos_range, normalize_angle, wrap_angle
 from worldmodel.constraints.intervals import BoxUnion, as_box_union
 from worldmodel.localization.particle_filter import MotionNoise
 from worldmodel.localization.percept_constraints import (
@@ -71,7 +71,8 @@ __all__ = [
     "enlarge_boxes_printed",
     "clip_to_domain", "predict", "greedy_integration", "consistent_integration",
     "increase_boundaries", "idr", "IntegrationResult", "components", "estimate_pose",
-    "xy_area", "reduce_boxes", "ConstraintLocator", "StepInfo", "MAX_HEADING_PIECES",
+    "xy_area", "reduce_boxes", "point_filter_reference", "ConstraintLocator", "StepInfo",
+    "MAX_HEADING_PIECES",
 ]
 
 Array = NDArray[np.float64]
@@ -686,9 +687,165 @@ class StepInfo:
                 f"n_boxes={self.n_boxes})")
 
 
-_MODES = {"greedy": 0, "all": 1, "maximal": 2}
+_MODES = {"greedy": bk.MODE_GREEDY, "all": bk.MODE_ALL, "maximal": bk.MODE_MAXIMAL}
 _ESTIMATORS = ("centre", "point")
 
+
+
+
+def _nearest_in_box(m: Array, box: Array) -> tuple[Array, Array]:
+    """The point of ``box`` ((3, 2) bounds) nearest to pose ``m`` per axis, the heading taken
+    modulo 2 pi (of the representatives m, m -+ 2 pi the one nearest to its clipped value),
+    and the difference (point - m)."""
+    xy = np.clip(m[:2], box[:2, 0], box[:2, 1])
+    reps = m[2] + TWO_PI * np.array([-1.0, 0.0, 1.0])
+    clipped = np.clip(reps, box[2, 0], box[2, 1])
+    k = int(np.argmin(np.abs(clipped - reps)))
+    point = np.array([xy[0], xy[1], clipped[k]])
+    return point, np.array([xy[0] - m[0], xy[1] - m[1], clipped[k] - reps[k]])
+
+
+def _ekf_step(m: Array, P: Array, H: Array, r: Array, R: Array) -> tuple[Array, Array]:
+    """The extended Kalman filter's update, Joseph form:
+    ``K = P H^T (H P H^T + R)^-1``, ``m + K r``, ``(I - K H) P (I - K H)^T + K R K^T``."""
+    S = H @ P @ H.T + R
+    if not np.linalg.det(S) > 0.0:
+        return m, P
+    K = P @ H.T @ np.linalg.inv(S)
+    m = m + K @ r
+    m[2] = wrap_angle(m[2])
+    A = np.eye(3) - K @ H
+    return m, A @ P @ A.T + K @ R @ K.T
+
+
+def point_filter_reference(state: Array, boxes: Array, dx: float, dy: float, da: float,
+                           percepts: Array, used: Array, table: Array, landmarks: Array,
+                           params: "bk.StepParams", restart: bool, centre: Array,
+                           hull: Array) -> tuple[Array, Array]:
+    r"""The constraint locator's point estimate, in numpy: the independent check of the
+    compiled :func:`~worldmodel.localization.constraint_kernels.point_filter` (beyond the
+    thesis, which leaves the choice of a point in the constraint open, §4.4).
+
+    An extended Kalman filter on the pose, held inside the constraint: predict with the
+    odometry (:math:`m \circ o`, :math:`P \leftarrow F P F^T + Q`, the motion noise of the
+    particle filter); restart at the thesis' estimate when the belief was reset or is wide
+    (:data:`~worldmodel.localization.constraint_kernels.POINT_FILTER_RESTART_WIDTH`) or the
+    prediction lies outside it by more than three times the gate; update with each percept
+    the integration used (the best-matching field line, the nearest landmark of its colour;
+    residuals weighted with :math:`\sigma = \varepsilon / k`, outliers past the chi^2 gate
+    skipped); project into the nearest box (Mahalanobis) if the pose left the belief.
+
+    Parameters
+    ----------
+    state : ndarray, shape (13,)
+        ``(initialised, m_x, m_y, m_alpha, P (9 entries))``, as the compiled filter keeps it
+        (not changed here).
+    boxes : ndarray, shape (n, 3, 2)
+        The belief after the step.
+    dx, dy, da : float
+        The odometry increment (robot frame; mm, mm, rad).
+    percepts : ndarray, shape (p, 5)
+        The frame's percepts, packed (:func:`worldmodel.localization.percepts.pack_percepts`).
+    used : ndarray of bool, shape (p,)
+        Which percepts the integration used.
+    table, landmarks : ndarray
+        The field's line table and landmark table.
+    params : StepParams
+        The step's parameters (:class:`~worldmodel.localization.constraint_kernels.StepParams`).
+    restart : bool
+        Whether the belief was reset or re-seeded in this step.
+    centre : ndarray, shape (3,)
+        The thesis' estimate (:func:`~worldmodel.localization.constraint_kernels.centre_estimate`).
+    hull : ndarray, shape (3, 2)
+        The hull of its component.
+
+    Returns
+    -------
+    state : ndarray, shape (13,)
+        The new state; ``state[1:4]`` is the estimate ``(x, y, alpha)``.
+    P : ndarray, shape (3, 3)
+        The new covariance (also in ``state[4:]``).
+    """
+    tol, k = np.asarray(params.tolerances), params.k_sigma
+    sigma = tol / k
+    eps_t = tol[3]
+    gate = params.gate
+    m = np.array(state[1:4], dtype=float)
+    P = np.array(state[4:13], dtype=float).reshape(3, 3)
+    width = np.asarray(params.restart_width)
+    extent = hull[:, 1] - hull[:, 0]
+    wide = extent[0] > width[0] or extent[1] > width[0] or extent[2] > width[1]
+    tracking = state[0] > 0.5 and not restart and not wide
+    if tracking:
+        c, s = math.cos(m[2]), math.sin(m[2])
+        F = np.array([[1.0, 0.0, -s * dx - c * dy], [0.0, 1.0, c * dx - s * dy],
+                      [0.0, 0.0, 1.0]])
+        m = m + np.array([c * dx - s * dy, s * dx + c * dy, 0.0])
+        m[2] = wrap_angle(m[2] + da)
+        mo = np.asarray(params.motion)
+        dist = math.hypot(dx, dy)
+        q_xy = mo[0] / math.sqrt(3.0) + mo[2] * dist
+        q_a = mo[1] / math.sqrt(3.0) + mo[3] * abs(da) + mo[4] * dist
+        P = F @ P @ F.T + np.diag([q_xy ** 2, q_xy ** 2, q_a ** 2])
+        Pi = np.linalg.inv(P)
+        d2 = min(float(d @ Pi @ d) for d in (_nearest_in_box(m, b)[1] for b in boxes))
+        tracking = d2 <= 3.0 * gate
+    if not tracking:
+        m = np.array(centre, dtype=float)
+        half = 0.5 * extent
+        P = np.diag(np.maximum(half, [10.0, 10.0, 0.01]) ** 2 / 3.0)
+    for row in np.asarray(percepts)[np.asarray(used, dtype=bool)]:
+        if row[0] < 0.5:                                    # a line percept
+            sd = sigma[0] + sigma[1] * row[1]
+            g0 = table[:, 0] - (table[:, 6] * m[0] + table[:, 7] * m[1])
+            side = np.where(g0 >= 0, 1.0, -1.0)
+            u = table[:, 4] * m[0] + table[:, 5] * m[1]
+            ends = np.sort(side[:, None] * (table[:, 2:4] - u[:, None]), axis=1)
+            cost = (((row[1] - np.abs(g0)) / sd) ** 2
+                    + (wrap_angle(row[2] - (table[:, 1] + side * math.pi / 2 - m[2]))
+                       / sigma[2]) ** 2
+                    + (np.maximum(0.0, (ends[:, 0] - eps_t) - row[3]) / sigma[3]) ** 2
+                    + (np.maximum(0.0, row[4] - (ends[:, 1] + eps_t)) / sigma[3]) ** 2)
+            best = int(np.argmin(cost))
+            if not cost[best] <= gate:
+                continue
+            et, s_ = table[best, 6:8], side[best]
+            H = np.array([[-s_ * et[0], -s_ * et[1], 0.0], [0.0, 0.0, -1.0]])
+            r = np.array([row[1] - abs(g0[best]),
+                          wrap_angle(row[2] - (table[best, 1] + s_ * math.pi / 2 - m[2]))])
+            R = np.diag([sd ** 2, sigma[2] ** 2])
+        else:                                               # a landmark percept
+            sd = sigma[4] + sigma[5] * row[1]
+            same = landmarks[landmarks[:, 2] == row[3]]
+            if not len(same):
+                continue
+            d = same[:, :2] - m[:2]
+            cost = (((row[1] - np.hypot(d[:, 0], d[:, 1])) / sd) ** 2
+                    + (wrap_angle(row[2] - (np.arctan2(d[:, 1], d[:, 0]) - m[2]))
+                       / sigma[6]) ** 2)
+            best = int(np.argmin(cost))
+            if not cost[best] <= gate:
+                continue
+            ddx, ddy = d[best]
+            rr2 = max(ddx * ddx + ddy * ddy, 1.0)
+            rr = math.sqrt(rr2)
+            H = np.array([[-ddx / rr, -ddy / rr, 0.0], [ddy / rr2, -ddx / rr2, -1.0]])
+            r = np.array([row[1] - rr, wrap_angle(row[2] - (math.atan2(ddy, ddx) - m[2]))])
+            R = np.diag([sd ** 2, sigma[6] ** 2])
+        m, P = _ekf_step(m, P, H, r, R)
+    inside = any(np.all((b[:2, 0] <= m[:2]) & (m[:2] <= b[:2, 1]))
+                 and any(b[2, 0] <= m[2] + k2 * TWO_PI <= b[2, 1] for k2 in (-1, 0, 1))
+                 for b in boxes)
+    if not inside:
+        Pi = np.linalg.inv(P)
+        near = [_nearest_in_box(m, b) for b in boxes]
+        point, _ = min(near, key=lambda pd: float(pd[1] @ Pi @ pd[1]))
+        m = np.array([point[0], point[1], wrap_angle(point[2])])
+    return np.concatenate(([1.0], m, P.ravel())), P
+
+def _vec(values) -> Array:
+    """A contiguous float64 vector, as the compiled step's record holds them."""
+    return np.ascontiguousarray(np.asarray(values, dtype=np.float64).ravel())
 
 class ConstraintLocator:
     r"""Constraint-based localization on a field (thesis §4.2; the "MCI" locator of §4.3).
@@ -779,30 +936,19 @@ class ConstraintLocator:
         self._colours = {c: i for i, c in enumerate(field.colours)}
         self._table = bk.line_table(field)
         self._landmarks = np.ascontiguousarray(field.landmark_table())
-        fp = np.zeros(bk.N_FPARAMS)
-        fp[bk.F_LAM:bk.F_LAM + 3] = self.lam
-        fp[bk.F_MARGIN:bk.F_MARGIN + 3] = self.margin
-        fp[bk.F_GROW:bk.F_GROW + 3] = self.grow
-        fp[bk.F_GROW_MARGIN:bk.F_GROW_MARGIN + 3] = self.grow_margin
-        fp[bk.F_DLO:bk.F_DLO + 3], fp[bk.F_DHI:bk.F_DHI + 3] = self.domain
-        fp[bk.F_IDR] = self.idr_threshold
-        fp[bk.F_CELL] = self.cell
-        fp[bk.F_TOL:bk.F_TOL + 7] = self.tol.as_array()
-        fp[bk.F_SIGMA] = self.tol.k_sigma
         mo = self.motion
-        fp[bk.F_MOTION:bk.F_MOTION + 5] = (mo.xy, mo.angle, mo.slip_translation,
-                                           mo.slip_rotation, mo.slip_drift)
-        fp[bk.F_GATE] = 16.0
-        fp[bk.F_WIDE], fp[bk.F_WIDE + 1] = 2000.0, 2.0
-        self._fp = fp
-        ip = np.zeros(bk.N_IPARAMS, dtype=np.int64)
-        ip[bk.I_MODE] = _MODES[integration]
-        ip[bk.I_MAX_BOXES] = self.max_boxes
-        ip[bk.I_PIECES] = self.line_pieces
-        ip[bk.I_WINDOW] = self.idr_window
-        ip[bk.I_BUDGET] = self.subset_budget
-        ip[bk.I_CHAIN_CAP] = self.chain_cap
-        self._ip = ip
+        lo, hi = self.domain
+        self._params = bk.StepParams(
+            lam=_vec(self.lam), margin=_vec(self.margin), grow=_vec(self.grow),
+            grow_margin=_vec(self.grow_margin), domain_lo=_vec(lo), domain_hi=_vec(hi),
+            idr_threshold=float(self.idr_threshold), landmark_cell=float(self.cell),
+            tolerances=_vec(self.tol.as_array()), k_sigma=float(self.tol.k_sigma),
+            motion=_vec((mo.xy, mo.angle, mo.slip_translation, mo.slip_rotation,
+                         mo.slip_drift)),
+            gate=bk.POINT_FILTER_GATE, restart_width=_vec(bk.POINT_FILTER_RESTART_WIDTH),
+            mode=_MODES[integration], max_boxes=int(self.max_boxes),
+            pieces=int(self.line_pieces), window=int(self.idr_window),
+            budget=int(self.subset_budget), chain_cap=int(self.chain_cap))
         self._initial = initial
         self.reset()
 
@@ -908,7 +1054,7 @@ class ConstraintLocator:
                              f"{type(percepts).__name__}")
         packed = pack_percepts(percepts, self._colours)
         out = bk.constraint_step(self._b, self._n, o.x, o.y, o.alpha, packed, self._table,
-                                 self._landmarks, self._fp, self._ip, self._hist, self._pf)
+                                 self._landmarks, self._params, self._hist, self._pf)
         b, n, pred, npred, raw = out
         self._b, self._n, self._pred = b, n, (pred, npred)
         self._boxes = None
