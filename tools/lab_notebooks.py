@@ -95,7 +95,9 @@ def toc_pages(root: pathlib.Path) -> list[str]:
     pages = [toc["root"]]
     for part in toc.get("parts", []):
         pages += [c["file"] for c in part.get("chapters", [])]
-    return pages
+    # the API reference is generated from the docstrings by Sphinx (book/_ext/api_reference):
+    # no notebook, nothing to rerun
+    return [p for p in pages if not p.startswith("book/api/")]
 
 
 def _blocks(text: str):
@@ -285,7 +287,20 @@ def rewrite_roles(md: str, page: str, book: Book) -> str:
             shown = text or (f"{t.word} {t.number}" if t.kind == "exercise" else t.title)
         return _link(shown, _rel(page, t.page, label))
 
-    return ROLE.sub(repl, md)
+    return PY_ROLE.sub(_py_name, ROLE.sub(repl, md))
+
+
+#: Sphinx's Python roles ({py:class}`~worldmodel.vision.camera.Camera`): links into the
+#: site's API reference, which the working copy does not hold -- there the name as code
+PY_ROLE = re.compile(r"\{py:(?:class|func|meth|mod|attr|data|obj|exc)\}`([^`]*)`")
+
+
+def _py_name(m: re.Match) -> str:
+    body = m.group(1)
+    explicit = re.match(r"^(.*?)\s*<([^>]*)>$", body)
+    if explicit:
+        return f"`{explicit.group(1)}`"
+    return f"`{body.lstrip('~.').rsplit('.', 1)[-1] if body.startswith('~') else body}`"
 
 
 def number_math(md: str, book: Book) -> str:

@@ -23,7 +23,7 @@ Layers point down only: ``core`` <- ``vision``, ``constraints`` <- ``localizatio
 The book's page *The package* maps every module to the thesis sections it implements.
 """
 
-import importlib
+from worldmodel.core.lazy import lazy_modules
 
 __version__ = "0.1.0"
 
@@ -31,12 +31,8 @@ __all__ = ["core", "vision", "constraints", "localization", "simulation", "furth
            "plotting", "book"]
 
 
-def __getattr__(name: str):
-    """The subpackages, imported when first used (PEP 562)."""
-    if name in __all__:
-        return importlib.import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+__getattr__, _dir = lazy_modules(__name__, __all__)
 
 
 def __dir__() -> list[str]:
-    return sorted([*__all__, "__version__"])
+    return sorted([*_dir(), "__version__"])

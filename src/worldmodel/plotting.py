@@ -38,6 +38,7 @@ __all__ = [
     "draw_image_line", "draw_detections", "draw_ground_image", "draw_distance_traces",
     "draw_corner_residuals", "draw_implicit_residuals", "draw_intercept_deviation",
     "draw_soft_cuts", "draw_interval_hulls",
+    "draw_layer_diagram",
 ]
 
 Array = NDArray[np.float64]
@@ -51,7 +52,25 @@ GRID = "#2a7f3f"
 def ground_grid_polylines(x_range: tuple[float, float] = (0.0, 3000.0),
                           y_range: tuple[float, float] = (-1500.0, 1500.0),
                           spacing: float = 250.0, samples: int = 200) -> list[Array]:
-    """Lines of a square grid on the ground z = 0, each sampled as an ``(samples, 3)`` polyline."""
+    """Lines of a square grid on the ground z = 0, each sampled as an ``(samples, 3)`` polyline.
+
+    Parameters
+    ----------
+    x_range : tuple of float, optional
+        ``(x0, x1)``, the grid's extent ahead (robot frame, mm).
+    y_range : tuple of float, optional
+        ``(y0, y1)``, the grid's extent to the left (robot frame, mm).
+    spacing : float, optional
+        The distance between neighbouring grid lines (mm).
+    samples : int, optional
+        The number of points sampled along each line.
+
+    Returns
+    -------
+    polylines : list of numpy.ndarray
+        One ``(samples, 3)`` polyline (robot frame, mm) per grid line: first the lines of
+        constant x, then those of constant y.
+    """
     xs = np.arange(x_range[0], x_range[1] + 1e-9, spacing)
     ys = np.arange(y_range[0], y_range[1] + 1e-9, spacing)
     out = []
@@ -69,6 +88,22 @@ def project_polyline(cam: Camera, polyline: ArrayLike, min_depth: float = 1.0) -
     """Pixels of a robot-frame polyline for drawing: pieces behind the camera become gaps.
 
     The gaps are NaN rows, which matplotlib draws as breaks; this is a drawing aid only.
+
+    Parameters
+    ----------
+    cam : Camera
+        The camera that sees the polyline.
+    polyline : array_like, shape (n, 3)
+        The polyline's points in the robot frame (mm).
+    min_depth : float, optional
+        Points at most this far in front of the camera (mm, along its optical axis) become
+        gaps.
+
+    Returns
+    -------
+    px : numpy.ndarray, shape (n, 2)
+        The pixels ``(u, v)`` of the points; NaN rows for the points behind the camera and for
+        those projected more than 20 image widths or heights away from the image centre.
     """
     p = np.asarray(polyline, dtype=float)
     pc = cam.to_camera(p)
@@ -83,7 +118,18 @@ def project_polyline(cam: Camera, polyline: ArrayLike, min_depth: float = 1.0) -
 
 
 def draw_image_frame(ax: Axes, cam: Camera, *, sky: bool = True) -> None:
-    """Set up ``ax`` as the image: pixel axes (u right, v down), sky and ground shaded."""
+    """Set up ``ax`` as the image: pixel axes (u right, v down), sky and ground shaded.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to set up.
+    cam : Camera
+        The camera whose image size and horizon line are drawn.
+    sky : bool, optional
+        Whether to shade the sky above the camera's horizon line (else the whole image is
+        shaded as ground).
+    """
     k = cam.intrinsics
     ax.set_xlim(0, k.width)
     ax.set_ylim(k.height, 0)
@@ -99,7 +145,22 @@ def draw_image_frame(ax: Axes, cam: Camera, *, sky: bool = True) -> None:
 
 def draw_camera_view(ax: Axes, cam: Camera, *, grid: list[Array] | None = None,
                      pixel: tuple[float, float] | None = None, title: str | None = None) -> None:
-    """The camera image of a ground grid with the horizon line, optionally a marked pixel."""
+    """The camera image of a ground grid with the horizon line, optionally a marked pixel.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into (set up by :func:`draw_image_frame`).
+    cam : Camera
+        The camera whose image is drawn.
+    grid : list of numpy.ndarray, optional
+        The ground polylines, each ``(n, 3)`` (robot frame, mm), to project; by default
+        :func:`ground_grid_polylines`.
+    pixel : tuple of float, optional
+        A pixel ``(u, v)`` to mark with a cross.
+    title : str, optional
+        The axes' title.
+    """
     draw_image_frame(ax, cam)
     for line in grid if grid is not None else ground_grid_polylines():
         px = project_polyline(cam, line)
@@ -116,9 +177,25 @@ def draw_camera_view(ax: Axes, cam: Camera, *, grid: list[Array] | None = None,
 
 def draw_ground_view(ax: Axes, cam: Camera, *, pixel: tuple[float, float] | None = None,
                      extent: float = 3000.0) -> str:
-    """Top view of the ground: robot, the camera's field of view on the ground, a pixel's ground point.
+    """Top view of the ground: robot, camera's field of view on the ground, a pixel's ground point.
 
     Returns a one-line description of the pixel's ground point (or why there is none).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    cam : Camera
+        The camera whose field of view on the ground is drawn.
+    pixel : tuple of float, optional
+        A pixel ``(u, v)`` whose ground point is marked.
+    extent : float, optional
+        How far ahead the view reaches (mm); it spans as much to the sides.
+
+    Returns
+    -------
+    text : str
+        The description of the pixel's ground point (mm); empty without ``pixel``.
     """
     k = cam.intrinsics
     ax.set_aspect("equal")
@@ -159,7 +236,25 @@ def draw_ground_view(ax: Axes, cam: Camera, *, pixel: tuple[float, float] | None
 def draw_frame_3d(ax: Axes, origin: ArrayLike, rotation: ArrayLike, length: float,
                   names: tuple[str, str, str], colors: tuple[str, str, str] = ("C3", "C2", "C0"),
                   **kw: float) -> None:
-    """Three arrows for the axes of a frame (columns of ``rotation``) at ``origin``."""
+    """Three arrows for the axes of a frame (columns of ``rotation``) at ``origin``.
+
+    Parameters
+    ----------
+    ax : mpl_toolkits.mplot3d.axes3d.Axes3D
+        The 3-D axes to draw into.
+    origin : array_like, shape (3,)
+        The frame's origin.
+    rotation : array_like, shape (3, 3)
+        The frame's rotation; its columns are the directions of the frame's axes.
+    length : float
+        The arrows' length, in the units of ``origin``.
+    names : tuple of str
+        The labels of the three axes, drawn beyond the arrows' tips.
+    colors : tuple of str, optional
+        The colours of the three arrows and their labels.
+    **kw
+        Passed on to ``ax.quiver`` for each arrow.
+    """
     o = np.asarray(origin, dtype=float)
     r = np.asarray(rotation, dtype=float)
     for i in range(3):
@@ -174,6 +269,20 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
 
     ``point`` is in camera coordinates; its image is computed with (2.1)
     (:func:`worldmodel.vision.camera.pinhole_project`).
+
+    Parameters
+    ----------
+    point : array_like, shape (3,), optional
+        The point p in camera coordinates (the drawing's units, with ``f``).
+    f : float, optional
+        The focal length: the image plane's distance from the projection centre C.
+    size : tuple of float, optional
+        ``(width, height)`` of the image plane drawn, in the same units.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the two panels.
     """
     p = np.asarray(point, dtype=float)
     p_img = pinhole_project(p, f)
@@ -234,7 +343,20 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
     """Figure 2.3: robot and camera frames with the horizon plane (left), and the image (right).
 
     Drawn for the book's column: the 3-D panel has three ticks per axis (no colliding tick
-    labels) and gets the wider share of the figure."""
+    labels) and gets the wider share of the figure.
+
+    Parameters
+    ----------
+    cam : Camera
+        The camera whose frame, horizon plane and image are drawn.
+    axis_length : float, optional
+        The length of the frames' axis arrows (mm).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the 3-D panel and the camera image.
+    """
     fig = plt.figure(figsize=(7.0, 3.6))
     grid = fig.add_gridspec(1, 2, width_ratios=[1.2, 1.0])
     ax = fig.add_subplot(grid[0, 0], projection="3d")
@@ -279,10 +401,24 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
 
 def camera_explorer_figure(cam: Camera, pixel: tuple[float, float], *,
                            fig: plt.Figure | None = None) -> plt.Figure:
-    """The explorer of §2.1: the image of a ground grid and the horizon, and a pixel's ground point.
+    """The explorer of §2.1: the image of a ground grid and horizon, and a pixel's ground point.
 
     Draws into ``fig`` when given (e.g. by :func:`explorer`), else into a new 7 x 3.6 in figure
     (the book's column width).
+
+    Parameters
+    ----------
+    cam : Camera
+        The camera whose image and ground view are drawn.
+    pixel : tuple of float
+        The pixel ``(u, v)`` marked in the image and projected onto the ground.
+    fig : matplotlib.figure.Figure, optional
+        The (empty) figure to draw into.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        ``fig`` or the new figure, with the camera image (left) and the ground view (right).
     """
     if fig is None:
         fig = plt.figure(figsize=(7.0, 3.6))
@@ -331,6 +467,20 @@ def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Fig
     Left: side view with the tilt beta, the vertical angle gamma of the ball centre in the
     image (measured by projecting it with ``cam``), the bearing angle pi/2 - beta + gamma to
     the vertical, d and q. Right: the ball's angular radius alpha, sin(alpha) = rho/q (2.17).
+
+    Parameters
+    ----------
+    cam : Camera
+        The camera (its height h and tilt beta) that sees the ball.
+    ball_distance : float
+        The ball's distance d ahead of the robot on the ground (mm).
+    rho : float
+        The ball's radius (mm).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the side view and the angular radius.
     """
     h = cam.pose.height
     beta = cam.pose.tilt
@@ -389,6 +539,20 @@ def draw_landmark_geometry(cam: Camera, distance: float, landmark_height: float)
 
     The angles are measured as the camera sees them: the landmark's top and foot are projected
     with ``cam`` and converted to angles above/below the optical axis.
+
+    Parameters
+    ----------
+    cam : Camera
+        The camera (its height h and tilt beta) that sees the landmark.
+    distance : float
+        The landmark's distance d ahead of the robot (mm).
+    landmark_height : float
+        The landmark's height h_R (mm).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the side view.
     """
     h, beta = cam.pose.height, cam.pose.tilt
     k = cam.intrinsics
@@ -436,6 +600,25 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     of it. Bottom: v decomposed into b along w and a along Rz(pi/2) w, (2.23)-(2.25), for the
     image points projected back onto the ground with the tilt ``wrong_tilt`` (default: the
     camera's own tilt + 5 degrees), so that the projected corner is no longer right-angled.
+
+    Parameters
+    ----------
+    cam : Camera
+        The camera that sees the corner.
+    corner : array_like, shape (2,)
+        The corner point ``(x, y)`` on the ground (robot frame, mm).
+    directions : array_like, shape (2,)
+        The directions of the two legs (rad, CCW from the robot's x axis).
+    length : float, optional
+        The length of each leg (mm).
+    wrong_tilt : float, optional
+        The tilt (rad) with which the image points are projected back onto the ground; by
+        default the camera's tilt + 5 degrees.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the image, the ground view, the decomposition and its numbers.
     """
     p1 = np.array([*np.asarray(corner, dtype=float), 0.0])
     d = np.asarray(directions, dtype=float)
@@ -540,6 +723,22 @@ def draw_neck_geometry(phi: float, H: float, l1: float, l2: float, theta: float)
     (from the vertical), the second link l2 reaches the camera C, whose height is
     h(phi) = H + l1 cos(phi) - l2 sin(pi/2 - theta - phi) (2.38) and whose tilt is
     beta = pi - theta + phi (2.39).
+
+    Parameters
+    ----------
+    phi : float
+        The neck's joint angle phi (rad, from the vertical).
+    H : float
+        The height of the neck joint N above the ground (mm).
+    l1, l2 : float
+        The lengths of the first and the second link (mm).
+    theta : float
+        The fixed angle theta of the head in (2.38) and (2.39) (rad).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the side view.
     """
     # (2.38) fixes the heights only; horizontally the links are placed so that the head is in
     # front of the neck, as on the robot
@@ -749,15 +948,39 @@ def draw_intercept_deviation(fig: plt.Figure, tilts: ArrayLike, deviation: Array
 # --------------------------------------------------------------------------- diagrams
 
 def mark_diagram(ax: Axes) -> Axes:
-    """Mark ``ax`` as a drawing whose axes carry no quantity (e.g. a sketch with tick marks for
-    orientation): :func:`readability` then does not ask its axes for labels and units. Its
-    text must still be large enough. An axes drawn with ``ax.set_axis_off()`` needs no mark."""
+    """Mark ``ax`` as a drawing whose axes carry no quantity.
+
+    E.g. a sketch with tick marks for orientation: :func:`readability` then does not ask its
+    axes for labels and units. Its text must still be large enough. An axes drawn with
+    ``ax.set_axis_off()`` needs no mark.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to mark.
+
+    Returns
+    -------
+    ax : matplotlib.axes.Axes
+        ``ax``, marked.
+    """
     ax._worldmodel_diagram = True
     return ax
 
 
 def is_diagram(ax: Axes) -> bool:
-    """True if ``ax`` was marked with :func:`mark_diagram`."""
+    """True if ``ax`` was marked with :func:`mark_diagram`.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to ask.
+
+    Returns
+    -------
+    bool
+        Whether ``ax`` is marked as a diagram.
+    """
     return bool(getattr(ax, "_worldmodel_diagram", False))
 
 
@@ -776,8 +999,20 @@ DETECTION_STYLE = {
 
 
 def draw_camera_image(ax: Axes, image: ArrayLike, *, title: str | None = None) -> None:
-    """A camera image (RGB ``(h, w, 3)``) in its pixel coordinates: ``u`` right, ``v`` down,
-    spanning ``[0, w] x [0, h]`` (the camera module's convention), without axes."""
+    """A camera image in its pixel coordinates, without axes.
+
+    The image (RGB ``(h, w, 3)``) is drawn with ``u`` right, ``v`` down, spanning
+    ``[0, w] x [0, h]`` (the camera module's convention).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    image : array_like, shape (h, w, 3)
+        The RGB image.
+    title : str, optional
+        The axes' title.
+    """
     img = np.asarray(image)
     h, w = img.shape[:2]
     ax.imshow(img, extent=(0, w, h, 0), interpolation="nearest")
@@ -789,7 +1024,24 @@ def draw_camera_image(ax: Axes, image: ArrayLike, *, title: str | None = None) -
 
 
 def draw_image_line(ax: Axes, line: ArrayLike, width: float, height: float, **kw):
-    """The image line ``a u + b v + c = 0`` across a ``width`` x ``height`` image (a horizon)."""
+    """The image line ``a u + b v + c = 0`` across a ``width`` x ``height`` image (a horizon).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    line : array_like, shape (3,)
+        The line's coefficients ``(a, b, c)``.
+    width, height : float
+        The image's size (px).
+    **kw
+        Passed on to ``ax.plot`` (the line's style).
+
+    Returns
+    -------
+    line : matplotlib.lines.Line2D or None
+        The line drawn, or None if it does not cross the image.
+    """
     a, b, c = (float(x) for x in line)
     pts = []
     if abs(b) > 1e-12:
@@ -805,10 +1057,29 @@ def draw_image_line(ax: Axes, line: ArrayLike, width: float, height: float, **kw
 
 def draw_detections(ax: Axes, *, ball=None, lines=(), corners=(), posts=(), robot=None,
                     marks=None) -> None:
-    """Draw what :mod:`worldmodel.vision.detection` found onto an image drawn by
-    :func:`draw_camera_image`: the ball's fitted ellipse, the lines' centrelines, the
-    corners, the posts' axes from foot to top, the robot's foot point and horizon ``marks``
-    ``(n, 2)`` (see :data:`DETECTION_STYLE`)."""
+    """Draw what :mod:`worldmodel.vision.detection` found onto an image.
+
+    The image is drawn by :func:`draw_camera_image`: the ball's fitted ellipse, the lines'
+    centrelines, the corners, the posts' axes from foot to top, the robot's foot point and
+    horizon ``marks`` ``(n, 2)`` (see :data:`DETECTION_STYLE`).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes with the camera image.
+    ball : BallDetection, optional
+        The ball found, drawn as its fitted ellipse.
+    lines : sequence of DetectedLine, optional
+        The lines found, drawn as their centrelines.
+    corners : sequence of DetectedCorner, optional
+        The corners found, drawn as circles.
+    posts : sequence of PostDetection, optional
+        The posts found, drawn as their axes from foot to top.
+    robot : RobotDetection, optional
+        The robot found, drawn as its foot point.
+    marks : array_like, shape (n, 2), optional
+        Horizon points (px) to mark.
+    """
     from matplotlib.patches import Ellipse
 
     st = DETECTION_STYLE
@@ -834,9 +1105,29 @@ def draw_detections(ax: Axes, *, ball=None, lines=(), corners=(), posts=(), robo
 def draw_ground_image(ax: Axes, ground: ArrayLike, x_range: tuple[float, float],
                       y_range: tuple[float, float], *, segments=(), points=None,
                       title: str | None = None) -> None:
-    """An image projected onto the ground (:func:`worldmodel.vision.detection.ground_image`) seen
-    from above: ahead up, left to the left; ``segments`` ``(n, 2, 2)`` (robot frame, mm) are
-    drawn dashed over it (the true lines), ``points`` ``(n, 2)`` as dots."""
+    """An image projected onto the ground seen from above: ahead up, left to the left.
+
+    The image is :func:`worldmodel.vision.detection.ground_image`'s; ``segments``
+    ``(n, 2, 2)`` (robot frame, mm) are drawn dashed over it (the true lines), ``points``
+    ``(n, 2)`` as dots.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    ground : array_like, shape (nx, ny, 3)
+        The image of the ground (row 0 farthest ahead, column 0 farthest left).
+    x_range : tuple of float
+        ``(x0, x1)``, the image's extent ahead (robot frame, mm).
+    y_range : tuple of float
+        ``(y0, y1)``, the image's extent to the left (robot frame, mm).
+    segments : sequence of array_like, optional
+        Segments ``(2, 2)`` (robot frame, mm) drawn dashed.
+    points : array_like, shape (n, 2), optional
+        Points (robot frame, mm) drawn as dots.
+    title : str, optional
+        The axes' title.
+    """
     x0, x1 = x_range
     y0, y1 = y_range
     ax.imshow(np.asarray(ground), extent=(y1, y0, x0, x1), interpolation="bilinear")
@@ -857,8 +1148,25 @@ def draw_ground_image(ax: Axes, ground: ArrayLike, x_range: tuple[float, float],
 
 def draw_distance_traces(ax: Axes, t: ArrayLike, series: dict, *, truth=None,
                          xlabel: str = "time (s)", ylabel: str = "distance (mm)") -> None:
-    """Distances over time: ``series`` maps a label to ``(values, style)`` (a dict of
-    ``plot`` options); ``truth`` (a number or an array) is drawn dashed."""
+    """Distances over time.
+
+    ``series`` maps a label to ``(values, style)`` (a dict of ``plot`` options); ``truth`` (a
+    number or an array) is drawn dashed.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    t : array_like, shape (n,)
+        The times (s).
+    series : dict
+        Label -> ``(values, style)``: the distances (mm) at the times and the ``ax.plot``
+        options they are drawn with.
+    truth : float or array_like, optional
+        The true distance (mm), one or one per time.
+    xlabel, ylabel : str, optional
+        The axis labels.
+    """
     tt = np.asarray(t, float)
     if truth is not None:
         tr = np.broadcast_to(np.asarray(truth, float), tt.shape)
@@ -874,7 +1182,34 @@ def draw_distance_traces(ax: Axes, t: ArrayLike, series: dict, *, truth=None,
 
 def draw_boxes(ax: Axes, boxes, *, facecolor: str = "C0", edgecolor: str | None = None,
                alpha: float = 0.35, lw: float = 1.0, label: str | None = None, **kw) -> None:
-    """Draw the boxes of a 2D :class:`worldmodel.constraints.intervals.BoxUnion` (or a (n, 2, 2) array)."""
+    """Draw the boxes of a 2D :class:`worldmodel.constraints.intervals.BoxUnion`.
+
+    The boxes may also be given as their bounds, an ``(n, 2, 2)`` array.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    boxes : BoxUnion or array_like, shape (n, 2, 2)
+        The two-dimensional boxes, or their bounds ``[[x_lo, x_hi], [y_lo, y_hi]]``.
+    facecolor : str, optional
+        The boxes' fill colour.
+    edgecolor : str, optional
+        The boxes' edge colour; by default ``facecolor``.
+    alpha : float, optional
+        The boxes' opacity.
+    lw : float, optional
+        The width of the boxes' edges (points).
+    label : str, optional
+        A legend label, given to the first box only.
+    **kw
+        Passed on to each box's ``matplotlib.patches.Rectangle`` (e.g. ``ls``).
+
+    Raises
+    ------
+    ValueError
+        If the boxes are not two-dimensional.
+    """
     bounds = np.asarray(getattr(boxes, "bounds", boxes), dtype=float)
     if bounds.size == 0:
         return
@@ -888,7 +1223,30 @@ def draw_boxes(ax: Axes, boxes, *, facecolor: str = "C0", edgecolor: str | None 
 
 def shade_field(ax: Axes, values: ArrayLike, extent: tuple[float, float, float, float], *,
                 cmap: str = "gray", label: str | None = None, **kw):
-    """Show a scalar field sampled on a regular grid (rows = y) as an image, e.g. d(p, C) of fig. 3.1."""
+    """Show a scalar field sampled on a regular grid (rows = y) as an image.
+
+    E.g. d(p, C) of fig. 3.1.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    values : array_like, shape (ny, nx)
+        The field's values on the grid, row 0 at the lowest y.
+    extent : tuple of float
+        ``(x0, x1, y0, y1)``, the grid's extent.
+    cmap : str, optional
+        The colour map.
+    label : str, optional
+        If given, a colour bar with this label is added beside ``ax``.
+    **kw
+        Passed on to ``ax.imshow``.
+
+    Returns
+    -------
+    im : matplotlib.image.AxesImage
+        The image drawn.
+    """
     im = ax.imshow(np.asarray(values), origin="lower", extent=extent, cmap=cmap, **kw)
     if label:
         ax.figure.colorbar(im, ax=ax, label=label)   # the axes' own figure, not plt.gcf()
@@ -993,7 +1351,19 @@ POST_COLOURS = {"blue": "#1f77b4", "yellow": "#e6b800"}
 
 
 def draw_field(ax: Axes, field, *, carpet: bool = True, labels: bool = False) -> None:
-    """Draw a :class:`worldmodel.core.field.Field`: carpet, white lines, posts or pylons."""
+    """Draw a :class:`worldmodel.core.field.Field`: carpet, white lines, posts or pylons.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into; its limits are set to the carpet (mm).
+    field : Field
+        The field to draw.
+    carpet : bool, optional
+        Whether to draw the green carpet.
+    labels : bool, optional
+        Whether to write each landmark's name beside it.
+    """
     if carpet:
         cl, cw = field.carpet_length, field.carpet_width
         ax.add_patch(plt.Rectangle((-cl / 2, -cw / 2), cl, cw, facecolor=FIELD_GREEN,
@@ -1025,7 +1395,23 @@ def draw_field(ax: Axes, field, *, carpet: bool = True, labels: bool = False) ->
 
 def draw_robot(ax: Axes, pose, *, color: str = "k", size: float = 180.0, label: str | None = None,
                **kw) -> None:
-    """A robot at a :class:`~worldmodel.core.geometry.Pose2D`: a circle with a heading arrow."""
+    """A robot at a :class:`~worldmodel.core.geometry.Pose2D`: a circle with a heading arrow.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    pose : Pose2D
+        The robot's pose (mm, rad).
+    color : str, optional
+        The colour of the circle and the arrow.
+    size : float, optional
+        The circle's diameter and the arrow's length (mm).
+    label : str, optional
+        A legend label for the circle.
+    **kw
+        Passed on to the circle's ``matplotlib.patches.Circle``.
+    """
     x, y, a = pose.x, pose.y, pose.alpha
     ax.add_patch(plt.Circle((x, y), size / 2, facecolor="none", edgecolor=color, lw=1.5,
                             zorder=7, label=label, **kw))
@@ -1035,8 +1421,26 @@ def draw_robot(ax: Axes, pose, *, color: str = "k", size: float = 180.0, label: 
 
 def draw_percepts(ax: Axes, pose, percepts, *, line_color: str = "k",
                   landmark_color: str = "C3", false_color: str = "C1") -> None:
-    """Draw percepts (robot coordinates) as seen from ``pose``: thick segments for lines, rays
-    for landmarks; false positives (simulator ground truth) in another colour."""
+    """Draw percepts (robot coordinates) as seen from ``pose``.
+
+    Thick segments for lines, rays for landmarks; false positives (simulator ground truth) in
+    another colour.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    pose : Pose2D
+        The pose from which the percepts are seen (mm, rad).
+    percepts : sequence of LinePercept or LandmarkPercept
+        The percepts, in robot coordinates (mm).
+    line_color : str, optional
+        The colour of the line percepts.
+    landmark_color : str, optional
+        The colour of the landmark percepts' rays.
+    false_color : str, optional
+        The colour of the false positives.
+    """
     from worldmodel.localization.percepts import LandmarkPercept, LinePercept
 
     for p in percepts:
@@ -1053,7 +1457,25 @@ def draw_percepts(ax: Axes, pose, percepts, *, line_color: str = "k",
 
 def draw_belief(ax: Axes, boxes, *, facecolor: str = "0.45", edgecolor: str = "k",
                 alpha: float = 0.35, lw: float = 0.6, label: str | None = None) -> None:
-    """Draw the (x, y) projection of a belief over (x, y, alpha) (a k = 3 BoxUnion)."""
+    """Draw the (x, y) projection of a belief over (x, y, alpha) (a k = 3 BoxUnion).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    boxes : BoxUnion or array_like, shape (n, 3, 2)
+        The belief, or its bounds.
+    facecolor : str, optional
+        The boxes' fill colour.
+    edgecolor : str, optional
+        The boxes' edge colour.
+    alpha : float, optional
+        The boxes' opacity.
+    lw : float, optional
+        The width of the boxes' edges (points).
+    label : str, optional
+        A legend label, given to the first box only.
+    """
     b = np.asarray(getattr(boxes, "bounds", boxes), dtype=float)
     if b.size == 0:
         return
@@ -1063,7 +1485,23 @@ def draw_belief(ax: Axes, boxes, *, facecolor: str = "0.45", edgecolor: str = "k
 
 def draw_particles(ax: Axes, particles: ArrayLike, weights: ArrayLike | None = None, *,
                    color: str = "C0", length: float = 90.0, label: str | None = None) -> None:
-    """Particles ``(n, 3)`` as short heading strokes; dot size follows the weight."""
+    """Particles ``(n, 3)`` as short heading strokes; dot size follows the weight.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    particles : array_like, shape (n, 3)
+        The particles' poses ``(x, y, alpha)`` (mm, rad).
+    weights : array_like, shape (n,), optional
+        The particles' weights; by default all equal.
+    color : str, optional
+        The colour of the dots and strokes.
+    length : float, optional
+        The length of the heading strokes (mm).
+    label : str, optional
+        A legend label for the dots.
+    """
     p = np.asarray(particles, dtype=float)
     if p.size == 0:
         return
@@ -1080,9 +1518,28 @@ def _label(ax: Axes, xy, text: str, offset=(4, 4), **kw) -> None:
 
 
 def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
-    """Figure 4.1: (a) a robot on the field measuring distance and bearing to goal posts;
-    (b) the same geometry close up with ``d`` and ``beta`` marked. ``percepts`` are the
-    :class:`~worldmodel.localization.percepts.LandmarkPercept` of ``posts`` (same order)."""
+    """Figure 4.1: a robot measuring distance and bearing to goal posts.
+
+    Panels: (a) a robot on the field measuring distance and bearing to goal posts; (b) the same
+    geometry close up with ``d`` and ``beta`` marked. ``percepts`` are the
+    :class:`~worldmodel.localization.percepts.LandmarkPercept` of ``posts`` (same order).
+
+    Parameters
+    ----------
+    field : Field
+        The field of panel a).
+    pose : Pose2D
+        The robot's pose (mm, rad).
+    posts : sequence of PointLandmark
+        The goal posts measured.
+    percepts : sequence of LandmarkPercept
+        The measurement of each of ``posts``, in the same order.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the two panels.
+    """
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.4))
     draw_field(ax1, field)
     draw_robot(ax1, pose)
@@ -1117,8 +1574,22 @@ def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
 
 
 def draw_line_landmark_geometry(landmark, pose) -> plt.Figure:
-    """Figure 4.2: the geometry of a line landmark ``(d, beta, t_min, t_max)`` and a robot at
-    ``pose``: p0 = d eta, the ends p1, p2, the foot q, d' and beta'."""
+    """Figure 4.2: the geometry of a line landmark ``(d, beta, t_min, t_max)`` and a robot.
+
+    The robot is at ``pose``: p0 = d eta, the ends p1, p2, the foot q, d' and beta'.
+
+    Parameters
+    ----------
+    landmark : LineLandmark
+        The line landmark.
+    pose : Pose2D
+        The robot's pose (mm, rad).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the geometry.
+    """
     fig, ax = plt.subplots(figsize=(6.5, 5.5))
     t = np.linspace(landmark.t_min - 1500, landmark.t_max + 1500, 2)
     g = landmark.point(t)
@@ -1157,9 +1628,26 @@ def draw_line_landmark_geometry(landmark, pose) -> plt.Figure:
 
 
 def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figure:
-    """Figure 4.3: a line landmark seen from the robot. Left: the field with the seen part
-    q1-q2 of the segment; right: the percept ``(d', beta', t'_min, t'_max)`` in robot
-    coordinates. ``seen`` = (t0, t1), the seen part as parameters of the landmark."""
+    """Figure 4.3: a line landmark seen from the robot.
+
+    Left: the field with the seen part q1-q2 of the segment; right: the percept
+    ``(d', beta', t'_min, t'_max)`` in robot coordinates. ``seen`` = (t0, t1), the seen part
+    as parameters of the landmark.
+
+    Parameters
+    ----------
+    landmark : LineLandmark
+        The line landmark.
+    pose : Pose2D
+        The robot's pose (mm, rad).
+    seen : tuple of float
+        ``(t0, t1)``, the ends of the seen part as parameters of the landmark (mm).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the field (left) and the robot's view (right).
+    """
     from worldmodel.core.field import local_line_points
     from worldmodel.localization.percepts import LinePercept
 
@@ -1200,7 +1688,24 @@ def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figur
 
 
 def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.Figure:
-    """Figure 4.6: a) the boxes of the first seen segment, b) the propagation of two."""
+    """Figure 4.6: a) the boxes of the first seen segment, b) the propagation of two.
+
+    Parameters
+    ----------
+    field : Field
+        The field drawn under both panels.
+    pose : Pose2D
+        The robot's pose (mm, rad).
+    percepts : sequence of LinePercept
+        The seen segments; panel a) shows the first only.
+    boxes_one, boxes_two : BoxUnion
+        The beliefs over (x, y, alpha) after the first segment and after both.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the two panels.
+    """
     fig, axes = plt.subplots(1, 2, figsize=(7.0, 2.9), sharey=True)
     for ax, boxes, title, fc in ((axes[0], boxes_one, "a) one seen segment", "0.55"),
                                  (axes[1], boxes_two, "b) two segments propagated", "k")):
@@ -1215,8 +1720,27 @@ def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.F
 
 
 def draw_odometry_figure(box, moved, grown, step) -> plt.Figure:
-    """Figure 4.5: a) a box moved with the odometry, b) the moved box enlarged. The dashed box
-    is the initial constraint; the arrow the robot's step from the box's centre."""
+    """Figure 4.5: a) a box moved with the odometry, b) the moved box enlarged.
+
+    The dashed box is the initial constraint; the arrow the robot's step from the box's
+    centre.
+
+    Parameters
+    ----------
+    box : BoxUnion
+        The initial constraint, one box over (x, y, alpha).
+    moved : BoxUnion
+        ``box`` moved with the odometry.
+    grown : BoxUnion
+        ``moved`` enlarged.
+    step : Pose2D
+        The robot's odometry step (mm, rad), relative to its pose.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the two panels.
+    """
     from worldmodel.core.geometry import Pose2D
 
     fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.4), sharex=True, sharey=True)
@@ -1242,8 +1766,26 @@ def draw_odometry_figure(box, moved, grown, step) -> plt.Figure:
 
 def draw_error_traces(runs: dict, *, marks=(), ax: Axes | None = None,
                       ylabel: str = "position error (mm)") -> plt.Figure:
-    """Position error over the frames for several replays (``{label: Replay}``); vertical
-    lines at ``marks`` (e.g. a kidnapping)."""
+    """Position error over the frames for several replays (``{label: Replay}``).
+
+    Vertical lines at ``marks`` (e.g. a kidnapping).
+
+    Parameters
+    ----------
+    runs : dict
+        Label -> :class:`~worldmodel.simulation.harness.Replay`, one trace each.
+    marks : sequence of int, optional
+        The frames at which dashed vertical lines are drawn.
+    ax : matplotlib.axes.Axes, optional
+        The axes to draw into; by default one of a new figure.
+    ylabel : str, optional
+        The y axis' label.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        The figure of ``ax``, or the new figure.
+    """
     if ax is None:
         fig, ax = plt.subplots(figsize=(7.0, 3.2))
     else:
@@ -1261,10 +1803,27 @@ def draw_error_traces(runs: dict, *, marks=(), ax: Axes | None = None,
 
 
 def draw_line_constraint_region(landmark, regions, *, unit: str = "–") -> plt.Figure:
-    """Figure 4.4: the position part of a line constraint -- distance band (light), shift band
-    (darker) and their intersection (darkest) on each side of the landmark; ``regions`` is
-    :func:`worldmodel.localization.percept_constraints.line_position_region`'s output. ``unit`` labels the
-    axes (the thesis' example is in plain numbers: "–")."""
+    """Figure 4.4: the position part of a line constraint.
+
+    Distance band (light), shift band (darker) and their intersection (darkest) on each side
+    of the landmark; ``regions`` is
+    :func:`worldmodel.localization.percept_constraints.line_position_region`'s output.
+    ``unit`` labels the axes (the thesis' example is in plain numbers: "–").
+
+    Parameters
+    ----------
+    landmark : LineLandmark
+        The line landmark, drawn as a thick segment.
+    regions : sequence of LineRegionSide
+        The region on each side of the landmark.
+    unit : str, optional
+        The unit in the axis labels.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the regions.
+    """
     fig, ax = plt.subplots(figsize=(6.5, 6))
     for side in regions:
         ax.add_patch(plt.Polygon(side.distance_band, closed=True, facecolor="0.85",
@@ -1289,8 +1848,29 @@ def draw_line_constraint_region(landmark, regions, *, unit: str = "–") -> plt.
 
 def draw_simulator_view(ax: Axes, field, pose, view, percepts, boxes=None, *,
                         title: str | None = None) -> None:
-    """One simulator view (figure 4.7): the field, the robot's view sector (``view`` a
-    :class:`worldmodel.simulation.simulator.ViewModel`), its percepts and the resulting position boxes."""
+    """One simulator view (figure 4.7).
+
+    The field, the robot's view sector (``view`` a
+    :class:`worldmodel.simulation.simulator.ViewModel`), its percepts and the resulting
+    position boxes.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw into.
+    field : Field
+        The field.
+    pose : Pose2D
+        The robot's pose (mm, rad).
+    view : ViewModel
+        The robot's limited view, drawn as its sector on the ground.
+    percepts : sequence of LinePercept or LandmarkPercept
+        The percepts of the view (robot coordinates).
+    boxes : BoxUnion, optional
+        The resulting belief over (x, y, alpha).
+    title : str, optional
+        The axes' title.
+    """
     draw_field(ax, field)
     if boxes is not None:
         draw_belief(ax, boxes, facecolor="0.35", alpha=0.45)
@@ -1310,6 +1890,18 @@ def draw_step_times(example: dict, pooled: dict | None = None) -> plt.Figure:
     its step times over the frames (grey, then black, as in the thesis). ``pooled`` maps a
     label to the step times (s) of many runs: panel b) shows their distribution (the share of
     steps faster than a time, log axis) with the median, p90 and p99 marked.
+
+    Parameters
+    ----------
+    example : dict
+        Label -> :class:`~worldmodel.simulation.harness.Replay`, for panel a).
+    pooled : dict, optional
+        Label -> array_like of step times (s), for panel b); without it, panel a) only.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with one or two panels.
     """
     nrows = 1 if pooled is None else 2
     fig, axes = plt.subplots(nrows, 1, figsize=(7.0, 3.3 * nrows), squeeze=False)
@@ -1343,9 +1935,30 @@ def draw_step_times(example: dict, pooled: dict | None = None) -> plt.Figure:
 
 def draw_coverage_vs_tolerance(factors: ArrayLike, coverage: ArrayLike, errors: ArrayLike,
                                *, default: float = 1.0, target: float = 0.99) -> plt.Figure:
-    """The share of frames whose constraint contains the true pose (left) and the point
+    """Coverage and error of the point estimate against a factor on all tolerances.
+
+    The share of frames whose constraint contains the true pose (left) and the point
     estimate's error (right) against a factor on all tolerances epsilon; ``coverage`` and
-    ``errors`` are ``(len(factors), runs)`` arrays (one column per seed)."""
+    ``errors`` are ``(len(factors), runs)`` arrays (one column per seed).
+
+    Parameters
+    ----------
+    factors : array_like, shape (n,)
+        The factors on every tolerance.
+    coverage : array_like, shape (n, runs)
+        The share of frames (0 to 1) whose constraint contains the true pose.
+    errors : array_like, shape (n, runs)
+        The mean position error (mm) of the point estimate.
+    default : float, optional
+        The default factor, marked by a dotted vertical line.
+    target : float, optional
+        The wanted coverage (0 to 1), marked by a dashed horizontal line.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the two panels.
+    """
     f = np.asarray(factors, dtype=float)
     c = np.asarray(coverage, dtype=float)
     e = np.asarray(errors, dtype=float)
@@ -1369,9 +1982,25 @@ def draw_coverage_vs_tolerance(factors: ArrayLike, coverage: ArrayLike, errors: 
 
 
 def draw_scaling(percepts: dict, boxes: dict) -> plt.Figure:
-    """The constraint step's cost (µs) against percepts per frame (left) and against boxes of
+    """The constraint step's cost against percepts per frame and boxes of the belief.
+
+    The constraint step's cost (µs) against percepts per frame (left) and against boxes of
     the belief (right), with and without the box budget. Each argument maps the x value to
-    ``{"budget_us", "no_budget_us"}``."""
+    ``{"budget_us", "no_budget_us"}``.
+
+    Parameters
+    ----------
+    percepts : dict
+        Number of percepts in the frame -> ``{"budget_us": ..., "no_budget_us": ...}``, the
+        time per step (µs) with and without the budget.
+    boxes : dict
+        Number of boxes of the belief before the step -> the same.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the two panels.
+    """
     fig, axes = plt.subplots(2, 1, figsize=(7.0, 5.8))
     for ax, data, xl in ((axes[0], percepts, "percepts in the frame (count)"),
                          (axes[1], boxes, "boxes of the belief before the step (count)")):
@@ -1391,7 +2020,22 @@ def draw_scaling(percepts: dict, boxes: dict) -> plt.Figure:
 
 
 def draw_traces(field, runs: dict, truth: ArrayLike) -> plt.Figure:
-    """Figure 4.9: the estimated traces of each replay against the true trajectory."""
+    """Figure 4.9: the estimated traces of each replay against the true trajectory.
+
+    Parameters
+    ----------
+    field : Field
+        The field drawn under each panel.
+    runs : dict
+        Label -> :class:`~worldmodel.simulation.harness.Replay`, one panel each.
+    truth : array_like, shape (n, 2) or (n, 3)
+        The true poses; their ``(x, y)`` (mm) are drawn.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with one panel per replay.
+    """
     t = np.asarray(truth, dtype=float)
     n = len(runs)
     cols = min(n, 2)
@@ -1415,8 +2059,31 @@ def draw_traces(field, runs: dict, truth: ArrayLike) -> plt.Figure:
 
 def draw_aibo_figure(field, pose, percepts, locator, pf, *,
                      pf_title: str = "c) MCPF, 100 particles") -> plt.Figure:
-    """Figure 4.10: a) the percept constraints of one frame, b) the propagated constraint
-    (``locator.boxes``, its components outlined thick), c) the particles of ``pf``."""
+    """Figure 4.10: the constraints and the particles of one frame.
+
+    Panels: a) the percept constraints of one frame, b) the propagated constraint
+    (``locator.boxes``, its components outlined thick), c) the particles of ``pf``.
+
+    Parameters
+    ----------
+    field : Field
+        The field drawn under each panel.
+    pose : Pose2D
+        The robot's true pose (mm, rad).
+    percepts : sequence of LinePercept or LandmarkPercept
+        The percepts of the frame.
+    locator : ConstraintLocator
+        The constraint locator after the frame's step.
+    pf : ParticleFilter
+        The particle filter after the same step.
+    pf_title : str, optional
+        The title of panel c).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the three panels.
+    """
     from worldmodel.localization.constraint_locator import components
 
     fig, grid = plt.subplots(2, 2, figsize=(7.0, 5.5))
@@ -1450,10 +2117,27 @@ def draw_aibo_figure(field, pose, percepts, locator, pf, *,
 
 def draw_area_timeline(area: ArrayLike, n_consistent: ArrayLike, n_inconsistent: ArrayLike,
                        percepts_per_frame) -> plt.Figure:
-    """Figure 4.11: the area of the position constraint (m^2) over time; the percepts of each
-    frame (posts, lines, false lines); the counts of consistent and inconsistent percepts.
-    Shaded orange: frames in which percepts arrived but none was consistent (they are
-    rejected and the boundaries increased); light grey: frames without any percept."""
+    """Figure 4.11: the area of the position constraint (m^2) over time.
+
+    The percepts of each frame (posts, lines, false lines); the counts of consistent and
+    inconsistent percepts. Shaded orange: frames in which percepts arrived but none was
+    consistent (they are rejected and the boundaries increased); light grey: frames without
+    any percept.
+
+    Parameters
+    ----------
+    area : array_like, shape (n,)
+        The area of the position constraint in each frame (m^2).
+    n_consistent, n_inconsistent : array_like, shape (n,)
+        The number of consistent and of inconsistent percepts in each frame.
+    percepts_per_frame : sequence of sequence of LinePercept or LandmarkPercept
+        The percepts of each frame.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the three panels.
+    """
     from worldmodel.localization.percepts import LandmarkPercept, LinePercept
 
     area = np.asarray(area, dtype=float)

@@ -84,7 +84,21 @@ def _is_categorical(tick_texts: list[str]) -> bool:
 
 @dataclasses.dataclass
 class Readability:
-    """What :func:`readability` found: the display scale, the smallest text and the problems."""
+    """What :func:`readability` found: the display scale, the smallest text and the problems.
+
+    Parameters
+    ----------
+    png_width : float
+        Width of the figure's PNG (px), as the book saves it.
+    scale : float
+        Display width / PNG width (at most 1).
+    min_text_px : float
+        The smallest text at display size (px); inf without text.
+    smallest : str
+        Which text that is (its kind and its text).
+    problems : list of str
+        The problems found; empty if the figure is readable (then :attr:`ok` is True).
+    """
 
     png_width: float            #: width of the figure's PNG (px), as the book saves it
     scale: float                #: display width / PNG width (at most 1)
@@ -210,9 +224,9 @@ def readability(fig: plt.Figure, *, png_width: float | None = None,
        texts -- is at least ``min_text_px`` (:data:`MIN_TEXT_PX`) at display size: a text of
        ``s`` pt is ``s * dpi / 72 * scale`` px.
     2. **Axis labels.** Every axis (x, y, and z of a 3-D axes) that shows tick labels has a
-       label. Axes drawn with ``set_axis_off()`` and axes marked with :func:`~worldmodel.plotting.mark_diagram`
-       are drawings and exempt; an axis without tick labels (a shared axis, ticks removed)
-       needs none.
+       label. Axes drawn with ``set_axis_off()`` and axes marked with
+       :func:`~worldmodel.plotting.mark_diagram` are drawings and exempt; an axis without tick
+       labels (a shared axis, ticks removed) needs none.
     3. **Units.** The label of a numeric axis ends with its unit in parentheses or brackets,
        one of :data:`UNITS` or a product/quotient/power of them: ``x (mm)``, ``tilt β [°]``,
        ``time (ms)``, ``share of frames (%)``, ``area (m²)``; a dimensionless quantity is
@@ -222,6 +236,24 @@ def readability(fig: plt.Figure, *, png_width: float | None = None,
        :data:`OVERLAP_TOLERANCE_PX` display px (rotated boxes; e.g. crowded tick labels).
 
     Returns a :class:`Readability`; :func:`check_figure` raises on its problems.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to check; it is drawn once with Agg.
+    png_width : float or None, optional
+        Width of the figure's PNG (px) for an image cropped otherwise than the book saves a
+        figure (an :class:`Explorer`'s); None (default) takes the tight bounding box plus
+        ``savefig.pad_inches`` at the figure's dpi.
+    column_px : float, optional
+        Width of the content column (display px), default :data:`COLUMN_PX`.
+    min_text_px : float, optional
+        The smallest text allowed at display size (px), default :data:`MIN_TEXT_PX`.
+
+    Returns
+    -------
+    report : Readability
+        The display scale, the smallest text and the problems found (empty if readable).
     """
     renderer, drawn = _drawn_texts(fig)
     dpi = fig.dpi
@@ -292,9 +324,29 @@ def _explorer_readability(e: Explorer) -> Readability:
 
 
 def check_figure(figure, name: str):
-    """Raise a ValueError naming ``name`` unless ``figure`` (a matplotlib figure, or an
-    :class:`Explorer`, whose default image is checked) passes :func:`readability`; return
-    ``figure`` (so that ``check_figure(explorer(...), "name")`` can end a cell)."""
+    """Raise a ValueError naming ``name`` unless ``figure`` passes :func:`readability`.
+
+    ``figure`` is a matplotlib figure, or an :class:`Explorer`, whose default image is
+    checked; it is returned (so that ``check_figure(explorer(...), "name")`` can end a cell).
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure or Explorer
+        The figure to check.
+    name : str
+        The figure's name, for the error message.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure or Explorer
+        ``figure`` itself, unchanged.
+
+    Raises
+    ------
+    ValueError
+        If ``figure`` is not a matplotlib figure or an explorer, or is not readable at the
+        book's column width (the message lists the problems).
+    """
     if isinstance(figure, Explorer):
         report = _explorer_readability(figure)
     elif isinstance(figure, plt.Figure):

@@ -15,9 +15,10 @@ __all__ = ["glue_figure", "glue_text", "glued", "repository_root"]
 def glue_figure(name: str, figure) -> None:
     """Glue a figure of the book under ``name`` and show it in the cell's own output.
 
-    ``figure`` is a matplotlib figure or an :class:`~worldmodel.book.interactive.Explorer` (checked by
-    :func:`~worldmodel.book.figure_check.check_figure`, so the build fails on an unreadable one), or a rich display object
-    such as ``IPython.display.Markdown`` (a table shown as a numbered figure).
+    ``figure`` is a matplotlib figure or an :class:`~worldmodel.book.interactive.Explorer`
+    (checked by :func:`~worldmodel.book.figure_check.check_figure`, so the build fails on an
+    unreadable one), or a rich display object such as ``IPython.display.Markdown`` (a table
+    shown as a numbered figure).
 
     The chapter's ``{figure}`` directive with ``:name: <name>`` and no image pastes the glued
     output on the site (``book/_ext/shared_forms.py``). Rerun in Jupyter, the cell shows the
@@ -25,7 +26,23 @@ def glue_figure(name: str, figure) -> None:
     shows a figure once, where the directive is: the chapters tag a figure cell
     ``remove-output`` (``tests/book`` checks that such a cell outputs nothing else). The
     matplotlib figure is closed afterwards, so that the inline backend does not show it a
-    second time."""
+    second time.
+
+    Parameters
+    ----------
+    name : str
+        The key the figure is glued under, the ``:name:`` of the chapter's ``{figure}``
+        directive.
+    figure : matplotlib.figure.Figure or worldmodel.book.interactive.Explorer or object
+        The figure, an explorer, or a rich display object (one with a ``_repr_markdown_``,
+        ``_repr_html_`` or ``_repr_latex_`` method).
+
+    Raises
+    ------
+    ValueError
+        If ``figure`` is neither a display object nor a matplotlib figure or an explorer, or
+        is not readable (:func:`~worldmodel.book.figure_check.check_figure`).
+    """
     from IPython.display import display
     from myst_nb import glue
 
@@ -60,7 +77,13 @@ def glue_text(**values: object) -> None:
     :data:`glued` (``{eval}`glued["err_global"]```). In JupyterLab, jupyterlab-myst evaluates
     the expression in the kernel; on the site, ``book/_ext/shared_forms.py`` evaluates it
     against what was glued here. A string shows without its quotes in both, so a value is best
-    formatted where it is computed."""
+    formatted where it is computed.
+
+    Parameters
+    ----------
+    **values : object
+        The values to glue, each under its keyword; each is also stored in :data:`glued`.
+    """
     from myst_nb import glue
 
     for key, value in values.items():
@@ -69,12 +92,24 @@ def glue_text(**values: object) -> None:
 
 
 def repository_root() -> pathlib.Path:
-    """The book's repository (the directory holding ``_toc.yml``), for a chapter that reads
-    the repository's files (the recorded studies, the tests it indexes).
+    """The book's repository (the directory holding ``_toc.yml``).
 
-    Found from the working directory upwards -- a chapter runs in ``book/``, its JupyterLab
-    copy in ``notebooks/book/`` -- and else from this package's own location (an editable
-    install, ``src/worldmodel``). Raises ``FileNotFoundError`` outside a checkout."""
+    For a chapter that reads the repository's files (the recorded studies, the tests it
+    indexes). Found from the working directory upwards -- a chapter runs in ``book/``, its
+    JupyterLab copy in ``notebooks/book/`` -- and else from this package's own location (an
+    editable install, ``src/worldmodel``). Raises ``FileNotFoundError`` outside a checkout.
+
+    Returns
+    -------
+    root : pathlib.Path
+        The first directory found that holds both ``_toc.yml`` and ``src/worldmodel``
+        (resolved, absolute).
+
+    Raises
+    ------
+    FileNotFoundError
+        If no such directory is above the working directory or this package.
+    """
     here = pathlib.Path.cwd().resolve()
     package = pathlib.Path(__file__).resolve().parent
     for start in (here, package):

@@ -58,6 +58,27 @@ class Slider:
     ``live=(min, max, step)`` makes it a continuous slider over that range (numeric values
     only, all inside the range). ``fmt`` formats a value for the readout: a format string
     such as ``"{:.0f}"``, a callable, or None for ``{:g}`` (numbers) and ``str`` (others).
+
+    Parameters
+    ----------
+    label : str
+        The slider's label, a non-empty string.
+    values : sequence of float or str
+        The positions: 2 to :data:`MAX_POSITIONS` distinct finite numbers or strings (stored
+        as a tuple).
+    default : float or str
+        The default position, one of ``values``.
+    live : tuple of float or None, optional
+        ``(min, max, step)`` of a continuous live slider, with ``min < max`` and
+        ``0 < step <= max - min``, containing every value (numeric values only); None
+        (default) moves the live slider over ``values``.
+    fmt : str or callable or None, optional
+        The readout's format: a format string, a callable of a value, or None (default).
+
+    Raises
+    ------
+    ValueError
+        If any of these is out of its range, or ``fmt`` fails on one of the values.
     """
 
     label: str
@@ -117,7 +138,19 @@ class Slider:
         return self.values.index(self.default)
 
     def text(self, value) -> str:
-        """The readout of ``value``."""
+        """The readout of ``value``.
+
+        Parameters
+        ----------
+        value : float or str
+            A position of the slider.
+
+        Returns
+        -------
+        text : str
+            ``value`` formatted by ``fmt`` (``{:g}`` for a number and ``str`` otherwise
+            without one).
+        """
         if self.fmt is None:
             return _fmt_value(value)
         if isinstance(self.fmt, str):
@@ -126,8 +159,29 @@ class Slider:
 
     @classmethod
     def from_widget(cls, widget, positions: int = 7) -> Slider:
-        """The static positions of an ipywidgets slider: the options of a SelectionSlider, or
-        ``positions`` evenly spaced steps of an IntSlider / FloatSlider plus its value."""
+        """The static positions of an ipywidgets slider.
+
+        The options of a SelectionSlider, or ``positions`` evenly spaced steps of an
+        IntSlider / FloatSlider plus its value.
+
+        Parameters
+        ----------
+        widget : ipywidgets.SelectionSlider or ipywidgets.IntSlider or ipywidgets.FloatSlider
+            The widget; its description is the label (``"value"`` without one).
+        positions : int, optional
+            How many evenly spaced steps of an IntSlider / FloatSlider to take (default 7).
+
+        Returns
+        -------
+        slider : Slider
+            The slider with the widget's positions and its value as default (live over the
+            widget's range for an IntSlider / FloatSlider).
+
+        Raises
+        ------
+        ValueError
+            If ``widget`` is not one of these sliders.
+        """
         import ipywidgets as widgets
 
         label = widget.description or "value"
@@ -190,9 +244,29 @@ def _encode_png(rgb: NDArray[np.uint8], box: Box) -> bytes:
 
 
 class Explorer:
-    """An interactive figure: built by :func:`explorer`, see there. Display it (last expression
-    of a cell, ``display(...)`` or ``glue(...)``): its mime bundle holds the live widget, the
-    kernel-free HTML control and the PNG of the default position."""
+    """An interactive figure: built by :func:`explorer`, see there.
+
+    Display it (last expression of a cell, ``display(...)`` or ``glue(...)``): its mime bundle
+    holds the live widget, the kernel-free HTML control and the PNG of the default position.
+    Constructing it draws every static position.
+
+    Parameters
+    ----------
+    draw : callable
+        ``draw(fig, **values)`` draws into a matplotlib figure for one value per slider.
+    sliders : dict of str to Slider
+        The sliders, by keyword name.
+    widgets_ : dict of str to object
+        The ipywidgets sliders given to :func:`explorer`, by name, used as the live controls.
+    figsize : tuple of float
+        The figure's (width, height) in inches.
+    dpi : float
+        The figure's resolution (dots per inch).
+    static : str
+        Which positions are precomputed: ``"axes"`` or ``"grid"`` (see :func:`explorer`).
+    alt : str or None
+        The images' alternative text; None for ``"Figure"``.
+    """
 
     def __init__(self, draw, sliders: dict[str, Slider], widgets_: dict[str, object], *,
                  figsize: tuple[float, float], dpi: float, static: str, alt: str | None):
@@ -239,6 +313,18 @@ class Explorer:
         return keys
 
     def values_at(self, key: tuple[int, ...]) -> dict[str, object]:
+        """The slider values at a key of position indices.
+
+        Parameters
+        ----------
+        key : tuple of int
+            One position index per slider, in the sliders' order.
+
+        Returns
+        -------
+        values : dict of str to object
+            The value of each slider at its index, by slider name.
+        """
         return {n: s.values[j] for (n, s), j in zip(self.sliders.items(), key)}
 
     def _draw(self, **values) -> tuple[NDArray[np.uint8], Box]:
@@ -250,8 +336,20 @@ class Explorer:
             plt.close(fig)
 
     def render(self, **values) -> bytes:
-        """``draw(fig, **values)`` into a new figure of the explorer's size, as PNG bytes,
-        cropped like the precomputed images (grown if this figure draws outside them)."""
+        """``draw(fig, **values)`` into a new figure of the explorer's size, as PNG bytes.
+
+        Cropped like the precomputed images (grown if this figure draws outside them).
+
+        Parameters
+        ----------
+        **values : object
+            One value per slider, by slider name, passed to ``draw``.
+
+        Returns
+        -------
+        png : bytes
+            The drawn figure as a palette PNG.
+        """
         rgb, box = self._draw(**values)
         return _encode_png(rgb, _union(self.box, box))
 
@@ -480,6 +578,37 @@ def explorer(draw: Callable[..., object], *, figsize: tuple[float, float] = (8.0
     ``"grid"`` in :func:`itertools.product` order), with the slider values as keyword
     arguments; identical images are stored once. More than ``max_images`` positions is a
     ValueError. ``alt`` is the images' alternative text (the slider values are appended).
+
+    Parameters
+    ----------
+    draw : callable
+        ``draw(fig, **values)``, drawing into the given matplotlib figure.
+    figsize : tuple of float, optional
+        The figure's (width, height), each in (0, 30] inches (default (8, 4)).
+    dpi : float, optional
+        The figure's resolution, in [10, 400] dots per inch (default 100).
+    static : {"axes", "grid"}, optional
+        Which positions are precomputed (default ``"axes"``).
+    max_images : int, optional
+        The most precomputed positions allowed (default 64).
+    alt : str or None, optional
+        The images' alternative text; None (default) for ``"Figure"``.
+    **sliders : Slider or ipywidgets slider
+        The sliders, at least one, by the keyword ``draw`` receives their values under: each
+        a :class:`Slider` or an ipywidgets ``IntSlider``, ``FloatSlider`` or
+        ``SelectionSlider``.
+
+    Returns
+    -------
+    explorer : Explorer
+        The interactive figure, its static positions drawn.
+
+    Raises
+    ------
+    ValueError
+        If ``draw`` is not callable, ``figsize``, ``dpi`` or ``static`` is out of its range,
+        no slider is given, a slider is not a :class:`Slider` or a slider widget, or more than
+        ``max_images`` positions would be precomputed.
     """
     if not callable(draw):
         raise ValueError(f"explorer(): draw must be callable, got {draw!r}")

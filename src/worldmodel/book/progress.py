@@ -28,7 +28,25 @@ def progress(items: Iterable[T], what: str, *, total: int | None = None,
     positions an interactive figure precomputes). Outside a Jupyter kernel, while the book is
     built (``WORLDMODEL_BOOK_BUILD`` set, as `make book` does: the site has no use for a
     bar), with fewer than ``min_items`` items, or without ipywidgets, it only passes ``items``
-    through. The bar ends as "what: 20 of 20" (no times: a rerun shows the same)."""
+    through. The bar ends as "what: 20 of 20" (no times: a rerun shows the same).
+
+    Parameters
+    ----------
+    items : Iterable
+        The items to pass through, in their order.
+    what : str
+        What the items are, the bar's label ("what: 3 of 20").
+    total : int or None, optional
+        The number of items, for an iterable without a length; None (default) takes
+        ``len(items)``, and without either no bar is shown.
+    min_items : int, optional
+        The fewest items for which a bar is shown (default 2).
+
+    Yields
+    ------
+    item : object
+        Each item of ``items``, unchanged.
+    """
     n = total if total is not None else (len(items) if isinstance(items, Sized) else None)
     bar = None
     if (n is not None and n >= min_items and _in_kernel()

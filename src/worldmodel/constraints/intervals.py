@@ -77,10 +77,10 @@ class BoxUnion:
 
     Parameters
     ----------
-    bounds
-        Array of shape ``(n, k, 2)``: ``bounds[i, j] = (lower, upper)`` of box ``i`` on axis
-        ``j``; ``n = 0`` (shape ``(0, k, 2)``) is the empty union, ``k >= 1``.
-    allow_unbounded
+    bounds : array_like, shape (n, k, 2)
+        ``bounds[i, j] = (lower, upper)`` of box ``i`` on axis ``j``; ``n = 0`` (shape
+        ``(0, k, 2)``) is the empty union, ``k >= 1``. The array is copied.
+    allow_unbounded : bool, default False
         Accept ``lower = -inf`` / ``upper = +inf`` (used by :meth:`universe`). ``lower =
         +inf`` or ``upper = -inf`` is never accepted.
 
@@ -88,7 +88,8 @@ class BoxUnion:
     ------
     ValueError
         Naming ``bounds``: wrong shape, NaN, infinite bounds, or ``lower > upper`` (the message
-        gives the index of the offending box and axis).
+        gives the index of the offending box and axis); naming ``allow_unbounded`` if it is
+        not True or False.
 
     Notes
     -----
@@ -149,8 +150,20 @@ class BoxUnion:
 
         Parameters
         ----------
-        lower, upper
-            Length-k vectors ``a`` and ``b`` with ``a <= b`` (scalars give k = 1).
+        lower, upper : array_like, shape (k,) or float
+            Length-k vectors ``a`` and ``b`` with ``a <= b`` (scalars give k = 1); finite,
+            ``k >= 1``.
+
+        Returns
+        -------
+        BoxUnion
+            The union of the one box ``[a, b]`` (n = 1).
+
+        Raises
+        ------
+        ValueError
+            Naming ``lower`` or ``upper`` if they are not finite vectors, have different
+            lengths, are empty, or ``lower > upper`` on some axis.
         """
         a = np.atleast_1d(v.finite_array("lower", lower, ndim=(0, 1)))
         b = np.atleast_1d(v.finite_array("upper", upper, ndim=(0, 1)))
@@ -168,7 +181,23 @@ class BoxUnion:
 
     @classmethod
     def empty(cls, k: int) -> BoxUnion:
-        """The empty union (n = 0) in k dimensions."""
+        """The empty union (n = 0) in k dimensions.
+
+        Parameters
+        ----------
+        k : int
+            Dimension, ``1 <= k <= MAX_DIM``.
+
+        Returns
+        -------
+        BoxUnion
+            The empty union of bounds shape ``(0, k, 2)``.
+
+        Raises
+        ------
+        ValueError
+            Naming ``k`` if it is not an integer in ``[1, MAX_DIM]``.
+        """
         return cls._trusted(np.zeros((0, v.integer("k", k, minimum=1, maximum=MAX_DIM), 2)))
 
     @classmethod
@@ -177,11 +206,23 @@ class BoxUnion:
 
         Parameters
         ----------
-        boxes
+        boxes : iterable
             Items are either :class:`BoxUnion` objects (all their boxes are taken) or pairs
             ``(lower, upper)`` of length-k vectors.
-        k
+        k : int, optional
             Dimension; required if ``boxes`` is empty, checked otherwise.
+
+        Returns
+        -------
+        BoxUnion
+            All the boxes, in the order given.
+
+        Raises
+        ------
+        ValueError
+            Naming ``boxes`` (and the index of a bad item) if it is not an iterable of boxes,
+            if it is empty and ``k`` is not given, or if the dimensions differ (also from
+            ``k``); naming ``k`` if it is not an integer ``>= 1``.
         """
         parts: list[Array] = []
         for idx, item in enumerate(v.sequence("boxes", boxes, "an iterable of boxes")):
@@ -215,6 +256,23 @@ class BoxUnion:
 
         ``BoxUnion.universe([-np.inf] * 3, [np.inf] * 3)`` is all of R^3; finite bounds give a
         bounded universe (e.g. the field). This is the start value ``D <- U`` of Algorithm 2.
+
+        Parameters
+        ----------
+        lower, upper : array_like, shape (k,)
+            Lower and upper corners, vectors of the same length ``k >= 1``; ``-inf`` and
+            ``+inf`` are allowed, NaN is not.
+
+        Returns
+        -------
+        BoxUnion
+            The one (possibly unbounded) box ``[lower, upper]``.
+
+        Raises
+        ------
+        ValueError
+            Naming ``lower`` or ``upper`` for NaN or shapes that are not two vectors of the
+            same length ``k >= 1``; naming ``bounds`` if ``lower > upper`` on some axis.
         """
         a = np.atleast_1d(v.real_array("lower", lower))
         b = np.atleast_1d(v.real_array("upper", upper))
@@ -341,12 +399,18 @@ class BoxUnion:
 
         Parameters
         ----------
-        points
-            ``(m, k)`` array (or one ``(k,)`` point, which gives a 0-d result).
+        points : array_like, shape (m, k) or (k,)
+            Finite points (one ``(k,)`` point gives a 0-d result).
 
         Returns
         -------
-        ``(m,)`` boolean array. Cost O(m n k), vectorised in chunks.
+        inside : numpy.ndarray of bool, shape (m,)
+            Whether each point lies in some box. Cost O(m n k), vectorised in chunks.
+
+        Raises
+        ------
+        ValueError
+            Naming ``points`` if they are not finite or not of shape ``(m, k)`` / ``(k,)``.
         """
         pts, single = self._points(points)
         m = pts.shape[0]
@@ -371,10 +435,21 @@ class BoxUnion:
         on some axis) are dropped, touching ones are kept as degenerate boxes. Pairs are in
         row-major order. Cost O(n1 n2 k).
 
+        Parameters
+        ----------
+        other : BoxUnion
+            The second union, of the same dimension k.
+
+        Returns
+        -------
+        BoxUnion
+            The non-empty pairwise intersections ``I cap J``.
+
         Raises
         ------
         ValueError
-            If ``other`` has a different dimension (the message names both k).
+            If ``other`` is not a BoxUnion or has a different dimension (the message names
+            both k).
         """
         other = self._check_other(other)
         l1, h1 = self._axis_major()
@@ -400,7 +475,23 @@ class BoxUnion:
         return self.intersect(other)
 
     def union(self, other: BoxUnion) -> BoxUnion:
-        """Set union: the two covers concatenated (boxes of ``self`` first)."""
+        """Set union: the two covers concatenated (boxes of ``self`` first).
+
+        Parameters
+        ----------
+        other : BoxUnion
+            The second union, of the same dimension k.
+
+        Returns
+        -------
+        BoxUnion
+            The ``n1 + n2`` boxes of both covers.
+
+        Raises
+        ------
+        ValueError
+            If ``other`` is not a BoxUnion or has a different dimension.
+        """
         other = self._check_other(other)
         return BoxUnion._trusted(np.concatenate((self._bounds, other._bounds), axis=0))
 
@@ -415,6 +506,21 @@ class BoxUnion:
         The smallest interval containing the projection ``pi_v(M)``: ``[min pi_v(M),
         max pi_v(M)]``, i.e. the smallest lower and the largest upper bound of the boxes on
         that axis. ``None`` for the empty union (the projection of the empty set is empty).
+
+        Parameters
+        ----------
+        var : int
+            Index of the variable (axis), ``0 <= var <= k - 1``.
+
+        Returns
+        -------
+        interval : tuple of float or None
+            ``(min, max)`` of the projection, or None if the union is empty.
+
+        Raises
+        ------
+        ValueError
+            Naming ``var`` if it is not an integer in ``[0, k - 1]``.
         """
         var = v.integer("var", var, minimum=0, maximum=self.k - 1)
         if self.is_empty:
@@ -427,6 +533,12 @@ class BoxUnion:
         By Satz 3.4.1 (2) this product of projection intervals is the minimal conservative
         interval containing ``M``; it is the interval hull (3.40) of the boxes, see
         :meth:`hull`.
+
+        Returns
+        -------
+        box : numpy.ndarray, shape (k, 2), or None
+            ``(lower, upper)`` of the projection interval per axis; None if the union is
+            empty.
         """
         if self.is_empty:
             return None
@@ -440,6 +552,11 @@ class BoxUnion:
 
         the smallest box containing every box: lower = min of the lower corners, upper = max of
         the upper corners. One box, or the empty union if ``self`` is empty.
+
+        Returns
+        -------
+        BoxUnion
+            The hull as one box (n = 1), or the empty union (n = 0).
         """
         pb = self.projection_box()
         if pb is None:
@@ -461,10 +578,23 @@ class BoxUnion:
         order); none of them is empty. ``lam = 0`` gives ``self`` (repeated per box of ``other``),
         ``lam = 1`` gives ``other``. Conservative (3.31): ``A cap B`` is contained in the result.
 
+        Parameters
+        ----------
+        other : BoxUnion
+            The second union, of the same dimension k.
+        lam : float
+            Weight ``lambda`` in [0, 1].
+
+        Returns
+        -------
+        BoxUnion
+            The ``n1 * n2`` pairwise soft cuts, in row-major order.
+
         Raises
         ------
         ValueError
-            If ``lam`` is not in [0, 1] or the dimensions differ.
+            If ``other`` is not a BoxUnion, the dimensions differ, or ``lam`` is not in
+            [0, 1].
         """
         other = self._check_other(other)
         lam = v.in_range("lam", lam, 0.0, 1.0)
@@ -490,9 +620,21 @@ class BoxUnion:
 
         Parameters
         ----------
-        kind
+        kind : {"sum", "union"}, default "sum"
             ``"sum"``: sum of the box volumes (overlaps counted repeatedly; depends on the
             cover). ``"union"``: the measure of the point set, :meth:`union_volume`.
+
+        Returns
+        -------
+        float
+            The volume (0 for the empty union; ``inf`` for an unbounded box of positive
+            volume).
+
+        Raises
+        ------
+        ValueError
+            Naming ``kind`` if it is neither ``"sum"`` nor ``"union"``; if the volume of a
+            bounded union overflows; from :meth:`union_volume` for ``"union"``.
         """
         kind = v.choice("kind", kind, ("sum", "union"))
         if kind == "union":
@@ -515,6 +657,17 @@ class BoxUnion:
         (volume 0) are dropped first. Raises ValueError if the grid would exceed
         :data:`MAX_GRID_CELLS` cells. Returns ``inf`` if an unbounded box has positive
         volume.
+
+        Returns
+        -------
+        float
+            The measure of the union; 0 for the empty union.
+
+        Raises
+        ------
+        ValueError
+            If the compression grid would exceed :data:`MAX_GRID_CELLS` cells, or the volume of
+            a bounded union overflows.
         """
         if self.is_empty:
             return 0.0
@@ -562,6 +715,16 @@ class BoxUnion:
         are corners, with per-axis distance ``max(|u_i - l_j|, |u_j - l_i|)``; the diameter is
         the maximum over all ``n^2`` box pairs (one broadcast, O(n^2 k)). ``Amb(empty) = -1``
         as defined after (3.14).
+
+        Returns
+        -------
+        float
+            The diameter; -1 for the empty union, ``inf`` for an unbounded one.
+
+        Raises
+        ------
+        ValueError
+            If the diameter of a bounded union overflows.
         """
         if self.is_empty:
             return -1.0
@@ -578,8 +741,27 @@ class BoxUnion:
         return self._bounded_result(best, "diameter")
 
     def amb(self, measure: Measure = "diameter") -> float:
-        """The ambiguity of the union: :meth:`diameter` (3.14) or, with ``measure="area"``,
-        :meth:`union_volume` (the measure of figure 3.6). Both are -1 for the empty union."""
+        """The ambiguity ``Amb`` of the union.
+
+        The ambiguity of the union: :meth:`diameter` (3.14) or, with ``measure="area"``,
+        :meth:`union_volume` (the measure of figure 3.6). Both are -1 for the empty union.
+
+        Parameters
+        ----------
+        measure : {"diameter", "area"}, default "diameter"
+            Which ambiguity measure.
+
+        Returns
+        -------
+        float
+            The ambiguity; -1 for the empty union.
+
+        Raises
+        ------
+        ValueError
+            Naming ``measure`` if it is neither ``"area"`` nor ``"diameter"``; from
+            :meth:`diameter` or :meth:`union_volume`.
+        """
         measure = _check_measure(measure)
         if self.is_empty:
             return -1.0
@@ -612,7 +794,24 @@ class BoxUnion:
         return arr
 
     def translate(self, offset: ArrayLike) -> BoxUnion:
-        """Shift every box by ``offset`` (scalar or length-k vector)."""
+        """Shift every box by ``offset`` (scalar or length-k vector).
+
+        Parameters
+        ----------
+        offset : float or array_like, shape (k,)
+            Finite shift, the same for all boxes.
+
+        Returns
+        -------
+        BoxUnion
+            The shifted boxes.
+
+        Raises
+        ------
+        ValueError
+            Naming ``offset`` if it is not finite, not a scalar or length-k vector, or so
+            large that the bounds overflow.
+        """
         d = self._vector("offset", offset)
         with np.errstate(over="ignore", invalid="ignore"):
             out = self._bounds + d[..., None] if d.ndim else self._bounds + d
@@ -624,6 +823,22 @@ class BoxUnion:
         ``[c - w/2, c + w/2] -> [c - f w/2, c + f w/2]``: ``factor > 1`` grows the boxes (the
         enlargement of chapter 4, (4.33)), ``factor < 1`` shrinks them, ``0`` collapses each box
         to its centre.
+
+        Parameters
+        ----------
+        factor : float or array_like, shape (k,)
+            Finite scale factor(s), ``>= 0``.
+
+        Returns
+        -------
+        BoxUnion
+            The scaled boxes, with the same centres.
+
+        Raises
+        ------
+        ValueError
+            Naming ``factor`` if it is not finite, negative, not a scalar or length-k vector,
+            or so large that the bounds overflow; for a union with unbounded boxes.
         """
         f = self._vector("factor", factor)
         if np.any(f < 0):
@@ -637,10 +852,21 @@ class BoxUnion:
     def enlarge(self, margin: ArrayLike) -> BoxUnion:
         """Move every face outwards by ``margin`` (scalar or per-axis; may be negative).
 
+        Parameters
+        ----------
+        margin : float or array_like, shape (k,)
+            Finite distance per axis by which each face moves outwards (inwards if negative).
+
+        Returns
+        -------
+        BoxUnion
+            The enlarged (or shrunk) boxes.
+
         Raises
         ------
         ValueError
-            Naming ``margin`` if a negative margin would turn a box inside out.
+            Naming ``margin`` if a negative margin would turn a box inside out, or if it is not
+            finite, not a scalar or length-k vector, or so large that the bounds overflow.
         """
         m = self._vector("margin", margin)
         with np.errstate(over="ignore", invalid="ignore"):
@@ -654,7 +880,24 @@ class BoxUnion:
         return BoxUnion._from_lu(lo, hi)
 
     def as_rectangles(self) -> tuple[Array, Array, Array, Array]:
-        """``(x, y, w, h)`` arrays of the boxes, for drawing (k = 2 only)."""
+        """``(x, y, w, h)`` arrays of the boxes, for drawing (k = 2 only).
+
+        Returns
+        -------
+        x : numpy.ndarray, shape (n,)
+            Lower-left corners of the boxes, first coordinate.
+        y : numpy.ndarray, shape (n,)
+            Lower-left corners of the boxes, second coordinate.
+        w : numpy.ndarray, shape (n,)
+            Widths of the boxes (axis 0).
+        h : numpy.ndarray, shape (n,)
+            Heights of the boxes (axis 1).
+
+        Raises
+        ------
+        ValueError
+            If ``k != 2``.
+        """
         if self.k != 2:
             raise ValueError(f"as_rectangles needs k = 2, got k = {self.k}")
         lo, w = self.lower, self.widths
@@ -690,15 +933,28 @@ class BoxUnion:
 
         Parameters
         ----------
-        delta
-            Maximal enlargement factor ``delta >= 1``.
-        measure
+        delta : float
+            Maximal enlargement factor ``delta >= 1`` (finite).
+        measure : {"area", "diameter"}, default "area"
             ``"area"`` or ``"diameter"``.
-        rtol
-            Relative slack of the comparison against rounding (default :data:`MERGE_RTOL`).
-        log
+        rtol : float, default MERGE_RTOL
+            Relative slack of the comparison against rounding (default :data:`MERGE_RTOL`),
+            ``>= 0``.
+        log : list, optional
             If a list is given, one entry ``(C, D)`` (two ``(k, 2)`` bound arrays, ``C`` as it
             was at that moment) is appended per merge, so (3.41) can be re-checked afterwards.
+
+        Returns
+        -------
+        BoxUnion
+            The merged cover (``self`` itself if ``n <= 1``).
+
+        Raises
+        ------
+        ValueError
+            Naming ``delta`` (not finite or ``< 1``), ``measure``, ``rtol`` (not finite or
+            negative) or ``log`` (neither a list nor None); if the union has unbounded boxes
+            (and ``n > 1``).
         """
         delta = v.finite_scalar("delta", delta)
         if delta < 1:
@@ -796,6 +1052,21 @@ def hull_union(a: BoxUnion, b: BoxUnion) -> BoxUnion:
 
     The set of intervals is closed under ``cup_I``; if ``A cup B`` is itself an interval it
     equals ``H_I(A, B)``. Works for unions of boxes (the hull of all their boxes).
+
+    Parameters
+    ----------
+    a, b : BoxUnion
+        The sets ``A`` and ``B``, of the same dimension.
+
+    Returns
+    -------
+    BoxUnion
+        The hull as one box, or the empty union if both are empty.
+
+    Raises
+    ------
+    ValueError
+        Naming ``a`` or ``b`` if it is not a BoxUnion, or if the dimensions differ.
     """
     a, b = _pair(a, b)
     return a.union(b).hull()
@@ -830,6 +1101,24 @@ def enlargement_factor(a: BoxUnion, b: BoxUnion, measure: Measure = "area") -> f
     reciprocal (see :func:`caption_factor`), which is always ``<= 1``. The values printed in the
     figure (1.25, 1.0, 1.12, 2.0) are ``>= 1``, so they are this ratio; the caption's fraction is
     upside down.
+
+    Parameters
+    ----------
+    a, b : BoxUnion
+        The sets ``A`` and ``B``, of the same dimension.
+    measure : {"area", "diameter"}, default "area"
+        The ambiguity measure ``Amb`` (:meth:`BoxUnion.amb`).
+
+    Returns
+    -------
+    float
+        The ratio ``delta >= 1`` (1 for ``0/0``, ``inf`` for ``x/0``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``a``, ``b`` or ``measure`` for a wrong type or value; if the dimensions
+        differ.
     """
     num, den = _ambs(a, b, measure)
     return _ratio(num, den)
@@ -840,6 +1129,24 @@ def caption_factor(a: BoxUnion, b: BoxUnion, measure: Measure = "area") -> float
 
     The reciprocal of :func:`enlargement_factor`, always in [0, 1]; kept so the book can show
     the discrepancy.
+
+    Parameters
+    ----------
+    a, b : BoxUnion
+        The sets ``A`` and ``B``, of the same dimension.
+    measure : {"area", "diameter"}, default "area"
+        The ambiguity measure ``Amb`` (:meth:`BoxUnion.amb`).
+
+    Returns
+    -------
+    float
+        The ratio in [0, 1] (1 for ``0/0``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``a``, ``b`` or ``measure`` for a wrong type or value; if the dimensions
+        differ.
     """
     num, den = _ambs(a, b, measure)
     return _ratio(den, num)
@@ -849,12 +1156,29 @@ def merge_condition(a: BoxUnion, b: BoxUnion, delta: float, measure: Measure = "
                     rtol: float = MERGE_RTOL) -> tuple[float, bool]:
     r"""The merge test (3.41) of Algorithm 3: ``Amb(H_I(A, B)) <= delta * Amb(A cup B)``.
 
+    Parameters
+    ----------
+    a, b : BoxUnion
+        The boxes (or unions) ``A`` and ``B``, of the same dimension.
+    delta : float
+        Maximal enlargement factor ``delta >= 1`` (finite).
+    measure : {"area", "diameter"}, default "area"
+        The ambiguity measure ``Amb`` (:meth:`BoxUnion.amb`).
+    rtol : float, default MERGE_RTOL
+        Relative slack of the comparison, ``>= 0``.
+
     Returns
     -------
-    ratio
-        :func:`enlargement_factor` ``Amb(H_I(A, B)) / Amb(A cup B)``.
-    merges
+    ratio : float
+        :func:`enlargement_factor` ``Amb(H_I(A, B)) / Amb(A cup B)`` (1 if both are empty).
+    merges : bool
         Whether (3.41) holds (with relative slack ``rtol``), i.e. Algorithm 3 would merge.
+
+    Raises
+    ------
+    ValueError
+        Naming ``delta`` (not finite or ``< 1``), ``rtol`` (not finite or negative), ``a``,
+        ``b`` or ``measure``; if the dimensions differ.
     """
     delta = v.finite_scalar("delta", delta)
     if delta < 1:
@@ -878,6 +1202,30 @@ def algorithm3_printed(boxes: BoxUnion, delta: float, measure: Measure = "area",
     satisfying (3.41) and puts ``C`` back (at the end). The loop therefore stops at the first
     box that absorbs nothing -- possibly while other pairs could still merge, which is why
     :meth:`BoxUnion.merge` repeats full passes instead.
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The set ``C`` of boxes to merge.
+    delta : float
+        Maximal enlargement factor ``delta >= 1`` (finite) of (3.41).
+    measure : {"area", "diameter"}, default "area"
+        The ambiguity measure ``Amb`` (:meth:`BoxUnion.amb`).
+    changed_init : bool, default False
+        The initial value of ``changed``; False is the printed listing.
+    max_iter : int, default 10000
+        Largest number of loop iterations, ``>= 0``.
+
+    Returns
+    -------
+    BoxUnion
+        The set ``C`` after the loop (the input unchanged with ``changed_init=False``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``boxes`` (not a BoxUnion), ``delta`` (not finite or ``< 1``), ``measure``,
+        ``changed_init`` (not True or False) or ``max_iter`` (not an integer ``>= 0``).
     """
     v.instance("boxes", boxes, BoxUnion)
     delta = v.finite_scalar("delta", delta)
@@ -909,9 +1257,31 @@ def algorithm3_printed(boxes: BoxUnion, delta: float, measure: Measure = "area",
 
 
 def as_box_union(name: str, value: object, *, k: int | None = None) -> BoxUnion:
-    """``value`` if it is a :class:`BoxUnion` (of dimension ``k``, if given), else a
+    """Check that an argument is a :class:`BoxUnion`.
+
+    ``value`` if it is a :class:`BoxUnion` (of dimension ``k``, if given), else a
     ``ValueError`` that names the argument ``name`` -- the check of every public function that
-    takes a union of boxes (a pose set is ``k = 3``: x, y, alpha)."""
+    takes a union of boxes (a pose set is ``k = 3``: x, y, alpha).
+
+    Parameters
+    ----------
+    name : str
+        Name of the argument, for the message.
+    value : object
+        The value to check.
+    k : int, optional
+        Required dimension; any dimension if None.
+
+    Returns
+    -------
+    BoxUnion
+        ``value`` itself.
+
+    Raises
+    ------
+    ValueError
+        Naming ``name`` if ``value`` is not a BoxUnion (of dimension ``k``).
+    """
     what = "a BoxUnion" if k is None else (
         "a BoxUnion over (x, y, alpha) (k = 3)" if k == 3 else f"a BoxUnion of dimension {k}")
     if not isinstance(value, BoxUnion) or (k is not None and value.k != k):

@@ -139,14 +139,30 @@ def set_distance(C: Constraint, D: Constraint, *, samples: int = 4096,
 
     Parameters
     ----------
-    samples
-        Target number of samples per set (sets the spacing from the set's bounding box).
-    spacing
-        Explicit sample spacing (overrides ``samples``).
-    bounds
+    C, D : Constraint
+        The two sets, of the same dimension k.
+    samples : int, default 4096
+        Target number of samples per set (sets the spacing from the set's bounding box),
+        ``1 <= samples <= MAX_SAMPLES``.
+    spacing : float, optional
+        Explicit sample spacing ``> 0`` (overrides ``samples``).
+    bounds : BoxUnion or array_like, shape (k, 2), optional
         Restricts unbounded sets (half-spaces, lines) for the numerical path.
-    method
+    method : {"auto", "numeric"}, default "auto"
         ``"auto"`` or ``"numeric"``.
+
+    Returns
+    -------
+    float
+        ``d(C, D) >= 0`` (exact, or the numerical upper bound).
+
+    Raises
+    ------
+    ValueError
+        Naming ``C`` or ``D`` (not a Constraint, or the dimensions differ), ``method``,
+        ``samples`` (not an integer in ``[1, MAX_SAMPLES]``), ``spacing`` (not ``> 0``) or
+        ``bounds`` (invalid, or missing for an unbounded set on the numerical path); if no
+        samples of C or D lie inside ``bounds``; if the result is not finite.
     """
     _check_pair(C, D)
     v.choice("method", method, ("auto", "numeric"))
@@ -189,7 +205,9 @@ def _as_sampled(name: str, x: Any, k: int | None, h: float | None, samples: int,
 @v.returns_finite
 def hausdorff(C: Constraint | ArrayLike, D: Constraint | ArrayLike, *, samples: int = 4096,
               spacing: float | None = None, bounds: Any = None, method: str = "auto") -> float:
-    r"""Hausdorff distance (3.6)
+    r"""Hausdorff distance (3.6) of two sets or point sets.
+
+    Hausdorff distance (3.6)
     ``d_H(C, D) = max{sup_{c ∈ C} d(c, D), sup_{d ∈ D} d(d, C)}``.
 
     ``C`` and ``D`` are constraints or finite point sets (``(m, k)`` arrays).
@@ -201,6 +219,32 @@ def hausdorff(C: Constraint | ArrayLike, D: Constraint | ArrayLike, *, samples: 
     points) while the inner inf uses the exact distance to the other set; the result is a lower
     bound that misses the true value by at most the covering radius of the samples (``d(., D)`` is
     1-Lipschitz). For finite point sets it is exact.
+
+    Parameters
+    ----------
+    C, D : Constraint or array_like, shape (m, k)
+        The two sets: constraints, or finite non-empty point sets, of the same dimension k.
+    samples : int, default 4096
+        Target number of samples per constraint (sets the spacing from its bounding box),
+        ``1 <= samples <= MAX_SAMPLES``.
+    spacing : float, optional
+        Explicit sample spacing ``> 0`` (overrides ``samples``).
+    bounds : BoxUnion or array_like, shape (k, 2), optional
+        Restricts unbounded constraints (half-spaces, lines) for the numerical path.
+    method : {"auto", "numeric"}, default "auto"
+        ``"auto"`` (closed forms where available) or ``"numeric"``.
+
+    Returns
+    -------
+    float
+        ``d_H(C, D) >= 0`` (exact, or the numerical lower bound).
+
+    Raises
+    ------
+    ValueError
+        Naming ``C`` or ``D`` (neither a Constraint nor a finite non-empty ``(m, k)`` array, or
+        the dimensions differ), ``method``, ``samples``, ``spacing`` or ``bounds``; if no
+        samples of C or D lie inside ``bounds``; if the result is not finite.
     """
     v.choice("method", method, ("auto", "numeric"))
     samples = v.integer("samples", samples, minimum=1, maximum=MAX_SAMPLES)
@@ -234,7 +278,15 @@ def hausdorff(C: Constraint | ArrayLike, D: Constraint | ArrayLike, *, samples: 
 
 
 class IKResult(NamedTuple):
-    """Result of :func:`inconsistency`: ``IK(C)`` and a point ``p`` with ``d^(p, C) = IK``."""
+    """Result of :func:`inconsistency`: ``IK(C)`` and a point ``p`` with ``d^(p, C) = IK``.
+
+    Parameters
+    ----------
+    value : float
+        The inconsistency ``IK(C) >= 0``.
+    point : numpy.ndarray, shape (k,)
+        An arg-min ``p`` of ``d^(p, C)``.
+    """
 
     value: float
     point: Array
@@ -246,7 +298,9 @@ class IKResult(NamedTuple):
 def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None, *,
                   rng: np.random.Generator, starts: int = 4, grid: int | None = None,
                   x0: ArrayLike | None = None, xatol: float | None = None) -> IKResult:
-    r"""Inconsistency measure ``IK(C) = min{s | P_C(s) ≠ ∅}`` (3.11), Def. 3.2.2, computed by
+    r"""Inconsistency measure ``IK(C) = min{s | P_C(s) ≠ ∅}`` (3.11), Def. 3.2.2.
+
+    Inconsistency measure ``IK(C) = min{s | P_C(s) ≠ ∅}`` (3.11), Def. 3.2.2, computed by
     Korollar 3.2.2 as ``IK(C) = min_p sum_i d(p, C_i)`` (3.12).
 
     Strategy. ``f(p) = d^(p, C)`` (3.9) is convex for convex constraints (discs, boxes,
@@ -268,29 +322,39 @@ def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None,
 
     Parameters
     ----------
-    net
+    net : ConstraintNet or sequence of Constraint
         The constraint net.
-    bounds
+    bounds : BoxUnion or array_like, shape (k, 2), optional
         Search box (one-box :class:`BoxUnion` -- its hull for unions -- or ``(k, 2)`` array).
         Default: the hull of the constraints' bounding boxes; for bounded constraints the
         minimiser lies in the convex hull of ``⋃ C_i`` (projecting onto it shortens every
         distance), so this loses nothing. Required if a constraint is unbounded.
-    rng
+    rng : numpy.random.Generator
         ``numpy.random.Generator`` for the random starts.
-    starts
-        Number of random starts (>= 0).
-    grid
+    starts : int, default 4
+        Number of random starts (>= 0, at most ``MAX_STARTS``).
+    grid : int, optional
         Grid nodes per axis (0 disables the seed); default about 4096 nodes in total, at least
-        3 per axis.
-    x0
-        Optional extra start(s), ``(k,)`` or ``(s, k)``.
-    xatol
-        Absolute tolerance of the minimiser in ``p``; default ``1e-10`` times the box size.
+        3 per axis; ``grid^k`` must not exceed ``MAX_SAMPLES``.
+    x0 : array_like, shape (k,) or (s, k), optional
+        Optional extra start(s), ``(k,)`` or ``(s, k)``; finite.
+    xatol : float, optional
+        Absolute tolerance ``> 0`` of the minimiser in ``p``; default ``1e-10`` times the box
+        size.
 
     Returns
     -------
     IKResult
         ``(value, point)``: ``IK(C)`` and an arg-min ``p`` (``p ∈ P_C(IK(C))``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``net`` (not a net or a list of constraints), ``rng`` (not a Generator),
+        ``starts``, ``grid`` (out of range, or ``grid^k > MAX_SAMPLES``), ``x0`` (not finite
+        or the wrong shape), ``xatol`` (not ``> 0``) or ``bounds`` (invalid, or missing for an
+        unbounded constraint); if there is no start (``grid = 0``, ``starts = 0``, no ``x0``);
+        if the result is not finite.
     """
     net = _as_net(net)
     rng = v.generator("rng", rng)
@@ -419,26 +483,34 @@ def _diameter(pts: Array, hull_threshold: int) -> float:
 @v.returns_finite
 def is_consistent(net: ConstraintNet | Sequence[Constraint], bounds: Any = None, *,
                   rng: np.random.Generator, tol: float = 1e-9) -> bool:
-    r"""Consistency by Corollary 3.2.1: ``C`` is consistent iff ``P_C(0) ≠ ∅``, i.e. iff
+    r"""Consistency by Corollary 3.2.1: is ``IK(C) = 0``?
+
+    Consistency by Corollary 3.2.1: ``C`` is consistent iff ``P_C(0) ≠ ∅``, i.e. iff
     ``IK(C) = 0`` -- computed as ``IK(C) <= tol`` with :func:`inconsistency`, whose random
     restarts draw from ``rng``.
 
     Parameters
     ----------
-    net
+    net : ConstraintNet or sequence of Constraint
         A :class:`~worldmodel.constraints.sets.ConstraintNet` (or a list of constraints).
-    bounds
+    bounds : BoxUnion or array_like, shape (k, 2), optional
         Where to look for solutions, as for :func:`inconsistency` (needed if a constraint is
         unbounded).
-    rng
+    rng : numpy.random.Generator
         The :class:`numpy.random.Generator` of the restarts.
-    tol
+    tol : float, default 1e-9
         How small ``IK`` must be to count as zero (>= 0).
 
     Returns
     -------
     bool
         True if the net has a solution (up to ``tol``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``tol`` (not finite or negative); from :func:`inconsistency` for ``net``,
+        ``bounds`` and ``rng``.
     """
     tol = v.positive_scalar("tol", tol, allow_zero=True)
     return inconsistency(net, bounds, rng=rng).value <= tol
@@ -449,17 +521,24 @@ def ambiguity(P: ArrayLike | BoxUnion, *, hull_threshold: int = 3000) -> float:
 
     Parameters
     ----------
-    P
+    P : array_like, shape (m, k), or BoxUnion
         A finite sample ``(m, k)`` of a set (``m = 0`` is the empty set) or a :class:`BoxUnion`
         (then :meth:`BoxUnion.diameter`, exact).
-    hull_threshold
-        For more points than this in 2-D/3-D the diameter is taken over the convex-hull
+    hull_threshold : int, default 3000
+        An integer ``>= 1``. For more points than this in 2-D/3-D the diameter is taken over the convex-hull
         vertices only (``scipy.spatial.ConvexHull``; the farthest pair is always a pair of hull
         vertices); otherwise all ``m^2`` pairs are compared, vectorised in chunks.
 
     Returns
     -------
-    ``-1`` for the empty set, ``0`` iff ``P`` is a single point, else the diameter.
+    float
+        ``-1`` for the empty set, ``0`` iff ``P`` is a single point, else the diameter.
+
+    Raises
+    ------
+    ValueError
+        Naming ``P`` (not finite, or not an ``(m, k)`` array) or ``hull_threshold`` (not an
+        integer ``>= 1``).
     """
     hull_threshold = v.integer("hull_threshold", hull_threshold, minimum=1)
     if isinstance(P, BoxUnion):
@@ -486,17 +565,36 @@ def solution_sample(net: ConstraintNet | Sequence[Constraint], s: float, bounds:
 
     Parameters
     ----------
-    bounds
-        A :class:`BoxUnion` (points must lie in the union) or a ``(k, 2)`` array.
-    n
-        About ``n`` candidate points: a regular grid of ``ceil(n^(1/k))`` nodes per axis over
-        the bounding box (faces included; deterministic, so the samples for ``s <= s'`` are
-        nested) with ``method="grid"``, or ``n`` uniform points drawn with ``rng`` with
-        ``method="random"``.
+    net : ConstraintNet or sequence of Constraint
+        The constraint net ``C``.
+    s : float
+        Finite level ``s`` of ``P_C(s)``.
+    bounds : BoxUnion or array_like, shape (k, 2)
+        A :class:`BoxUnion` (points must lie in the union) or a ``(k, 2)`` array; finite,
+        non-empty.
+    n : int
+        About ``n`` candidate points (``1 <= n <= MAX_SAMPLES``): a regular grid of
+        ``ceil(n^(1/k))`` nodes (at least 2) per axis over the bounding box (faces included;
+        deterministic, so the samples for ``s <= s'`` are nested) with ``method="grid"``, or
+        ``n`` uniform points drawn with ``rng`` with ``method="random"``.
+    rng : numpy.random.Generator
+        The generator of ``method="random"`` (required, also for ``"grid"``).
+    method : {"grid", "random"}, default "grid"
+        How the candidates are placed.
+    tol : float, default 0.0
+        Widening ``>= 0``: the candidates in ``P_C(s + tol)`` are kept.
 
     Returns
     -------
-    ``(m, k)`` array of the candidates in ``P_C(s + tol)`` (``m = 0`` if none).
+    numpy.ndarray, shape (m, k)
+        The candidates in ``P_C(s + tol)`` (``m = 0`` if none).
+
+    Raises
+    ------
+    ValueError
+        Naming ``net``, ``s`` (not finite), ``tol`` (not finite or negative), ``n`` (not an
+        integer in ``[1, MAX_SAMPLES]``), ``rng`` (not a Generator), ``method`` or ``bounds``
+        (invalid, empty, of the wrong dimension, or unbounded).
     """
     net = _as_net(net)
     s = v.finite_scalar("s", s)

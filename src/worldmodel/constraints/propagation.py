@@ -44,28 +44,35 @@ def bscp(D0: Any, net: ConstraintNet | Sequence[Constraint], select: Select,
 
     Parameters
     ----------
-    D0
+    D0 : BoxUnion or object
         Initial restriction (usually a :class:`BoxUnion`, e.g. ``BoxUnion.universe``).
-    net
+    net : ConstraintNet or sequence of Constraint
         The constraint net ``C``.
-    select
+    select : callable
         ``c(i, net) -> Constraint``: the constraint of step ``i = 1, 2, ...`` (e.g.
         :func:`select_round_robin`, :func:`select_random`).
-    propagate
+    propagate : callable
         ``d(D, C) -> D'`` with ``d(D, C) ⊆ D`` (e.g. :func:`propagate_minc`,
         :func:`propagate_intersection`).
-    stop
+    stop : callable
         ``t(i, history) -> bool`` after step ``i``; ``history = [D_0, ..., D_i]`` (the thesis'
         ``t`` depends on ``i`` only, and suggests watching the changes of ``D_i``; e.g.
         :func:`stop_after`, :func:`stop_when_unchanged`).
-    max_steps
+    max_steps : int, default 10000
         Safety bound: at most this many steps even if ``stop`` never fires (the sequence need
-        not converge, (3.21)-(3.24)).
+        not converge, (3.21)-(3.24)); ``1 <= max_steps <= MAX_SAMPLES``.
 
     Returns
     -------
     list
         The sequence ``[D_0, D_1, ..., D_i]``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``net`` (not a net or a list of constraints), ``select``, ``propagate`` or
+        ``stop`` (not callable), ``max_steps`` (out of range), or ``D0`` if the first
+        propagation refuses it with a ValueError; ValueErrors of the later steps pass through.
     """
     net = _as_net(net)
     for name, fn in (("select", select), ("propagate", propagate), ("stop", stop)):
@@ -88,12 +95,41 @@ def bscp(D0: Any, net: ConstraintNet | Sequence[Constraint], select: Select,
 
 
 def select_round_robin(i: int, net: ConstraintNet) -> Constraint:
-    """``c(i) = C_{((i - 1) mod n) + 1}``: the constraints in turn, starting with the first."""
+    """``c(i) = C_{((i - 1) mod n) + 1}``: the constraints in turn, starting with the first.
+
+    Parameters
+    ----------
+    i : int
+        The step ``i = 1, 2, ...`` (not checked).
+    net : ConstraintNet
+        The net of ``n`` constraints (not checked).
+
+    Returns
+    -------
+    Constraint
+        The constraint of step ``i``.
+    """
     return net[(i - 1) % len(net)]
 
 
 def select_random(rng: np.random.Generator) -> Select:
-    """``c(i)`` drawn uniformly from the net with ``rng`` (independently in every step)."""
+    """``c(i)`` drawn uniformly from the net with ``rng`` (independently in every step).
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The generator of the draws.
+
+    Returns
+    -------
+    callable
+        The selection function ``select(i, net) -> Constraint`` for :func:`bscp`.
+
+    Raises
+    ------
+    ValueError
+        Naming ``rng`` if it is not a Generator.
+    """
     rng = v.generator("rng", rng)
 
     def select(i: int, net: ConstraintNet) -> Constraint:
@@ -111,10 +147,30 @@ def _box_representation(C: Constraint) -> BoxUnion | None:
 
 
 def propagate_intersection(D: BoxUnion, C: Constraint) -> BoxUnion:
-    r"""``d(D, C) = D ∩ C`` -- the exact intersection (3.28), for constraints that are unions of
+    r"""``d(D, C) = D ∩ C`` -- the exact intersection (3.28).
+
+    ``d(D, C) = D ∩ C`` -- the exact intersection (3.28), for constraints that are unions of
     boxes (:class:`UnionConstraint`, :class:`BoxConstraint`) or points; Korollar 3.3.1.
 
     Other constraints have no exact box representation: use :func:`propagate_minc`.
+
+    Parameters
+    ----------
+    D : BoxUnion
+        The restriction, of the dimension of ``C``.
+    C : Constraint
+        A :class:`UnionConstraint` (or :class:`BoxConstraint`) or :class:`PointConstraint`.
+
+    Returns
+    -------
+    BoxUnion
+        ``D ∩ C`` (the pairwise intersections of the boxes, row-major).
+
+    Raises
+    ------
+    ValueError
+        Naming ``C`` (not a Constraint) or ``D`` (not a BoxUnion of that dimension); if ``C``
+        is neither a union of boxes nor a point.
     """
     v.instance("C", C, Constraint)
     D = _check_box("D", D, C.k)
@@ -126,19 +182,58 @@ def propagate_intersection(D: BoxUnion, C: Constraint) -> BoxUnion:
 
 
 def propagate_minc(D: BoxUnion, C: Constraint) -> BoxUnion:
-    r"""``d(D, C) = d_minc(D, C)`` (Def. 3.4.1), i.e. :meth:`Constraint.propagate_box`: per box
-    of ``D`` the product of the projection intervals of ``D ∩ C`` (Satz 3.4.1); conservative."""
+    r"""``d(D, C) = d_minc(D, C)`` (Def. 3.4.1), i.e. :meth:`Constraint.propagate_box`.
+
+    ``d(D, C) = d_minc(D, C)`` (Def. 3.4.1), i.e. :meth:`Constraint.propagate_box`: per box
+    of ``D`` the product of the projection intervals of ``D ∩ C`` (Satz 3.4.1); conservative.
+
+    Parameters
+    ----------
+    D : BoxUnion
+        The restriction, of the dimension of ``C`` (may be unbounded).
+    C : Constraint
+        Any constraint.
+
+    Returns
+    -------
+    BoxUnion
+        ``C.propagate_box(D)``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``C`` (not a Constraint) or ``D`` (not a BoxUnion of that dimension).
+    """
     v.instance("C", C, Constraint)
     return C.propagate_box(_check_box("D", D, C.k))
 
 
 def propagate_soft(lam: float) -> Propagate:
-    r"""The soft cut ``d_lambda(D, C) = D (1 - lambda) + C lambda`` (3.30)/(3.32) as a propagation
+    r"""The soft cut ``d_lambda(D, C)`` (3.30)/(3.32) as a propagation function.
+
+    The soft cut ``d_lambda(D, C) = D (1 - lambda) + C lambda`` (3.30)/(3.32) as a propagation
     function, for union-of-boxes (and point) constraints, distributive over unions (3.33).
 
     Conservative (3.31): ``D ∩ C ⊆ d_lambda(D, C)``; it never becomes empty, but it is *not*
     contracting (``d_lambda(D, C) ⊄ D`` in general), so it is a relaxed variant of the BSCP
     propagation functions.
+
+    Parameters
+    ----------
+    lam : float
+        The weight ``lambda`` in [0, 1].
+
+    Returns
+    -------
+    callable
+        ``propagate(D, C) -> BoxUnion``, the soft cut :meth:`BoxUnion.soft_cut` of ``D`` with
+        the boxes of ``C``; it raises ValueError naming ``C`` or ``D`` for wrong arguments and
+        for a constraint that is neither a union of boxes nor a point.
+
+    Raises
+    ------
+    ValueError
+        Naming ``lam`` if it is not in [0, 1].
     """
     lam = v.in_range("lam", lam, 0.0, 1.0)
 
@@ -155,7 +250,23 @@ def propagate_soft(lam: float) -> Propagate:
 
 
 def stop_after(n: int) -> Stop:
-    """``t(i) = (i >= n)``: exactly ``n`` steps."""
+    """``t(i) = (i >= n)``: exactly ``n`` steps.
+
+    Parameters
+    ----------
+    n : int
+        Number of steps, ``1 <= n <= MAX_SAMPLES``.
+
+    Returns
+    -------
+    callable
+        The stop function ``stop(i, history) -> bool`` for :func:`bscp`.
+
+    Raises
+    ------
+    ValueError
+        Naming ``n`` if it is not an integer in ``[1, MAX_SAMPLES]``.
+    """
     n = v.integer("n", n, minimum=1, maximum=MAX_SAMPLES)
     return lambda i, history: i >= n
 
@@ -172,12 +283,40 @@ def stop_when_unchanged(i: int, history: list) -> bool:
     Caution (§3.3): one unchanged step does not mean convergence -- another constraint may still
     shrink ``D``. :func:`stop_when_stationary` with the number of constraints is safe for
     round-robin selection.
+
+    Parameters
+    ----------
+    i : int
+        The step just done (unused).
+    history : list
+        The sequence ``[D_0, ..., D_i]``.
+
+    Returns
+    -------
+    bool
+        True if the history has at least two entries and the last two are equal.
     """
     return len(history) >= 2 and _same(history[-1], history[-2])
 
 
 def stop_when_stationary(steps: int) -> Stop:
-    """Stop when the last ``steps`` steps changed nothing (``D_i = ... = D_{i-steps}``)."""
+    """Stop when the last ``steps`` steps changed nothing (``D_i = ... = D_{i-steps}``).
+
+    Parameters
+    ----------
+    steps : int
+        Number of unchanged steps, ``1 <= steps <= MAX_SAMPLES``.
+
+    Returns
+    -------
+    callable
+        The stop function ``stop(i, history) -> bool`` for :func:`bscp`.
+
+    Raises
+    ------
+    ValueError
+        Naming ``steps`` if it is not an integer in ``[1, MAX_SAMPLES]``.
+    """
     steps = v.integer("steps", steps, minimum=1, maximum=MAX_SAMPLES)
 
     def stop(i: int, history: list) -> bool:
@@ -193,8 +332,26 @@ def stop_when_stationary(steps: int) -> Stop:
 
 
 def simplify(D: BoxUnion) -> BoxUnion:
-    """Drop boxes of a union that are contained in another box (and exact duplicates but the
-    first); the point set is unchanged, the order of the kept boxes too. O(n^2 k)."""
+    """Drop boxes of a union that are contained in another box.
+
+    Drop boxes of a union that are contained in another box (and exact duplicates but the
+    first); the point set is unchanged, the order of the kept boxes too. O(n^2 k).
+
+    Parameters
+    ----------
+    D : BoxUnion
+        The union to simplify.
+
+    Returns
+    -------
+    BoxUnion
+        The kept boxes (``D`` itself if none is dropped).
+
+    Raises
+    ------
+    ValueError
+        Naming ``D`` if it is not a BoxUnion.
+    """
     v.instance("D", D, BoxUnion)
     n = D.n
     if n <= 1:
@@ -214,8 +371,20 @@ def simplify(D: BoxUnion) -> BoxUnion:
 
 
 class MCIResult(tuple):
-    """``(box, sweeps)`` of :func:`mci` (unpacks as a pair); ``converged`` says whether the loop
-    ended at a fixed point ``D = D_old`` rather than at a limit."""
+    """``(box, sweeps)`` of :func:`mci` (unpacks as a pair).
+
+    ``converged`` says whether the loop ended at a fixed point ``D = D_old`` rather than at a
+    limit.
+
+    Parameters
+    ----------
+    box : BoxUnion
+        The final restriction ``D``.
+    sweeps : int
+        The number of sweeps done.
+    converged : bool
+        Whether the loop ended at ``D = D_old`` (or at an empty ``D``).
+    """
 
     box: BoxUnion
     sweeps: int
@@ -240,23 +409,31 @@ def mci(net: ConstraintNet | Sequence[Constraint], domain: BoxUnion, *,
 
     Parameters
     ----------
-    net
+    net : ConstraintNet or sequence of Constraint
         The net; its order is the order within a sweep.
-    domain
-        ``U`` (or any start restriction) as a :class:`BoxUnion`.
-    max_sweeps
+    domain : BoxUnion
+        ``U`` (or any start restriction) as a :class:`BoxUnion`, of the net's dimension.
+    max_sweeps : int, default 100
         The thesis' time limit ``T`` as a sweep counter: at most ``max_sweeps`` sweeps
-        (``s < T`` with ``T = max_sweeps + 1``).
-    time_limit
-        Optional wall-clock limit in seconds, checked after every sweep.
-    prune
+        (``s < T`` with ``T = max_sweeps + 1``); ``1 <= max_sweeps <= MAX_SAMPLES``.
+    time_limit : float, optional
+        Optional wall-clock limit in seconds (``> 0``), checked after every sweep.
+    prune : bool, default True
         Remove boxes contained in others after each constraint (:func:`simplify`), so that a
         set-level fixed point also shows as ``D = D_old`` (compared as representations).
 
     Returns
     -------
     MCIResult
-        ``(D, sweeps)``; ``.converged`` is True iff the loop stopped at ``D = D_old``.
+        ``(D, sweeps)``; ``.converged`` is True iff the loop stopped at ``D = D_old`` (also
+        True when ``D`` became empty).
+
+    Raises
+    ------
+    ValueError
+        Naming ``net`` (not a net or a list of constraints), ``domain`` (not a BoxUnion of the
+        net's dimension), ``max_sweeps`` (out of range), ``time_limit`` (not ``> 0``) or
+        ``prune`` (not True or False).
     """
     net = _as_net(net)
     domain = _check_box("domain", domain, net.k)
@@ -288,8 +465,9 @@ def mci(net: ConstraintNet | Sequence[Constraint], domain: BoxUnion, *,
 
 def is_locally_consistent(D: BoxUnion, C: Constraint, *, samples: int = 33,
                           slice_samples: int = 257, tol: float | None = None) -> bool:
-    r"""Numerical check of Def. 3.3.2 (1.) for a single box ``D``: is every value of every
-    variable in ``D`` completable to a point of ``D ∩ C``?
+    r"""Numerical check of Def. 3.3.2 (1.) for a single box ``D``.
+
+    Is every value of every variable in ``D`` completable to a point of ``D ∩ C``?
 
     For each axis ``i`` and each of ``samples`` equally spaced values ``x_i = t`` in ``D``'s range
     (ends included) the slice ``D ∩ {x_i = t}`` is covered by a grid of ``slice_samples`` nodes
@@ -298,6 +476,32 @@ def is_locally_consistent(D: BoxUnion, C: Constraint, *, samples: int = 33,
     Approximation: only finitely many values are tested; with the default ``tol`` (the covering
     radius of the slice grid, plus rounding) a truly completable value always passes, while a
     value whose slice misses ``C`` by less than ``tol`` passes too (one-sided).
+
+    Parameters
+    ----------
+    D : BoxUnion
+        One bounded box (n = 1) of the dimension of ``C``.
+    C : Constraint
+        The constraint.
+    samples : int, default 33
+        Values tested per axis, ``1 <= samples <= MAX_SAMPLES``.
+    slice_samples : int, default 257
+        Grid nodes per remaining axis of a slice, ``1 <= slice_samples <= MAX_SAMPLES``.
+    tol : float, optional
+        Distance ``>= 0`` within which a node counts as a point of ``C``; default the covering
+        radius of the slice grid plus ``1e-9`` times the scale of ``D``.
+
+    Returns
+    -------
+    bool
+        True if every tested value is completable.
+
+    Raises
+    ------
+    ValueError
+        Naming ``C`` (not a Constraint), ``D`` (not a BoxUnion of that dimension, not a
+        single box, or unbounded), ``samples``, ``slice_samples`` (out of range, or
+        ``samples * slice_samples^(k-1) > MAX_SAMPLES``) or ``tol`` (not finite or negative).
     """
     v.instance("C", C, Constraint)
     D = _check_box("D", D, C.k)
@@ -336,8 +540,36 @@ def is_locally_consistent(D: BoxUnion, C: Constraint, *, samples: int = 33,
 
 def is_conservative(propagate: Propagate, D: BoxUnion, C: Constraint, points: ArrayLike, *,
                     tol: float = 0.0) -> bool:
-    r"""Check Def. 3.3.3, ``D ∩ C ⊆ d(D, C)``, on the given points: every point that lies in
-    ``D`` and in ``C`` (``C.contains(p, tol=tol)``) must lie in ``propagate(D, C)``."""
+    r"""Check Def. 3.3.3, ``D ∩ C ⊆ d(D, C)``, on the given points.
+
+    Every point that lies in ``D`` and in ``C`` (``C.contains(p, tol=tol)``) must lie in
+    ``propagate(D, C)``.
+
+    Parameters
+    ----------
+    propagate : callable
+        The propagation function ``d(D, C) -> BoxUnion``.
+    D : BoxUnion
+        The restriction, of the dimension of ``C``.
+    C : Constraint
+        The constraint.
+    points : array_like, shape (m, k) or (k,)
+        Finite test points.
+    tol : float, default 0.0
+        Membership tolerance ``>= 0`` for ``C``.
+
+    Returns
+    -------
+    bool
+        True if every test point in ``D ∩ C`` lies in ``propagate(D, C)`` (True without
+        calling ``propagate`` if no point lies in ``D ∩ C``).
+
+    Raises
+    ------
+    ValueError
+        Naming ``propagate`` (not callable, or its result is not a BoxUnion), ``C``, ``D``,
+        ``points`` (not finite, wrong shape) or ``tol`` (not finite or negative).
+    """
     v.function("propagate", propagate)
     v.instance("C", C, Constraint)
     D = _check_box("D", D, C.k)
@@ -356,7 +588,8 @@ def is_conservative(propagate: Propagate, D: BoxUnion, C: Constraint, points: Ar
 
 
 def example_nonconvergent() -> tuple[HyperplaneConstraint, HyperplaneConstraint]:
-    r"""The constraints of (3.21)/(3.22) on ``U = [0, 1]^2``:
+    r"""The constraints of (3.21)/(3.22) on ``U = [0, 1]^2``.
+
     ``C_1 = {[a, b] | a = b}`` and ``C_2 = {[a, b] | a = 2 b}``.
 
     Both are lines through the origin (``HyperplaneConstraint`` with normals ``(1, -1)`` and
@@ -368,7 +601,10 @@ def example_nonconvergent() -> tuple[HyperplaneConstraint, HyperplaneConstraint]
 
     Returns
     -------
-    (C_1, C_2)
+    C_1 : HyperplaneConstraint
+        The line ``a = b``, cut to ``U``.
+    C_2 : HyperplaneConstraint
+        The line ``a = 2 b``, cut to ``U``.
     """
     u = np.array([[0.0, 1.0], [0.0, 1.0]])
     return (HyperplaneConstraint([1.0, -1.0], 0.0, bounds=u),

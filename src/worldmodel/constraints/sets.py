@@ -51,15 +51,22 @@ class Constraint(ABC):
 
         Parameters
         ----------
-        points
-            ``(m, k)`` array, or one ``(k,)`` point (scalar result).
-        tol
+        points : array_like, shape (m, k) or (k,)
+            Finite points; one ``(k,)`` point gives a scalar result.
+        tol : float, default 0.0
             Accept points with ``d(p, C) <= tol`` (default 0: exact membership of the closed
-            set). Needed for thin sets (segments, lines, points) and floating-point input.
+            set), ``tol >= 0``. Needed for thin sets (segments, lines, points) and
+            floating-point input.
 
         Returns
         -------
-        ``(m,)`` boolean array.
+        numpy.ndarray of bool, shape (m,), or bool
+            Whether each point is a solution.
+
+        Raises
+        ------
+        ValueError
+            Naming ``points`` (not finite, wrong shape) or ``tol`` (not finite or negative).
         """
         pts, single = _points("points", points, self._k)
         tol = v.positive_scalar("tol", tol, allow_zero=True)
@@ -73,12 +80,19 @@ class Constraint(ABC):
 
         Parameters
         ----------
-        points
-            ``(m, k)`` array, or one ``(k,)`` point (scalar result).
+        points : array_like, shape (m, k) or (k,)
+            Finite points; one ``(k,)`` point gives a scalar result.
 
         Returns
         -------
-        ``(m,)`` float array, ``>= 0``.
+        numpy.ndarray, shape (m,), or float
+            The distances, ``>= 0``.
+
+        Raises
+        ------
+        ValueError
+            Naming ``points`` if they are not finite, have the wrong shape, or the distance
+            overflows.
         """
         pts, single = _points("points", points, self._k)
         with np.errstate(over="ignore", invalid="ignore"):
@@ -100,9 +114,19 @@ class Constraint(ABC):
 
         Parameters
         ----------
-        box
+        box : BoxUnion
             The restriction ``D`` as a :class:`BoxUnion` of dimension ``k`` (may be unbounded,
             e.g. :meth:`BoxUnion.universe`).
+
+        Returns
+        -------
+        BoxUnion
+            One box per box of ``D`` that meets ``C`` (the empty union if none does).
+
+        Raises
+        ------
+        ValueError
+            Naming ``box`` if it is not a BoxUnion of dimension ``k``.
         """
         box = _check_box("box", box, self._k)
         if box.is_empty:
@@ -111,12 +135,21 @@ class Constraint(ABC):
         return _union(lo, hi, ok)
 
     def bounding_box(self) -> tuple[Array, Array]:
-        """``(lower, upper)`` of the smallest box containing ``C`` (entries may be infinite)."""
+        """``(lower, upper)`` of the smallest box containing ``C`` (entries may be infinite).
+
+        Returns
+        -------
+        lower : numpy.ndarray, shape (k,)
+            The lower corner of the bounding box (a copy).
+        upper : numpy.ndarray, shape (k,)
+            The upper corner of the bounding box (a copy).
+        """
         lo, hi = self._bbox()
         return lo.copy(), hi.copy()
 
     @property
     def is_bounded(self) -> bool:
+        """True if the bounding box of ``C`` is finite."""
         lo, hi = self._bbox()
         return bool(np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)))
 
@@ -127,6 +160,24 @@ class Constraint(ABC):
         are sampled on a grid (faces included) plus their boundary curves; thin sets along their
         extent. Unbounded sets need ``bounds`` (a :class:`BoxUnion` -- its hull -- or a
         ``(k, 2)`` array).
+
+        Parameters
+        ----------
+        spacing : float
+            Sample spacing ``> 0``.
+        bounds : BoxUnion or array_like, shape (k, 2), optional
+            The region to sample (finite, non-empty); required if ``C`` is unbounded.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, k)
+            The sample points (possibly none, e.g. if ``C`` does not meet ``bounds``).
+
+        Raises
+        ------
+        ValueError
+            Naming ``spacing`` (not ``> 0``, or so small that more than ``MAX_SAMPLES`` points
+            would be built) or ``bounds`` (invalid, or missing for an unbounded set).
         """
         h = v.positive_scalar("spacing", spacing)
         lo, hi = self.sample_region(bounds)
@@ -141,7 +192,18 @@ class Constraint(ABC):
 
     @abstractmethod
     def distance_unchecked(self, pts: Array) -> Array:
-        """``d(p, C)`` of validated ``(m, k)`` float points (no check; see :meth:`distance`)."""
+        """``d(p, C)`` of validated ``(m, k)`` float points (no check; see :meth:`distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The distances, ``>= 0``.
+        """
 
     @abstractmethod
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
@@ -152,18 +214,68 @@ class Constraint(ABC):
         """Bounding box corners (may be infinite)."""
 
     def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
-        """Membership of validated ``(m, k)`` points within ``tol`` (no check; see
-        :meth:`contains`)."""
+        """Membership of validated ``(m, k)`` points within ``tol``, no check.
+
+        Membership of validated ``(m, k)`` points within ``tol`` (no check; see
+        :meth:`contains`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+        tol : float
+            Tolerance ``>= 0`` on the distance (not checked).
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,)
+            Whether ``d(p, C) <= tol``.
+        """
         return self.distance_unchecked(pts) <= tol
 
     def min_linear(self, n: Array) -> float | None:
-        """``min_{x ∈ C} n . x`` (the support function in direction ``-n``) if known in closed
-        form, else None; ``n`` a ``(k,)`` float vector, unchecked."""
+        """The minimum of ``n . x`` over ``C``, if known in closed form.
+
+        ``min_{x ∈ C} n . x`` (the support function in direction ``-n``) if known in closed
+        form, else None; ``n`` a ``(k,)`` float vector, unchecked.
+
+        Parameters
+        ----------
+        n : numpy.ndarray, shape (k,)
+            Finite float direction (not checked).
+
+        Returns
+        -------
+        float or None
+            The minimum (``-inf`` is possible for unbounded boxes), or None if not known;
+            the base class always returns None.
+        """
         return None
 
     def sample_region(self, bounds: Any) -> tuple[Array, Array]:
-        """The box :meth:`sample` covers: the bounding box, cut to ``bounds``; raises
-        ``ValueError`` if it is unbounded and ``bounds`` is None."""
+        """The box :meth:`sample` covers: the bounding box, cut to ``bounds``.
+
+        Raises ``ValueError`` if it is unbounded and ``bounds`` is None.
+
+        Parameters
+        ----------
+        bounds : BoxUnion or array_like, shape (k, 2), or None
+            The region (a BoxUnion -- its hull -- or ``(lower, upper)`` rows; finite,
+            non-empty), or None for the bounding box alone.
+
+        Returns
+        -------
+        lower : numpy.ndarray, shape (k,)
+            The lower corner of the region.
+        upper : numpy.ndarray, shape (k,)
+            The upper corner of the region (``lower > upper`` on some axis if ``C`` misses
+            ``bounds``).
+
+        Raises
+        ------
+        ValueError
+            Naming ``bounds`` if it is invalid, or if the region is unbounded.
+        """
         lo, hi = self._bbox()
         if bounds is not None:
             blo, bhi = _box_bounds("bounds", bounds, self._k)
@@ -181,14 +293,21 @@ class Constraint(ABC):
 
 
 class UnionConstraint(Constraint):
-    r"""A constraint that is a finite union of boxes, ``iota ∈ I_U`` (3.26) with cover ``[iota]``
+    r"""A constraint that is a finite union of boxes, any ``k``.
+
+    A constraint that is a finite union of boxes, ``iota ∈ I_U`` (3.26) with cover ``[iota]``
     (3.27), any ``k``.
 
     Parameters
     ----------
-    boxes
+    boxes : BoxUnion
         Non-empty :class:`BoxUnion` (its boxes are the fixed cover ``[iota]``; unbounded boxes
         from :meth:`BoxUnion.universe` are allowed).
+
+    Raises
+    ------
+    ValueError
+        Naming ``boxes`` if it is not a BoxUnion or is empty.
 
     Notes
     -----
@@ -217,6 +336,18 @@ class UnionConstraint(Constraint):
         return f"{type(self).__name__}({self._boxes!r})"
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated points, no check (see :meth:`Constraint.distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The distances, ``>= 0``.
+        """
         m = pts.shape[0]
         n, k = self._lo.shape
         lo_t, hi_t = self._lo.T, self._hi.T                     # (k, n)
@@ -244,6 +375,22 @@ class UnionConstraint(Constraint):
         return out
 
     def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
+        """Membership of validated points within ``tol``, no check.
+
+        See :meth:`Constraint.contains`.
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+        tol : float
+            Tolerance ``>= 0`` on the distance (not checked).
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,)
+            Whether ``d(p, C) <= tol``.
+        """
         if tol > 0.0:
             return self.distance_unchecked(pts) <= tol
         n, k = self._lo.shape
@@ -278,6 +425,25 @@ class UnionConstraint(Constraint):
         dropped). ``distributive=False``: per box ``I`` of ``D`` the single box
         ``d_minc(I, iota) = I_{v_1}(I ∩ iota) x ... x I_{v_k}(I ∩ iota)`` (Def. 3.4.1,
         Satz 3.4.1).
+
+        Parameters
+        ----------
+        box : BoxUnion
+            The restriction ``D``, of dimension ``k`` (may be unbounded).
+        distributive : bool, default True
+            Keep the exact intersection as a union (True) or one box per box of ``D``
+            (False).
+
+        Returns
+        -------
+        BoxUnion
+            The propagated restriction (empty iff ``D ∩ iota = ∅``).
+
+        Raises
+        ------
+        ValueError
+            Naming ``box`` (not a BoxUnion of dimension ``k``) or ``distributive`` (not True
+            or False).
         """
         box = _check_box("box", box, self._k)
         if v.flag("distributive", distributive):
@@ -288,6 +454,20 @@ class UnionConstraint(Constraint):
         return self._lo.min(axis=0), self._hi.max(axis=0)
 
     def min_linear(self, n: Array) -> float | None:
+        """``min_{x ∈ C} n . x`` in closed form, or None (see :meth:`Constraint.min_linear`).
+
+        Exact for a union of boxes: the smallest minimum over the boxes.
+
+        Parameters
+        ----------
+        n : numpy.ndarray, shape (k,)
+            Finite float direction (not checked).
+
+        Returns
+        -------
+        float or None
+            The minimum, or None where it is not known in closed form.
+        """
         with np.errstate(invalid="ignore"):
             t = np.where(n > 0, n * self._lo, np.where(n < 0, n * self._hi, 0.0))
         return float(t.sum(axis=1).min())
@@ -313,6 +493,19 @@ class BoxConstraint(UnionConstraint):
     ``BoxConstraint(lower, upper)`` or ``BoxConstraint(BoxUnion.box(lower, upper))``. Distance
     ``|max(a - p, 0, p - b)|`` and ``d_minc(D, C) = D ∩ C`` are exact. For unions of boxes use
     :class:`UnionConstraint`.
+
+    Parameters
+    ----------
+    lower : array_like, shape (k,), or BoxUnion
+        The lower corner ``a`` (finite, ``a <= b``), or a one-box :class:`BoxUnion`.
+    upper : array_like, shape (k,), optional
+        The upper corner ``b``; required with a vector ``lower``, omitted with a BoxUnion.
+
+    Raises
+    ------
+    ValueError
+        Naming ``upper`` (given with a BoxUnion, or missing with a vector) or ``lower`` (a
+        BoxUnion with ``n != 1``); from :meth:`BoxUnion.box` for invalid corners.
     """
 
     def __init__(self, lower: ArrayLike | BoxUnion, upper: ArrayLike | None = None) -> None:
@@ -331,10 +524,12 @@ class BoxConstraint(UnionConstraint):
 
     @property
     def lower(self) -> Array:
+        """The lower corner ``a`` (a copy)."""
         return self._lo[0].copy()
 
     @property
     def upper(self) -> Array:
+        """The upper corner ``b`` (a copy)."""
         return self._hi[0].copy()
 
 
@@ -403,15 +598,24 @@ def _annulus_minc(c: Array, r_in: float, r_out: float, lo: Array, hi: Array
 
 
 class RingConstraint(Constraint):
-    r"""A ring (annulus) ``{x ∈ R^2 | r_in <= |x - centre| <= r_out}`` -- e.g. a measured distance
+    r"""A ring (annulus) ``{x ∈ R^2 | r_in <= |x - centre| <= r_out}``.
+
+    A ring (annulus) ``{x ∈ R^2 | r_in <= |x - centre| <= r_out}`` -- e.g. a measured distance
     to a landmark with an error band.
 
     Parameters
     ----------
-    centre
-        ``(2,)`` centre.
-    r_in, r_out
-        Radii with ``0 <= r_in <= r_out``; ``r_in = 0`` is the disc (:class:`DiscConstraint`).
+    centre : array_like, shape (2,)
+        Finite centre.
+    r_in, r_out : float
+        Finite radii with ``0 <= r_in <= r_out``; ``r_in = 0`` is the disc
+        (:class:`DiscConstraint`).
+
+    Raises
+    ------
+    ValueError
+        Naming ``centre`` (not a finite length-2 vector), ``r_in`` or ``r_out`` (not finite,
+        negative, or ``r_out < r_in``).
 
     Notes
     -----
@@ -434,14 +638,17 @@ class RingConstraint(Constraint):
 
     @property
     def centre(self) -> Array:
+        """The centre (a copy)."""
         return self._c.copy()
 
     @property
     def r_in(self) -> float:
+        """The inner radius."""
         return self._r_in
 
     @property
     def r_out(self) -> float:
+        """The outer radius."""
         return self._r_out
 
     def __repr__(self) -> str:
@@ -452,6 +659,18 @@ class RingConstraint(Constraint):
         return np.hypot(pts[:, 0] - self._c[0], pts[:, 1] - self._c[1])
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated points, no check (see :meth:`Constraint.distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The distances, ``>= 0``.
+        """
         rho = self._rho(pts)
         return np.maximum(np.maximum(self._r_in - rho, rho - self._r_out), 0.0)
 
@@ -462,6 +681,20 @@ class RingConstraint(Constraint):
         return self._c - self._r_out, self._c + self._r_out
 
     def min_linear(self, n: Array) -> float | None:
+        """``min_{x ∈ C} n . x`` in closed form, or None (see :meth:`Constraint.min_linear`).
+
+        ``n . c - r_out |n|``: the minimum over the outer disc, attained on the ring.
+
+        Parameters
+        ----------
+        n : numpy.ndarray, shape (k,)
+            Finite float direction (not checked).
+
+        Returns
+        -------
+        float or None
+            The minimum, or None where it is not known in closed form.
+        """
         return float(n @ self._c - self._r_out * np.linalg.norm(n))
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
@@ -477,6 +710,19 @@ class DiscConstraint(RingConstraint):
 
     Distance ``max(|p - c| - r, 0)``; ``d_minc`` exact (candidates: corners in the disc,
     edge-circle intersections, the circle's axis-extreme points in the box).
+
+    Parameters
+    ----------
+    centre : array_like, shape (2,)
+        Finite centre.
+    radius : float
+        Finite radius ``>= 0``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``centre`` (not a finite length-2 vector) or ``radius`` (not finite, or
+        negative).
     """
 
     def __init__(self, centre: ArrayLike, radius: float) -> None:
@@ -485,6 +731,7 @@ class DiscConstraint(RingConstraint):
 
     @property
     def radius(self) -> float:
+        """The radius."""
         return self._r_out
 
     def __repr__(self) -> str:
@@ -528,10 +775,16 @@ class HalfPlaneConstraint(Constraint):
 
     Parameters
     ----------
-    normal
-        Non-zero ``(k,)`` vector ``n``.
-    offset
-        ``c``.
+    normal : array_like, shape (k,)
+        Non-zero finite vector ``n`` (``|n|^2`` must not overflow).
+    offset : float
+        Finite ``c``.
+
+    Raises
+    ------
+    ValueError
+        Naming ``normal`` (not a finite non-empty vector, zero, or too large) or ``offset``
+        (not finite).
 
     Notes
     -----
@@ -549,19 +802,49 @@ class HalfPlaneConstraint(Constraint):
 
     @property
     def normal(self) -> Array:
+        """The normal ``n`` (a copy)."""
         return self._n.copy()
 
     @property
     def offset(self) -> float:
+        """The offset ``c``."""
         return self._c
 
     def __repr__(self) -> str:
         return f"HalfPlaneConstraint(normal={self._n.tolist()}, offset={self._c:g})"
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated points, no check (see :meth:`Constraint.distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The distances, ``>= 0``.
+        """
         return np.maximum(pts @ self._n - self._c, 0.0) / self._norm
 
     def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
+        """Membership of validated points within ``tol``, no check.
+
+        See :meth:`Constraint.contains`.
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+        tol : float
+            Tolerance ``>= 0`` on the distance (not checked).
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,)
+            Whether ``d(p, C) <= tol``.
+        """
         return pts @ self._n - self._c <= tol * self._norm
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
@@ -600,6 +883,21 @@ class HalfPlaneConstraint(Constraint):
         return lo, hi
 
     def min_linear(self, n: Array) -> float | None:
+        """``min_{x ∈ C} n . x`` in closed form, or None (see :meth:`Constraint.min_linear`).
+
+        Finite only for ``n = -alpha * normal`` with ``alpha >= 0`` (accepted when the cosine
+        of the angle between ``n`` and the normal is within 1e-12 of -1); 0 for ``n = 0``.
+
+        Parameters
+        ----------
+        n : numpy.ndarray, shape (k,)
+            Finite float direction (not checked).
+
+        Returns
+        -------
+        float or None
+            The minimum, or None where it is not known in closed form.
+        """
         # min of n.x over the half-space is finite only if n = -alpha * normal, alpha >= 0
         nn = float(np.linalg.norm(n))
         if nn == 0:
@@ -621,18 +919,31 @@ class HalfPlaneConstraint(Constraint):
 
 
 class HyperplaneConstraint(Constraint):
-    r"""A hyperplane ``{x ∈ R^k | n . x = c}`` (a line for ``k = 2``), optionally intersected with
+    r"""A hyperplane ``{x ∈ R^k | n . x = c}`` (a line for ``k = 2``), optionally cut to a box.
+
+    A hyperplane ``{x ∈ R^k | n . x = c}`` (a line for ``k = 2``), optionally intersected with
     a box ``bounds`` (e.g. the universe ``U = [0, 1]^2`` of (3.21)/(3.22)).
 
     Parameters
     ----------
-    normal
-        Non-zero ``(k,)`` vector ``n``.
-    offset
-        ``c``.
-    bounds
+    normal : array_like, shape (k,)
+        Non-zero finite vector ``n`` (``|n|^2`` must not overflow).
+    offset : float
+        Finite ``c``.
+    bounds : BoxUnion or array_like, shape (k, 2), optional
         Optional box (a one-box :class:`BoxUnion` or a ``(k, 2)`` array); the constraint is then
-        ``{n . x = c} ∩ bounds`` (must be non-empty).
+        ``{n . x = c} ∩ bounds`` (must be non-empty). A BoxUnion of several boxes stands for
+        its hull; the box must be finite.
+    _check : bool, default True
+        Internal: refuse a hyperplane that misses ``bounds``. The package passes False for
+        its own temporary hyperplanes; callers leave the default.
+
+    Raises
+    ------
+    ValueError
+        Naming ``normal`` (not a finite non-empty vector, zero, or too large), ``offset`` (not
+        finite, or the hyperplane does not meet ``bounds``) or ``bounds`` (invalid, empty, of
+        the wrong dimension, or unbounded).
 
     Notes
     -----
@@ -665,10 +976,12 @@ class HyperplaneConstraint(Constraint):
 
     @property
     def normal(self) -> Array:
+        """The normal ``n`` (a copy)."""
         return self._n.copy()
 
     @property
     def offset(self) -> float:
+        """The offset ``c``."""
         return self._c
 
     def __repr__(self) -> str:
@@ -703,11 +1016,40 @@ class HyperplaneConstraint(Constraint):
             return np.clip(pts - lam[:, None] * n, lo, hi)
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated points, no check (see :meth:`Constraint.distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The distances, ``>= 0``.
+        """
         if not self._bounded:
             return np.abs(pts @ self._n - self._c) / self._norm
         return _rownorm(self._project(pts) - pts)
 
     def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
+        """Membership of validated points within ``tol``, no check.
+
+        See :meth:`Constraint.contains`.
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+        tol : float
+            Tolerance ``>= 0`` on the distance (not checked).
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,)
+            Whether ``d(p, C) <= tol`` (for ``tol = 0``: the point lies in ``bounds`` and
+            ``n . p == c`` exactly in floating point).
+        """
         inb = np.all((pts >= self._blo) & (pts <= self._bhi), axis=1)
         exact = inb & (pts @ self._n == self._c)
         if tol == 0.0:
@@ -756,6 +1098,21 @@ class HyperplaneConstraint(Constraint):
         return res.lower[0], res.upper[0]
 
     def min_linear(self, n: Array) -> float | None:
+        """``min_{x ∈ C} n . x`` in closed form, or None (see :meth:`Constraint.min_linear`).
+
+        None with ``bounds``; without, finite only for ``n`` parallel to the normal (accepted
+        when the cosine of their angle is within 1e-12 of +-1); 0 for ``n = 0``.
+
+        Parameters
+        ----------
+        n : numpy.ndarray, shape (k,)
+            Finite float direction (not checked).
+
+        Returns
+        -------
+        float or None
+            The minimum, or None where it is not known in closed form.
+        """
         if self._bounded:
             return None
         nn = float(np.linalg.norm(n))
@@ -785,6 +1142,17 @@ class SegmentConstraint(Constraint):
     Distance: the clamped orthogonal projection, exact. ``d_minc`` exact: the segment is clipped
     to the box (Liang-Barsky: ``t ∈ [t0, t1]``) and the result is the box spanned by the clipped
     end points.
+
+    Parameters
+    ----------
+    a, b : array_like, shape (k,)
+        Finite end points of the same length (``a = b`` gives a point).
+
+    Raises
+    ------
+    ValueError
+        Naming ``a`` or ``b`` if they are not finite non-empty vectors of the same length, or
+        so far apart that ``|b - a|^2`` overflows.
     """
 
     def __init__(self, a: ArrayLike, b: ArrayLike) -> None:
@@ -803,10 +1171,12 @@ class SegmentConstraint(Constraint):
 
     @property
     def a(self) -> Array:
+        """The end point ``a`` (a copy)."""
         return self._a.copy()
 
     @property
     def b(self) -> Array:
+        """The end point ``b`` (a copy)."""
         return self._b.copy()
 
     def __repr__(self) -> str:
@@ -820,6 +1190,18 @@ class SegmentConstraint(Constraint):
         return self._a + t[:, None] * self._d
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated points, no check (see :meth:`Constraint.distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The distances, ``>= 0``.
+        """
         return _rownorm(pts - self._closest(pts))
 
     def _minc(self, lo: Array, hi: Array) -> tuple[Array, Array, BoolArray]:
@@ -849,6 +1231,20 @@ class SegmentConstraint(Constraint):
         return np.minimum(self._a, self._b), np.maximum(self._a, self._b)
 
     def min_linear(self, n: Array) -> float | None:
+        """``min_{x ∈ C} n . x`` in closed form, or None (see :meth:`Constraint.min_linear`).
+
+        Exact: the smaller of ``n . a`` and ``n . b``.
+
+        Parameters
+        ----------
+        n : numpy.ndarray, shape (k,)
+            Finite float direction (not checked).
+
+        Returns
+        -------
+        float or None
+            The minimum, or None where it is not known in closed form.
+        """
         return float(min(n @ self._a, n @ self._b))
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
@@ -864,7 +1260,18 @@ class SegmentConstraint(Constraint):
 
 
 class PointConstraint(Constraint):
-    r"""A single point ``{p}``; ``d(q, {p}) = d~(q, p)`` is the point-point distance (3.7)."""
+    r"""A single point ``{p}``; ``d(q, {p}) = d~(q, p)`` is the point-point distance (3.7).
+
+    Parameters
+    ----------
+    p : array_like, shape (k,)
+        The finite point.
+
+    Raises
+    ------
+    ValueError
+        Naming ``p`` if it is not a finite non-empty vector.
+    """
 
     def __init__(self, p: ArrayLike) -> None:
         self._p = _vector("p", p)
@@ -872,15 +1279,44 @@ class PointConstraint(Constraint):
 
     @property
     def p(self) -> Array:
+        """The point (a copy)."""
         return self._p.copy()
 
     def __repr__(self) -> str:
         return f"PointConstraint({self._p.tolist()})"
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated points, no check (see :meth:`Constraint.distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The distances, ``>= 0``.
+        """
         return _rownorm(pts - self._p)
 
     def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
+        """Membership of validated points within ``tol``, no check.
+
+        See :meth:`Constraint.contains`.
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+        tol : float
+            Tolerance ``>= 0`` on the distance (not checked).
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,)
+            Whether ``d(p, C) <= tol``.
+        """
         if tol == 0.0:
             return np.all(pts == self._p, axis=1)
         return self.distance_unchecked(pts) <= tol
@@ -894,6 +1330,20 @@ class PointConstraint(Constraint):
         return self._p.copy(), self._p.copy()
 
     def min_linear(self, n: Array) -> float | None:
+        """``min_{x ∈ C} n . x`` in closed form, or None (see :meth:`Constraint.min_linear`).
+
+        Exact: ``n . p``.
+
+        Parameters
+        ----------
+        n : numpy.ndarray, shape (k,)
+            Finite float direction (not checked).
+
+        Returns
+        -------
+        float or None
+            The minimum, or None where it is not known in closed form.
+        """
         return float(n @ self._p)
 
     def _sample_raw(self, h: float, lo: Array, hi: Array) -> Array:
@@ -908,14 +1358,21 @@ class SetConstraint(Constraint):
 
     Parameters
     ----------
-    predicate
+    predicate : callable
         Vectorised membership test: ``(m, k)`` float array -> ``(m,)`` booleans.
-    bounds
+    bounds : BoxUnion or array_like, shape (k, 2)
         The box (one-box :class:`BoxUnion` or ``(k, 2)`` array) outside of which the set is
-        empty.
-    resolution
+        empty; finite and non-empty.
+    resolution : float
         Grid spacing ``h > 0``: the set is represented by the grid nodes (faces included)
         where the predicate holds.
+
+    Raises
+    ------
+    ValueError
+        Naming ``predicate`` (not callable, a result of the wrong shape or not boolean, or
+        true on no grid node), ``bounds`` (invalid) or ``resolution`` (not ``> 0``, or more
+        than ``MAX_SAMPLES`` grid nodes).
 
     Notes
     -----
@@ -961,6 +1418,23 @@ class SetConstraint(Constraint):
         return out
 
     def contains_unchecked(self, pts: Array, tol: float) -> BoolArray:
+        """Membership of validated points within ``tol``, no check.
+
+        See :meth:`Constraint.contains`.
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+        tol : float
+            Tolerance ``>= 0`` on the distance (not checked).
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,)
+            For ``tol = 0`` the predicate on the points within ``bounds``; otherwise also
+            the points within ``tol`` of a member grid node.
+        """
         inb = np.all((pts >= self._blo) & (pts <= self._bhi), axis=1)
         res = np.zeros(pts.shape[0], dtype=bool)
         if inb.any():
@@ -970,6 +1444,19 @@ class SetConstraint(Constraint):
         return res
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d(p, C)`` of validated points, no check (see :meth:`Constraint.distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            0 where the predicate holds, else the distance to the nearest member grid
+            node (an approximation, see the class notes).
+        """
         if self._tree is None:
             from scipy.spatial import cKDTree
             self._tree = cKDTree(self._nodes)
@@ -1020,9 +1507,15 @@ class ConstraintNet:
 
     Parameters
     ----------
-    constraints
+    constraints : iterable of Constraint
         Non-empty iterable of :class:`Constraint` objects of the same dimension (order is kept;
         it is the order of the sweeps of :func:`mci` and of :func:`select_round_robin`).
+
+    Raises
+    ------
+    ValueError
+        Naming ``constraints`` if it is a single Constraint, not iterable, empty, has an item
+        that is not a Constraint, or mixes dimensions.
     """
 
     def __init__(self, constraints: Iterable[Constraint]) -> None:
@@ -1047,10 +1540,12 @@ class ConstraintNet:
 
     @property
     def k(self) -> int:
+        """Number of variables."""
         return self._k
 
     @property
     def constraints(self) -> tuple[Constraint, ...]:
+        """The constraints ``C_1, ..., C_n``, in order."""
         return self._cs
 
     def __len__(self) -> int:
@@ -1066,7 +1561,23 @@ class ConstraintNet:
         return f"ConstraintNet(k={self._k}, n={len(self._cs)})"
 
     def subnet(self, indices: Iterable[int]) -> ConstraintNet:
-        """The net of the constraints with the given indices (a subset ``C ⊆ C'``)."""
+        """The net of the constraints with the given indices (a subset ``C ⊆ C'``).
+
+        Parameters
+        ----------
+        indices : iterable of int
+            At least one index in ``[-n, n - 1]`` (negative indices count from the end).
+
+        Returns
+        -------
+        ConstraintNet
+            The net of the selected constraints, in the order of ``indices``.
+
+        Raises
+        ------
+        ValueError
+            Naming ``indices`` if it is not an iterable of such integers or is empty.
+        """
         idx = v.sequence("indices", indices, "an iterable of constraint indices")
         if not idx:
             raise ValueError("indices must select at least one constraint, got none")
@@ -1075,8 +1586,27 @@ class ConstraintNet:
         return ConstraintNet([self._cs[i] for i in idx])
 
     def contains(self, points: ArrayLike, *, tol: float = 0.0) -> Any:
-        """Solutions of the net, ``beta ∈ ⋂ C`` (Def. 3.1.2, 2.); ``tol`` as in
-        :meth:`Constraint.contains`."""
+        """Solutions of the net, ``beta ∈ ⋂ C`` (Def. 3.1.2, 2.).
+
+        ``tol`` as in :meth:`Constraint.contains`.
+
+        Parameters
+        ----------
+        points : array_like, shape (m, k) or (k,)
+            Finite points; one ``(k,)`` point gives a scalar result.
+        tol : float, default 0.0
+            Tolerance ``>= 0``: a point is accepted by ``C_i`` if ``d(p, C_i) <= tol``.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,), or bool
+            Whether each point is a solution of every constraint.
+
+        Raises
+        ------
+        ValueError
+            Naming ``points`` (not finite, wrong shape) or ``tol`` (not finite or negative).
+        """
         pts, single = _points("points", points, self._k)
         tol = v.positive_scalar("tol", tol, allow_zero=True)
         out = np.ones(pts.shape[0], dtype=bool)
@@ -1085,21 +1615,73 @@ class ConstraintNet:
         return _out(out, single)
 
     def distance_unchecked(self, pts: Array) -> Array:
+        """``d^(p, C)`` (3.9) of validated points, no check (see :meth:`distance`).
+
+        Parameters
+        ----------
+        pts : numpy.ndarray, shape (m, k)
+            Finite float points (not checked).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The sums of the distances to the constraints, ``>= 0``.
+        """
         out = self._cs[0].distance_unchecked(pts)
         for c in self._cs[1:]:
             out = out + c.distance_unchecked(pts)
         return out
 
     def distance(self, points: ArrayLike) -> Any:
-        r"""``d^(p, C) = sum_i d(p, C_i)`` (3.9), Def. 3.2.1."""
+        r"""``d^(p, C) = sum_i d(p, C_i)`` (3.9), Def. 3.2.1.
+
+        Parameters
+        ----------
+        points : array_like, shape (m, k) or (k,)
+            Finite points; one ``(k,)`` point gives a scalar result.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,), or float
+            The distances ``d^(p, C) >= 0``.
+
+        Raises
+        ------
+        ValueError
+            Naming ``points`` if they are not finite, have the wrong shape, or the distance
+            overflows.
+        """
         pts, single = _points("points", points, self._k)
         with np.errstate(over="ignore", invalid="ignore"):
             out = self.distance_unchecked(pts)
         return _out(v.finite_result(out, "the distance d^(p, C) (3.9)", points=pts), single)
 
     def in_P(self, points: ArrayLike, s: float, *, tol: float = 0.0) -> Any:
-        r"""Membership in ``P_C(s) = {p | d^(p, C) <= s}`` (3.10) (with ``d^`` of (3.9); the
-        thesis prints ``d(p, C)``). ``tol`` widens it to ``P_C(s + tol)`` against rounding."""
+        r"""Membership in ``P_C(s) = {p | d^(p, C) <= s}`` (3.10).
+
+        (With ``d^`` of (3.9); the thesis prints ``d(p, C)``.) ``tol`` widens it to
+        ``P_C(s + tol)`` against rounding.
+
+        Parameters
+        ----------
+        points : array_like, shape (m, k) or (k,)
+            Finite points; one ``(k,)`` point gives a scalar result.
+        s : float
+            Finite level ``s``.
+        tol : float, default 0.0
+            Widening ``>= 0``.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (m,), or bool
+            Whether ``d^(p, C) <= s + tol``.
+
+        Raises
+        ------
+        ValueError
+            Naming ``points`` (not finite, wrong shape), ``s`` (not finite) or ``tol`` (not
+            finite or negative).
+        """
         pts, single = _points("points", points, self._k)
         s = v.finite_scalar("s", s)
         tol = v.positive_scalar("tol", tol, allow_zero=True)

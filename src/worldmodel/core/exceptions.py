@@ -38,7 +38,10 @@ class HorizonError(ValueError):
 
 
 class BehindCameraError(ValueError):
-    """A point on or behind the camera's image plane (x <= 0 in camera coordinates) has no image (2.1)."""
+    """A point on or behind the camera's image plane has no image (2.1).
+
+    That is a point with x <= 0 in camera coordinates.
+    """
 
 
 class NoRootError(ValueError):
@@ -50,6 +53,13 @@ class AmbiguousRootError(NoRootError):
 
     ``roots`` holds them (ascending). Narrow the bracket, e.g. to the joint-based estimate plus
     or minus its error, to select one.
+
+    Parameters
+    ----------
+    message : str
+        The error message.
+    roots : list of float
+        The roots found in the admissible range; stored sorted ascending as ``roots``.
     """
 
     def __init__(self, message: str, roots: list[float]) -> None:

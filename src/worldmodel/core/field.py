@@ -68,13 +68,45 @@ MAX_FIELD_SIZE = 1e6
 
 
 def eta(beta: ArrayLike) -> Array:
-    r""":math:`\eta(\beta) = (-\sin\beta, \cos\beta)^T`, the unit normal of (4.15)."""
+    r""":math:`\eta(\beta) = (-\sin\beta, \cos\beta)^T`, the unit normal of (4.15).
+
+    Parameters
+    ----------
+    beta : array_like
+        Direction angle(s) of the line, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape beta.shape + (2,)
+        The unit normal(s).
+
+    Raises
+    ------
+    ValueError
+        If ``beta`` is not an array of finite real numbers.
+    """
     b = v.finite_array("beta", beta)
     return np.stack((-np.sin(b), np.cos(b)), axis=-1)
 
 
 def nu(beta: ArrayLike) -> Array:
-    r""":math:`\nu(\beta) = (\cos\beta, \sin\beta)^T`, the unit direction of (4.15)."""
+    r""":math:`\nu(\beta) = (\cos\beta, \sin\beta)^T`, the unit direction of (4.15).
+
+    Parameters
+    ----------
+    beta : array_like
+        Direction angle(s) of the line, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape beta.shape + (2,)
+        The unit direction(s).
+
+    Raises
+    ------
+    ValueError
+        If ``beta`` is not an array of finite real numbers.
+    """
     b = v.finite_array("beta", beta)
     return np.stack((np.cos(b), np.sin(b)), axis=-1)
 
@@ -84,6 +116,27 @@ def local_line_points(d: ArrayLike, beta: ArrayLike, t: ArrayLike) -> Array:
 
     The local line is (4.14) with direction angle ``beta' - pi/2``:
     ``d' (cos beta', sin beta') + t (sin beta', -cos beta')``.
+
+    Parameters
+    ----------
+    d : array_like
+        The distance ``d'`` of the line from the robot, mm, finite.
+    beta : array_like
+        The bearing ``beta'`` of the line's foot point, rad, finite.
+    t : array_like
+        The line parameter(s), mm, finite; ``d``, ``beta`` and ``t`` broadcast against each
+        other.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2)
+        The points ``(x, y)`` in robot coordinates, mm, of the broadcast shape plus a last
+        axis of 2.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite, the shapes do not broadcast, or the result overflows.
     """
     d, b, t = v.broadcast(d=v.finite_array("d", d), beta=v.finite_array("beta", beta),
                           t=v.finite_array("t", t))
@@ -108,6 +161,25 @@ class LineLandmark:
     ``beta`` is the direction angle of the line, ``d`` the signed distance of the line from
     the origin along :math:`\eta(\beta)`, ``t_min <= t_max`` the parameters of the ends.
     Build one from its end points with :meth:`from_endpoints`.
+
+    Parameters
+    ----------
+    d : float
+        Signed distance of the line from the origin along :math:`\eta(\beta)`, mm, finite.
+    beta : float
+        Direction angle of the line, rad, finite (stored as given, not normalised).
+    t_min, t_max : float
+        Parameters of the ends, mm, finite, ``t_min <= t_max`` (``t_max - t_min`` must not
+        overflow).
+    name : str, optional
+        A name for the line (default ``""``).
+    kind : {"straight", "circle"}, optional
+        A straight field line or a chord of the centre circle (default ``"straight"``).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of range or of the wrong type.
     """
 
     d: float
@@ -132,7 +204,28 @@ class LineLandmark:
     @classmethod
     def from_endpoints(cls, p1: ArrayLike, p2: ArrayLike, name: str = "",
                        kind: Literal["straight", "circle"] = "straight") -> "LineLandmark":
-        """The landmark through ``p1`` and ``p2`` with ``beta`` the direction from p1 to p2."""
+        """The landmark through ``p1`` and ``p2`` with ``beta`` the direction from p1 to p2.
+
+        Parameters
+        ----------
+        p1, p2 : array_like, shape (2,)
+            The end points, mm, finite, distinct.
+        name : str, optional
+            A name for the line (default ``""``).
+        kind : {"straight", "circle"}, optional
+            A straight field line or a chord of the centre circle (default ``"straight"``).
+
+        Returns
+        -------
+        LineLandmark
+            The segment from ``p1`` (``t_min``) to ``p2`` (``t_max``).
+
+        Raises
+        ------
+        ValueError
+            If ``p1`` or ``p2`` is not a finite point, they (nearly) coincide, the line's
+            parameters overflow, or ``name`` or ``kind`` is invalid.
+        """
         a = v.finite_array("p1", p1, ndim=(1,), last=2)
         b = v.finite_array("p2", p2, ndim=(1,), last=2)
         if np.allclose(a, b):
@@ -148,10 +241,12 @@ class LineLandmark:
 
     @property
     def eta(self) -> Array:
+        r"""The unit normal :math:`\eta(\beta)` of the line, shape (2,)."""
         return eta(self.beta)
 
     @property
     def nu(self) -> Array:
+        r"""The unit direction :math:`\nu(\beta)` of the line, shape (2,)."""
         return nu(self.beta)
 
     @property
@@ -161,10 +256,27 @@ class LineLandmark:
 
     @property
     def length(self) -> float:
+        """The length of the segment, ``t_max - t_min``, mm."""
         return self.t_max - self.t_min
 
     def point(self, t: ArrayLike) -> Array:
-        r""":math:`g_L(t) = d\eta + t\nu` (4.14), for scalar or array ``t``."""
+        r""":math:`g_L(t) = d\eta + t\nu` (4.14), for scalar or array ``t``.
+
+        Parameters
+        ----------
+        t : array_like
+            The line parameter(s), mm, finite.
+
+        Returns
+        -------
+        numpy.ndarray, shape t.shape + (2,)
+            The point(s) of the line, mm.
+
+        Raises
+        ------
+        ValueError
+            If ``t`` is not finite or the result overflows.
+        """
         tt = v.finite_array("t", t)
         with np.errstate(over="ignore", invalid="ignore"):
             out = self.d * self.eta + tt[..., None] * self.nu
@@ -187,6 +299,23 @@ class LineLandmark:
         r""":math:`g_0(x, y) = d_L - \eta_L^T (x, y)^T` (4.18).
 
         Positive when the robot is on the same side of the line as the origin (for d > 0).
+
+        Parameters
+        ----------
+        x, y : array_like
+            The robot's position(s), mm, finite, of broadcastable shapes.
+
+        Returns
+        -------
+        numpy.ndarray
+            The signed distance(s) :math:`g_0`, mm, of the broadcast shape (a numpy scalar for
+            scalar input).
+
+        Raises
+        ------
+        ValueError
+            If ``x`` or ``y`` is not finite, the shapes do not broadcast, or the result
+            overflows.
         """
         xx, yy = _xy(x, y)
         e = self.eta
@@ -195,7 +324,25 @@ class LineLandmark:
         return v.finite_result(out, "g_0 (4.18)", x=xx, y=yy)
 
     def projection(self, x: ArrayLike, y: ArrayLike) -> Array:
-        r"""The foot ``q = g_L(nu_L^T (x, y)^T)`` of the robot's perpendicular (4.21)."""
+        r"""The foot ``q = g_L(nu_L^T (x, y)^T)`` of the robot's perpendicular (4.21).
+
+        Parameters
+        ----------
+        x, y : array_like
+            The robot's position(s), mm, finite, of broadcastable shapes.
+
+        Returns
+        -------
+        numpy.ndarray, shape (..., 2)
+            The foot point(s) ``q`` on the (infinite) line, mm: the broadcast shape plus a last
+            axis of 2.
+
+        Raises
+        ------
+        ValueError
+            If ``x`` or ``y`` is not finite, the shapes do not broadcast, or the foot point
+            overflows.
+        """
         xx, yy = _xy(x, y)
         n = self.nu
         with np.errstate(over="ignore", invalid="ignore"):
@@ -218,6 +365,30 @@ class LineLandmark:
 
         (``s = +1`` for ``g_0 = 0``); ``beta'`` is normalised to (-pi, pi]. Vectorised over
         poses (broadcasting).
+
+        Parameters
+        ----------
+        x, y : array_like
+            The robot's position(s), mm, finite.
+        alpha : array_like
+            The robot's heading(s), rad, finite; ``x``, ``y`` and ``alpha`` broadcast against
+            each other.
+
+        Returns
+        -------
+        d : numpy.ndarray
+            The distance ``d' = |g_0|`` of the line from the robot, mm, >= 0.
+        beta : numpy.ndarray
+            The bearing ``beta'`` of the foot point in the robot frame, rad, in (-pi, pi].
+        t_min, t_max : numpy.ndarray
+            The parameters ``t'_min <= t'_max`` of the seen ends, mm. All four are of the
+            broadcast shape (numpy scalars or 0-d arrays for scalar input).
+
+        Raises
+        ------
+        ValueError
+            If an argument is not finite, the shapes do not broadcast, or the result
+            overflows.
         """
         xx, yy, aa = _poses(x, y, alpha)
         g0 = self.signed_distance(xx, yy)
@@ -233,8 +404,35 @@ class LineLandmark:
 
     def local_printed(self, x: ArrayLike, y: ArrayLike, alpha: ArrayLike
                       ) -> tuple[Array, Array, Array, Array]:
-        r"""(4.19)-(4.27) exactly as printed: ``beta' = pi/2 + alpha - alpha_L`` (4.20) and the
-        factor ``sign(g^d_t) = sign(|g_0|)`` in (4.22)/(4.23). Kept for the errata page."""
+        r"""(4.19)-(4.27) exactly as printed.
+
+        ``beta' = pi/2 + alpha - alpha_L`` (4.20) and the factor ``sign(g^d_t) = sign(|g_0|)``
+        in (4.22)/(4.23). Kept for the errata page.
+
+        Parameters
+        ----------
+        x, y : array_like
+            The robot's position(s), mm, finite.
+        alpha : array_like
+            The robot's heading(s), rad, finite; ``x``, ``y`` and ``alpha`` broadcast against
+            each other.
+
+        Returns
+        -------
+        d : numpy.ndarray
+            ``d' = |g_0|``, mm, >= 0.
+        beta : numpy.ndarray
+            ``beta'`` as printed in (4.20), rad, not normalised.
+        t_min, t_max : numpy.ndarray
+            The printed ``t'`` of (4.22)/(4.23), sorted so that ``t_min <= t_max``, mm. All four
+            are of the broadcast shape (numpy scalars or 0-d arrays for scalar input).
+
+        Raises
+        ------
+        ValueError
+            If an argument is not finite, the shapes do not broadcast, or the result
+            overflows.
+        """
         xx, yy, aa = _poses(x, y, alpha)
         gd = np.abs(self.signed_distance(xx, yy))
         s = np.sign(gd)
@@ -255,6 +453,24 @@ class PointLandmark:
     ``name`` identifies the landmark uniquely; ``colour`` is what a robot can tell apart
     (a goal's two posts share a colour, each pylon's colour pair is unique); ``height`` (mm)
     is the top of the object above the ground.
+
+    Parameters
+    ----------
+    name : str
+        The landmark's unique name, non-empty.
+    x, y : float
+        The position on the field, mm, finite.
+    kind : {"pylon", "post"}
+        A pylon (Aibo field) or a goal post (SPL field).
+    colour : str
+        The colour (or colour pair) a robot sees, non-empty.
+    height : float
+        The top of the object above the ground, mm, > 0.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of range or of the wrong type.
     """
 
     name: str
@@ -274,12 +490,46 @@ class PointLandmark:
 
     @property
     def position(self) -> Array:
+        """The position ``(x, y)``, mm, as an array of shape (2,)."""
         return np.array([self.x, self.y])
 
 
 @dataclass(frozen=True, repr=False)
 class Field:
     """A soccer field: its lines, point landmarks and the region a robot can stand on.
+
+    Parameters
+    ----------
+    name : str
+        The field's name.
+    length, width : float
+        Outer field lines, mm, > 0 and <= :data:`MAX_FIELD_SIZE` (the lines run at
+        ``x = +-length/2`` and ``y = +-width/2``).
+    carpet_length, carpet_width : float
+        The carpet, mm, > 0 and <= :data:`MAX_FIELD_SIZE`: the pose domain of the localization.
+    lines : sequence of LineLandmark
+        The line landmarks, within :data:`MAX_FIELD_SIZE` of the centre (stored as a tuple).
+    landmarks : sequence of PointLandmark
+        Pylons or goal posts, within :data:`MAX_FIELD_SIZE` of the centre (stored as a tuple).
+    line_width : float
+        Painted width of the lines, mm, > 0 and <= :data:`MAX_FIELD_SIZE` (for drawing only).
+    centre_circle_radius : float
+        Radius of the centre circle, mm, >= 0 and <= :data:`MAX_FIELD_SIZE`.
+    circle_segments : int
+        Number of the short segments (chords) that make up the centre circle in ``lines``,
+        >= 0.
+    goal_width : float
+        Width of a goal, mm, > 0 and <= :data:`MAX_FIELD_SIZE`.
+    penalty_depth, penalty_width : float
+        Depth (along x) and width (along y) of a penalty area, mm, > 0 and
+        <= :data:`MAX_FIELD_SIZE`.
+    source : dict of str to str, optional
+        Where each number comes from (default: empty).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of range or of the wrong type.
 
     Attributes
     ----------
@@ -360,6 +610,23 @@ class Field:
         return np.array([ln.endpoints for ln in self.lines])
 
     def landmark(self, name: str) -> PointLandmark:
+        """The point landmark called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            The landmark's name, e.g. ``"blue post left"``.
+
+        Returns
+        -------
+        PointLandmark
+            The landmark of that name.
+
+        Raises
+        ------
+        ValueError
+            If ``name`` is not a string or no landmark of the field has that name.
+        """
         v.text("name", name)
         for lm in self.landmarks:
             if lm.name == name:
@@ -369,7 +636,23 @@ class Field:
                          f"got {name!r}")
 
     def landmarks_of_colour(self, colour: str) -> tuple[PointLandmark, ...]:
-        """Every landmark a robot that sees ``colour`` might be looking at."""
+        """Every landmark a robot that sees ``colour`` might be looking at.
+
+        Parameters
+        ----------
+        colour : str
+            A landmark colour, one of :attr:`colours`.
+
+        Returns
+        -------
+        tuple of PointLandmark
+            The landmarks of that colour (at least one).
+
+        Raises
+        ------
+        ValueError
+            If ``colour`` is not a string or no landmark has that colour.
+        """
         v.text("colour", colour)
         out = tuple(lm for lm in self.landmarks if lm.colour == colour)
         if not out:
@@ -384,14 +667,39 @@ class Field:
         return tuple(sorted({lm.colour for lm in self.landmarks}))
 
     def landmark_table(self) -> Array:
-        """The point landmarks as an ``(m, 3)`` array ``(x, y, colour index)`` (colour index
-        into :attr:`colours`), the map the compiled kernels read."""
+        """The point landmarks as an ``(m, 3)`` array ``(x, y, colour index)``.
+
+        The colour index is into :attr:`colours`; this is the map the compiled kernels read.
+
+        Returns
+        -------
+        numpy.ndarray, shape (m, 3)
+            One row ``(x, y, colour index)`` per landmark (x, y in mm), in the order of
+            :attr:`landmarks`; shape (0, 3) for a field without landmarks.
+        """
         cols = self.colours
         return np.array([[lm.x, lm.y, float(cols.index(lm.colour))] for lm in self.landmarks],
                         dtype=float).reshape(-1, 3)
 
     def contains(self, x: ArrayLike, y: ArrayLike) -> NDArray[np.bool_]:
-        """Whether positions lie on the carpet."""
+        """Whether positions lie on the carpet.
+
+        Parameters
+        ----------
+        x, y : array_like
+            The position(s), mm, finite, of broadcastable shapes.
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            True where ``|x| <= carpet_length/2`` and ``|y| <= carpet_width/2`` (boundary
+            included), of the broadcast shape (a numpy bool for scalar input).
+
+        Raises
+        ------
+        ValueError
+            If ``x`` or ``y`` is not finite or the shapes do not broadcast.
+        """
         xx, yy = _xy(x, y)
         return (np.abs(xx) <= self.carpet_length / 2) & (np.abs(yy) <= self.carpet_width / 2)
 
@@ -488,7 +796,23 @@ FIELDS = {"spl": SPL_2010, "aibo": AIBO_2005}
 
 
 def get_field(key: str) -> Field:
-    """``"spl"`` (:data:`SPL_2010`) or ``"aibo"`` (:data:`AIBO_2005`)."""
+    """``"spl"`` (:data:`SPL_2010`) or ``"aibo"`` (:data:`AIBO_2005`).
+
+    Parameters
+    ----------
+    key : str
+        ``"spl"`` or ``"aibo"``.
+
+    Returns
+    -------
+    Field
+        The field of that key in :data:`FIELDS`.
+
+    Raises
+    ------
+    ValueError
+        If ``key`` is not one of the keys of :data:`FIELDS`.
+    """
     v.text("key", key)
     try:
         return FIELDS[key]

@@ -52,6 +52,21 @@ def rot_z(angle: float) -> Array:
               \sin\alpha & \cos\alpha & 0\\ 0 & 0 & 1\end{pmatrix}
 
     Right-handed: a positive angle turns x towards y (counter-clockwise seen from above).
+
+    Parameters
+    ----------
+    angle : float
+        The rotation angle, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+        The rotation matrix.
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is not a finite real number.
     """
     a = v.finite_scalar("angle", angle)
     c, s = math.cos(a), math.sin(a)
@@ -66,6 +81,21 @@ def rot_y(angle: float) -> Array:
 
     Note the sign placement: this is the *transpose* of the right-handed rotation about y,
     so a positive angle turns x towards +z (``rot_y(a) == rot_y_righthanded(-a)``).
+
+    Parameters
+    ----------
+    angle : float
+        The rotation angle, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+        The rotation matrix.
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is not a finite real number.
     """
     a = v.finite_scalar("angle", angle)
     c, s = math.cos(a), math.sin(a)
@@ -73,7 +103,23 @@ def rot_y(angle: float) -> Array:
 
 
 def rot_y_righthanded(angle: float) -> Array:
-    """The right-handed rotation about y (a positive angle turns z towards x, x towards -z)."""
+    """The right-handed rotation about y (a positive angle turns z towards x, x towards -z).
+
+    Parameters
+    ----------
+    angle : float
+        The rotation angle, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+        The rotation matrix.
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is not a finite real number.
+    """
     return rot_y(-v.finite_scalar("angle", angle))
 
 
@@ -84,6 +130,21 @@ def rot_x(angle: float) -> Array:
               0 & \sin\alpha & \cos\alpha\end{pmatrix}
 
     Right-handed: a positive angle turns y towards z.
+
+    Parameters
+    ----------
+    angle : float
+        The rotation angle, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+        The rotation matrix.
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is not a finite real number.
     """
     a = v.finite_scalar("angle", angle)
     c, s = math.cos(a), math.sin(a)
@@ -91,7 +152,23 @@ def rot_x(angle: float) -> Array:
 
 
 def rot_2d(angle: float) -> Array:
-    """The planar rotation R(alpha) of (A.3): counter-clockwise by ``angle``."""
+    """The planar rotation R(alpha) of (A.3): counter-clockwise by ``angle``.
+
+    Parameters
+    ----------
+    angle : float
+        The rotation angle, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2, 2)
+        The rotation matrix.
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is not a finite real number.
+    """
     a = v.finite_scalar("angle", angle)
     c, s = math.cos(a), math.sin(a)
     return np.array([[c, -s], [s, c]])
@@ -103,6 +180,25 @@ def rotation_xyz(alpha: float, beta: float, gamma: float) -> Array:
     With :func:`rot_y` as printed. In the camera model this matrix maps robot coordinates to
     camera coordinates (the reading under which (2.7)/(2.8) and the tilt sign of §2.2 agree);
     see :meth:`worldmodel.vision.camera.CameraPose.rotation_robot_to_camera`.
+
+    Parameters
+    ----------
+    alpha : float
+        The angle of :func:`rot_x`, rad, finite.
+    beta : float
+        The angle of :func:`rot_y` (as printed), rad, finite.
+    gamma : float
+        The angle of :func:`rot_z`, rad, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+        The rotation matrix :math:`R_x(\alpha) R_y(\beta) R_z(\gamma)`.
+
+    Raises
+    ------
+    ValueError
+        If an angle is not a finite real number.
     """
     return (rot_x(v.finite_scalar("alpha (an angle)", alpha))
             @ rot_y(v.finite_scalar("beta (an angle)", beta))
@@ -110,7 +206,27 @@ def rotation_xyz(alpha: float, beta: float, gamma: float) -> Array:
 
 
 def homogeneous(rotation: ArrayLike, translation: ArrayLike) -> Array:
-    """The 4x4 (or 3x3 in the plane) homogeneous matrix ``[[R, t], [0, 1]]``."""
+    """The 4x4 (or 3x3 in the plane) homogeneous matrix ``[[R, t], [0, 1]]``.
+
+    Parameters
+    ----------
+    rotation : array_like, shape (n, n)
+        The rotation ``R``: orthonormal with determinant +1, ``n`` the length of
+        ``translation``.
+    translation : array_like, shape (n,)
+        The translation ``t``, mm, finite; ``n`` is 2 or 3.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n + 1, n + 1)
+        The homogeneous matrix.
+
+    Raises
+    ------
+    ValueError
+        If ``translation`` is not a finite vector of length 2 or 3, or ``rotation`` is not a
+        finite rotation matrix of the matching size.
+    """
     t = v.finite_array("translation", translation, ndim=(1,))
     n = t.shape[0]
     if n not in (2, 3):
@@ -133,6 +249,24 @@ def camera_transform_printed(rotation: ArrayLike, omega: ArrayLike) -> Array:
     :math:`P = R\tilde p + \omega` of (2.11) unless :math:`R^\top = R` and
     :math:`R\omega = \omega` (the identity, or a half turn about an axis through
     :math:`\omega`); use :func:`camera_transform`.
+
+    Parameters
+    ----------
+    rotation : array_like, shape (3, 3)
+        The rotation :math:`R`: orthonormal with determinant +1.
+    omega : array_like, shape (3,)
+        The camera position :math:`\omega` in robot coordinates, mm, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4, 4)
+        The matrix :math:`M` as printed in (2.7).
+
+    Raises
+    ------
+    ValueError
+        If ``rotation`` is not a finite 3x3 rotation matrix or ``omega`` not a finite vector of
+        length 3.
     """
     r = v.rotation_matrix("rotation", rotation)
     w = v.finite_array("omega", omega, ndim=(1,), last=3)
@@ -151,6 +285,24 @@ def camera_transform(rotation_camera_to_robot: ArrayLike, omega: ArrayLike) -> A
     .. math:: M = \begin{pmatrix} R^\top & -R^\top\omega\\ 0 & 1\end{pmatrix},\qquad
               \begin{pmatrix}\tilde x\\ 1\end{pmatrix} = M \begin{pmatrix} x\\ 1\end{pmatrix}
               \quad (2.8).
+
+    Parameters
+    ----------
+    rotation_camera_to_robot : array_like, shape (3, 3)
+        The camera-to-robot rotation :math:`R`: orthonormal with determinant +1.
+    omega : array_like, shape (3,)
+        The camera position :math:`\omega` in robot coordinates, mm, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4, 4)
+        The robot-to-camera homogeneous transform :math:`M`.
+
+    Raises
+    ------
+    ValueError
+        If ``rotation_camera_to_robot`` is not a finite 3x3 rotation matrix or ``omega`` not a
+        finite vector of length 3.
     """
     r = v.rotation_matrix("rotation_camera_to_robot", rotation_camera_to_robot)
     w = v.finite_array("omega", omega, ndim=(1,), last=3)
@@ -161,7 +313,29 @@ def camera_transform(rotation_camera_to_robot: ArrayLike, omega: ArrayLike) -> A
 
 
 def transform_points(matrix: ArrayLike, points: ArrayLike) -> Array:
-    """Apply a homogeneous ``(n+1) x (n+1)`` matrix to points of shape ``(n,)`` or ``(N, n)``, (2.8)."""
+    """Apply a homogeneous ``(n+1) x (n+1)`` matrix to points of shape ``(n,)`` or ``(N, n)``.
+
+    As in (2.8).
+
+    Parameters
+    ----------
+    matrix : array_like, shape (n + 1, n + 1)
+        The homogeneous transform, finite, 3x3 (``n = 2``) or 4x4 (``n = 3``); its last row is
+        not checked.
+    points : array_like, shape (n,) or (N, n)
+        The points, mm, finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,) or (N, n)
+        The transformed points, mm, of the shape of ``points``.
+
+    Raises
+    ------
+    ValueError
+        If ``matrix`` is not a finite 3x3 or 4x4 array, ``points`` is not finite or of the
+        wrong shape, or the result overflows.
+    """
     m = v.finite_array("matrix", matrix, ndim=(2,))
     n = m.shape[0] - 1
     if m.shape != (n + 1, n + 1) or n not in (2, 3):
@@ -175,8 +349,20 @@ def transform_points(matrix: ArrayLike, points: ArrayLike) -> Array:
 def wrap_scalar(angle: float) -> float:
     """One angle mapped to (-pi, pi], unchecked: the formula of :func:`wrap_angle` for a float.
 
-    Plain ``math`` code, so that the compiled kernels (:mod:`worldmodel.localization.constraint_kernels`,
-    :mod:`worldmodel.localization.particle_kernels`) compile this very function instead of a copy.
+    Plain ``math`` code, so that the compiled kernels
+    (:mod:`worldmodel.localization.constraint_kernels`,
+    :mod:`worldmodel.localization.particle_kernels`) compile this very function instead of a
+    copy.
+
+    Parameters
+    ----------
+    angle : float
+        The angle, rad (not validated).
+
+    Returns
+    -------
+    float
+        The equivalent angle in (-pi, pi], rad.
     """
     out = math.pi - (math.pi - angle) % (2.0 * math.pi)
     if out <= -math.pi:          # the modulo can round up to 2 pi just above pi
@@ -189,6 +375,17 @@ def wrap_angle(angle: ArrayLike) -> Array | float:
 
     The hot paths call this; :func:`normalize_angle` is the same with validation. A float
     gives a float.
+
+    Parameters
+    ----------
+    angle : array_like
+        The angle(s), rad (not validated).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The equivalent angle(s) in (-pi, pi], rad: a float for a 0-d input, else an array of
+        the input's shape.
     """
     a = np.asarray(angle, dtype=float)
     out = np.pi - np.mod(np.pi - a, 2.0 * np.pi)
@@ -198,9 +395,21 @@ def wrap_angle(angle: ArrayLike) -> Array | float:
 
 
 def cos_range_scalar(lo: float, hi: float) -> tuple[float, float]:
-    """The exact ``(min, max)`` of cos over the angle interval ``[lo, hi]`` (``lo <= hi``), for
-    one interval, unchecked -- the form the compiled kernels take (:mod:`worldmodel.core.jit`
-    compiles it). The range of sin is that of cos over ``[lo - pi/2, hi - pi/2]``."""
+    """The exact ``(min, max)`` of cos over the angle interval ``[lo, hi]`` (``lo <= hi``).
+
+    For one interval, unchecked -- the form the compiled kernels take (:mod:`worldmodel.core.jit`
+    compiles it). The range of sin is that of cos over ``[lo - pi/2, hi - pi/2]``.
+
+    Parameters
+    ----------
+    lo, hi : float
+        The ends of the angle interval, rad, ``lo <= hi`` (not validated).
+
+    Returns
+    -------
+    mn, mx : float
+        The minimum and maximum of cos over ``[lo, hi]``.
+    """
     two_pi = 2.0 * math.pi
     if hi - lo >= two_pi:
         return -1.0, 1.0
@@ -214,8 +423,21 @@ def cos_range_scalar(lo: float, hi: float) -> tuple[float, float]:
 
 
 def cos_range(lo: ArrayLike, hi: ArrayLike) -> tuple[Array, Array]:
-    """:func:`cos_range_scalar` over arrays of intervals ``[lo, hi]``, unchecked and
-    vectorised: the exact ``(min, max)`` of cos over each."""
+    """:func:`cos_range_scalar` over arrays of intervals ``[lo, hi]``, unchecked and vectorised.
+
+    The exact ``(min, max)`` of cos over each.
+
+    Parameters
+    ----------
+    lo, hi : array_like
+        The ends of the angle intervals, rad, ``lo <= hi``, of broadcastable shapes (not
+        validated).
+
+    Returns
+    -------
+    mn, mx : numpy.ndarray
+        The minimum and maximum of cos over each interval, of the broadcast shape.
+    """
     lo, hi = np.asarray(lo, dtype=float), np.asarray(hi, dtype=float)
     two_pi = 2.0 * np.pi
     full = (hi - lo) >= two_pi
@@ -227,8 +449,26 @@ def cos_range(lo: ArrayLike, hi: ArrayLike) -> tuple[Array, Array]:
 
 
 def normalize_angle(angle: ArrayLike) -> Array | float:
-    """Map angles to the half-open interval (-pi, pi], the range of :func:`atan2_cases`
-    (validated: ``angle`` must be finite; then :func:`wrap_angle`)."""
+    """Map angles to the half-open interval (-pi, pi], the range of :func:`atan2_cases`.
+
+    Validated: ``angle`` must be finite; then :func:`wrap_angle`.
+
+    Parameters
+    ----------
+    angle : array_like
+        The angle(s), rad, finite.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The equivalent angle(s) in (-pi, pi], rad: a float for a scalar, else an array of the
+        input's shape.
+
+    Raises
+    ------
+    ValueError
+        If ``angle`` is not an array of finite real numbers.
+    """
     return wrap_angle(v.finite_array("angle", angle))
 
 
@@ -239,6 +479,21 @@ def atan2_cases(y: float, x: float) -> float:
     is the range of the plain arctan. ``atan2_cases(0, 0)`` is 0 by definition, as in (A.7).
     (For ``y = -0.0`` and ``x < 0`` it returns +pi where :func:`numpy.arctan2` returns -pi,
     because (A.7) tests ``y >= 0``.)
+
+    Parameters
+    ----------
+    y, x : float
+        The coordinates of the point, finite (any common unit).
+
+    Returns
+    -------
+    float
+        The angle of ``(x, y)`` against the x axis, rad, in :math:`(-\pi, \pi]`.
+
+    Raises
+    ------
+    ValueError
+        If ``y`` or ``x`` is not a finite real number.
     """
     yy = v.finite_scalar("y", y)
     xx = v.finite_scalar("x", x)
@@ -260,10 +515,22 @@ class Pose2D:
     r"""A planar pose :math:`p = (x, y, \alpha)` of thesis (A.2).
 
     Equivalent to the homogeneous matrix :math:`\hat p = \begin{pmatrix} R(\alpha) & t\\
-    0 & 1\end{pmatrix}` of (A.3) (:meth:`matrix`). ``p @ q`` is the matrix product :math:`\hat p\,\hat q`
-    (the pose ``q`` given in the frame of ``p``, expressed in the parent frame);
-    ``p @ points`` maps local coordinates of shape ``(2,)`` or ``(N, 2)`` to the parent
+    0 & 1\end{pmatrix}` of (A.3) (:meth:`matrix`). ``p @ q`` is the matrix product
+    :math:`\hat p\,\hat q` (the pose ``q`` given in the frame of ``p``, expressed in the parent
+    frame); ``p @ points`` maps local coordinates of shape ``(2,)`` or ``(N, 2)`` to the parent
     frame. The heading is kept in (-pi, pi].
+
+    Parameters
+    ----------
+    x, y : float
+        The position, mm, finite.
+    alpha : float
+        The heading, rad, finite; stored mapped to (-pi, pi].
+
+    Raises
+    ------
+    ValueError
+        If ``x``, ``y`` or ``alpha`` is not a finite real number.
     """
 
     x: float
@@ -296,15 +563,39 @@ class Pose2D:
 
     @property
     def translation(self) -> Array:
+        """The position ``(x, y)``, mm, as an array of shape (2,)."""
         return np.array([self.x, self.y])
 
     def matrix(self) -> Array:
-        """The 3x3 homogeneous matrix of (A.3)."""
+        """The 3x3 homogeneous matrix of (A.3).
+
+        Returns
+        -------
+        numpy.ndarray, shape (3, 3)
+            The matrix ``[[R(alpha), t], [0, 1]]`` with ``t = (x, y)`` in mm.
+        """
         return homogeneous(rot_2d(self.alpha), self.translation)
 
     @classmethod
     def from_matrix(cls, matrix: ArrayLike) -> "Pose2D":
-        """Inverse of :meth:`matrix`; the matrix must be a rigid planar transform."""
+        """Inverse of :meth:`matrix`; the matrix must be a rigid planar transform.
+
+        Parameters
+        ----------
+        matrix : array_like, shape (3, 3)
+            A homogeneous planar transform: finite, last row ``(0, 0, 1)``, upper-left 2x2 block
+            a rotation; translation in mm.
+
+        Returns
+        -------
+        Pose2D
+            The pose whose :meth:`matrix` is ``matrix``.
+
+        Raises
+        ------
+        ValueError
+            If ``matrix`` is not such a rigid planar transform.
+        """
         m = v.finite_array("matrix", matrix, shape=(3, 3))
         if not np.allclose(m[2], [0.0, 0.0, 1.0]):
             raise ValueError(f"matrix must be a 3x3 homogeneous transform, got {m}")
@@ -312,7 +603,20 @@ class Pose2D:
         return cls(m[0, 2], m[1, 2], math.atan2(m[1, 0], m[0, 0]))
 
     def inverse(self) -> "Pose2D":
-        r""":math:`\hat p^{-1} = \begin{pmatrix} R(-\alpha) & -R(-\alpha)t\\ 0 & 1\end{pmatrix}`, as in (A.5)."""
+        r"""The inverse pose, as in (A.5).
+
+        :math:`\hat p^{-1} = \begin{pmatrix} R(-\alpha) & -R(-\alpha)t\\ 0 & 1\end{pmatrix}`.
+
+        Returns
+        -------
+        Pose2D
+            The pose :math:`p^{-1}`.
+
+        Raises
+        ------
+        ValueError
+            If the inverse's translation overflows.
+        """
         with np.errstate(over="ignore", invalid="ignore"):
             t = -rot_2d(-self.alpha) @ self.translation
         v.finite_result(t, "the inverse pose", pose=self)
@@ -330,10 +634,37 @@ class Pose2D:
         return v.finite_result(out, "the mapped points", points=pts, pose=self)
 
     def as_tuple(self) -> tuple[float, float, float]:
+        """The pose as a plain tuple.
+
+        Returns
+        -------
+        x, y, alpha : float
+            The position, mm, and the heading, rad, in (-pi, pi].
+        """
         return (self.x, self.y, self.alpha)
 
     def isclose(self, other: "Pose2D", atol: float = 1e-9) -> bool:
-        """Equal up to ``atol`` in position and in heading (modulo 2 pi)."""
+        """Equal up to ``atol`` in position and in heading (modulo 2 pi).
+
+        Parameters
+        ----------
+        other : Pose2D
+            The pose to compare with.
+        atol : float, optional
+            The tolerance, >= 0, in mm for ``x`` and ``y`` and in rad for the heading
+            (default 1e-9).
+
+        Returns
+        -------
+        bool
+            Whether both coordinates differ by at most ``atol`` and the headings (modulo 2 pi)
+            by at most ``atol``.
+
+        Raises
+        ------
+        ValueError
+            If ``other`` is not a :class:`Pose2D` or ``atol`` is not a finite number >= 0.
+        """
         v.instance("other", other, Pose2D)
         atol = v.positive_scalar("atol", atol, allow_zero=True)
         d_angle = abs(normalize_angle(self.alpha - other.alpha))
@@ -353,6 +684,23 @@ def odometry(p: Pose2D, q: Pose2D) -> Pose2D:
     origin is. What a robot's own sensors measure is the increment in its own frame,
     :func:`relative_motion` :math:`= p^{-1}q`; the two are conjugate:
     :math:`o = p\,(p^{-1}q)\,p^{-1}`.
+
+    Parameters
+    ----------
+    p : Pose2D
+        The pose before the motion, in the world frame.
+    q : Pose2D
+        The pose after the motion, in the world frame.
+
+    Returns
+    -------
+    Pose2D
+        The odometry :math:`o = q\,p^{-1}` (translation in mm, angle in rad).
+
+    Raises
+    ------
+    ValueError
+        If ``p`` or ``q`` is not a :class:`Pose2D`, or the result overflows.
     """
     if not isinstance(p, Pose2D) or not isinstance(q, Pose2D):
         raise ValueError(f"p and q must be Pose2D, got {type(p).__name__}, {type(q).__name__}")
@@ -364,7 +712,28 @@ def odometry(p: Pose2D, q: Pose2D) -> Pose2D:
 
 
 def relative_motion(p: Pose2D, q: Pose2D) -> Pose2D:
-    r"""The motion from ``p`` to ``q`` in the robot frame at ``p``: :math:`p^{-1}q`, so ``p @ result == q``."""
+    r"""The motion from ``p`` to ``q`` in the robot frame at ``p``: :math:`p^{-1}q`.
+
+    So ``p @ result == q``.
+
+    Parameters
+    ----------
+    p : Pose2D
+        The pose before the motion, in the world frame.
+    q : Pose2D
+        The pose after the motion, in the world frame.
+
+    Returns
+    -------
+    Pose2D
+        The increment :math:`p^{-1}q` in the robot frame at ``p`` (translation in mm, angle in
+        rad).
+
+    Raises
+    ------
+    ValueError
+        If ``p`` or ``q`` is not a :class:`Pose2D`, or the result overflows.
+    """
     if not isinstance(p, Pose2D) or not isinstance(q, Pose2D):
         raise ValueError(f"p and q must be Pose2D, got {type(p).__name__}, {type(q).__name__}")
     with np.errstate(over="ignore", invalid="ignore"):

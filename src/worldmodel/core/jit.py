@@ -1,7 +1,8 @@
 """The one place where the package's compiled kernels get their numba options.
 
-Both locators of chapter 4 -- the constraint locator (:mod:`worldmodel.localization.constraint_kernels`) and the
-particle filter (:mod:`worldmodel.localization.particle_kernels`) -- run their inner loops as numba-compiled
+Both locators of chapter 4 -- the constraint locator
+(:mod:`worldmodel.localization.constraint_kernels`) and the particle filter
+(:mod:`worldmodel.localization.particle_kernels`) -- run their inner loops as numba-compiled
 functions, compiled with the same options so that neither is favoured:
 
 * ``cache=True``: the machine code is written next to the module (``__pycache__``) on the
@@ -31,7 +32,19 @@ JIT_OPTIONS: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "num
 
 
 def njit(func: F) -> F:
-    """``numba.njit`` with :data:`JIT_OPTIONS` (used as a plain decorator)."""
+    """``numba.njit`` with :data:`JIT_OPTIONS` (used as a plain decorator).
+
+    Parameters
+    ----------
+    func : callable
+        The function to compile: plain Python that numba's nopython mode accepts.
+
+    Returns
+    -------
+    callable
+        The numba dispatcher of ``func``, compiled lazily on its first call (or run as plain
+        Python with ``NUMBA_DISABLE_JIT=1``).
+    """
     return numba.njit(**JIT_OPTIONS)(func)  # type: ignore[no-any-return]
 
 

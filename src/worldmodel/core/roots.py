@@ -33,21 +33,26 @@ def newton_iterates(f: Callable[[float], float], fprime: Callable[[float], float
 
     Parameters
     ----------
-    f, fprime
-        The function and its derivative.
-    x0
-        Start value.
-    steps
-        Number of steps (>= 0).
+    f, fprime : callable
+        The function and its derivative, each taking and returning a float.
+    x0 : float
+        Start value, finite.
+    steps : int, optional
+        Number of steps, >= 0 and <= :data:`MAX_ITER` (default 8).
 
     Returns
     -------
-    ``[x_0, x_1, ..., x_steps]``.
+    list of float
+        The iterates ``[x_0, x_1, ..., x_steps]``.
 
     Raises
     ------
+    ValueError
+        If ``f`` or ``fprime`` is not callable, ``x0`` is not finite or ``steps`` is not an
+        integer in ``[0, MAX_ITER]``.
     NoRootError
-        If the derivative vanishes at an iterate (the step is undefined).
+        If the derivative vanishes (or is not finite) at an iterate (the step is undefined), or
+        an iterate is not finite (the iteration diverged).
     """
     v.function("f", f)
     v.function("fprime", fprime)
@@ -77,11 +82,38 @@ def find_root(f: Callable[[float], float], *, x0: float | None = None,
     (secant if no ``fprime`` is given); if a ``bracket`` is also given then, the root must lie in
     it.
 
+    Parameters
+    ----------
+    f : callable
+        The function, taking and returning a float.
+    x0 : float, optional
+        Start value of Newton's method (or the secant method), finite; needed unless the
+        ``bracket`` changes sign.
+    bracket : tuple of float, optional
+        ``(a, b)``, finite, ``a < b``: the interval the root must lie in.
+    fprime : callable, optional
+        The derivative of ``f``, for Newton's method; without it the secant method is used.
+    xtol : float, optional
+        Absolute tolerance of the root, > 0 (default 1e-12).
+    maxiter : int, optional
+        Largest number of iterations, >= 1 and <= :data:`MAX_ITER` (default 100).
+
+    Returns
+    -------
+    float
+        A root of ``f``: in ``[a, b]`` if a ``bracket`` is given (``a`` or ``b`` itself if
+        ``f`` vanishes there).
+
     Raises
     ------
+    ValueError
+        If an argument is invalid (``f`` or ``fprime`` not callable, ``xtol`` not > 0,
+        ``maxiter`` out of range, ``x0`` or the ends of ``bracket`` not finite, ``bracket``
+        not a pair with ``a < b``), or neither a ``bracket`` nor ``x0`` is given.
     NoRootError
-        If the bracket does not change sign and no ``x0`` is given, or Newton does not converge,
-        or it converges outside the bracket.
+        If ``f`` is not finite at the ends of the bracket, the bracket does not change sign
+        and no ``x0`` is given, or Newton does not converge, or it converges outside the
+        bracket.
     """
     v.function("f", f)
     if fprime is not None:

@@ -88,7 +88,19 @@ _REPR.maxlong = 40
 
 
 def show(value: Any) -> str:
-    """A short text for ``value`` in an error message (at most 120 characters); never raises."""
+    """A short text for ``value`` in an error message (at most 120 characters); never raises.
+
+    Parameters
+    ----------
+    value : object
+        Any value, including one whose ``repr`` fails.
+
+    Returns
+    -------
+    str
+        A short representation of ``value``, fewer than 120 characters (long ones are cut and
+        end in ``"..."``).
+    """
     try:
         text = _show_unchecked(value)
     except Exception:            # a broken __repr__, a recursion, anything: say what it is
@@ -123,7 +135,18 @@ def _show_unchecked(value: Any) -> str:
 
 
 def is_bool(value: Any) -> bool:
-    """True for ``bool`` and ``numpy.bool_`` (never numbers here)."""
+    """True for ``bool`` and ``numpy.bool_`` (never numbers here).
+
+    Parameters
+    ----------
+    value : object
+        Any value.
+
+    Returns
+    -------
+    bool
+        Whether ``value`` is a ``bool`` or a ``numpy.bool_``.
+    """
     return isinstance(value, (bool, np.bool_))
 
 
@@ -168,7 +191,26 @@ def _real(name: str, value: Any) -> float:
 
 
 def finite_scalar(name: str, value: Any) -> float:
-    """Return ``value`` as a float; raise ``ValueError`` unless it is a finite real scalar."""
+    """Return ``value`` as a float; raise ``ValueError`` unless it is a finite real scalar.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check: a real number (see the module docs).
+
+    Returns
+    -------
+    float
+        ``value`` as a finite float.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a real scalar (a bool, a string, a complex number, an array of
+        more than 0 dimensions, ...) or is not finite.
+    """
     out = _real(name, value)
     if not math.isfinite(out):
         raise ValueError(f"{name} must be finite, got {out!r}")
@@ -176,7 +218,27 @@ def finite_scalar(name: str, value: Any) -> float:
 
 
 def positive_scalar(name: str, value: Any, *, allow_zero: bool = False) -> float:
-    """A finite scalar > 0 (or >= 0 with ``allow_zero``)."""
+    """A finite scalar > 0 (or >= 0 with ``allow_zero``).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check: a real number.
+    allow_zero : bool, optional
+        Accept 0 as well (default False).
+
+    Returns
+    -------
+    float
+        ``value`` as a finite float, > 0 (>= 0 with ``allow_zero``).
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite real scalar or is out of range.
+    """
     out = finite_scalar(name, value)
     if out < 0 or (out == 0 and not allow_zero):
         bound = ">= 0" if allow_zero else "> 0"
@@ -185,7 +247,29 @@ def positive_scalar(name: str, value: Any, *, allow_zero: bool = False) -> float
 
 
 def in_range(name: str, value: Any, lo: float, hi: float, *, closed: bool = True) -> float:
-    """A finite scalar in [lo, hi] (or the open interval (lo, hi) with ``closed=False``)."""
+    """A finite scalar in [lo, hi] (or the open interval (lo, hi) with ``closed=False``).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check: a real number.
+    lo, hi : float
+        The ends of the allowed interval.
+    closed : bool, optional
+        Whether the interval includes its ends (default True).
+
+    Returns
+    -------
+    float
+        ``value`` as a finite float in the interval.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite real scalar or lies outside the interval.
+    """
     out = finite_scalar(name, value)
     ok = lo <= out <= hi if closed else lo < out < hi
     if not ok:
@@ -198,10 +282,32 @@ def in_range(name: str, value: Any, lo: float, hi: float, *, closed: bool = True
 
 def integer(name: str, value: Any, *, minimum: int | None = None,
             maximum: int | None = None) -> int:
-    """An integer (Python ``int`` or numpy integer, not ``bool``, not a float) in
-    ``[minimum, maximum]`` (either bound optional), returned as ``int``.
+    """An integer (Python ``int`` or numpy integer, not ``bool``, not a float) in a range.
 
-    The message reads e.g. ``"n must be an integer >= 1, got 0"``.
+    The range is ``[minimum, maximum]`` (either bound optional); the value is returned as
+    ``int``. The message reads e.g. ``"n must be an integer >= 1, got 0"``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check: a Python ``int``, a numpy integer or a 0-d integer array.
+    minimum : int, optional
+        The smallest allowed value (default None: no lower bound).
+    maximum : int, optional
+        The largest allowed value (default None: no upper bound).
+
+    Returns
+    -------
+    int
+        ``value`` as a Python ``int``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not an integer (a bool or a float included) or lies outside
+        ``[minimum, maximum]``.
     """
     if minimum is not None and maximum is not None:
         want = f"an integer in [{minimum}, {maximum}]"
@@ -222,15 +328,54 @@ def integer(name: str, value: Any, *, minimum: int | None = None,
 
 
 def flag(name: str, value: Any) -> bool:
-    """A switch: ``True``/``False`` (or a ``numpy.bool_``), returned as ``bool``; anything
-    else -- ``1``, ``"yes"``, an array -- is a ValueError naming ``name``."""
+    """A switch: ``True``/``False`` (or a ``numpy.bool_``), returned as ``bool``.
+
+    Anything else -- ``1``, ``"yes"``, an array -- is a ValueError naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    bool
+        ``value`` as a Python ``bool``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is neither a ``bool`` nor a ``numpy.bool_``.
+    """
     if not isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be True or False, got {show(value)}")
     return bool(value)
 
 
 def choice(name: str, value: Any, options: Sequence[str]) -> str:
-    """One of the strings ``options`` (e.g. a ``method`` or ``measure`` keyword)."""
+    """One of the strings ``options`` (e.g. a ``method`` or ``measure`` keyword).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check.
+    options : sequence of str
+        The allowed strings (at least one).
+
+    Returns
+    -------
+    str
+        ``value``, one of ``options``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a string among ``options``.
+    """
     if not isinstance(value, str) or value not in options:
         allowed = ", ".join(map(repr, options[:-1])) + f" or {options[-1]!r}" \
             if len(options) > 1 else repr(options[0])
@@ -239,7 +384,27 @@ def choice(name: str, value: Any, options: Sequence[str]) -> str:
 
 
 def text(name: str, value: Any, *, nonempty: bool = False) -> str:
-    """A string (a name, a colour, a description); ``nonempty`` refuses ``""``."""
+    """A string (a name, a colour, a description); ``nonempty`` refuses ``""``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check.
+    nonempty : bool, optional
+        Refuse the empty string (default False).
+
+    Returns
+    -------
+    str
+        ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a ``str``, or is empty with ``nonempty``.
+    """
     if not isinstance(value, str):
         raise ValueError(f"{name} must be a {'non-empty ' if nonempty else ''}string, got "
                          f"{type(value).__name__} {show(value)}")
@@ -249,8 +414,33 @@ def text(name: str, value: Any, *, nonempty: bool = False) -> str:
 
 
 def instance(name: str, value: Any, cls: type | tuple[type, ...], what: str | None = None) -> Any:
-    """``value`` if it is an instance of ``cls``; a ValueError naming ``name`` and the type
-    that was passed otherwise (``what`` describes the expected type, default its name)."""
+    """``value`` if it is an instance of ``cls``; a ValueError naming ``name`` otherwise.
+
+    The message names ``name`` and the type that was passed (``what`` describes the expected
+    type, default its name).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check.
+    cls : type or tuple of type
+        The accepted type(s), as for :func:`isinstance`.
+    what : str, optional
+        The expected type in words, e.g. ``"a Field"`` (default: ``"a "`` and the name(s) of
+        ``cls``).
+
+    Returns
+    -------
+    object
+        ``value``, unchanged.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not an instance of ``cls``.
+    """
     if not isinstance(value, cls):
         if what is None:
             what = "a " + (cls.__name__ if isinstance(cls, type)
@@ -260,16 +450,55 @@ def instance(name: str, value: Any, cls: type | tuple[type, ...], what: str | No
 
 
 def function(name: str, value: Any) -> Any:
-    """``value`` if it is callable (a function, a model, a predicate)."""
+    """``value`` if it is callable (a function, a model, a predicate).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    callable
+        ``value``, unchanged.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not callable.
+    """
     if not callable(value):
         raise ValueError(f"{name} must be callable, got {type(value).__name__} {show(value)}")
     return value
 
 
 def sequence(name: str, value: Any, what: str = "a sequence") -> list[Any]:
-    """The items of a list, tuple or other iterable as a list -- not of a string, bytes, a
-    mapping or a scalar (``robots="aibo"`` is a ValueError naming ``robots``, not a sequence
-    of the letters)."""
+    """The items of a list, tuple or other iterable as a list.
+
+    Not of a string, bytes, a mapping or a scalar (``robots="aibo"`` is a ValueError naming
+    ``robots``, not a sequence of the letters).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check: an iterable that is not a string, bytes, a mapping or a 0-d array.
+    what : str, optional
+        The expected value in words, for the message (default ``"a sequence"``).
+
+    Returns
+    -------
+    list
+        The items of ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not such an iterable, or iterating it fails.
+    """
     from collections.abc import Iterable, Mapping
     if isinstance(value, (str, bytes, Mapping)) or not isinstance(value, Iterable) or (
             isinstance(value, np.ndarray) and value.ndim == 0):
@@ -281,9 +510,28 @@ def sequence(name: str, value: Any, what: str = "a sequence") -> list[Any]:
 
 
 def generator(name: str, value: Any) -> np.random.Generator:
-    """``value`` if it is a :class:`numpy.random.Generator`; a ValueError naming ``name``
-    otherwise -- also for an int seed, a ``RandomState`` or None (every random function of
-    the package takes a Generator, so that runs are reproducible by construction)."""
+    """``value`` if it is a :class:`numpy.random.Generator`; a ValueError naming ``name`` otherwise.
+
+    Also for an int seed, a ``RandomState`` or None (every random function of the package
+    takes a Generator, so that runs are reproducible by construction).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check.
+
+    Returns
+    -------
+    numpy.random.Generator
+        ``value``, unchanged.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a :class:`numpy.random.Generator`.
+    """
     if not isinstance(value, np.random.Generator):
         raise ValueError(f"{name} must be a numpy.random.Generator (e.g. "
                          f"numpy.random.default_rng(seed)), got {type(value).__name__} "
@@ -305,8 +553,30 @@ def _scan_non_numbers(name: str, value: Any, depth: int = 0) -> None:
 
 
 def real_array(name: str, value: Any) -> NDArray[np.float64]:
-    """``value`` as a float array (entries possibly inf/NaN); ValueError naming ``name``
-    unless it is an array of real numbers (see the module docs)."""
+    """``value`` as a float array (entries possibly inf/NaN).
+
+    A ValueError naming ``name`` unless it is an array of real numbers (see the module docs).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : array_like
+        The value to check: a numpy array of integer or floating dtype, or a rectangular
+        (nested) sequence of real numbers.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``value`` as an array of dtype float64, of the same shape (an input float64 array is
+        returned as is, not copied).
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not an array of real numbers (bools, strings, complex numbers, a
+        ragged sequence, ...).
+    """
     if isinstance(value, np.ndarray):
         raw = value
     else:
@@ -360,14 +630,29 @@ def finite_array(name: str, value: ArrayLike, *, last: int | None = None,
 
     Parameters
     ----------
-    last
+    name : str
+        The argument's name, used in the error message.
+    value : array_like
+        The value to check: an array of real numbers (see :func:`real_array`).
+    last : int, optional
         Required length of the last axis (e.g. 3 for points in space).
-    ndim
+    ndim : tuple of int, optional
         Allowed numbers of dimensions.
-    shape
+    shape : tuple of (int or None), optional
         Required shape; ``None`` entries match any length (``(None, 3)``: rows of 3).
-    nonempty
-        Refuse an array without entries.
+    nonempty : bool, optional
+        Refuse an array without entries (default False).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``value`` as a float64 array of finite entries.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not an array of real numbers, its shape does not fit, it is empty
+        with ``nonempty``, or an entry is not finite.
     """
     arr = real_array(name, value)
     if ndim is not None and arr.ndim not in ndim:
@@ -388,7 +673,30 @@ def finite_array(name: str, value: ArrayLike, *, last: int | None = None,
 
 def rotation_matrix(name: str, value: ArrayLike, *, dim: int = 3,
                     atol: float = 1e-9) -> NDArray[np.float64]:
-    """A ``dim x dim`` orthonormal matrix with determinant +1."""
+    """A ``dim x dim`` orthonormal matrix with determinant +1.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : array_like, shape (dim, dim)
+        The matrix to check.
+    dim : int, optional
+        The matrix size (default 3).
+    atol : float, optional
+        Absolute tolerance of the check ``R @ R.T == I`` (default 1e-9).
+
+    Returns
+    -------
+    numpy.ndarray, shape (dim, dim)
+        ``value`` as a float64 array.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a finite ``dim x dim`` array, not orthonormal within ``atol``, or
+        has a negative determinant.
+    """
     arr = finite_array(name, value, shape=(dim, dim))
     if not np.allclose(arr @ arr.T, np.eye(dim), atol=atol) or np.linalg.det(arr) < 0:
         raise ValueError(f"{name} must be a rotation (orthonormal, det +1), got {show(arr)}")
@@ -396,7 +704,29 @@ def rotation_matrix(name: str, value: ArrayLike, *, dim: int = 3,
 
 
 def ordered_pair(lo_name: str, lo: Any, hi_name: str, hi: Any) -> tuple[float, float]:
-    """Two finite scalars with ``lo <= hi`` (e.g. the ends ``t_min``, ``t_max`` of a segment)."""
+    """Two finite scalars with ``lo <= hi`` (e.g. the ends ``t_min``, ``t_max`` of a segment).
+
+    Parameters
+    ----------
+    lo_name : str
+        The name of the lower value, used in the error message.
+    lo : object
+        The lower value: a real number.
+    hi_name : str
+        The name of the upper value, used in the error message.
+    hi : object
+        The upper value: a real number.
+
+    Returns
+    -------
+    lo, hi : float
+        The two values as finite floats.
+
+    Raises
+    ------
+    ValueError
+        If either is not a finite real scalar, or ``lo > hi``.
+    """
     a, b = finite_scalar(lo_name, lo), finite_scalar(hi_name, hi)
     if a > b:
         raise ValueError(f"{lo_name} must be <= {hi_name}, got {lo_name}={a!r}, {hi_name}={b!r}")
@@ -404,8 +734,30 @@ def ordered_pair(lo_name: str, lo: Any, hi_name: str, hi: Any) -> tuple[float, f
 
 
 def pair(name: str, value: Any, what: str = "a pair") -> tuple[Any, Any]:
-    """The two items of ``value`` (a pair such as ``(lower, upper)`` or a bracket ``(a, b)``),
-    unchecked; a ValueError naming ``name`` if it is not a sequence of exactly two items."""
+    """The two items of ``value`` (a pair such as ``(lower, upper)`` or a bracket ``(a, b)``).
+
+    The items are unchecked; a ValueError naming ``name`` if it is not a sequence of exactly
+    two items.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : sequence or numpy.ndarray
+        The value to check: a sequence (not a string or bytes) or an array of two items.
+    what : str, optional
+        The expected value in words, for the message (default ``"a pair"``).
+
+    Returns
+    -------
+    a, b : object
+        The two items of ``value``.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is a string, not a sequence or array, or does not have exactly two items.
+    """
     if isinstance(value, (str, bytes, np.str_, np.bytes_)) or not isinstance(
             value, (Sequence, np.ndarray)):
         raise ValueError(f"{name} must be {what}, got {show(value)}")
@@ -417,7 +769,27 @@ def pair(name: str, value: Any, what: str = "a pair") -> tuple[Any, Any]:
 
 
 def positive_array(name: str, value: ArrayLike, *, unit: str = "") -> NDArray[np.float64]:
-    """A finite float array whose entries are all > 0 (``unit`` is named in the message)."""
+    """A finite float array whose entries are all > 0 (``unit`` is named in the message).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : array_like
+        The value to check: an array of real numbers.
+    unit : str, optional
+        The unit of the entries, for the message (default ``""``: none).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``value`` as a float64 array of finite entries > 0.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not an array of finite real numbers, or an entry is <= 0.
+    """
     arr = finite_array(name, value)
     if np.any(arr <= 0):
         suffix = f" ({unit})" if unit else ""
@@ -447,6 +819,26 @@ def finite_result(value: Any, what: str, **arguments: Any) -> Any:
     Otherwise finite arguments overflowed inside the computation (``1.7e308`` squared, a
     division by ``5e-324``): a ValueError that names ``what`` was computed and every argument
     in ``arguments`` with its value -- never a silent ``inf`` or ``NaN``.
+
+    Parameters
+    ----------
+    value : object
+        The result to check: a float, an array, or a tuple, list, dict or dataclass of them
+        (other objects count as finite).
+    what : str
+        What was computed, for the message.
+    **arguments : object
+        The arguments of the computation, by name, shown with their values in the message.
+
+    Returns
+    -------
+    object
+        ``value``, unchanged.
+
+    Raises
+    ------
+    ValueError
+        If a float in ``value`` is ``inf`` or ``NaN``.
     """
     if _all_finite(value):
         return value
@@ -462,6 +854,17 @@ def returns_finite(func: Callable[..., Any]) -> Callable[..., Any]:
     inside it -- a float result of ``inf``/``NaN``, or Python's ``OverflowError`` / "math
     domain error" of an intermediate -- the caller gets a ValueError naming the function and
     every argument with its value instead.
+
+    Parameters
+    ----------
+    func : callable
+        The function to wrap.
+
+    Returns
+    -------
+    callable
+        The wrapped function, with the signature and metadata of ``func``
+        (:func:`functools.wraps`); it raises ``ValueError`` where the result is not finite.
     """
     sig = inspect.signature(func)
 
@@ -495,8 +898,26 @@ def returns_finite(func: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def broadcast(**arrays: ArrayLike) -> tuple[NDArray[np.float64], ...]:
-    """The arrays broadcast against each other; a ValueError naming them and their shapes if
-    they cannot be."""
+    """The arrays broadcast against each other.
+
+    A ValueError naming them and their shapes if they cannot be.
+
+    Parameters
+    ----------
+    **arrays : array_like
+        The arrays of real numbers, by argument name (the names are used in the messages).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        The float64 arrays broadcast to their common shape, in the order given (read-only
+        views, as from :func:`numpy.broadcast_arrays`).
+
+    Raises
+    ------
+    ValueError
+        If an array is not an array of real numbers, or the shapes do not broadcast.
+    """
     arrs = [real_array(k, a) for k, a in arrays.items()]
     try:
         return tuple(np.broadcast_arrays(*arrs))
@@ -507,14 +928,45 @@ def broadcast(**arrays: ArrayLike) -> tuple[NDArray[np.float64], ...]:
 
 
 def float_or_array(x: Any) -> "float | NDArray[np.float64]":
-    """A 0-d result as a Python float, anything else as a float array."""
+    """A 0-d result as a Python float, anything else as a float array.
+
+    Parameters
+    ----------
+    x : array_like
+        A number or an array convertible to float (not checked).
+
+    Returns
+    -------
+    float or numpy.ndarray
+        ``x`` as a ``float`` if it has 0 dimensions, else as a float array.
+    """
     arr = np.asarray(x, dtype=float)
     return float(arr) if arr.ndim == 0 else arr
 
 
 def pose_domain(name: str, domain: Any) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """``(lower, upper)`` of a pose domain, two length-3 vectors ``(x, y, alpha)`` with
-    ``lower <= upper`` (such as ``Field.domain``); else a ``ValueError`` naming ``name``."""
+    """``(lower, upper)`` of a pose domain: two length-3 vectors ``(x, y, alpha)``.
+
+    With ``lower <= upper`` (such as ``Field.domain``); else a ``ValueError`` naming ``name``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    domain : pair of array_like, shape (3,)
+        The bounds ``(lower, upper)``, each ``(x, y, alpha)`` (mm, mm, rad).
+
+    Returns
+    -------
+    lower, upper : numpy.ndarray, shape (3,)
+        The two bounds as float64 arrays, ``lower <= upper`` on every axis.
+
+    Raises
+    ------
+    ValueError
+        If ``domain`` is not a pair of finite length-3 vectors, or ``lower > upper`` on an
+        axis.
+    """
     lower, upper = pair(name, domain, "a pair (lower, upper) of (x, y, alpha) bounds, e.g. "
                                       "Field.domain")
     lo = finite_array(f"{name}[0]", lower, ndim=(1,), last=3)

@@ -69,20 +69,35 @@ MAX_STUDY_FRAMES = 100_000
 
 
 def soft_cut_circular(a: BoxUnion, b: BoxUnion, lam: float) -> BoxUnion:
-    r"""The soft cut (3.30)-(3.33) ``d_lambda(a, b) = a (1 - lambda) + b lambda`` of two unions
-    of ``(x, y, alpha)`` boxes, the heading taken on the circle.
+    r"""The soft cut (3.30)-(3.33) of two unions of boxes, the heading taken on the circle.
 
-    As :meth:`worldmodel.constraints.intervals.BoxUnion.soft_cut` (the union of all pairwise soft cuts,
-    (3.33)), except that for each pair the heading interval of ``b``'s box is first moved by
+    ``d_lambda(a, b) = a (1 - lambda) + b lambda`` of two unions of ``(x, y, alpha)`` boxes.
+
+    As :meth:`worldmodel.constraints.intervals.BoxUnion.soft_cut` (the union of all pairwise soft
+    cuts, (3.33)), except that for each pair the heading interval of ``b``'s box is first moved by
     the multiple of 2 pi that brings its centre nearest to the centre of ``a``'s box: the
     interpolation between headings 3.1 and -3.1 is near pi, not near 0. Headings of the
     result are wrapped into [-pi, pi] (a box crossing +-pi is split).
+
+    Parameters
+    ----------
+    a, b : BoxUnion
+        Unions of ``(x, y, alpha)`` boxes (k = 3; mm, mm, rad).
+    lam : float
+        The interpolation share lambda of (3.30), in [0, 1] (0 gives ``a``'s boxes, 1 those
+        of ``b``).
+
+    Returns
+    -------
+    BoxUnion
+        The soft cut over ``(x, y, alpha)``, headings in [-pi, pi]; empty if ``a`` or ``b``
+        is.
 
     Raises
     ------
     ValueError
         If ``a`` or ``b`` is not a union of boxes over (x, y, alpha) or ``lam`` is not in
-        [0, 1].
+        [0, 1], or the result overflows.
     """
     for name, u in (("a", a), ("b", b)):
         if not isinstance(u, BoxUnion) or u.k != 3:
@@ -106,15 +121,16 @@ def soft_cut_circular(a: BoxUnion, b: BoxUnion, lam: float) -> BoxUnion:
 
 
 class SoftCutLocator(ConstraintLocator):
-    r"""The constraint locator with the soft cut of §3.4 in place of ``increaseBoundaries``
-    (beyond the thesis).
+    r"""The constraint locator with the soft cut of §3.4 in place of ``increaseBoundaries``.
 
-    Each step is that of :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` (algorithm 5,
-    by default with the maximal consistent subset; no IDR switch unless ``idr_threshold``
-    is given). When algorithm 5 rejects the frame -- with the maximal subset: no percept
-    meets the prediction; as printed (``integration="all"``): their intersection misses
-    it -- the belief is
-    not the enlarged prediction but, starting from the prediction ``D``, for each percept
+    Beyond the thesis.
+
+    Each step is that of :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`
+    (algorithm 5, by default with the maximal consistent subset; no IDR switch unless
+    ``idr_threshold`` is given). When algorithm 5 rejects the frame -- with the maximal subset:
+    no percept meets the prediction; as printed (``integration="all"``): their intersection
+    misses it -- the belief is not the enlarged prediction but, starting from the prediction
+    ``D``, for each percept
     with a non-empty constraint ``C`` in turn: ``D n C`` if that is not empty, else the soft
     cut ``d_lambda(D, C)`` (:func:`soft_cut_circular`), reduced to the box budget after each
     percept and clipped to the field's domain. The percepts so used are marked in
@@ -123,11 +139,22 @@ class SoftCutLocator(ConstraintLocator):
 
     Parameters
     ----------
-    field, tol, **kwargs
-        As :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` (``estimator`` must be
-        ``"centre"``; ``idr_threshold`` defaults to :data:`NO_SWITCH`).
-    soft_lam
+    field : Field
+        The field, as :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`.
+    tol : Tolerances or None, optional
+        The percept tolerances, as
+        :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`.
+    soft_lam : float, optional
         The interpolation share lambda of (3.30), in (0, 1] (default 0.5).
+    **kwargs : Any
+        As :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` (``estimator``
+        must be ``"centre"``; ``idr_threshold`` defaults to :data:`NO_SWITCH`).
+
+    Raises
+    ------
+    ValueError
+        If ``soft_lam`` is not in (0, 1] or ``estimator`` is not ``"centre"``, or as
+        :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`.
     """
 
     def __init__(self, field: Field, tol: Tolerances | None = None, *, soft_lam: float = 0.5,
@@ -144,6 +171,19 @@ class SoftCutLocator(ConstraintLocator):
         super().__init__(field, tol, **kwargs)
 
     def reset(self, initial: BoxUnion | Pose2D | None = None) -> None:
+        """Start again, as :meth:`ConstraintLocator.reset`, forgetting the last soft cut.
+
+        Parameters
+        ----------
+        initial : BoxUnion or Pose2D or None, optional
+            The start belief, or a pose known exactly; ``None``: the constructor's, else the
+            whole field (global localization).
+
+        Raises
+        ------
+        ValueError
+            If ``initial`` does not meet the field's domain.
+        """
         self._soft_used = None
         super().reset(initial)
 
@@ -157,6 +197,25 @@ class SoftCutLocator(ConstraintLocator):
         return info
 
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
+        """One step of :meth:`ConstraintLocator.step`, the soft cut where the frame is rejected.
+
+        Parameters
+        ----------
+        odometry : Pose2D
+            The measured increment in the robot frame (mm, rad).
+        percepts : sequence of Percept
+            The frame's percepts.
+
+        Returns
+        -------
+        Pose2D
+            The centre estimate of the new belief (mm, rad).
+
+        Raises
+        ------
+        ValueError
+            As :meth:`ConstraintLocator.step` (an invalid ``odometry`` or ``percepts``).
+        """
         out = super().step(odometry, percepts)
         self._soft_used = None
         raw = super().info
@@ -200,6 +259,30 @@ def inconsistency_locator(method: str, field: Field = SPL_2010,
     answer by growing the belief for ever; ``"...+idr"``: the default threshold 1 of §4.2.3;
     ``"all+soft-cut"``/``"maximal+soft-cut"``: :class:`SoftCutLocator` with that
     integration (no switch). ``kwargs`` go to the locator.
+
+    Parameters
+    ----------
+    method : str
+        One of :data:`METHODS`.
+    field : Field, optional
+        The field (default :data:`~worldmodel.core.field.SPL_2010`).
+    tol : Tolerances or None, optional
+        The percept tolerances; ``None``: the locator's default.
+    **kwargs : Any
+        Further arguments of the locator
+        (:class:`~worldmodel.localization.constraint_locator.ConstraintLocator` or
+        :class:`SoftCutLocator`), not ``integration``.
+
+    Returns
+    -------
+    ConstraintLocator
+        The locator (a :class:`SoftCutLocator` for the soft-cut methods).
+
+    Raises
+    ------
+    ValueError
+        If ``method`` is not one of :data:`METHODS`, ``field`` not a
+        :class:`~worldmodel.core.field.Field`, or the locator refuses an argument.
     """
     method = v.choice("method", method, METHODS)
     v.instance("field", field, Field, "a worldmodel.core.field.Field")
@@ -222,6 +305,33 @@ def inconsistency_log(rng: np.random.Generator, n_frames: int = 160, *,
     carried to the mirror-image place in the other half (``target="mirror"``, where the lines
     look alike) or to a random pose. ``noise="uniform"`` bounds the percept noise by the
     tolerances, so that every true percept's constraint holds the truth.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The source of randomness.
+    n_frames : int, optional
+        Number of frames, 2 to ``MAX_STUDY_FRAMES`` (100000; default 160).
+    kidnap_frame : int or None, optional
+        The frame of the kidnapping, in [1, ``n_frames - 1``]; ``None`` (default):
+        ``n_frames // 2``.
+    false_line_rate : float, optional
+        Expected spurious lines per frame, >= 0 (at most 1000; default 0.3).
+    noise : {"uniform", "gaussian"}, optional
+        The :class:`~worldmodel.simulation.simulator.SensorNoise` model (default
+        ``"uniform"``).
+    target : {"mirror", "random"}, optional
+        Where the robot is carried: ``Pose2D(1500, 1000, pi)`` (default) or a random pose.
+
+    Returns
+    -------
+    Log
+        The run of :func:`~worldmodel.simulation.simulator.kidnap_scenario`.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or lies out of range.
     """
     from worldmodel.simulation import simulator
     rng = v.generator("rng", rng)
@@ -242,11 +352,32 @@ def inconsistency_run(log: Log, method: str, **kwargs: Any) -> dict[str, Any]:
     Returns a dict: ``method``; ``n_false``/``false_rejected`` (false percepts, and those not
     used in the belief); ``n_true``/``true_rejected``; ``coverage`` (share of frames whose set
     holds the truth), ``coverage_before`` (before the kidnapping) and ``coverage_after``;
-    ``recovery`` (:func:`worldmodel.simulation.harness.recovery_time` from the kidnapping, or None; None also if the log has
-    no kidnapping); ``switched`` (frames in which the IDR switch fired); ``error_after``
-    (median position error from the kidnapping on, mm); ``median_step_ms``. Percepts that
-    the IDR switch takes in count as rejected in that frame (the locator marks as used only
-    what the integration intersected).
+    ``recovery`` (:func:`worldmodel.simulation.harness.recovery_time` from the kidnapping, or
+    None; None also if the log has no kidnapping); ``switched`` (frames in which the IDR
+    switch fired); ``error_after`` (median position error from the kidnapping on, mm);
+    ``median_step_ms``. Percepts that the IDR switch takes in count as rejected in that frame
+    (the locator marks as used only what the integration intersected).
+
+    Parameters
+    ----------
+    log : Log
+        The recorded run (e.g. of :func:`inconsistency_log`).
+    method : str
+        One of :data:`METHODS`.
+    **kwargs : Any
+        Passed to :func:`inconsistency_locator` (``field``, ``tol``, locator arguments).
+
+    Returns
+    -------
+    dict
+        The counts and shares above; ``coverage_before``/``coverage_after`` are NaN when
+        there is no frame before/after the kidnapping, ``error_after`` NaN without one.
+
+    Raises
+    ------
+    ValueError
+        If ``log`` is not a :class:`~worldmodel.simulation.logs.Log`, or as
+        :func:`inconsistency_locator` and :func:`~worldmodel.simulation.harness.replay`.
     """
     v.instance("log", log, Log)
     lc = inconsistency_locator(method, **kwargs)
@@ -289,6 +420,24 @@ def summarize_inconsistency(rows: Sequence[dict[str, Any]]) -> list[dict[str, An
     means over the runs (%); ``recovered`` (runs that recovered); ``recovery_median``
     (median frames over the recovered runs, NaN if none); ``error_after`` (median over the
     runs, mm); ``median_step_ms`` (median over the runs).
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Results of :func:`inconsistency_run`, at least one, each with a ``method`` of
+        :data:`METHODS`.
+
+    Returns
+    -------
+    list of dict
+        One dict per method present (with its ``method``), with the entries above;
+        ``false_rejected``/``true_rejected`` NaN when the runs had no such percepts.
+
+    Raises
+    ------
+    ValueError
+        If ``rows`` is empty or holds something other than a dict with a ``method`` of
+        :data:`METHODS`.
     """
     rows = v.sequence("rows", rows, "a non-empty sequence of inconsistency_run dicts")
     if not rows or not all(isinstance(r, dict) and r.get("method") in METHODS for r in rows):

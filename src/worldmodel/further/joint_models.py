@@ -20,8 +20,8 @@ the ball's percept simulated (not detected in an image).
 * :func:`joint_run` is the joint loop over a whole log: per frame the locator's step, then
   the ball's constraint on the ball's set and on the pose set; with ``feedback`` the
   contracted pose set is what the next prediction starts from
-  (:meth:`~worldmodel.localization.constraint_locator.ConstraintLocator.set_belief`). The ball is perceived
-  only where the simulator's view model sees it (:func:`ball_in_view`,
+  (:meth:`~worldmodel.localization.constraint_locator.ConstraintLocator.set_belief`). The ball is
+  perceived only where the simulator's view model sees it (:func:`ball_in_view`,
   :func:`log_ball_percepts`).
 * :func:`distance_interval_from_tilt` is chapter 2's ground distance from the angle below
   the optical axis, (2.33) with the camera height taken above the ball's centre, evaluated
@@ -88,25 +88,36 @@ def ball_percept(pose: Pose2D, ball: ArrayLike, rng: np.random.Generator, *,
 
     Parameters
     ----------
-    pose
+    pose : Pose2D
         The robot's true pose.
-    ball
-        The ball's true position ``(x, y)``, mm.
-    rng
+    ball : array_like
+        The ball's true position ``(x, y)``, mm; not at the robot's position and within
+        :data:`MAX_DISTANCE` of it.
+    rng : numpy.random.Generator
         The source of the noise.
-    distance_tol
+    distance_tol : float, optional
         Relative tolerance of the distance (by the ball's size, thesis (2.17)): the measured
-        distance is the true one times ``1 + u``, ``|u| <= fraction * distance_tol``.
-    bearing_tol
-        Tolerance of the bearing, rad; the noise is uniform within ``fraction`` of it.
-    fraction
+        distance is the true one times ``1 + u``, ``|u| <= fraction * distance_tol``; in
+        ``[0, 0.9]`` (default 0.15).
+    bearing_tol : float, optional
+        Tolerance of the bearing, rad; the noise is uniform within ``fraction`` of it; in
+        ``[0, pi]`` (default 0.08).
+    fraction : float, optional
         Share of the tolerances the noise uses, in ``[0, 1]``; below 1 the true ball always
-        satisfies the constraints of :func:`percept_ranges`.
+        satisfies the constraints of :func:`percept_ranges` (default 0.9).
 
     Returns
     -------
-    (distance, bearing)
-        Measured ground distance (mm) and bearing relative to the heading (rad).
+    distance : float
+        Measured ground distance (mm).
+    bearing : float
+        Measured bearing relative to the heading (rad), wrapped to ``[-pi, pi]``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range, or the ball lies at the robot's position or
+        beyond :data:`MAX_DISTANCE`.
     """
     pose = v.instance("pose", pose, Pose2D)
     b = v.finite_array("ball", ball, ndim=(1,), last=2)
@@ -134,6 +145,29 @@ def percept_ranges(distance: float, bearing: float, *, distance_tol: float = 0.1
 
     With ``|d_hat - d| <= distance_tol * d`` the true distance lies in
     ``[d_hat / (1 + tol), d_hat / (1 - tol)]``; the bearing in ``bearing +- bearing_tol``.
+
+    Parameters
+    ----------
+    distance : float
+        The measured ground distance ``d_hat`` (mm), in ``(0, MAX_DISTANCE]``.
+    bearing : float
+        The measured bearing relative to the heading (rad), finite.
+    distance_tol : float, optional
+        Relative tolerance of the distance, in ``[0, 0.9]`` (default 0.15).
+    bearing_tol : float, optional
+        Tolerance of the bearing (rad), in ``[0, pi]`` (default 0.08).
+
+    Returns
+    -------
+    distance_range : tuple of float
+        ``(lower, upper)`` of the true distance (mm).
+    bearing_range : tuple of float
+        ``(lower, upper)`` of the true bearing (rad), not wrapped.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range.
     """
     d = v.positive_scalar("distance", distance)
     if d > MAX_DISTANCE:
@@ -163,10 +197,25 @@ def sector_bounds(r_range: tuple[float, float], t_range: tuple[float, float],
     converges to the sector as ``n`` grows -- the landmark ring of (4.12) cut by the bearing
     condition (4.13), seen from the robot.
 
+    Parameters
+    ----------
+    r_range : tuple of float
+        ``(lower, upper)`` of the radius (mm), ``0 <= lower <= upper``.
+    t_range : tuple of float
+        ``(lower, upper)`` of the angle (rad), ``lower <= upper``; a range of ``2 pi`` or more
+        is the full circle (then at least 4 pieces).
+    n : int, optional
+        Number of pieces, in ``[1, 10000]`` (default 4).
+
     Returns
     -------
-    ndarray
-        ``(n, 2, 2)`` bounds ``[box, axis, (lower, upper)]``.
+    bounds : numpy.ndarray
+        ``(n, 2, 2)`` bounds ``[box, axis, (lower, upper)]`` (mm).
+
+    Raises
+    ------
+    ValueError
+        If a range is not an ordered pair, the radius is negative, or ``n`` is out of range.
     """
     r_lo, r_hi = _range("r_range", r_range, positive=True)
     t_lo, t_hi = _range("t_range", t_range)
@@ -195,17 +244,23 @@ def ball_set(poses: BoxUnion, distance: tuple[float, float],
 
     Parameters
     ----------
-    poses
+    poses : BoxUnion
         The pose set, ``k = 3``.
-    distance, bearing
-        The intervals of :func:`percept_ranges` (mm; rad relative to the heading).
-    n_sectors
-        Pieces per pose box.
+    distance, bearing : tuple of float
+        The intervals of :func:`percept_ranges` (mm, ``>= 0``; rad relative to the heading).
+    n_sectors : int, optional
+        Pieces per pose box, in ``[1, 10000]`` (default 4).
 
     Returns
     -------
-    BoxUnion
-        ``k = 2``, ``n_sectors`` boxes per pose box.
+    ball : BoxUnion
+        ``k = 2``, ``n_sectors`` boxes per pose box (mm); empty for an empty pose set.
+
+    Raises
+    ------
+    ValueError
+        If ``poses`` is not a ``k = 3`` :class:`BoxUnion`, an interval is not an ordered pair
+        (or the distance is negative), or ``n_sectors`` is out of range.
     """
     poses = _pose_set("poses", poses)
     d = _range("distance", distance, positive=True)
@@ -233,6 +288,31 @@ def contract_poses(poses: BoxUnion, ball: BoxUnion, distance: tuple[float, float
     heading pieces; each piece keeps the bounding box of its position interval intersected
     with ``ball`` minus the sector pieces (a sound outer contraction; pieces with nothing
     left are dropped). The result is a subset of ``poses``.
+
+    Parameters
+    ----------
+    poses : BoxUnion
+        The pose set, ``k = 3`` (mm, mm, rad).
+    ball : BoxUnion
+        The set the ball lies in, ``k = 2`` (mm).
+    distance, bearing : tuple of float
+        The intervals of :func:`percept_ranges` (mm, ``>= 0``; rad relative to the heading).
+    n_split : int, optional
+        Heading pieces per pose box, in ``[1, 10000]`` (default 4).
+    n_sectors : int, optional
+        Sector pieces per heading piece (:func:`sector_bounds`), in ``[1, 10000]``
+        (default 2).
+
+    Returns
+    -------
+    contracted : BoxUnion
+        ``k = 3``, at most ``n_split`` boxes per pose box; empty where no pose is consistent.
+
+    Raises
+    ------
+    ValueError
+        If ``poses`` or ``ball`` has the wrong type or number of axes, an interval is not an
+        ordered pair (or the distance is negative), or a count is out of range.
     """
     poses = _pose_set("poses", poses)
     ball = v.instance("ball", ball, BoxUnion)
@@ -276,10 +356,17 @@ class BallGrid:
 
     Parameters
     ----------
-    x_range, y_range
-        The rectangle, mm.
-    cell
-        Cell width, mm.
+    x_range, y_range : tuple of float
+        The rectangle, mm: ``(lower, upper)`` with ``lower < upper`` (defaults
+        ``(-4000, 4000)`` and ``(-3000, 3000)``).
+    cell : float
+        Cell width, mm, positive (default 25); at most 4000 cells a side.
+
+    Raises
+    ------
+    ValueError
+        If a range is not ordered, ``cell`` is not positive, or a side has more than 4000
+        cells.
 
     Notes
     -----
@@ -323,7 +410,23 @@ class BallGrid:
                 math.ceil((self.y_range[1] - self.y_range[0]) / self.cell))
 
     def rasterize(self, boxes: BoxUnion) -> NDArray[np.bool_]:
-        """The ``(nx, ny)`` mask of the cells that meet a box of ``boxes`` (``k = 2``)."""
+        """The ``(nx, ny)`` mask of the cells that meet a box of ``boxes`` (``k = 2``).
+
+        Parameters
+        ----------
+        boxes : BoxUnion
+            The set, ``k = 2`` (mm); parts outside the rectangle are clipped.
+
+        Returns
+        -------
+        mask : numpy.ndarray of bool
+            ``(nx, ny)``, True for every cell whose closed square meets a box.
+
+        Raises
+        ------
+        ValueError
+            If ``boxes`` is not a ``k = 2`` :class:`BoxUnion`.
+        """
         boxes = v.instance("boxes", boxes, BoxUnion)
         if boxes.k != 2:
             raise ValueError(f"boxes must have k = 2 axes, got k = {boxes.k}")
@@ -347,12 +450,48 @@ class BallGrid:
         return mask
 
     def area(self, mask: NDArray[np.bool_]) -> float:
-        """Area of the marked cells, mm²."""
+        """Area of the marked cells, mm².
+
+        Parameters
+        ----------
+        mask : numpy.ndarray of bool
+            A mask of this grid, shape :attr:`shape`.
+
+        Returns
+        -------
+        area : float
+            Number of marked cells times the cell's area (mm²).
+
+        Raises
+        ------
+        ValueError
+            If ``mask`` is not a boolean array of shape :attr:`shape`.
+        """
         m = self._mask(mask)
         return float(m.sum()) * self.cell ** 2
 
     def contains(self, mask: NDArray[np.bool_], point: ArrayLike) -> bool:
-        """Whether the cell of ``point`` (or a neighbour it touches) is marked."""
+        """Whether the cell of ``point`` (or a neighbour it touches) is marked.
+
+        Parameters
+        ----------
+        mask : numpy.ndarray of bool
+            A mask of this grid, shape :attr:`shape`.
+        point : array_like
+            ``(x, y)``, mm, finite.
+
+        Returns
+        -------
+        inside : bool
+            True if a cell whose closed square holds ``point`` is marked; False outside the
+            rectangle.
+
+        Raises
+        ------
+        ValueError
+            If ``mask`` is not a boolean array of shape :attr:`shape` or ``point`` is not a
+            finite pair.
+        """
         m = self._mask(mask)
         p = v.finite_array("point", point, ndim=(1,), last=2)
         nx, ny = self.shape
@@ -363,8 +502,28 @@ class BallGrid:
         return any(0 <= i < nx and 0 <= j < ny and bool(m[i, j]) for i in ii for j in jj)
 
     def tiles(self, mask: NDArray[np.bool_], tile: int = 8) -> BoxUnion:
-        """An outer box cover of the mask: the ``tile x tile``-cell squares that hold a cell
-        (in row-major order of the squares)."""
+        """An outer box cover of the mask: the ``tile x tile``-cell squares that hold a cell.
+
+        In row-major order of the squares.
+
+        Parameters
+        ----------
+        mask : numpy.ndarray of bool
+            A mask of this grid, shape :attr:`shape`.
+        tile : int, optional
+            Side of a square in cells, in ``[1, 4000]`` (default 8).
+
+        Returns
+        -------
+        boxes : BoxUnion
+            ``k = 2`` (mm), one box per square holding a marked cell; empty for an empty mask.
+
+        Raises
+        ------
+        ValueError
+            If ``mask`` is not a boolean array of shape :attr:`shape` or ``tile`` is out of
+            range.
+        """
         m = self._mask(mask)
         t = v.integer("tile", tile, minimum=1, maximum=4000)
         nx, ny = self.shape
@@ -386,6 +545,19 @@ class BallGrid:
 @dataclass(frozen=True)
 class WindowResult:
     """The result of :func:`window_models`.
+
+    Parameters
+    ----------
+    ball_sequential, ball_joint : numpy.ndarray of bool
+        Grid masks of the ball's set: pose first, then ball; and joint.
+    poses_joint : tuple of BoxUnion
+        The pose sets after the joint contraction (one per frame).
+    area_sequential, area_joint : float
+        The masks' areas, mm².
+    pose_area_before, pose_area_after : float
+        Summed ``(x, y)`` areas (union, mm²) of the pose sets before and after.
+    iterations : int
+        Rounds of the joint fixed point that were run.
 
     Attributes
     ----------
@@ -429,15 +601,30 @@ def window_models(pose_sets: Sequence[BoxUnion],
 
     Parameters
     ----------
-    pose_sets
-        One pose set (``k = 3``) per frame, from any locator.
-    ranges
-        Per frame, the ``(distance, bearing)`` intervals of :func:`percept_ranges`.
-    grid
+    pose_sets : sequence of BoxUnion
+        One pose set (``k = 3``) per frame, from any locator; not empty.
+    ranges : sequence of tuple
+        Per frame, the ``(distance, bearing)`` intervals of :func:`percept_ranges`; one per
+        pose set.
+    grid : BallGrid
         Where areas are measured.
-    iterations, n_sectors, n_split, tile
-        Rounds of the joint propagation; sector pieces of :func:`ball_set`; heading pieces
-        of :func:`contract_poses`; tile size (cells) of the ball boxes used to contract.
+    iterations, n_sectors, n_split, tile : int, optional
+        Rounds of the joint propagation, in ``[0, 100]`` (default 3); sector pieces of
+        :func:`ball_set`, in ``[1, 10000]`` (default 4); heading pieces of
+        :func:`contract_poses`, in ``[1, 10000]`` (default 4); tile size (cells) of the ball
+        boxes used to contract, in ``[1, 4000]`` (default 4).
+
+    Returns
+    -------
+    result : WindowResult
+        Both models' ball masks and areas, the contracted pose sets, their areas and the
+        rounds run.
+
+    Raises
+    ------
+    ValueError
+        If ``pose_sets`` is empty or not of ``k = 3`` pose sets, ``ranges`` does not have one
+        pair of ordered intervals per pose set, or a count is out of range.
     """
     pose_sets = v.sequence("pose_sets", pose_sets, "a sequence of BoxUnion")
     ranges = v.sequence("ranges", ranges, "a sequence of (distance, bearing) pairs")
@@ -492,10 +679,27 @@ def distance_from_tilt(tilt: float, delta: float, height: float, rho: float = 0.
     the point ``rho`` above the ground (the ball's centre: its radius), ``beta`` the tilt,
     ``delta`` the measured angle of the point below the optical axis.
 
+    Parameters
+    ----------
+    tilt : float
+        The camera tilt ``beta`` (rad), finite.
+    delta : float
+        The angle of the point below the optical axis (rad), finite.
+    height : float
+        The camera height above the ground (mm), positive.
+    rho : float, optional
+        The point's height above the ground (mm), in ``[0, height)`` (default 0).
+
+    Returns
+    -------
+    distance : float
+        The ground distance ``d`` (mm).
+
     Raises
     ------
     ValueError
-        If ``rho >= height`` or ``tilt + delta`` is not in ``(0, pi/2)`` (above the horizon).
+        If ``rho >= height`` or ``tilt + delta`` is not in ``(0, pi/2)`` (above the horizon),
+        or the distance exceeds the float range.
     """
     b = v.finite_scalar("tilt", tilt)
     dl = v.finite_scalar("delta", delta)
@@ -514,8 +718,30 @@ def distance_from_tilt(tilt: float, delta: float, height: float, rho: float = 0.
 
 
 def angle_below_axis(tilt: float, distance: float, height: float, rho: float = 0.0) -> float:
-    r"""The angle ``delta`` below the optical axis at which a point at ``distance`` is seen,
-    the inverse of :func:`distance_from_tilt`: :math:`\delta = \arctan((h - \rho)/d) - \beta`.
+    r"""The angle ``delta`` below the optical axis at which a point at ``distance`` is seen.
+
+    The inverse of :func:`distance_from_tilt`: :math:`\delta = \arctan((h - \rho)/d) - \beta`.
+
+    Parameters
+    ----------
+    tilt : float
+        The camera tilt ``beta`` (rad), finite.
+    distance : float
+        The point's ground distance ``d`` (mm), positive.
+    height : float
+        The camera height above the ground (mm), positive.
+    rho : float, optional
+        The point's height above the ground (mm), in ``[0, height)`` (default 0).
+
+    Returns
+    -------
+    delta : float
+        The angle below the optical axis (rad).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of its range or ``rho >= height``.
     """
     b = v.finite_scalar("tilt", tilt)
     d = v.positive_scalar("distance", distance)
@@ -541,11 +767,32 @@ def distance_interval_from_tilt(tilt: tuple[float, float], delta: tuple[float, f
     height interval that holds the true height) gives a distance interval that holds the
     true distance.
 
+    Parameters
+    ----------
+    tilt : tuple of float
+        ``(lower, upper)`` of the camera tilt (rad).
+    delta : tuple of float
+        ``(lower, upper)`` of the angle below the optical axis (rad).
+    height : float
+        The nominal camera height ``h_0`` above the ground (mm), positive.
+    rho : float, optional
+        The point's height above the ground (mm), ``>= 0`` (default 0).
+    max_distance : float, optional
+        The detection range (mm), positive (default 10000): both ends are clipped to it.
+    height_error : float, optional
+        The height's tolerance ``e`` (mm), ``>= 0`` (default 0).
+
+    Returns
+    -------
+    d_lo, d_hi : float
+        The distance interval (mm), ``d_lo <= d_hi <= max_distance``.
+
     Raises
     ------
     ValueError
         If the upper sum is not in ``(0, pi/2)`` (the point would lie above the horizon for
-        every tilt of the interval), or ``rho >= height - height_error``.
+        every tilt of the interval), or ``rho >= height - height_error``, or an argument is
+        out of its range.
     """
     t = _range("tilt", tilt)
     dl = _range("delta", delta)
@@ -586,16 +833,28 @@ def walk_error_bounds(body: Body, gait: Gait, *, k_sigma: float = 4.0) -> tuple[
     exceeded with probability about 6e-5 per frame); the roll term bounds how much a roll
     shortens the tilt, :math:`\arcsin(\cos r \sin\theta) \ge \theta - \tan\theta(1-\cos r)`.
 
+    Parameters
+    ----------
+    body : Body
+        The robot's body, without a neck chain (e.g. ``walk.HUMANOID``).
+    gait : Gait
+        The walk's parameters.
+    k_sigma : float, optional
+        Standard deviations the Gaussian terms are bounded by, in ``[0, 10]`` (default 4).
+
     Returns
     -------
-    (tilt_bound, height_bound)
-        rad, mm.
+    tilt_bound : float
+        Bound on the tilt error (rad).
+    height_bound : float
+        Bound on the height error (mm).
 
     Raises
     ------
     ValueError
         If ``body`` has a neck chain (its height depends on the neck angle; not covered) or
-        ``k_sigma`` is not in [0, 10].
+        ``k_sigma`` is not in [0, 10], or the head tilt plus the largest pitch reaches
+        ``pi/2``.
     """
     body = v.instance("body", body, Body)
     gait = v.instance("gait", gait, Gait)
@@ -622,10 +881,33 @@ def walk_error_bounds(body: Body, gait: Gait, *, k_sigma: float = 4.0) -> tuple[
 
 
 def ball_in_view(world: World, pose: Pose2D, pan: float, ball: ArrayLike) -> bool:
-    r"""Whether the ball's foot point lies in the camera's view from ``pose`` with head pan
-    ``pan``: within half the horizontal opening angle of the pan and between the nearest and
+    r"""Whether the ball's foot point lies in the camera's view from ``pose`` with head pan ``pan``.
+
+    Within half the horizontal opening angle of the pan and between the nearest and
     farthest visible ground distance (:class:`~worldmodel.simulation.simulator.ViewModel`, the
-    simulator's approximation of the limited view, §4.3.1). Occlusion is ignored."""
+    simulator's approximation of the limited view, §4.3.1). Occlusion is ignored.
+
+    Parameters
+    ----------
+    world : World
+        The simulated world (its camera gives the view).
+    pose : Pose2D
+        The robot's pose.
+    pan : float
+        The head pan (rad), in ``[-pi, pi]``.
+    ball : array_like
+        The ball's position ``(x, y)``, mm, finite.
+
+    Returns
+    -------
+    visible : bool
+        True if the ball is in view (False beyond the float range).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
+    """
     world = v.instance("world", world, World)
     pose = v.instance("pose", pose, Pose2D)
     pn = v.in_range("pan", pan, -math.pi, math.pi)
@@ -642,20 +924,38 @@ def log_ball_percepts(log: Log, world: World, ball: ArrayLike, rng: np.random.Ge
                       distance_tol: float = 0.15, bearing_tol: float = 0.08,
                       fraction: float = 0.9
                       ) -> list[tuple[tuple[float, float], tuple[float, float]] | None]:
-    r"""Simulated ball percepts over a log: per frame the intervals of :func:`percept_ranges`
-    for a :func:`ball_percept` from the frame's true pose, or ``None`` where the resting ball
-    is not in view (:func:`ball_in_view` with the frame's head pan) or lies at the robot.
+    r"""Simulated ball percepts over a log.
+
+    Per frame the intervals of :func:`percept_ranges` for a :func:`ball_percept` from the
+    frame's true pose, or ``None`` where the resting ball is not in view (:func:`ball_in_view`
+    with the frame's head pan) or lies at the robot.
 
     Parameters
     ----------
-    log
-        A simulated :class:`~worldmodel.simulation.logs.Log` (its true poses and head pans are used).
-    world
+    log : Log
+        A simulated :class:`~worldmodel.simulation.logs.Log` (its true poses and head pans
+        are used).
+    world : World
         The world the log was simulated in (its camera gives the view).
-    ball
-        The ball's true position, mm.
-    rng, distance_tol, bearing_tol, fraction
+    ball : array_like
+        The ball's true position ``(x, y)``, mm.
+    rng : numpy.random.Generator
         As :func:`ball_percept`.
+    distance_tol, bearing_tol, fraction : float, optional
+        As :func:`ball_percept`: in ``[0, 0.9]`` (default 0.15), ``[0, pi]`` rad (default
+        0.08), ``[0, 1]`` (default 0.9).
+
+    Returns
+    -------
+    percepts : list of tuple or None
+        One entry per frame: the ``(distance, bearing)`` intervals of :func:`percept_ranges`
+        (mm; rad), or None where the ball is not seen (within 1 mm of the robot or not in
+        view).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
     """
     log = v.instance("log", log, Log)
     world = v.instance("world", world, World)
@@ -683,6 +983,27 @@ def log_ball_percepts(log: Log, world: World, ball: ArrayLike, rng: np.random.Ge
 class JointRun:
     """The result of :func:`joint_run`, per frame (after the frame's step and ball update).
 
+    Parameters
+    ----------
+    seen : numpy.ndarray of bool
+        Per frame, whether it had a ball percept.
+    poses : tuple of BoxUnion
+        Per frame, the locator's belief after the frame.
+    contracted : tuple of BoxUnion
+        Per frame, the belief contracted by the ball.
+    pose_area : numpy.ndarray
+        Per frame, the ``(x, y)`` area of ``poses`` (mm²).
+    ball_area : numpy.ndarray
+        Per frame, the area of the ball's grid mask (mm²).
+    pose_in, ball_in : numpy.ndarray of bool
+        Per frame, whether ``poses`` holds the true pose, the mask the true ball.
+    ball_mask : numpy.ndarray of bool
+        The ball's grid mask after the last frame.
+    n_empty : int
+        Frames whose contraction came out empty.
+    n_ball_reset : int
+        Frames whose ball set did not meet the mask.
+
     Attributes
     ----------
     seen
@@ -693,7 +1014,8 @@ class JointRun:
         The belief contracted by the ball (equal to the step's belief where the frame saw
         no ball); with ``feedback`` this is ``poses``.
     pose_area
-        ``(x, y)`` area of ``poses`` (mm², :func:`~worldmodel.localization.constraint_locator.xy_area`).
+        ``(x, y)`` area of ``poses`` (mm²,
+        :func:`~worldmodel.localization.constraint_locator.xy_area`).
     ball_area
         Area of the ball's grid mask (mm²); the whole grid before the first percept.
     pose_in, ball_in
@@ -730,28 +1052,43 @@ def joint_run(log: Log, locator: ConstraintLocator,
     by the ball percept and the mask (:func:`contract_poses`, with the mask's tiles as the
     ball's boxes), and the mask once more with the ball set of the contracted belief. With
     ``feedback`` the contracted belief replaces the locator's
-    (:meth:`~worldmodel.localization.constraint_locator.ConstraintLocator.set_belief`), so that the next
-    prediction starts from it; without, the locator runs as alone and the contraction is
+    (:meth:`~worldmodel.localization.constraint_locator.ConstraintLocator.set_belief`), so that
+    the next prediction starts from it; without, the locator runs as alone and the contraction is
     only recorded. The truth is never used by the model (``log``'s true poses and ``ball``
     only fill ``pose_in``/``ball_in``).
 
     Parameters
     ----------
-    log
+    log : Log
         The log played (odometry and percepts; the true poses for ``pose_in``).
-    locator
-        A :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`; it is ``reset()`` first.
-    ball_percepts
+    locator : ConstraintLocator
+        A :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`; it is
+        ``reset()`` first.
+    ball_percepts : sequence of tuple or None
         One entry per frame: ``(distance, bearing)`` intervals of :func:`percept_ranges`,
         or ``None`` where the ball is not seen (:func:`log_ball_percepts`).
-    grid
+    grid : BallGrid
         Where the ball's set lives.
-    feedback
-        Whether the contracted belief is fed back into the locator.
-    ball
-        The true ball, for ``ball_in`` only; ``None`` leaves ``ball_in`` False.
-    n_sectors, n_split, tile
-        As :func:`window_models`.
+    feedback : bool, optional
+        Whether the contracted belief is fed back into the locator (default True).
+    ball : array_like or None, optional
+        The true ball ``(x, y)`` (mm), for ``ball_in`` only; ``None`` (default) leaves
+        ``ball_in`` False.
+    n_sectors, n_split, tile : int, optional
+        As :func:`window_models`: in ``[1, 10000]`` (default 4), ``[1, 10000]`` (default 4),
+        ``[1, 4000]`` cells (default 2).
+
+    Returns
+    -------
+    run : JointRun
+        Per frame the beliefs, the areas and whether they hold the truth; the final ball
+        mask and the counts of empty contractions and ball resets.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range, or ``ball_percepts`` does
+        not have one entry per frame.
     """
     log = v.instance("log", log, Log)
     locator = v.instance("locator", locator, ConstraintLocator,

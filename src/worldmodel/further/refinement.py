@@ -1,7 +1,7 @@
 r"""Boundary-refining covers: the package learns from a paving (chapter 5.4, beyond the thesis).
 
-The thesis' covers (§4.1, :func:`~worldmodel.localization.percept_constraints.percept_boxes`) tile a
-landmark's ring into cells of one fixed side and keep every cell whole, so they converge only
+The thesis' covers (§4.1, :func:`~worldmodel.localization.percept_constraints.percept_boxes`)
+tile a landmark's ring into cells of one fixed side and keep every cell whole, so they converge only
 as fast as the cells shrink. An interval solver (Codac, chapter 5.4) contracts each box with
 the exact relations and bisects only the boxes it cannot decide. This module does the same
 with the package's own constraints, starting from the package's coarse covers:
@@ -286,8 +286,8 @@ def landmark_box_test(percept: LandmarkPercept, field: Field, tol: Tolerances,
 
     The constraint is the union over the landmarks ``P`` of the percept's colour of
     ``{|f^P_d - d^| <= eps_d} ∩ {|wrap(f^P_beta - beta^)| <= eps_beta}`` (as
-    :func:`~worldmodel.localization.percept_constraints.in_landmark_constraint`). For a box the exact
-    range ``[d_min, d_max]`` of the distance (4.10) and the exact range ``[phi_min, phi_max]``
+    :func:`~worldmodel.localization.percept_constraints.in_landmark_constraint`). For a box the
+    exact range ``[d_min, d_max]`` of the distance (4.10) and the exact range ``[phi_min, phi_max]``
     of the direction ``atan2(y_P - y, x_P - x)`` (4.11) (spanned by the corners when the box
     misses ``P``, the full circle otherwise) bound the residual of (4.13) by
     ``[phi_min - alpha_max - beta^, phi_max - alpha_min - beta^]``, compared modulo ``2 pi``.
@@ -297,19 +297,24 @@ def landmark_box_test(percept: LandmarkPercept, field: Field, tol: Tolerances,
 
     Parameters
     ----------
-    percept
+    percept : LandmarkPercept
         The :class:`~worldmodel.localization.percepts.LandmarkPercept` ``(colour, d^, beta^)``.
-    field
+    field : Field
         The :class:`~worldmodel.core.field.Field` (its landmarks of the percept's colour).
-    tol
+    tol : Tolerances
         The :class:`~worldmodel.localization.percepts.Tolerances` (``eps_d``, ``eps_beta``).
-    boxes
+    boxes : BoxUnion
         A :class:`~worldmodel.constraints.intervals.BoxUnion` over ``(x, y, alpha)``.
 
     Returns
     -------
-    numpy.ndarray
+    status : numpy.ndarray
         ``int8`` status per box: ``1`` inside, ``-1`` outside, ``0`` undecided.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type (``boxes`` not a ``k = 3`` :class:`BoxUnion`).
     """
     pc = v.instance("percept", percept, LandmarkPercept)
     f, t, bx = _field(field), _tol(tol), as_box_union("boxes", boxes, k=3)
@@ -421,14 +426,25 @@ def line_box_test(percept: LinePercept, field: Field, tol: Tolerances, boxes: Bo
 
     Parameters
     ----------
-    percept
+    percept : LinePercept
         The :class:`~worldmodel.localization.percepts.LinePercept`.
-    field
+    field : Field
         The :class:`~worldmodel.core.field.Field` (its lines).
-    tol
+    tol : Tolerances
         The :class:`~worldmodel.localization.percepts.Tolerances`.
-    boxes
+    boxes : BoxUnion
         A :class:`~worldmodel.constraints.intervals.BoxUnion` over ``(x, y, alpha)``.
+
+    Returns
+    -------
+    status : numpy.ndarray
+        ``int8`` status per box: ``1`` inside (:data:`INSIDE`), ``-1`` outside
+        (:data:`OUTSIDE`), ``0`` undecided (:data:`UNDECIDED`).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type (``boxes`` not a ``k = 3`` :class:`BoxUnion`).
     """
     pc = v.instance("percept", percept, LinePercept)
     f, t, bx = _field(field), _tol(tol), as_box_union("boxes", boxes, k=3)
@@ -437,7 +453,30 @@ def line_box_test(percept: LinePercept, field: Field, tol: Tolerances, boxes: Bo
 
 def percept_box_test(percept: Percept, field: Field, tol: Tolerances, boxes: BoxUnion
                      ) -> NDArray[np.int8]:
-    """:func:`landmark_box_test` or :func:`line_box_test`, by the percept's type."""
+    """:func:`landmark_box_test` or :func:`line_box_test`, by the percept's type.
+
+    Parameters
+    ----------
+    percept : LandmarkPercept or LinePercept
+        The percept.
+    field : Field
+        The :class:`~worldmodel.core.field.Field`.
+    tol : Tolerances
+        The :class:`~worldmodel.localization.percepts.Tolerances`.
+    boxes : BoxUnion
+        A :class:`~worldmodel.constraints.intervals.BoxUnion` over ``(x, y, alpha)``.
+
+    Returns
+    -------
+    status : numpy.ndarray
+        ``int8`` status per box: ``1`` inside, ``-1`` outside, ``0`` undecided.
+
+    Raises
+    ------
+    ValueError
+        If ``percept`` is neither a landmark nor a line percept, or another argument has the
+        wrong type.
+    """
     pc = _percept("percept", percept)
     if isinstance(pc, LandmarkPercept):
         return landmark_box_test(pc, field, tol, boxes)
@@ -502,13 +541,36 @@ def contract_boxes(percept: Percept, field: Field, tol: Tolerances, boxes: BoxUn
     and the positions to the hull of ``P - rho (cos phi, sin phi)`` with ``rho`` in the ring
     ``[d^ - eps_d, d^ + eps_d]`` ∩ the box's distance range and ``phi`` in those directions.
     For a line (4.28)-(4.30): the headings to ``beta_L + s pi/2 - beta^ ± eps_beta`` and, for
-    axis-parallel lines, the positions to the rectangle of :func:`~worldmodel.localization.percept_constraints.line_boxes`.
+    axis-parallel lines, the positions to the rectangle of
+    :func:`~worldmodel.localization.percept_constraints.line_boxes`.
     Over the alternatives (landmarks of the colour, lines and sides) the hull is taken; a
     box no alternative can meet is dropped. Every pose of a box that satisfies the
     constraint stays in its contracted box (outward by :data:`REL_SLACK`).
 
-    Returns a :class:`~worldmodel.constraints.intervals.BoxUnion` with one box per kept input box, in
-    order.
+    Returns a :class:`~worldmodel.constraints.intervals.BoxUnion` with one box per kept input
+    box, in order.
+
+    Parameters
+    ----------
+    percept : LandmarkPercept or LinePercept
+        The percept whose constraint contracts.
+    field : Field
+        The :class:`~worldmodel.core.field.Field`.
+    tol : Tolerances
+        The :class:`~worldmodel.localization.percepts.Tolerances`.
+    boxes : BoxUnion
+        A :class:`~worldmodel.constraints.intervals.BoxUnion` over ``(x, y, alpha)``.
+
+    Returns
+    -------
+    contracted : BoxUnion
+        ``k = 3``, one box per kept input box, in order; ``boxes`` itself if it is empty.
+
+    Raises
+    ------
+    ValueError
+        If ``percept`` is neither a landmark nor a line percept, or another argument has the
+        wrong type.
     """
     pc = _percept("percept", percept)
     f, t, bx = _field(field), _tol(tol), as_box_union("boxes", boxes, k=3)
@@ -601,22 +663,36 @@ def refine_frame(boxes: BoxUnion, percepts: Sequence[Percept], field: Field,
 
     Parameters
     ----------
-    boxes
-        The start cover, a :class:`~worldmodel.constraints.intervals.BoxUnion` over ``(x, y, alpha)``.
-    percepts
+    boxes : BoxUnion
+        The start cover, a :class:`~worldmodel.constraints.intervals.BoxUnion` over
+        ``(x, y, alpha)``.
+    percepts : sequence of LandmarkPercept or LinePercept
         The frame's percepts.
-    field, tol
-        The field and the tolerances of the constraints.
-    width
+    field : Field
+        The field of the constraints.
+    tol : Tolerances
+        The tolerances of the constraints.
+    width : float
         The resolution (>= 1): mm in x and y (and in the scaled heading).
-    alpha_scale
+    alpha_scale : float, optional
         The heading's weight in the widths (0 .. 1e4): :data:`ALPHA_SCALE` (1000) bisects
         the heading as Codac does (width in mrad); the default 0 never bisects it -- the
         contraction already cuts each box's headings to the hull that its positions allow,
         which is what the thesis' cells do (chapter 5.4 measures both).
-    max_boxes
-        The box budget: when bisecting would exceed it, the undecided boxes are kept as they
-        are (the result stays an outer cover).
+    max_boxes : int, optional
+        The box budget (1 .. 1e8, default :data:`MAX_BOXES`): when bisecting would exceed
+        it, the undecided boxes are kept as they are (the result stays an outer cover).
+
+    Returns
+    -------
+    refined : BoxUnion
+        ``k = 3``, the refined outer cover, within ``boxes``; ``boxes`` itself if it is
+        empty.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
     """
     bx = as_box_union("boxes", boxes, k=3)
     pcs = _percepts("percepts", percepts)
@@ -684,15 +760,27 @@ def pull_back(boxes: BoxUnion, odometry: Pose2D, bound: ArrayLike, *,
 
     Parameters
     ----------
-    boxes
+    boxes : BoxUnion
         Poses at the second frame, a :class:`~worldmodel.constraints.intervals.BoxUnion` over
         ``(x, y, alpha)``.
-    odometry
-        The measured step (robot frame).
-    bound
-        ``(e_x, e_y, e_alpha)``: the error bound (mm, mm, rad), each >= 0.
-    heading_pieces
-        Slices of the heading (1 .. 1024).
+    odometry : Pose2D
+        The measured step (robot frame), at most 1e6 mm long.
+    bound : array_like
+        ``(e_x, e_y, e_alpha)``: the error bound (mm, mm, rad), each >= 0, ``e_x, e_y <=
+        1e6`` mm and ``e_alpha <= pi``.
+    heading_pieces : int, optional
+        Slices of the heading (1 .. 1024, default 1).
+
+    Returns
+    -------
+    pulled_back : BoxUnion
+        ``k = 3``, headings wrapped into ``[-pi, pi]``; ``boxes`` itself if it is empty.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range, or the result is not
+        finite.
     """
     bx, o = as_box_union("boxes", boxes, k=3), _motion(odometry)
     bd, k = _bound(bound), _heading_pieces(heading_pieces)
@@ -866,19 +954,34 @@ def odometry_box_test(boxes: BoxUnion, previous: BoxUnion,
 
     Parameters
     ----------
-    boxes
-        Boxes of poses at the second frame.
-    previous
+    boxes : BoxUnion
+        Boxes of poses at the second frame (``k = 3``).
+    previous : BoxUnion
         An outer cover of the first frame's set (cut to the field's domain: the robot stood
         on the carpet then too).
-    previous_percepts
+    previous_percepts : sequence of LandmarkPercept or LinePercept
         The first frame's percepts (for the certificate of "inside").
-    odometry, bound
-        The step and its error bound, as in :func:`pull_back`.
-    field, tol
-        The field and the tolerances.
-    heading_pieces
-        Slices of the pulled-back heading (1 .. 1024).
+    odometry : Pose2D
+        The step, as in :func:`pull_back`.
+    bound : array_like
+        Its error bound ``(e_x, e_y, e_alpha)`` (mm, mm, rad), as in :func:`pull_back`.
+    field : Field
+        The field.
+    tol : Tolerances
+        The tolerances.
+    heading_pieces : int, optional
+        Slices of the pulled-back heading (1 .. 1024, default 4).
+
+    Returns
+    -------
+    status : numpy.ndarray
+        ``int8`` status per box: ``1`` inside (:data:`INSIDE`), ``-1`` outside
+        (:data:`OUTSIDE`), ``0`` undecided (:data:`UNDECIDED`).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
     """
     bx, prev = as_box_union("boxes", boxes, k=3), as_box_union("previous", previous, k=3)
     pcs = _percepts("previous_percepts", previous_percepts)
@@ -912,23 +1015,42 @@ def refine_odometry(boxes: BoxUnion, percepts: Sequence[Percept], previous: BoxU
 
     Parameters
     ----------
-    boxes
+    boxes : BoxUnion
         The start cover at the second frame (e.g. the package's prediction intersected with
         the second frame's covers).
-    percepts
+    percepts : sequence of LandmarkPercept or LinePercept
         The second frame's percepts.
-    previous, previous_percepts
-        The first frame's set (an outer cover) and percepts.
-    odometry, bound
-        The step (robot frame) and its world-frame error bound ``(e_x, e_y, e_alpha)``.
-    field, tol
-        The field and the tolerances.
-    width
+    previous : BoxUnion
+        The first frame's set (an outer cover).
+    previous_percepts : sequence of LandmarkPercept or LinePercept
+        The first frame's percepts.
+    odometry : Pose2D
+        The step (robot frame).
+    bound : array_like
+        Its world-frame error bound ``(e_x, e_y, e_alpha)`` (mm, mm, rad).
+    field : Field
+        The field.
+    tol : Tolerances
+        The tolerances.
+    width : float
         The resolution (>= 1), as in :func:`refine_frame`.
-    heading_pieces
-        Slices of the pulled-back heading (1 .. 1024).
-    alpha_scale, max_boxes
-        As in :func:`refine_frame`.
+    heading_pieces : int, optional
+        Slices of the pulled-back heading (1 .. 1024, default 4).
+    alpha_scale : float, optional
+        As in :func:`refine_frame` (default 0).
+    max_boxes : int, optional
+        As in :func:`refine_frame` (default :data:`MAX_BOXES`).
+
+    Returns
+    -------
+    refined : BoxUnion
+        ``k = 3``, the refined outer cover of the second frame's set, within ``boxes``;
+        ``boxes`` itself if it is empty.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
     """
     bx = as_box_union("boxes", boxes, k=3)
     pcs = _percepts("percepts", percepts)

@@ -18,10 +18,12 @@ This module poses four problems identically for both and measures the results:
 Both solvers get the same pose domain (the carpet times [-pi, pi]), the same tolerances
 :class:`~worldmodel.localization.percepts.Tolerances` and the same percepts:
 
-* the package (:func:`package_solve`): :func:`~worldmodel.localization.percept_constraints.percept_boxes`
-  with landmark cells of side ``400 / 2**level`` mm and ``2**level`` pieces per oblique line,
-  intersected with :meth:`~worldmodel.constraints.intervals.BoxUnion.intersect`, and for ``"d"``
-  :func:`~worldmodel.localization.constraint_locator.predict` with the odometry bound as its margin;
+* the package (:func:`package_solve`):
+  :func:`~worldmodel.localization.percept_constraints.percept_boxes` with landmark cells of
+  side ``400 / 2**level`` mm and ``2**level`` pieces per oblique line, intersected with
+  :meth:`~worldmodel.constraints.intervals.BoxUnion.intersect`, and for ``"d"``
+  :func:`~worldmodel.localization.constraint_locator.predict` with the odometry bound as its
+  margin;
 * Codac (:func:`codac_solve`): one :class:`codac.CtcInverse` per landmark or line and side
   of the line (the exact relations, angles compared through ``atan2(sin, cos)`` so that no
   wrapping is needed), joined by :class:`codac.CtcUnion` (which landmark / which line) and
@@ -32,18 +34,20 @@ Both solvers get the same pose domain (the carpet times [-pi, pi]), the same tol
 The exact set is estimated by dense sampling (:func:`exact_samples`): points drawn uniformly
 from the tightest result, kept where the exact predicates
 (:func:`~worldmodel.localization.percept_constraints.in_landmark_constraint`,
-:func:`~worldmodel.localization.percept_constraints.in_line_constraint`) hold; for ``"d"`` the existence of
-an odometry error is tested on a grid of errors, so the estimate there is slightly too small.
+:func:`~worldmodel.localization.percept_constraints.in_line_constraint`) hold; for ``"d"`` the
+existence of an odometry error is tested on a grid of errors, so the estimate there is slightly
+too small.
 :func:`measure` gives the truth's containment, the volume against the exact estimate, the
 connected components and how many of them hold exact points; :func:`compare_solvers` does it
 for one problem at every resolution of each solver, :func:`study` for many random truths,
 :func:`summarize_study` and :func:`format_table` make the table of chapter 5.4.
 
 Beyond both, :func:`refined_solve` is the package learning from Codac
-(:mod:`worldmodel.further.refinement`): it starts from the package's coarsest covers and refines only
-where the constraint's border runs, and for ``"d"`` it pulls each box of the second frame
-back through the odometry and cuts it to what the refined first frame's set allows there. :func:`compare_solvers` and :func:`study` add its rows (solver ``"refined"``) for
-the widths ``refined_widths``.
+(:mod:`worldmodel.further.refinement`): it starts from the package's coarsest covers and refines
+only where the constraint's border runs, and for ``"d"`` it pulls each box of the second frame
+back through the odometry and cuts it to what the refined first frame's set allows there.
+:func:`compare_solvers` and :func:`study` add its rows (solver ``"refined"``) for the widths
+``refined_widths``.
 
 Codac is imported only when :func:`codac_solve` runs, so the rest of the package does not
 need it.
@@ -112,6 +116,28 @@ ERROR_GRID = 5
 @dataclass(frozen=True)
 class Problem:
     """One localization problem posed to both solvers.
+
+    Parameters
+    ----------
+    kind : str
+        ``"a"``, ``"b"``, ``"c"`` or ``"d"`` (:data:`PROBLEM_NAMES`).
+    field : Field
+        The field; the pose domain is ``field.domain``.
+    tol : Tolerances
+        The tolerances epsilon of every constraint.
+    truth : Pose2D
+        The true pose (at the last frame).
+    percepts : tuple of LandmarkPercept or LinePercept
+        The (last) frame's percepts.
+    previous : tuple of LandmarkPercept or LinePercept, optional
+        For ``"d"``: the first frame's percepts (default empty).
+    odometry : Pose2D or None, optional
+        For ``"d"``: the measured step (robot frame); default None.
+    odometry_bound : tuple of float, optional
+        For ``"d"``: the error bound ``(e_x, e_y, e_alpha)`` (mm, mm, rad, world frame);
+        default zeros.
+    previous_truth : Pose2D or None, optional
+        For ``"d"``: the true pose at the first frame; default None.
 
     Attributes
     ----------
@@ -230,14 +256,19 @@ def make_problem(kind: str, rng: np.random.Generator, *, tol: Tolerances | None 
 
     Parameters
     ----------
-    kind
+    kind : str
         ``"a"``, ``"b"``, ``"c"`` or ``"d"``.
-    rng
+    rng : numpy.random.Generator
         The random generator.
-    tol
+    tol : Tolerances or None, optional
         Tolerances (default :class:`~worldmodel.localization.percepts.Tolerances`).
-    max_tries
-        Random draws before giving up (>= 1).
+    max_tries : int, optional
+        Random draws before giving up (1 .. 10**7, default 10000).
+
+    Returns
+    -------
+    problem : Problem
+        The random problem; its truth satisfies every constraint.
 
     Raises
     ------
@@ -342,10 +373,21 @@ def exact_member(problem: Problem, poses: ArrayLike) -> NDArray[np.bool_]:
 
     Parameters
     ----------
-    problem
+    problem : Problem
         The :class:`Problem`.
-    poses
-        ``(m, 3)`` poses ``(x, y, alpha)``.
+    poses : array_like
+        ``(m, 3)`` poses ``(x, y, alpha)`` (mm, mm, rad), finite.
+
+    Returns
+    -------
+    member : numpy.ndarray of bool
+        ``(m,)``, True where the pose lies in the exact set.
+
+    Raises
+    ------
+    ValueError
+        If ``problem`` is not a :class:`Problem` or ``poses`` is not a finite ``(m, 3)``
+        array.
     """
     pr = _problem(problem)
     p = v.finite_array("poses", poses, shape=(None, 3))
@@ -372,8 +414,28 @@ def exact_member(problem: Problem, poses: ArrayLike) -> NDArray[np.bool_]:
 
 
 def package_resolution(level: int) -> tuple[float, int]:
-    """``(cell, pieces)`` of a package resolution level: landmark cells of ``400 / 2**level``
-    mm, ``2**level`` pieces per oblique line (level 0 .. 6)."""
+    """``(cell, pieces)`` of a package resolution level.
+
+    Landmark cells of ``400 / 2**level`` mm, ``2**level`` pieces per oblique line
+    (level 0 .. 6).
+
+    Parameters
+    ----------
+    level : int
+        The resolution level, 0 .. 6.
+
+    Returns
+    -------
+    cell : float
+        The landmark cell's side (mm).
+    pieces : int
+        Pieces per oblique line.
+
+    Raises
+    ------
+    ValueError
+        If ``level`` is not an integer in 0 .. 6.
+    """
     lv = v.integer("level", level, minimum=0, maximum=6)
     return 400.0 / 2 ** lv, 2 ** lv
 
@@ -393,13 +455,33 @@ def _package_frame(pr: Problem, percepts: Sequence[Percept], cell: float, pieces
 def package_solve(problem: Problem, level: int, *, heading_pieces: int = 1) -> BoxUnion:
     """The package's outer approximation of the problem's set (boxes in ``(x, y, alpha)``).
 
-    Percept covers (:func:`~worldmodel.localization.percept_constraints.percept_boxes`) at the resolution
-    :func:`package_resolution` of ``level``, intersected; for ``"d"`` the first frame's set is
-    moved with :func:`~worldmodel.localization.constraint_locator.predict` (``lam = 1``, the odometry bound as
-    the margin, clipped to the domain) and intersected with the second frame's covers.
+    Percept covers (:func:`~worldmodel.localization.percept_constraints.percept_boxes`) at the
+    resolution :func:`package_resolution` of ``level``, intersected; for ``"d"`` the first
+    frame's set is moved with :func:`~worldmodel.localization.constraint_locator.predict`
+    (``lam = 1``, the odometry bound as the margin, clipped to the domain) and intersected
+    with the second frame's covers.
     ``heading_pieces > 1`` (beyond the thesis) moves each box in that many heading slices
-    (the coupled prediction of :func:`~worldmodel.localization.constraint_locator.predict`); the default 1 is
-    the thesis' prediction.
+    (the coupled prediction of :func:`~worldmodel.localization.constraint_locator.predict`);
+    the default 1 is the thesis' prediction.
+
+    Parameters
+    ----------
+    problem : Problem
+        The :class:`Problem`.
+    level : int
+        The resolution level (0 .. 6, :func:`package_resolution`).
+    heading_pieces : int, optional
+        Heading slices of the prediction (problem "d"; 1 .. 1024, default 1).
+
+    Returns
+    -------
+    boxes : BoxUnion
+        ``k = 3``, the outer approximation.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
     """
     pr = _problem(problem)
     cell, pieces = package_resolution(level)
@@ -429,16 +511,27 @@ def refined_solve(problem: Problem, width: float, *,
 
     Parameters
     ----------
-    problem
+    problem : Problem
         The :class:`Problem`.
-    width
-        The resolution (>= 1).
-    heading_pieces
-        Heading slices of the pull-back (problem "d"; 1 .. 1024).
-    alpha_scale
+    width : float
+        The resolution (>= 1): mm in x and y, mrad in the heading.
+    heading_pieces : int, optional
+        Heading slices of the pull-back (problem "d"; 1 .. 1024, default
+        :data:`HEADING_PIECES`).
+    alpha_scale : float, optional
         The heading's weight in the widths (:func:`~worldmodel.further.refinement.refine_frame`):
         0 (the default) contracts the headings and bisects the positions only,
         :data:`ALPHA_SCALE` bisects the heading too, in mrad, as Codac.
+
+    Returns
+    -------
+    boxes : BoxUnion
+        ``k = 3``, the refined outer approximation, inside ``package_solve(problem, 0)``.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range (``width < 1``).
     """
     pr = _problem(problem)
     w = v.positive_scalar("width", width)
@@ -599,16 +692,29 @@ def codac_solve(problem: Problem, eps: float) -> BoxUnion:
     The constraints as :class:`codac.CtcInverse` contractors (unions over landmarks of the
     colour and over field lines and sides, intersections over the percepts; for ``"d"`` the
     first frame's constraints on the pulled-back pose ``(q - e) @ odometry^-1`` with ``e``
-    an interval constant, and that pose on the carpet), paved by :func:`codac.pave` over the field's domain down to
-    boxes of width ``eps`` (mm in x, y; mrad in alpha). The outer boxes of the paving are
-    returned with alpha in rad.
+    an interval constant, and that pose on the carpet), paved by :func:`codac.pave` over the
+    field's domain down to boxes of width ``eps`` (mm in x, y; mrad in alpha). The outer
+    boxes of the paving are returned with alpha in rad.
 
     Parameters
     ----------
-    problem
+    problem : Problem
         The :class:`Problem`.
-    eps
+    eps : float
         Paving width (> 0, at least 1): mm in x and y, mrad in the heading.
+
+    Returns
+    -------
+    boxes : BoxUnion
+        ``k = 3``, the paving's outer boxes (alpha in rad, widened outward by a few ulps);
+        possibly empty.
+
+    Raises
+    ------
+    ValueError
+        If ``problem`` is not a :class:`Problem` or ``eps`` is not a number >= 1.
+    ImportError
+        If Codac is not installed.
     """
     pr = _problem(problem)
     e = v.positive_scalar("eps", eps)
@@ -690,6 +796,15 @@ class ExactEstimate:
     ``points``: ``(m, 3)`` poses of the exact set (drawn from the tightest outer result);
     ``volume``: the estimated volume of the exact set (mm^2 rad); ``n_samples``: the number
     of points drawn.
+
+    Parameters
+    ----------
+    points : numpy.ndarray
+        ``(m, 3)`` poses ``(x, y, alpha)`` of the exact set (mm, mm, rad).
+    volume : float
+        The estimated volume of the exact set (mm^2 rad).
+    n_samples : int
+        The number of points drawn.
     """
 
     points: Array
@@ -708,14 +823,25 @@ def exact_samples(problem: Problem, outer: BoxUnion, n: int, rng: np.random.Gene
 
     Parameters
     ----------
-    problem
+    problem : Problem
         The :class:`Problem`.
-    outer
+    outer : BoxUnion
         A BoxUnion (k = 3) containing the exact set, e.g. the tightest solver result.
-    n
+    n : int
         Number of sample points (1 .. 10**7).
-    rng
+    rng : numpy.random.Generator
         The random generator.
+
+    Returns
+    -------
+    estimate : ExactEstimate
+        The sample points in the exact set, the estimated exact volume and ``n``; no points
+        and volume 0 for an empty ``outer``.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
     """
     pr = _problem(problem)
     if not isinstance(outer, BoxUnion) or outer.k != 3:
@@ -738,8 +864,33 @@ def measure(problem: Problem, boxes: BoxUnion, exact: ExactEstimate,
     ``exact_inside`` (share of the exact-set points inside the result; 1.0 for a sound
     solver), ``volume`` (of the union of the boxes, mm^2 rad, by ``n_volume`` samples unless
     the boxes are disjoint), ``volume_ratio`` (volume / exact volume), ``boxes``,
-    ``components`` (connected components, :func:`worldmodel.localization.constraint_kernels.component_labels`: touching
+    ``components`` (connected components,
+    :func:`worldmodel.localization.constraint_kernels.component_labels`: touching
     boxes connected, headings periodic) and ``components_exact`` (those holding exact points).
+
+    Parameters
+    ----------
+    problem : Problem
+        The :class:`Problem` (its truth).
+    boxes : BoxUnion
+        The solver's result, ``k = 3``.
+    exact : ExactEstimate
+        The exact set's estimate (:func:`exact_samples`).
+    rng : numpy.random.Generator
+        The random generator of the volume's samples.
+    n_volume : int, optional
+        Sample points of the union's volume (1 .. 10**7, default 4000).
+
+    Returns
+    -------
+    quality : dict of str to float
+        The entries named above; all 0 for an empty result (``exact_inside`` 1.0 if the
+        estimate has no points either); ``volume_ratio`` is inf for an exact volume of 0.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
     """
     pr = _problem(problem)
     if not isinstance(boxes, BoxUnion) or boxes.k != 3:
@@ -781,6 +932,33 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
     (``"package"``, ``"codac"`` or, for each of ``refined_widths``, ``"refined"``:
     :func:`refined_solve`), ``resolution`` (mm: the package's landmark cell, Codac's and the
     refined solver's width), ``time_ms`` and the entries of :func:`measure`, plus ``kind``.
+
+    Parameters
+    ----------
+    problem : Problem
+        The :class:`Problem`.
+    rng : numpy.random.Generator
+        The random generator (exact samples and volumes).
+    package_levels : sequence of int, optional
+        The package's resolution levels, each 0 .. 6 (default :data:`PACKAGE_LEVELS`).
+    codac_eps : sequence of float, optional
+        Codac's paving widths, each positive (default :data:`CODAC_EPS`; :func:`codac_solve`
+        needs at least 1).
+    n_samples : int, optional
+        Sample points of the exact estimate (1 .. 10**7, default 4000).
+    refined_widths : sequence of float, optional
+        Widths of :func:`refined_solve`, each >= 1 (default none).
+
+    Returns
+    -------
+    rows : list of dict
+        One row per solver and resolution, with the keys named above and
+        ``exact_volume`` (mm^2 rad) and ``exact_points`` of the exact estimate.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range, or no resolution is given.
     """
     pr = _problem(problem)
     rng = v.generator("rng", rng)
@@ -830,8 +1008,33 @@ def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
           package_levels: Sequence[int] = PACKAGE_LEVELS,
           codac_eps: Sequence[float] = CODAC_EPS, n_samples: int = 4000,
           refined_widths: Sequence[float] = ()) -> list[dict[str, Any]]:
-    """:func:`compare_solvers` on ``n_truths`` random problems (:func:`make_problem`) of
-    each of ``kinds``; the rows of all, each with its ``truth_index``."""
+    """:func:`compare_solvers` on ``n_truths`` random problems of each of ``kinds``.
+
+    The problems are drawn by :func:`make_problem`; the rows of all, each with its
+    ``truth_index``.
+
+    Parameters
+    ----------
+    kinds : sequence of str
+        The problems, each ``"a"``, ``"b"``, ``"c"`` or ``"d"``.
+    n_truths : int
+        Random problems per kind (1 .. 100000).
+    rng : numpy.random.Generator
+        The random generator.
+    package_levels, codac_eps, n_samples, refined_widths : optional
+        As :func:`compare_solvers`.
+
+    Returns
+    -------
+    rows : list of dict
+        The rows of :func:`compare_solvers` for every problem, each with ``truth_index``
+        (the problem's number within its kind).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
+    """
     ks = [_kind(k) for k in v.sequence("kinds", kinds)]
     n_truths = v.integer("n_truths", n_truths, minimum=1, maximum=100_000)
     rng = v.generator("rng", rng)
@@ -848,9 +1051,30 @@ def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
 
 
 def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
-    """One line per problem, solver and resolution: ``truth_pct`` (truth contained, %),
+    """One line per problem, solver and resolution of the rows of :func:`study`.
+
+    ``truth_pct`` (truth contained, %),
     ``exact_inside_pct``, ``volume_ratio`` (median over the truths of volume / exact
-    volume), ``components_exact`` and ``components`` (means), ``time_ms`` (median), ``n``."""
+    volume), ``components_exact`` and ``components`` (means), ``time_ms`` (median), ``n``.
+
+    Parameters
+    ----------
+    rows : sequence of dict
+        Rows of :func:`compare_solvers` or :func:`study`; not empty.
+
+    Returns
+    -------
+    summary : list of dict
+        One line per ``(kind, solver, resolution)``, by problem, then package, Codac and
+        refined, finest resolution last; with ``kind``, ``solver``, ``resolution``, ``n``,
+        the entries named above and ``boxes`` (median). ``volume_ratio`` is the median of
+        the finite ratios (inf if none is finite).
+
+    Raises
+    ------
+    ValueError
+        If ``rows`` is empty or holds a row without ``kind``, ``solver`` and ``resolution``.
+    """
     rs = v.sequence("rows", rows, "a sequence of rows of compare_solvers")
     if not rs:
         raise ValueError("rows must not be empty")
@@ -879,7 +1103,23 @@ def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def format_table(summary: Sequence[dict[str, Any]]) -> str:
-    """The lines of :func:`summarize_study` as a fixed-width text table."""
+    """The lines of :func:`summarize_study` as a fixed-width text table.
+
+    Parameters
+    ----------
+    summary : sequence of dict
+        The lines of :func:`summarize_study`.
+
+    Returns
+    -------
+    table : str
+        A header, a rule and one line per entry of ``summary``, joined by newlines.
+
+    Raises
+    ------
+    ValueError
+        If ``summary`` is not a sequence.
+    """
     rs = v.sequence("summary", summary, "rows of summarize_study")
     head = (f"{'problem':<8}{'solver':<9}{'res mm':>7}{'n':>5}{'truth %':>9}"
             f"{'vol/exact':>10}{'comp (exact)':>14}{'boxes':>8}{'ms':>9}")
@@ -905,6 +1145,21 @@ def plot_summary(summary: Sequence[dict[str, Any]]) -> Any:
     One line per problem and solver through its resolutions (circles and solid lines: the
     package, squares and dashed lines: Codac, triangles and dotted lines: the refined
     solver). A new 7 x 4.2 inch figure; the caller closes it.
+
+    Parameters
+    ----------
+    summary : sequence of dict
+        The lines of :func:`summarize_study`; not empty.
+
+    Returns
+    -------
+    figure : matplotlib.figure.Figure
+        The new figure (log time axis in ms, volume ratio on the y axis).
+
+    Raises
+    ------
+    ValueError
+        If ``summary`` is empty or not a sequence.
     """
     import matplotlib.pyplot as plt
 

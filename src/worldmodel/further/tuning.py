@@ -38,8 +38,27 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True)
 class SearchSpace:
-    """The parameters a :func:`tune` search varies: their names, bounds and the package's
-    defaults (the start of the search)."""
+    """The parameters a :func:`tune` search varies: their names, bounds and defaults.
+
+    The defaults are the package's (the start of the search).
+
+    Parameters
+    ----------
+    kind : {"constraint", "particle"}
+        The locator the parameters are of.
+    names : tuple of str
+        The parameters' names, non-empty strings, at least one.
+    lower, upper : tuple of float
+        The bounds of each parameter, ``lower <= upper``, in the unit of the parameter.
+    default : tuple of float
+        The package's default of each parameter, within its bounds.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is neither kind, the tuples are empty or of different lengths, a name is
+        empty, a lower bound exceeds its upper one or a default lies outside its bounds.
+    """
 
     kind: str
     names: tuple[str, ...]
@@ -60,10 +79,29 @@ class SearchSpace:
 
     @property
     def bounds(self) -> list[tuple[float, float]]:
+        """The ``(lower, upper)`` bounds of each parameter."""
         return list(zip(self.lower, self.upper))
 
     def check(self, name: str, x: Sequence[float] | Array) -> Array:
-        """``x`` as a vector of this space, inside the bounds (ValueError naming ``name``)."""
+        """``x`` as a vector of this space, inside the bounds (ValueError naming ``name``).
+
+        Parameters
+        ----------
+        name : str
+            The argument's name, for the error message.
+        x : array_like
+            One value per parameter, in the order of ``names``.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``x`` as a float vector.
+
+        Raises
+        ------
+        ValueError
+            If ``x`` is not a finite vector of the space's length or lies outside the bounds.
+        """
         arr = v.finite_array(name, x, ndim=(1,), last=len(self.names))
         if np.any(arr < self.lower) or np.any(arr > self.upper):
             raise ValueError(f"{name} must lie within the bounds {self.bounds} of "
@@ -86,9 +124,30 @@ _SPACES = {"constraint": CONSTRAINT_SPACE, "particle": PARTICLE_SPACE}
 
 def parameter_log(rng: np.random.Generator, n_frames: int = 100, *,
                   false_line_rate: float = 0.15) -> Log:
-    """A log of §5.2: the circle walk of figure 4.9 (default gaussian percept and odometry
-    noise, so percepts outside the tolerances occur) with ``false_line_rate`` spurious lines
-    per frame; the locators start from the whole field."""
+    """A log of §5.2: the circle walk of figure 4.9 with spurious lines.
+
+    Default gaussian percept and odometry noise, so percepts outside the tolerances occur,
+    with ``false_line_rate`` spurious lines per frame; the locators start from the whole field.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The source of randomness.
+    n_frames : int, optional
+        Number of frames of the lap, 2 to ``MAX_STUDY_FRAMES`` (100000; default 100).
+    false_line_rate : float, optional
+        Expected spurious lines per frame, >= 0 (at most 1000; default 0.15).
+
+    Returns
+    -------
+    Log
+        The run of :func:`~worldmodel.simulation.simulator.circle_scenario`.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or lies out of range.
+    """
     from worldmodel.simulation import simulator
     rng = v.generator("rng", rng)
     n = v.integer("n_frames", n_frames, minimum=2, maximum=MAX_STUDY_FRAMES)
@@ -101,12 +160,37 @@ def make_locator(kind: Literal["constraint", "particle"], x: Sequence[float] | A
                  seed: int = 0, n_particles: int = 100) -> Any:
     """The locator of ``kind`` with parameters ``x`` of its :class:`SearchSpace`.
 
-    ``"constraint"``: :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` with
-    ``Tolerances().scaled(eps_scale)``, ``lam`` and ``margin = (margin_xy, margin_xy,
-    margin_alpha)``. ``"particle"``: :class:`~worldmodel.localization.particle_filter.ParticleFilter` with
-    ``n_particles``, ``MotionNoise(xy, angle, slip, slip)`` (other fields default) and the
-    default :class:`~worldmodel.localization.particle_filter.SensorModel` with every sigma times
-    ``sensor_scale``; its random numbers come from ``numpy.random.default_rng(seed)``.
+    ``"constraint"``: :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`
+    with ``Tolerances().scaled(eps_scale)``, ``lam`` and ``margin = (margin_xy, margin_xy,
+    margin_alpha)``. ``"particle"``:
+    :class:`~worldmodel.localization.particle_filter.ParticleFilter` with ``n_particles``,
+    ``MotionNoise(xy, angle, slip, slip)`` (other fields default) and the default
+    :class:`~worldmodel.localization.particle_filter.SensorModel` with every sigma
+    times ``sensor_scale``; its random numbers come from ``numpy.random.default_rng(seed)``.
+
+    Parameters
+    ----------
+    kind : {"constraint", "particle"}
+        The locator: the constraint locator or the particle filter.
+    x : array_like
+        A parameter vector of the kind's :class:`SearchSpace` (:data:`CONSTRAINT_SPACE`,
+        :data:`PARTICLE_SPACE`), inside its bounds.
+    seed : int, optional
+        Seed of the particle filter, in [0, 2**63 - 1] (default 0; unused by the constraint
+        locator).
+    n_particles : int, optional
+        Number of particles, in [1, 100000] (default 100; unused by the constraint locator).
+
+    Returns
+    -------
+    ConstraintLocator or ParticleFilter
+        The locator on the SPL field.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is neither kind, ``x`` lies outside the space's bounds, or ``seed`` or
+        ``n_particles`` is out of range.
     """
     from dataclasses import replace
 
@@ -155,6 +239,35 @@ def evaluate(kind: Literal["constraint", "particle"], x: Sequence[float] | Array
     Returns the mean over the logs of each run's mean position error after ``skip`` frames
     (``error``, mm), the mean share of frames whose set holds the truth (``coverage``, %; NaN
     for the particle filter) and the median step time over all steps (``step_ms``).
+
+    Parameters
+    ----------
+    kind : {"constraint", "particle"}
+        The locator: the constraint locator or the particle filter.
+    x : array_like
+        A parameter vector of the kind's :class:`SearchSpace` (:data:`CONSTRAINT_SPACE`,
+        :data:`PARTICLE_SPACE`), inside its bounds.
+    logs : sequence of Log
+        The logs to replay, at least one.
+    seeds : sequence of int or None, optional
+        The particle filter's seed per log (each in [0, 2**63 - 1]); ``None`` (default):
+        0, 1, 2, ...
+    skip : int, optional
+        Frames left out at the start of each run, ``>= 0`` and smaller than every log's
+        number of frames (default 30).
+
+    Returns
+    -------
+    dict of str to float
+        ``error`` (mm), ``coverage`` (%, NaN for the particle filter) and ``step_ms`` (ms),
+        the steps after ``skip`` frames.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is neither kind, ``x`` lies outside the space's bounds, ``logs`` is empty
+        or holds something other than a :class:`Log`, ``seeds`` has not one seed per log, or
+        ``skip`` is negative or not smaller than a log's number of frames.
     """
     kind = v.choice("kind", kind, tuple(_SPACES))  # type: ignore[assignment]
     x = _SPACES[kind].check("x", x)
@@ -179,15 +292,66 @@ def objective(kind: Literal["constraint", "particle"], x: Sequence[float] | Arra
               logs: Sequence[Log], seeds: Sequence[int] | None = None, *,
               skip: int = 30) -> float:
     """The training objective of :func:`tune`: the ``error`` of :func:`evaluate` (mm).
-    Deterministic for given seeds (the particle filter's random numbers are fixed)."""
+
+    Deterministic for given seeds (the particle filter's random numbers are fixed).
+
+    Parameters
+    ----------
+    kind : {"constraint", "particle"}
+        The locator: the constraint locator or the particle filter.
+    x : array_like
+        A parameter vector of the kind's :class:`SearchSpace` (:data:`CONSTRAINT_SPACE`,
+        :data:`PARTICLE_SPACE`), inside its bounds.
+    logs : sequence of Log
+        The logs to replay, at least one.
+    seeds : sequence of int or None, optional
+        The particle filter's seed per log (each in [0, 2**63 - 1]); ``None`` (default):
+        0, 1, 2, ...
+    skip : int, optional
+        Frames left out at the start of each run, ``>= 0`` and smaller than every log's
+        number of frames (default 30).
+
+    Returns
+    -------
+    float
+        The mean over the logs of each run's mean position error after ``skip`` frames, mm.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is neither kind, ``x`` lies outside the space's bounds, ``logs`` is empty
+        or holds something other than a :class:`Log`, ``seeds`` has not one seed per log, or
+        ``skip`` is negative or not smaller than a log's number of frames.
+    """
     return evaluate(kind, x, logs, seeds, skip=skip)["error"]
 
 
 @dataclass(frozen=True)
 class TuneResult:
-    """The outcome of :func:`tune`: the space, the best ``x`` and its training objective
-    ``fun``, the start ``x0`` (the defaults) and its objective ``fun0``, the number of
-    objective evaluations ``nfev``, and the seeds the particle filter used per training log."""
+    """The outcome of :func:`tune`.
+
+    The space, the best ``x`` and its training objective ``fun``, the start ``x0`` (the
+    defaults) and its objective ``fun0``, the number of objective evaluations ``nfev``, and
+    the seeds the particle filter used per training log.
+
+    Parameters
+    ----------
+    space : SearchSpace
+        The space searched.
+    x : tuple of float
+        The best parameter vector found.
+    fun : float
+        Its training objective (:func:`objective`), mm.
+    x0 : tuple of float
+        The start: the space's defaults.
+    fun0 : float
+        The training objective of ``x0``, mm.
+    nfev : int
+        The number of objective evaluations of the search (cached repeats included; the
+        evaluation of ``x0`` before it not).
+    seeds : tuple of int
+        The particle filter's seed per training log.
+    """
 
     space: SearchSpace
     x: tuple[float, ...]
@@ -201,8 +365,9 @@ class TuneResult:
 def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
          rng: np.random.Generator, *, maxiter: int = 2, popsize: int = 2,
          skip: int = 30) -> TuneResult:
-    """Differential evolution (:func:`scipy.optimize.differential_evolution`) of the
-    parameters of ``kind`` on the training ``logs``: minimise :func:`objective`.
+    """Differential evolution of the parameters of ``kind`` on the training ``logs``.
+
+    :func:`scipy.optimize.differential_evolution`: minimise :func:`objective`.
 
     The population has ``popsize * 4`` members (latin hypercube; its first member is the
     package's default, ``x0``), ``maxiter`` generations, no polishing and no early stop, so
@@ -210,6 +375,35 @@ def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
     same budget. Because DE keeps the best member, ``fun <= fun0`` on the training logs.
     ``rng`` seeds the search and draws the particle filter's seeds, one per log, fixed for
     the whole search.
+
+    Parameters
+    ----------
+    kind : {"constraint", "particle"}
+        The locator whose :class:`SearchSpace` is searched.
+    logs : sequence of Log
+        The training logs, at least one.
+    rng : numpy.random.Generator
+        Seeds the search and draws the particle filter's seeds.
+    maxiter : int, optional
+        Generations, in [0, 10000] (default 2).
+    popsize : int, optional
+        Population size factor, in [2, 1000]: ``popsize * 4`` members (default 2).
+    skip : int, optional
+        Frames left out at the start of each run, ``>= 0`` and smaller than every log's
+        number of frames (default 30).
+
+    Returns
+    -------
+    TuneResult
+        The best parameters and their objective, the defaults and theirs, the evaluations
+        and the seeds.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is neither kind, ``logs`` is empty or holds something other than a
+        :class:`Log`, ``rng`` is not a :class:`numpy.random.Generator`, or ``maxiter``,
+        ``popsize`` or ``skip`` is out of range.
     """
     from scipy.optimize import differential_evolution
     kind = v.choice("kind", kind, tuple(_SPACES))  # type: ignore[assignment]

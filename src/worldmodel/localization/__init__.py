@@ -16,17 +16,8 @@ particle filter it is compared with (*Lokalisierung mit Constraints*).
 The compiled kernels are numba functions; they are compiled on first use (and cached).
 """
 
-import importlib
+from worldmodel.core.lazy import lazy_modules
 
 __all__ = ["constraint_kernels", "constraint_locator", "particle_filter", "particle_kernels", "percept_constraints", "percepts"]
 
-
-def __getattr__(name: str):
-    """The modules, imported when first used (PEP 562)."""
-    if name in __all__:
-        return importlib.import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_modules(__name__, __all__)

@@ -1,12 +1,12 @@
 r"""Compiled kernels of the constraint locator (thesis §4.1-§4.2) on plain box arrays.
 
-:class:`worldmodel.localization.constraint_locator.ConstraintLocator` runs one localization step as a single
-call of :func:`constraint_step`; the functions it calls are the compiled counterparts of the
-reference implementations in :mod:`worldmodel.localization.percept_constraints` and
-:mod:`worldmodel.localization.constraint_locator` (the tests check that both give the same boxes). Everything here
-works on float arrays ``(n, 3, 2)`` of box bounds -- the layout of
-:attr:`worldmodel.constraints.intervals.BoxUnion.bounds` -- and does no input validation: the public API
-validates before it calls in.
+:class:`worldmodel.localization.constraint_locator.ConstraintLocator` runs one localization step as
+a single call of :func:`constraint_step`; the functions it calls are the compiled counterparts of
+the reference implementations in :mod:`worldmodel.localization.percept_constraints` and
+:mod:`worldmodel.localization.constraint_locator` (the tests check that both give the same boxes).
+Everything here works on float arrays ``(n, 3, 2)`` of box bounds -- the layout of
+:attr:`worldmodel.constraints.intervals.BoxUnion.bounds` -- and does no input validation: the public
+API validates before it calls in.
 
 What is compiled, and which thesis formula it computes:
 
@@ -74,10 +74,55 @@ POINT_FILTER_RESTART_WIDTH = (2000.0, 2.0)
 
 
 class StepParams(NamedTuple):
-    """The parameters of :func:`constraint_step`, a record the compiled code reads by field
-    (numba compiles a named tuple of arrays and numbers).
-    :meth:`~worldmodel.localization.constraint_locator.ConstraintLocator` fills it from its
-    own, validated, parameters."""
+    """The parameters of :func:`constraint_step`, a record the compiled code reads by field.
+
+    (numba compiles a named tuple of arrays and numbers.)
+    :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` fills it from its
+    own, validated, parameters; the record itself validates nothing. Arrays are float64.
+
+    Parameters
+    ----------
+    lam : numpy.ndarray, shape (3,)
+        Enlargement factor per axis of the prediction (4.33).
+    margin : numpy.ndarray, shape (3,)
+        Additive enlargement per step (mm, mm, rad).
+    grow : numpy.ndarray, shape (3,)
+        Factor of increaseBoundaries (Algorithms 4/5).
+    grow_margin : numpy.ndarray, shape (3,)
+        Its margin (mm, mm, rad).
+    domain_lo : numpy.ndarray, shape (3,)
+        Lower corner of the domain (carpet x [-pi, pi]), (mm, mm, rad).
+    domain_hi : numpy.ndarray, shape (3,)
+        Upper corner of the domain (mm, mm, rad).
+    idr_threshold : float
+        The IDR (4.35) above which the belief is re-seeded.
+    landmark_cell : float
+        The cell size (mm) of the landmark covers (4.12)/(4.13).
+    tolerances : numpy.ndarray, shape (7,)
+        ``line_d, line_d_rel, line_beta, line_t, lm_d, lm_d_rel, lm_beta``
+        (:meth:`worldmodel.localization.percepts.Tolerances.as_array`).
+    k_sigma : float
+        Tolerance factor k (eps = k sigma) of the point filter.
+    motion : numpy.ndarray, shape (5,)
+        Motion noise: ``xy, angle, slip_translation, slip_rotation, slip_drift``.
+    gate : float
+        The point filter's association gate, :data:`POINT_FILTER_GATE`.
+    restart_width : numpy.ndarray, shape (2,)
+        :data:`POINT_FILTER_RESTART_WIDTH` (mm, rad).
+    mode : int
+        Integration: 0 greedy (Alg. 4), 1 all (Alg. 5 as printed), 2 maximal subset
+        (:data:`MODE_GREEDY`, :data:`MODE_ALL`, :data:`MODE_MAXIMAL`).
+    max_boxes : int
+        The box budget of the belief.
+    pieces : int
+        Boxes per line-constraint cover.
+    window : int
+        Frames of the IDR window.
+    budget : int
+        Intersections the maximal-subset search may try.
+    chain_cap : int
+        Boxes at which a running intersection is reduced.
+    """
 
     lam: Array                 #: (3,) enlargement factor per axis of the prediction (4.33)
     margin: Array              #: (3,) additive enlargement per step (mm, mm, rad)
@@ -234,9 +279,25 @@ def enlarge_box_array(boxes: Array, n: int, lam: Array, margin: Array, dlo: Arra
 
 
 def line_table(field: object) -> Array:
-    """The field's lines as one ``(L, 9)`` array for :func:`line_cover`:
-    ``d, beta, t_min, t_max, nu_x, nu_y, eta_x, eta_y, axis_parallel`` (exact unit axes for
-    axis-parallel lines, as :func:`worldmodel.localization.percept_constraints.line_boxes` uses)."""
+    """The field's lines as one ``(L, 9)`` array for :func:`line_cover`.
+
+    The columns are ``d, beta, t_min, t_max, nu_x, nu_y, eta_x, eta_y, axis_parallel``
+    (exact unit axes for axis-parallel lines, as
+    :func:`worldmodel.localization.percept_constraints.line_boxes` uses).
+
+    Parameters
+    ----------
+    field : Field
+        The field (:class:`worldmodel.core.field.Field`) whose ``lines`` are tabled; not
+        validated.
+
+    Returns
+    -------
+    numpy.ndarray, shape (L, 9)
+        One C-contiguous float64 row per field line: ``d`` (mm), ``beta`` (rad), ``t_min``,
+        ``t_max`` (mm), the unit vectors ``nu`` and ``eta``, and 1.0 for an axis-parallel
+        line (else 0.0).
+    """
     rows = []
     for ln in field.lines:  # type: ignore[attr-defined]
         nu, eta = np.asarray(ln.nu, float), np.asarray(ln.eta, float)
@@ -254,9 +315,9 @@ def line_cover(d: float, beta: float, t_min: float, t_max: float, table: Array, 
                roi: Array, out: Array, n: int) -> tuple[Array, int, bool]:
     r"""Append the boxes of the line constraint (4.28)-(4.30) of the percept ``(d, beta,
     t_min, t_max)`` over all field lines (the union of
-    :func:`worldmodel.localization.percept_constraints.line_boxes`), keeping only boxes that meet the
-    region of interest ``roi`` (``[[x0, x1], [y0, y1]]``). The flag returned last says
-    whether the full cover (without ``roi``) is non-empty.
+    :func:`worldmodel.localization.percept_constraints.line_boxes`), keeping only boxes that meet
+    the region of interest ``roi`` (``[[x0, x1], [y0, y1]]``). The flag returned last says whether
+    the full cover (without ``roi``) is non-empty.
 
     On side ``s = +-1`` of line ``L`` the positions form the rectangle ``s g_0 in [max(0,
     d - eps_d), d + eps_d]``, ``u in [t^L_min - t_min - eps_t, t^L_max - t_max + eps_t]``
@@ -332,8 +393,8 @@ def landmark_cover(distance: float, bearing: float, colour: float, landmarks: Ar
                    eps_d: float, eps_b: float, cell: float, dlo: Array, dhi: Array,
                    roi: Array, out: Array, n: int) -> tuple[Array, int, bool]:
     r"""Append the cells covering the landmark constraint (4.12) ∩ (4.13) over every landmark
-    of the percept's colour (:func:`worldmodel.localization.percept_constraints.landmark_boxes`), keeping
-    only cells that meet ``roi``.
+    of the percept's colour (:func:`worldmodel.localization.percept_constraints.landmark_boxes`),
+    keeping only cells that meet ``roi``.
 
     The ring's bounding square, clipped to the carpet, is tiled into cells of side ``cell``
     (anchored at the square's corner, so the cells are those of the full cover); a cell is
@@ -481,9 +542,9 @@ def remove_contained(b: Array, n: int) -> tuple[Array, int]:
     unchanged and the order of the kept boxes is kept.
 
     A sweep along x: boxes are visited by increasing lower x bound (ties: the wider, then the
-    larger first, so a container is always kept before what it contains), and each is compared only with the kept boxes whose lower x bound is within the widest
-    x extent of it -- the only ones that can contain it. O(n log n + n w) with w the number
-    of boxes in such a window."""
+    larger first, so a container is always kept before what it contains), and each is compared only
+    with the kept boxes whose lower x bound is within the widest x extent of it -- the only ones
+    that can contain it. O(n log n + n w) with w the number of boxes in such a window."""
     if n == 0:
         return b[:0].copy(), 0
     wmax = 0.0
@@ -665,9 +726,9 @@ def reduce_box_array(boxes: Array, n: int, max_boxes: int) -> tuple[Array, int, 
     (regularised) volume ``|H| - |C| - |D| + |C n D|`` are replaced by the hull -- merges are
     ranked by what they *add*, measured on the boxes as they are, so one merge never licenses
     the next (the cascade of a growing hull checked against (3.41)). Nearest partners are
-    kept per box in a cost matrix, so a merge costs O(n). A union of more than ``1.5 max_boxes`` boxes is first
-    brought down to that size by coarse rounds (``_merge_round``: the same cost, partners
-    among the Z-order neighbours), so that large unions cost O(n log n), not O(n^2).
+    kept per box in a cost matrix, so a merge costs O(n). A union of more than ``1.5 max_boxes``
+    boxes is first brought down to that size by coarse rounds (``_merge_round``: the same cost,
+    partners among the Z-order neighbours), so that large unions cost O(n log n), not O(n^2).
 
     Returns the boxes, their number and the plain volume the merges added (an upper bound of
     the growth of the union).
@@ -994,7 +1055,8 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
     covariance, updated in place. Per step:
 
     1. *predict* the pose with the odometry (the composition ``m @ o`` and its Jacobian;
-       motion noise as the particle filter's :class:`~worldmodel.localization.particle_filter.MotionNoise`);
+       motion noise as the particle filter's
+       :class:`~worldmodel.localization.particle_filter.MotionNoise`);
     2. *restart* at the thesis' estimate (covariance from the component's size) if the
        belief was reset or the predicted pose lies outside the belief by more than the gate,
        or the belief is still wide;

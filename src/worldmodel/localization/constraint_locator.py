@@ -1,9 +1,9 @@
 r"""Constraint-based localization, thesis §4.2: prediction with odometry, integration of
 percept constraints, inconsistency handling and the position estimate.
 
-The robot's belief is a union of boxes in ``(x, y, alpha)`` (:class:`~worldmodel.constraints.intervals.BoxUnion`,
-k = 3), the constraint :math:`C^B_t` of the thesis. One step of :class:`ConstraintLocator`
-is the BSCP of chapter 3 specialised to localization:
+The robot's belief is a union of boxes in ``(x, y, alpha)``
+(:class:`~worldmodel.constraints.intervals.BoxUnion`, k = 3), the constraint :math:`C^B_t` of the
+thesis. One step of :class:`ConstraintLocator` is the BSCP of chapter 3 specialised to localization:
 
 1. **Prediction** (§4.2.1): move every box with the odometry (4.31)/(4.32) and enlarge it
    about its centre by ``lambda >= 1`` (4.33)/(4.34) -- :func:`predict`.
@@ -20,9 +20,10 @@ is the BSCP of chapter 3 specialised to localization:
    constraint (:func:`worldmodel.localization.constraint_kernels.point_filter`).
 
 :class:`ConstraintLocator` runs a whole step as one compiled call
-(:func:`worldmodel.localization.constraint_kernels.constraint_step`); the functions of this module are the
-reference implementations of the same formulas on :class:`~worldmodel.constraints.intervals.BoxUnion`
-values, used by the book to show each formula and by the tests to check the kernels.
+(:func:`worldmodel.localization.constraint_kernels.constraint_step`); the functions of this module
+are the reference implementations of the same formulas on
+:class:`~worldmodel.constraints.intervals.BoxUnion` values, used by the book to show each formula
+and by the tests to check the kernels.
 
 Two printed formulas are not used as printed (see the errata page):
 
@@ -128,9 +129,28 @@ def move_boxes(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     with ``(r, phi)`` the step in polar form. For a box, the exact range of
     ``r cos(alpha + phi)`` over its heading interval is added to its x interval (likewise y),
     so the result is the smallest box containing the moved box, widened by a few ulps of the
-    problem's scale (:data:`worldmodel.localization.constraint_kernels.PAD_ULPS`) so that rounding never moves a
-    pose out: every moved member of C lies in C' (4.31). Headings are wrapped back into
-    [-pi, pi] (a box crossing +-pi is split).
+    problem's scale (:data:`worldmodel.localization.constraint_kernels.PAD_ULPS`) so that
+    rounding never moves a pose out: every moved member of C lies in C' (4.31). Headings are
+    wrapped back into [-pi, pi] (a box crossing +-pi is split).
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    odometry : Pose2D
+        The increment in the robot frame (mm, mm, rad), a step of at most ``MAX_STEP`` mm
+        (:func:`worldmodel.core.geometry.relative_motion`).
+
+    Returns
+    -------
+    BoxUnion
+        The moved boxes, headings in [-pi, pi] (empty for an empty ``boxes``).
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3, or ``odometry`` is not a Pose2D of a step
+        of at most ``MAX_STEP``.
     """
     boxes = as_box_union("boxes", boxes, k=3)
     o = _check_motion("odometry", odometry)
@@ -145,6 +165,25 @@ def move_boxes_printed(boxes: BoxUnion, odometry: Pose2D) -> BoxUnion:
     Each corner ``(x, y, alpha)`` is composed with the increment; the result is the box with
     the component-wise min/max of the two moved corners. Not conservative when the box has a
     heading interval (see the module docstring); kept for the errata page.
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    odometry : Pose2D
+        The increment in the robot frame (mm, mm, rad), a step of at most ``MAX_STEP`` mm
+        (:func:`worldmodel.core.geometry.relative_motion`).
+
+    Returns
+    -------
+    BoxUnion
+        The boxes spanned by the moved corners, headings in [-pi, pi].
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3, or ``odometry`` is not a Pose2D of a step
+        of at most ``MAX_STEP``.
     """
     boxes = as_box_union("boxes", boxes, k=3)
     o = _check_motion("odometry", odometry)
@@ -168,6 +207,23 @@ def move_boxes_printed_world(boxes: BoxUnion, p: Pose2D, q: Pose2D) -> BoxUnion:
     the result. Even for a box with a single heading this loses poses: the moved xy rectangle
     is rotated, and the box spanned by its two moved corners does not contain it. Kept for
     the errata page.
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    p, q : Pose2D
+        The poses before and after the step (world frame; mm, mm, rad); ``o = q p^-1``.
+
+    Returns
+    -------
+    BoxUnion
+        The boxes spanned by the moved corners, headings in [-pi, pi].
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3, or ``p`` or ``q`` is not a Pose2D.
     """
     from worldmodel.core.geometry import odometry as world_odometry
     boxes = as_box_union("boxes", boxes, k=3)
@@ -203,8 +259,29 @@ def _margin(name: str, margin: ArrayLike) -> Array:
 
 
 def clip_to_domain(boxes: BoxUnion, domain: tuple[ArrayLike, ArrayLike]) -> BoxUnion:
-    """Intersect with the domain box (carpet x [-pi, pi]); headings wider than 2 pi become the
-    full circle."""
+    """Intersect with the domain box (carpet x [-pi, pi]).
+
+    Headings are first wrapped into [-pi, pi] (:func:`wrap_alpha_boxes`); headings wider
+    than 2 pi become the full circle.
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    domain : pair of array_like, shape (3,)
+        ``(lower, upper)`` of ``(x, y, alpha)`` (mm, mm, rad), e.g. ``Field.domain``; only
+        its x and y bounds are applied.
+
+    Returns
+    -------
+    BoxUnion
+        The clipped boxes (empty if none meets the domain).
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3, or ``domain`` is not a valid pose domain.
+    """
     boxes = as_box_union("boxes", boxes, k=3)
     dlo, dhi = v.pose_domain("domain", domain)
     if boxes.is_empty:
@@ -224,6 +301,28 @@ def enlarge_boxes(boxes: BoxUnion, lam: ArrayLike, margin: ArrayLike = 0.0,
     and ``margin`` may be scalars or per-axis (x, y, alpha) -- the text suggests choosing the
     factor per variable or from the motion; an additive ``margin`` lets a box that is very
     small still grow by the odometry's absolute error. Clipped to ``domain`` if given.
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    lam : float or array_like, shape (3,)
+        The enlargement factor(s), each >= 1.
+    margin : float or array_like, shape (3,), optional
+        The additive enlargement(s), mm, mm, rad, each >= 0 (default 0).
+    domain : pair of array_like, shape (3,), optional
+        ``(lower, upper)`` of ``(x, y, alpha)`` to clip to (default None: no clipping).
+
+    Returns
+    -------
+    BoxUnion
+        The enlarged boxes, headings in [-pi, pi].
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3, ``lam`` or ``margin`` are out of range or
+        enlarge the boxes beyond the float range, or ``domain`` is invalid.
     """
     boxes = as_box_union("boxes", boxes, k=3)
     f, m = _lam("lam", lam), _margin("margin", margin)
@@ -242,8 +341,28 @@ def enlarge_boxes(boxes: BoxUnion, lam: ArrayLike, margin: ArrayLike = 0.0,
 
 
 def enlarge_boxes_printed(boxes: BoxUnion, lam: float) -> BoxUnion:
-    r"""(4.34) as printed: ``I' = [lam a, lam b]`` -- a scaling about the origin (kept for the
-    errata page; it moves a box that is not centred on the origin)."""
+    r"""(4.34) as printed: ``I' = [lam a, lam b]`` -- a scaling about the origin.
+
+    (Kept for the errata page; it moves a box that is not centred on the origin.)
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    lam : float
+        The factor, >= 1.
+
+    Returns
+    -------
+    BoxUnion
+        The boxes with every bound times ``lam`` (headings not wrapped).
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3, ``lam < 1`` or is not finite, or the
+        scaled bounds overflow.
+    """
     boxes = as_box_union("boxes", boxes, k=3)
     f = v.finite_scalar("lam", lam)
     if f < 1:
@@ -291,6 +410,34 @@ def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
     whole moved box ((4.33) with ``lam`` about the whole box's centre, plus ``margin``) and
     clipped to the whole box's prediction. The union of the pieces contains every moved and
     enlarged pose of the box and lies inside the thesis' prediction (``k = 1``, the default).
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    odometry : Pose2D
+        The increment in the robot frame (mm, mm, rad), a step of at most ``MAX_STEP`` mm
+        (:func:`worldmodel.core.geometry.relative_motion`).
+    lam : float or array_like, shape (3,), optional
+        The enlargement factor(s) ``lambda`` of (4.33), each >= 1 (default 1).
+    margin : float or array_like, shape (3,), optional
+        The additive enlargement(s), mm, mm, rad, each >= 0 (default 0).
+    domain : pair of array_like, shape (3,), optional
+        ``(lower, upper)`` of ``(x, y, alpha)``; x and y are clipped to it (default None).
+    heading_pieces : int, optional
+        The number ``k`` of heading pieces per box, in ``[1, MAX_HEADING_PIECES]``
+        (default 1).
+
+    Returns
+    -------
+    BoxUnion
+        The prediction, headings in [-pi, pi] (empty if it misses the domain).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of range, or the enlarged prediction is
+        not finite.
     """
     boxes = as_box_union("boxes", boxes, k=3)
     o = _check_motion("odometry", odometry)
@@ -334,11 +481,32 @@ def _intersect(a: BoxUnion, b: BoxUnion) -> BoxUnion:
 
 def greedy_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
                        ) -> tuple[BoxUnion, list[bool]]:
-    r"""Algorithm 4 (greedy propagation): intersect with each percept constraint in turn,
-    skipping one whose intersection would be empty.
+    r"""Algorithm 4 (greedy propagation): intersect with each percept constraint in turn.
+
+    A constraint whose intersection would be empty is skipped.
 
     Returns the new belief :math:`C^B_t` and, per constraint, whether it was used. The result
     depends on the order of the constraints (the text's point).
+
+    Parameters
+    ----------
+    prediction : BoxUnion
+        The prediction :math:`\hat C^B_t` (k = 3).
+    constraints : sequence of BoxUnion
+        The percept constraints (k = 3), in the order they are integrated.
+
+    Returns
+    -------
+    boxes : BoxUnion
+        The new belief.
+    used : list of bool
+        Per constraint, whether it was intersected.
+
+    Raises
+    ------
+    ValueError
+        If ``prediction`` or an item of ``constraints`` is not a BoxUnion with k = 3, or
+        ``constraints`` is not a sequence.
     """
     cb = as_box_union("prediction", prediction, k=3)
     used = []
@@ -358,6 +526,17 @@ class IntegrationResult:
     ``boxes`` is the new belief; ``used`` marks the percept constraints that were intersected;
     ``consistent`` marks those that meet the prediction on their own (the counts of (4.35));
     ``accepted`` is False if the data were rejected and the boundaries increased.
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The new belief (k = 3).
+    used : tuple of bool
+        Per percept constraint, whether it was intersected.
+    consistent : tuple of bool
+        Per percept constraint, whether it meets the prediction on its own.
+    accepted : bool
+        False if the data were rejected and the boundaries increased.
     """
 
     boxes: BoxUnion
@@ -376,9 +555,33 @@ class IntegrationResult:
 
 def increase_boundaries(boxes: BoxUnion, factor: ArrayLike = 1.2, margin: ArrayLike = 0.0,
                         domain: tuple[ArrayLike, ArrayLike] | None = None) -> BoxUnion:
-    r"""``increaseBoundaries`` of Algorithm 5 (not defined in the thesis): enlarge every box
-    about its centre by ``factor >= 1`` plus ``margin``, clipped to ``domain``. Repeated
-    rejections therefore grow the belief geometrically until the data fit again."""
+    r"""``increaseBoundaries`` of Algorithm 5 (not defined in the thesis).
+
+    Enlarge every box about its centre by ``factor >= 1`` plus ``margin``, clipped to
+    ``domain``. Repeated rejections therefore grow the belief geometrically until the data
+    fit again.
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    factor : float or array_like, shape (3,), optional
+        The enlargement factor(s), each >= 1 (default 1.2).
+    margin : float or array_like, shape (3,), optional
+        The additive enlargement(s), mm, mm, rad, each >= 0 (default 0).
+    domain : pair of array_like, shape (3,), optional
+        ``(lower, upper)`` of ``(x, y, alpha)`` to clip to (default None: no clipping).
+
+    Returns
+    -------
+    BoxUnion
+        The enlarged boxes (:func:`enlarge_boxes`).
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of range or invalid, or the boxes grow beyond the float range.
+    """
     f = _per_axis("factor", factor, 1.0, " (an enlargement)")
     m = _margin("margin", margin)
     try:
@@ -444,6 +647,36 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
 
     The intersection ``C^_t n S`` is computed from the prediction outwards (the same set as
     ``S`` first, but the box counts stay small).
+
+    Parameters
+    ----------
+    prediction : BoxUnion
+        The prediction ``C^_t`` (k = 3).
+    constraints : sequence of BoxUnion
+        The percept constraints ``C_z1, ..., C_zn`` (k = 3).
+    subset : {"maximal", "all"}, optional
+        Which constraints are propagated (default ``"maximal"``).
+    factor : float or array_like, shape (3,), optional
+        Factor(s) of ``increaseBoundaries``, each >= 1 (default 1.2).
+    margin : float or array_like, shape (3,), optional
+        Additive part(s) of ``increaseBoundaries``, mm, mm, rad, each >= 0 (default 0).
+    domain : pair of array_like, shape (3,), optional
+        ``(lower, upper)`` of ``(x, y, alpha)`` that ``increaseBoundaries`` clips to
+        (default None).
+    budget : int, optional
+        Intersections the exhaustive search may try before it turns greedy, >= 0
+        (default 256).
+
+    Returns
+    -------
+    IntegrationResult
+        The new belief and, per constraint, whether it was used and whether it is
+        consistent with the prediction.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of range.
     """
     pred = as_box_union("prediction", prediction, k=3)
     v.choice("subset", subset, ("all", "maximal"))
@@ -483,6 +716,23 @@ def idr(n_inconsistent: int, n_consistent: int) -> float:
     (4.35) is undefined when no percept is consistent; here: ``inf`` if some percept is
     inconsistent and none consistent, ``0`` if there are no percepts at all (no evidence of
     inconsistency).
+
+    Parameters
+    ----------
+    n_inconsistent : int
+        Number of inconsistent percepts, >= 0.
+    n_consistent : int
+        Number of consistent percepts, >= 0.
+
+    Returns
+    -------
+    float
+        The ratio, >= 0, or ``inf``.
+
+    Raises
+    ------
+    ValueError
+        If a count is not an integer >= 0, or the ratio is beyond the float range.
     """
     n_inconsistent = v.integer("n_inconsistent", n_inconsistent, minimum=0)
     n_consistent = v.integer("n_consistent", n_consistent, minimum=0)
@@ -499,8 +749,26 @@ def idr(n_inconsistent: int, n_consistent: int) -> float:
 
 
 def components(boxes: BoxUnion) -> list[NDArray[np.intp]]:
-    """Connected components of a union of boxes (closed boxes; touching boxes are connected;
-    headings are periodic, so a box ending at +pi touches one starting at -pi)."""
+    """Connected components of a union of boxes.
+
+    (Closed boxes; touching boxes are connected; headings are periodic, so a box ending at
+    +pi touches one starting at -pi.)
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+
+    Returns
+    -------
+    list of numpy.ndarray of numpy.intp
+        Per component, the indices of its boxes in ``boxes`` (empty for no boxes).
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3.
+    """
     boxes = as_box_union("boxes", boxes, k=3)
     n = boxes.n
     if n == 0:
@@ -547,10 +815,21 @@ def estimate_pose(boxes: BoxUnion) -> Pose2D:
     "Largest" by the sum of the boxes' volumes; the centre is the centre of the component's
     bounding box, with the heading taken on the circle.
 
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+
+    Returns
+    -------
+    Pose2D
+        The estimate ``(x, y, alpha)`` (mm, mm, rad).
+
     Raises
     ------
     ValueError
-        For an empty belief (there is no estimate).
+        For an empty belief (there is no estimate), or if ``boxes`` is not a BoxUnion with
+        k = 3.
     """
     boxes = as_box_union("boxes", boxes, k=3)
     if boxes.is_empty:
@@ -566,8 +845,25 @@ def estimate_pose(boxes: BoxUnion) -> Pose2D:
 
 
 def xy_area(boxes: BoxUnion) -> float:
-    """Area (mm^2) of the union's projection onto the field -- the quality measure of the
-    Nao experiment (figure 4.11)."""
+    """Area (mm^2) of the union's projection onto the field.
+
+    The quality measure of the Nao experiment (figure 4.11).
+
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+
+    Returns
+    -------
+    float
+        The area of the union of the boxes' ``(x, y)`` rectangles, mm^2 (0 if empty).
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3.
+    """
     boxes = as_box_union("boxes", boxes, k=3)
     if boxes.is_empty:
         return 0.0
@@ -592,12 +888,24 @@ def reduce_boxes(boxes: BoxUnion, max_boxes: int) -> tuple[BoxUnion, float]:
     by the volume it adds, measured on the boxes as they are, and only as many merges are done
     as the budget needs.
 
+    Parameters
+    ----------
+    boxes : BoxUnion
+        The belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
+    max_boxes : int
+        The budget, in ``[1, MAX_COUNT]``.
+
     Returns
     -------
-    reduced
+    reduced : BoxUnion
         At most ``max_boxes`` boxes covering ``boxes``.
-    added
+    added : float
         The volume the merges added (mm^2 rad), an upper bound of the growth of the union.
+
+    Raises
+    ------
+    ValueError
+        If ``boxes`` is not a BoxUnion with k = 3, or ``max_boxes`` is out of range.
     """
     boxes = as_box_union("boxes", boxes, k=3)
     max_boxes = v.integer("max_boxes", max_boxes, minimum=1, maximum=MAX_COUNT)
@@ -638,6 +946,16 @@ class StepInfo:
         Area (mm^2) of the belief's projection onto the field (computed when first read).
     percept_boxes
         The percepts' constraints as boxes over the whole field (computed when first read).
+
+    Parameters
+    ----------
+    locator : ConstraintLocator
+        The locator after the step (its belief and its percept constraints).
+    percepts : sequence of LinePercept or LandmarkPercept
+        The step's percepts.
+    raw : numpy.ndarray
+        The info vector of :func:`worldmodel.localization.constraint_kernels.constraint_step`
+        (empty before the first step); not validated.
     """
 
     def __init__(self, locator: "ConstraintLocator", percepts: Sequence[Percept],
@@ -852,49 +1170,67 @@ class ConstraintLocator:
 
     Parameters
     ----------
-    field
+    field : Field
         The :class:`~worldmodel.core.field.Field`.
-    tol
-        The percept tolerances epsilon (:class:`~worldmodel.localization.percepts.Tolerances`).
-    lam
-        Enlargement factor(s) ``lambda >= 1`` of the prediction (4.33), scalar or per axis.
-    margin
-        Additive enlargement per step (mm, mm, rad), modelling the odometry's absolute error.
-    integration
+    tol : Tolerances, optional
+        The percept tolerances epsilon (:class:`~worldmodel.localization.percepts.Tolerances`;
+        default ``Tolerances()``).
+    lam : float or array_like, shape (3,), optional
+        Enlargement factor(s) ``lambda >= 1`` of the prediction (4.33), scalar or per axis
+        (default 1).
+    margin : float or array_like, shape (3,), optional
+        Additive enlargement per step (mm, mm, rad; each >= 0, default (15, 15, 0.02)),
+        modelling the odometry's absolute error.
+    integration : {"maximal", "all", "greedy"}, optional
         ``"maximal"`` (Algorithm 5 with the maximal consistent subset, default), ``"all"``
         (Algorithm 5 as printed) or ``"greedy"`` (Algorithm 4).
-    grow
-        Factor of ``increaseBoundaries``; ``grow_margin`` its additive part.
-    idr_threshold, idr_window
+    grow : float or array_like, shape (3,), optional
+        Factor of ``increaseBoundaries``, each >= 1 (default 1.25).
+    grow_margin : float or array_like, shape (3,), optional
+        Its additive part (mm, mm, rad; each >= 0, default (50, 50, 0.05)).
+    idr_threshold : float, optional
         The switch of §4.2.3: when the IDR summed over the last ``idr_window`` frames
-        exceeds ``idr_threshold``, the intersection of the current inconsistent percept
-        constraints (if not empty) is added to the belief as a possible position.
-    max_boxes
-        Box budget: beyond ``max_boxes`` boxes the belief is reduced by :func:`reduce_boxes`
-        (conservative; the volume it adds is reported in :attr:`info`).
-    chain_cap
-        Inside an integration, a running intersection with more than ``chain_cap`` boxes
-        (default ``4 max_boxes``) and more than twice the prediction's boxes is reduced the
-        same way, to ``max(max_boxes, chain_cap // 2)`` boxes or the prediction's size: the
-        intersections of fine covers then cannot multiply.
-    subset_budget
+        exceeds ``idr_threshold`` (> 0, default 1), the intersection of the current
+        inconsistent percept constraints (if not empty) is added to the belief as a possible
+        position.
+    idr_window : int, optional
+        The frames of the switch's window, in ``[1, MAX_WINDOW]`` (default 5).
+    max_boxes : int, optional
+        Box budget, in ``[1, MAX_COUNT]`` (default 60): beyond ``max_boxes`` boxes the
+        belief is reduced by :func:`reduce_boxes` (conservative; the volume it adds is
+        reported in :attr:`info`).
+    chain_cap : int, optional
+        At least 2. Inside an integration, a running intersection with more than
+        ``chain_cap`` boxes (default ``4 max_boxes``) and more than twice the prediction's
+        boxes is reduced the same way, to ``max(max_boxes, chain_cap // 2)`` boxes or the
+        prediction's size: the intersections of fine covers then cannot multiply.
+    subset_budget : int, optional
         Intersections the exhaustive search of the maximal consistent subset may spend
-        before it falls back to greedy integration.
-    line_pieces, cell
-        Resolution of the oblique-line and landmark constraint covers.
-    estimator
+        before it falls back to greedy integration, in ``[1, MAX_COUNT]`` (default 256).
+    line_pieces : int, optional
+        Resolution of the oblique-line constraint covers: boxes per line, in
+        ``[1, MAX_PIECES]`` (default 2).
+    cell : float, optional
+        Resolution of the landmark constraint covers: the cell side, mm, > 0 (default 250).
+    estimator : {"centre", "point"}, optional
         ``"centre"``: the thesis' estimate (§4.2.4), the centre of the largest component;
         ``"point"``: the point filter (beyond the thesis), a pose tracked with the odometry,
         corrected by the percepts the integration used and kept inside the constraint. Both
         are computed every step (:attr:`centre_estimate`, :attr:`point_estimate`); this
         chooses what :meth:`step` returns.
-    motion
+    motion : MotionNoise, optional
         Motion noise of the point filter: the particle filter's
-        :class:`~worldmodel.localization.particle_filter.MotionNoise` (same model and defaults, so that both
-        locators assume the same odometry).
-    initial
+        :class:`~worldmodel.localization.particle_filter.MotionNoise` (same model and
+        defaults, so that both locators assume the same odometry).
+    initial : BoxUnion or Pose2D, optional
         Start belief (a :class:`BoxUnion`, or a :class:`Pose2D` known exactly); default the
-        whole field.
+        whole field. It must meet the field's domain.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range, or ``initial`` misses the
+        field's domain.
     """
 
     def __init__(self, field: Field, tol: Tolerances | None = None, *,
@@ -954,8 +1290,22 @@ class ConstraintLocator:
 
     # -- state
     def reset(self, initial: BoxUnion | Pose2D | None = None) -> None:
-        """Start again: from ``initial`` (a belief, or a pose known exactly), else from the
-        value given to the constructor, else the whole field (global localization)."""
+        """Start again: from ``initial``, else the constructor's, else the whole field.
+
+        From ``initial`` (a belief, or a pose known exactly), else from the value given to
+        the constructor, else the whole field (global localization).
+
+        Parameters
+        ----------
+        initial : BoxUnion or Pose2D, optional
+            The start belief (k = 3) or pose (mm, mm, rad), clipped to the domain
+            (default None).
+
+        Raises
+        ------
+        ValueError
+            If ``initial`` is not a BoxUnion with k = 3 or a Pose2D, or misses the domain.
+        """
         init = initial if initial is not None else self._initial
         lo, hi = self.domain
         if init is None:
@@ -990,6 +1340,11 @@ class ConstraintLocator:
         filter's state; :attr:`info` and :attr:`prediction` still describe the last step,
         the point estimate stays the last step's, the centre estimate (§4.2.4) is recomputed
         for the new belief. Nothing in the package's default paths calls it.
+
+        Parameters
+        ----------
+        boxes : BoxUnion
+            The new belief, boxes ``(x, y, alpha)`` (mm, mm, rad; k = 3).
 
         Raises
         ------
@@ -1039,15 +1394,54 @@ class ConstraintLocator:
         return self._point
 
     def percept_constraint(self, percept: Percept) -> BoxUnion:
-        """The percept's constraint as boxes over the whole field
-        (:func:`worldmodel.localization.percept_constraints.percept_boxes`, the reference implementation
-        of what the compiled step computes)."""
+        """The percept's constraint as boxes over the whole field.
+
+        (:func:`worldmodel.localization.percept_constraints.percept_boxes`, the reference
+        implementation of what the compiled step computes.)
+
+        Parameters
+        ----------
+        percept : LinePercept or LandmarkPercept
+            The percept.
+
+        Returns
+        -------
+        BoxUnion
+            The constraint's cover, boxes ``(x, y, alpha)`` (mm, mm, rad), with the
+            locator's tolerances, ``line_pieces`` and ``cell``.
+
+        Raises
+        ------
+        ValueError
+            If ``percept`` is not a percept.
+        """
         return percept_boxes(percept, self.field, self.tol, pieces=self.line_pieces,
                              cell=self.cell)
 
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
-        """One prediction + correction step; returns the estimate (by the ``estimator`` the
-        locator was made with)."""
+        """One prediction + correction step; returns the estimate.
+
+        (By the ``estimator`` the locator was made with.)
+
+        Parameters
+        ----------
+        odometry : Pose2D
+            The increment since the last step in the robot frame (mm, mm, rad), a step of at
+            most ``MAX_STEP`` mm.
+        percepts : sequence of LinePercept or LandmarkPercept
+            The frame's percepts.
+
+        Returns
+        -------
+        Pose2D
+            :attr:`point_estimate` for ``estimator="point"``, else :attr:`centre_estimate`.
+
+        Raises
+        ------
+        ValueError
+            If ``odometry`` is not a Pose2D of a step of at most ``MAX_STEP``, or
+            ``percepts`` is not a sequence of percepts of the field's colours.
+        """
         o = _check_motion("odometry", odometry)
         if isinstance(percepts, (str, bytes)) or not isinstance(percepts, Sequence):
             raise ValueError("percepts must be a sequence of LinePercept/LandmarkPercept, got "
@@ -1067,11 +1461,34 @@ class ConstraintLocator:
         return self._point if self.estimator == "point" else self._centre
 
     def estimate(self) -> Pose2D:
-        """The estimate of the last step (the start belief's centre before the first)."""
+        """The estimate of the last step (the start belief's centre before the first).
+
+        Returns
+        -------
+        Pose2D
+            :attr:`point_estimate` for ``estimator="point"``, else :attr:`centre_estimate`.
+        """
         return self._point if self.estimator == "point" else self._centre
 
     def contains(self, pose: Pose2D) -> bool:
-        """Whether the belief contains ``pose``, the heading taken modulo 2 pi (a belief box
-        ending at -pi contains a pose with heading +pi)."""
+        """Whether the belief contains ``pose``, the heading taken modulo 2 pi.
+
+        (A belief box ending at -pi contains a pose with heading +pi.)
+
+        Parameters
+        ----------
+        pose : Pose2D
+            The pose ``(x, y, alpha)`` (mm, mm, rad).
+
+        Returns
+        -------
+        bool
+            True if some box of the belief contains it.
+
+        Raises
+        ------
+        ValueError
+            If ``pose`` is not a Pose2D.
+        """
         p = _check_pose("pose", pose)
         return bool(bk.contains_pose(self._b, self._n, p.x, p.y, p.alpha))

@@ -56,12 +56,12 @@ The filter, per frame (:meth:`ParticleFilter.step`)
    measured distance around a landmark of that colour, heading from the bearing) or,
    without a landmark, uniform candidates, are scored with the full likelihood of the frame
    and distinct ones drawn in proportion to it (successive sampling without replacement),
-   then jittered; a share ``uniform_share`` is drawn uniformly over the carpet. New particles replace the lightest ones (or part of
-   the resampled set) at a reduced weight ``inject_weight / n``.
-   *Guard*: if even the best particle explains the frame with a per-percept likelihood
-   below ``guard_likelihood`` (possible only with ``floor`` = 0) or the weights are not
-   finite, the weights are reset to uniform and ``guard_inject`` of the particles are
-   re-drawn -- no division by zero, no NaN.
+   then jittered; a share ``uniform_share`` is drawn uniformly over the carpet. New particles
+   replace the lightest ones (or part of the resampled set) at a reduced weight ``inject_weight /
+   n``. *Guard*: if even the best particle explains the frame with a per-percept likelihood below
+   ``guard_likelihood`` (possible only with ``floor`` = 0) or the weights are not finite, the
+   weights are reset to uniform and ``guard_inject`` of the particles are re-drawn -- no division by
+   zero, no NaN.
 4. **Estimate** (:meth:`~ParticleFilter.estimate`): the dominant cluster, found by a
    weighted kernel density (Gaussian kernel of ``bandwidth = (300 mm, 0.4 rad)``) at the
    particles and a mean shift from the densest one; the heading is a weighted circular
@@ -80,20 +80,20 @@ candidates for ``k`` injected particles with the same sensor model; the estimate
 ``O(n^2 / s)`` (the density at every ``s``-th particle, ``s = max(1, n // 256)``).
 
 The hot paths -- prediction, sensor model and weight update, sensor resetting, resampling,
-the estimate -- are numba-compiled kernels (:mod:`worldmodel.localization.particle_kernels`), compiled
-with the same options as the constraint locator's (:mod:`worldmodel.core.jit`), so that the
+the estimate -- are numba-compiled kernels (:mod:`worldmodel.localization.particle_kernels`),
+compiled with the same options as the constraint locator's (:mod:`worldmodel.core.jit`), so that the
 timing comparison of figure 4.8 is between equally optimised programs; :meth:`~ParticleFilter.step`
-validates its input once and then works on arrays. The numpy implementations the kernels
-replaced are kept (``_loglik_reference``, ``_density_reference``, ``_mean_shift_reference``,
-``_estimate_reference``) as the tests' cross-check. Measured on one thread of an Intel Xeon
-(Rocket Lake) virtual machine (``OMP_NUM_THREADS=OPENBLAS_NUM_THREADS=1``), as the median
-over the 300 steps of a replay (:func:`worldmodel.simulation.harness.replay`) of
+validates its input once and then works on arrays. The numpy implementations the kernels replaced
+are kept (``_loglik_reference``, ``_density_reference``, ``_mean_shift_reference``,
+``_estimate_reference``) as the tests' cross-check. Measured on one thread of an Intel Xeon (Rocket
+Lake) virtual machine (``OMP_NUM_THREADS=OPENBLAS_NUM_THREADS=1``), as the median over the 300 steps
+of a replay (:func:`worldmodel.simulation.harness.replay`) of
 :func:`~worldmodel.simulation.simulator.circle_scenario` (world seed 1000, 4.8 percepts a frame;
-filter seeds 2000-2004), compile time excluded by a warm-up replay: 0.21 ms per step for
-n = 100 (90th percentile 0.55 ms; on average per step the update takes 0.08 ms, sensor
-resetting 0.09 ms, the estimate 0.05 ms, one line percept 0.017 ms for 100 poses, the rest
-is numpy's random draws and Python), 0.65 ms for n = 300 and 3.3 ms for n = 1000. The
-numpy version of the same filter took 1.65 ms (90th percentile 5.0 ms), 4.3 ms and 13 ms.
+filter seeds 2000-2004), compile time excluded by a warm-up replay: 0.21 ms per step for n = 100
+(90th percentile 0.55 ms; on average per step the update takes 0.08 ms, sensor resetting 0.09 ms,
+the estimate 0.05 ms, one line percept 0.017 ms for 100 poses, the rest is numpy's random draws and
+Python), 0.65 ms for n = 300 and 3.3 ms for n = 1000. The numpy version of the same filter took 1.65
+ms (90th percentile 5.0 ms), 4.3 ms and 13 ms.
 
 Randomness: every draw goes through the :class:`numpy.random.Generator` given to the
 constructor (or to :meth:`~ParticleFilter.reset`); the global RNG is never used, so the
@@ -142,6 +142,24 @@ def circular_mean(angles: ArrayLike, weights: ArrayLike | None = None) -> float:
     """The weighted circular mean ``atan2(sum w sin a, sum w cos a)`` of ``angles``.
 
     Raises ``ValueError`` if the weights are negative or the resultant vanishes (no mean).
+
+    Parameters
+    ----------
+    angles : array_like, shape (n,)
+        The angles, rad, finite.
+    weights : array_like, shape (n,), optional
+        Their weights, finite and >= 0 (default None: equal weights).
+
+    Returns
+    -------
+    float
+        The mean direction, rad, in [-pi, pi].
+
+    Raises
+    ------
+    ValueError
+        If ``angles`` or ``weights`` are not finite 1-d arrays of the same shape, a weight
+        is negative, or the resultant vanishes.
     """
     a = v.finite_array("angles", angles, ndim=(1,))
     w = np.ones_like(a) if weights is None else v.finite_array("weights", weights,
@@ -155,7 +173,24 @@ def circular_mean(angles: ArrayLike, weights: ArrayLike | None = None) -> float:
 
 
 def effective_sample_size(weights: ArrayLike) -> float:
-    """``1 / sum(w_i^2)`` of the normalised ``weights`` (n for equal weights, 1 for one)."""
+    """``1 / sum(w_i^2)`` of the normalised ``weights`` (n for equal weights, 1 for one).
+
+    Parameters
+    ----------
+    weights : array_like, shape (n,)
+        The weights, finite and >= 0 with a positive sum (need not be normalised).
+
+    Returns
+    -------
+    float
+        The effective sample size, in ``[1, n]``.
+
+    Raises
+    ------
+    ValueError
+        If ``weights`` is not a finite non-empty 1-d array, has a negative entry, or sums
+        to 0.
+    """
     w = v.finite_array("weights", weights, ndim=(1,))
     if w.size == 0 or np.any(w < 0) or w.sum() <= 0:
         raise ValueError(f"weights must be >= 0 with a positive sum, got {v.show(w)}")
@@ -172,6 +207,27 @@ def systematic_resample(weights: ArrayLike, rng: np.random.Generator,
     is drawn ``floor(n w_j)`` or ``ceil(n w_j)`` times; with equal weights each particle is
     kept exactly once (the returned indices are ``0..n-1``). ``n`` defaults to
     ``len(weights)``.
+
+    Parameters
+    ----------
+    weights : array_like, shape (m,)
+        The weights, finite and >= 0 with a positive sum (need not be normalised).
+    rng : numpy.random.Generator
+        The generator of the one uniform number (an ``int`` seed is refused).
+    n : int, optional
+        Number of indices to draw, in ``[1, MAX_PARTICLES]`` (default None:
+        ``len(weights)``).
+
+    Returns
+    -------
+    numpy.ndarray of numpy.intp, shape (n,)
+        The drawn indices into ``weights``, in non-decreasing order.
+
+    Raises
+    ------
+    ValueError
+        If ``weights`` is not a finite non-empty 1-d array with entries >= 0 and a positive
+        sum, ``rng`` is not a Generator, or ``n`` is out of range.
     """
     w = v.finite_array("weights", weights, ndim=(1,))
     if w.size == 0 or np.any(w < 0) or not w.sum() > 0:
@@ -210,6 +266,25 @@ class MotionNoise:
       by several per cent and drifts in heading when walking straight.
 
     All parameters are finite and >= 0; all zero gives the exact composition ``p @ o``.
+
+    Parameters
+    ----------
+    xy : float, optional
+        Half-width of the uniform noise of ``n_x`` and ``n_y``, mm per step (default 5).
+    angle : float, optional
+        Half-width of the uniform noise of ``n_a``, rad per step (default 0.005).
+    slip_translation : float, optional
+        Standard deviation of ``n_x`` and ``n_y`` as a fraction of the distance walked
+        ``|(dx, dy)|`` (default 0.10).
+    slip_rotation : float, optional
+        Standard deviation of ``n_a`` as a fraction of the turn ``|da|`` (default 0.10).
+    slip_drift : float, optional
+        Standard deviation of ``n_a`` per mm walked, rad/mm (default 1e-4).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is negative or not finite.
     """
 
     xy: float = 5.0
@@ -228,18 +303,18 @@ class MotionNoise:
 class SensorModel:
     """Gaussian percept likelihoods in the angles a camera measures (module docstring).
 
-    Attributes
+    Parameters
     ----------
-    camera_height
+    camera_height : float, optional
         ``h`` of the distance-as-angle error ``atan2(h, d_measured) - atan2(h, d_expected)``,
-        mm (460 mm: the Nao's camera above the ground).
-    landmark_bearing, landmark_elevation
+        mm, > 0 (460 mm: the Nao's camera above the ground).
+    landmark_bearing, landmark_elevation : float, optional
         Standard deviations of a landmark's bearing and of its distance expressed as an
         angle, rad (0.10 and 0.05; 0.05 rad of elevation is about +-130 mm at 1 m, and 2.3 to
-        4.5 m for a post seen at 3 m).
-    line_bearing, line_elevation
+        4.5 m for a post seen at 3 m); > 0.
+    line_bearing, line_elevation : float, optional
         The same for each of the three points (end points and midpoint) of a seen line, rad
-        (0.08 and 0.04: +-105 mm at 1 m, 1.7 to 2.4 m at 2 m).
+        (0.08 and 0.04: +-105 mm at 1 m, 1.7 to 2.4 m at 2 m); > 0.
 
         The defaults are 2-3 times the percept noise of the unit tests' simulator (0.03 rad
         bearing, 0.02 rad elevation). Looser models (0.15/0.08/0.12/0.06) localized *worse*
@@ -247,13 +322,19 @@ class SensorModel:
         loose line likelihoods leave too many poses plausible and the estimate jumps between
         them. Percept noise close to these sigmas (0.05/0.04) does lose track now and then:
         pass a :class:`SensorModel` with larger sigmas for a noisier simulator.
-    line_direction
+    line_direction : float, optional
         Standard deviation of the direction mismatch between seen and field line, modulo pi,
-        rad (0.2).
-    floor
+        rad, > 0 (0.2).
+    floor : float, optional
         Robust floor in [0, 1): each percept's likelihood is ``floor + (1 - floor) g`` with
         the unnormalised Gaussian ``g = exp(-cost/2)`` in (0, 1]; 0.05 means one false percept
         costs a particle at most a factor 20.
+
+    Raises
+    ------
+    ValueError
+        If a standard deviation or ``camera_height`` is not a finite number > 0, or
+        ``floor`` is not in [0, 1).
     """
 
     camera_height: float = 460.0
@@ -278,49 +359,61 @@ class SensorModel:
 class Resampling:
     """When and how the particles are resampled and re-injected.
 
-    Attributes
+    Parameters
     ----------
-    ess_threshold
-        Resample when the effective sample size falls below ``ess_threshold * n`` (0.5).
-    weight_floor
+    ess_threshold : float, optional
+        Resample when the effective sample size falls below ``ess_threshold * n``, in [0, 1]
+        (0.5).
+    weight_floor : float, optional
         Added to the normalised weights before resampling, as a fraction of the uniform
-        weight ``1/n`` (0.01): every particle keeps a small chance to survive.
-    alpha_slow, alpha_fast
+        weight ``1/n``, >= 0 (0.01): every particle keeps a small chance to survive.
+    alpha_slow, alpha_fast : float, optional
         Rates of the long- and short-term averages of the per-percept likelihood (Augmented
         MCL, 0 < alpha_slow < alpha_fast <= 1; 0.02 and 0.3: the slow one remembers about 50
         frames, the fast one 3).
-    max_inject
-        Upper bound of the Augmented-MCL fraction injected per frame (0.1): a short run of
+    max_inject : float, optional
+        Upper bound of the Augmented-MCL fraction injected per frame, in [0, 1] (0.1): a
+        short run of
         bad percepts does not replace the cloud by single-frame guesses (with 0.3 the
         estimate was hijacked now and then at moderate percept noise; recovery from
         kidnapping was no faster).
-    mixture
-        Fraction injected by sensor resetting in *every* frame with percepts (0.03, as in
+    mixture : float, optional
+        Fraction injected by sensor resetting in *every* frame with percepts, in [0, 1]
+        (0.03, as in
         Mixture MCL): with 100 particles and the symmetric field, Augmented MCL alone
         cannot leave a wrong but self-consistent mode (the mirrored pose), because its
         likelihood is as high as the slow average that was learnt on it.
-    uniform_share
+    uniform_share : float, optional
         Share of the injected particles drawn uniformly over the carpet, the rest by sensor
-        resetting (0.2).
-    candidate_factor
+        resetting, in [0, 1] (0.2).
+    candidate_factor : int, optional
         Sensor resetting scores ``candidate_factor`` candidate poses per injected particle
-        (at least 100) and draws distinct ones in proportion to their likelihood (8).
-    jitter
+        (at least 100) and draws distinct ones in proportion to their likelihood; an integer
+        in ``[1, MAX_PARTICLES]`` (8).
+    jitter : tuple of float, optional
         Standard deviations ``(mm, mm, rad)`` of the Gaussian jitter added to the drawn
-        candidates ((50, 50, 0.05)), so that injections do not form clusters of copies.
-    inject_weight
-        Weight of an injected particle relative to the uniform weight ``1/n`` (0.05). New
+        candidates, each >= 0 ((50, 50, 0.05)), so that injections do not form clusters of
+        copies.
+    inject_weight : float, optional
+        Weight of an injected particle relative to the uniform weight ``1/n``, in [0, 1]
+        (0.05). New
         particles fit the *current* frame by construction; at full weight a single noisy
         frame let ten of them outweigh a correct cloud (two-lap circle walks with an
         estimate jump > 500 mm: 10 of 30 at weight 1, 6 of 30 at 0.2, 1 of 36 at 0.05).
         A correct injection still takes over within a few frames (each frame it fits
         better multiplies its weight by e^2 to e^5), so recovery from kidnapping was as
         fast.
-    guard_likelihood
+    guard_likelihood : float, optional
         The all-zero guard fires when the best particle's per-percept likelihood (the
-        geometric mean over the percepts of a frame) is below this (1e-6).
-    guard_inject
-        Fraction of particles re-drawn when the guard fires (0.5).
+        geometric mean over the percepts of a frame) is below this, in (0, 1) (1e-6).
+    guard_inject : float, optional
+        Fraction of particles re-drawn when the guard fires, in [0, 1] (0.5).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is not finite or out of its range, or not
+        ``0 < alpha_slow < alpha_fast <= 1``.
     """
 
     ess_threshold: float = 0.5
@@ -432,8 +525,8 @@ def _line_cost_reference(poses: Array, q: LinePercept, segments: Array,
 def _loglik_reference(poses: Array, percepts: Sequence[LinePercept | LandmarkPercept],
                       field: Field, sensor: SensorModel) -> Array:
     """``log p(percepts | pose)`` of ``poses`` ``(m, 3)`` in numpy: the reference of
-    :func:`worldmodel.localization.particle_kernels.loglik` (log of ``floor + (1 - floor) exp(-cost/2)``
-    summed over the percepts, by :func:`numpy.logaddexp`)."""
+    :func:`worldmodel.localization.particle_kernels.loglik` (log of ``floor + (1 - floor)
+    exp(-cost/2)`` summed over the percepts, by :func:`numpy.logaddexp`)."""
     poses = np.asarray(poses, dtype=float).reshape(-1, 3)
     segments = field.segments
     out = np.zeros(poses.shape[0])
@@ -550,25 +643,6 @@ def _pose(x: float, y: float, alpha: float) -> Pose2D:
 class ParticleFilter:
     """Monte Carlo localization on a :class:`~worldmodel.core.field.Field` (module docstring).
 
-    Parameters
-    ----------
-    field
-        The field (its carpet is the pose domain, its lines and landmarks the map).
-    n_particles
-        Number of particles (100, as the MCPF of the thesis' §4.3.2).
-    rng
-        The :class:`numpy.random.Generator` of every random draw (required: an ``int`` seed
-        is refused, as by every random function of the package -- pass
-        ``numpy.random.default_rng(seed)``).
-    motion, sensor, resampling
-        :class:`MotionNoise`, :class:`SensorModel`, :class:`Resampling` (defaults documented
-        there).
-    bandwidth
-        ``(mm, rad)``: kernel widths of the cluster estimate (300 mm, 0.4 rad).
-    switch_ratio
-        Hysteresis of the estimate (>= 1; 2): another mode must be this much denser than the
-        tracked one to take over.
-
     The particles start uniform over the carpet x [-pi, pi] (:meth:`reset`). The locator
     interface is :meth:`reset` and :meth:`step`. The hot paths run as compiled kernels
     (:mod:`worldmodel.localization.particle_kernels`) on the particle arrays.
@@ -576,6 +650,41 @@ class ParticleFilter:
     Attributes set by the last frame (for plots and tests): ``cluster_weight`` (weight within
     two kernel widths of the estimate), ``last_injected`` (particles injected),
     ``last_resampled``, ``last_guard`` (the all-zero guard fired).
+
+    Parameters
+    ----------
+    field : Field
+        The field (its carpet is the pose domain, its lines and landmarks the map).
+    n_particles : int, optional
+        Number of particles, in ``[1, MAX_PARTICLES]`` (100, as the MCPF of the thesis'
+        §4.3.2).
+    rng : numpy.random.Generator
+        The :class:`numpy.random.Generator` of every random draw (required: an ``int`` seed
+        is refused, as by every random function of the package -- pass
+        ``numpy.random.default_rng(seed)``).
+    motion : MotionNoise, optional
+        :class:`MotionNoise` (defaults documented there).
+    sensor : SensorModel, optional
+        :class:`SensorModel` (defaults documented there).
+    resampling : Resampling, optional
+        :class:`Resampling` (defaults documented there).
+    bandwidth : tuple of float, optional
+        ``(mm, rad)``: kernel widths of the cluster estimate, each > 0 (300 mm, 0.4 rad).
+    switch_ratio : float, optional
+        Hysteresis of the estimate (>= 1; 2): another mode must be this much denser than the
+        tracked one to take over.
+    initial : Pose2D, optional
+        A known start pose: the particles start around it, and every plain :meth:`reset`
+        does too (default None: uniform over the carpet).
+    initial_spread : array_like, shape (3,), optional
+        ``(sigma_x, sigma_y, sigma_alpha)`` (mm, mm, rad, each in ``[0, MAX_SPREAD]``) of the
+        Gaussian around ``initial`` (default None: (200, 200, 0.2)); needs ``initial``.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range, or ``initial_spread`` is
+        given without ``initial``.
     """
 
     def __init__(self, field: Field, n_particles: int = 100, *,
@@ -663,10 +772,12 @@ class ParticleFilter:
 
     @property
     def n_particles(self) -> int:
+        """The number of particles ``n``."""
         return self.n
 
     @property
     def rng(self) -> np.random.Generator:
+        """The :class:`numpy.random.Generator` of every random draw."""
         return self._rng
 
     @property
@@ -689,11 +800,26 @@ class ParticleFilter:
         return max(r.mixture, min(r.max_inject, max(0.0, 1.0 - self._w_fast / self._w_slow)))
 
     def set_state(self, particles: ArrayLike, weights: ArrayLike | None = None) -> None:
-        """Replace the particles (``(n, 3)``, any n >= 1; n becomes the filter's particle
-        count) and optionally the weights.
+        """Replace the particles and optionally the weights.
 
+        The particles are ``(n, 3)``, any n >= 1; n becomes the filter's particle count.
         Weights must be finite and >= 0; they are normalised. All-zero weights are the
         degenerate case of the guard: they become uniform (never a division by zero).
+
+        Parameters
+        ----------
+        particles : array_like, shape (n, 3)
+            Poses ``(x, y, alpha)`` (mm, mm, rad), finite, ``1 <= n <= MAX_PARTICLES``,
+            positions within ``MAX_FIELD_SIZE`` of the field's centre; headings are wrapped
+            to (-pi, pi].
+        weights : array_like, shape (n,), optional
+            The weights, finite and >= 0 (default None: uniform).
+
+        Raises
+        ------
+        ValueError
+            If ``particles`` or ``weights`` are not finite arrays of these shapes, or out
+            of range.
         """
         p = v.finite_array("particles", particles, ndim=(2,), last=3)
         if p.shape[0] < 1:
@@ -724,10 +850,27 @@ class ParticleFilter:
         player's plain ``reset()`` starts a tracking run there).
 
         ``rng`` (a :class:`numpy.random.Generator`; an ``int`` seed is refused) replaces the
-        filter's generator (to replay a run); ``spread = (sigma_x, sigma_y, sigma_alpha)`` (mm, mm, rad, each >= 0; default
-        (200, 200, 0.2)) are the standard deviations of a Gaussian around ``pose`` (positions
-        clipped to the carpet). The averages ``w_slow``, ``w_fast`` and the tracked estimate
-        are forgotten.
+        filter's generator (to replay a run); ``spread = (sigma_x, sigma_y, sigma_alpha)``
+        (mm, mm, rad, each >= 0; default (200, 200, 0.2)) are the standard deviations of a
+        Gaussian around ``pose`` (positions clipped to the carpet). The averages ``w_slow``,
+        ``w_fast`` and the tracked estimate are forgotten.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator, optional
+            The new generator (default None: keep the filter's).
+        pose : Pose2D, optional
+            The pose to start around (default None: the constructor's ``initial``, else
+            uniform).
+        spread : array_like, shape (3,), optional
+            ``(sigma_x, sigma_y, sigma_alpha)``, mm, mm, rad, each in ``[0, MAX_SPREAD]``;
+            only with ``pose``.
+
+        Raises
+        ------
+        ValueError
+            If ``rng`` is not a Generator, ``pose`` is not a Pose2D, ``spread`` is out of
+            range or given without a pose.
         """
         if rng is not None:
             self._rng = v.generator("rng", rng)
@@ -769,7 +912,19 @@ class ParticleFilter:
     # ------------------------------------------------------------------ predict
 
     def predict(self, odometry: Pose2D) -> None:
-        """Move every particle by the robot-frame increment ``odometry`` plus noise."""
+        """Move every particle by the robot-frame increment ``odometry`` plus noise.
+
+        Parameters
+        ----------
+        odometry : Pose2D
+            The increment ``(dx, dy, da)`` in the robot frame (mm, mm, rad), a step of at
+            most ``MAX_STEP`` mm.
+
+        Raises
+        ------
+        ValueError
+            If ``odometry`` is not a Pose2D or its step exceeds ``MAX_STEP``.
+        """
         o = _motion(odometry)
         self._predict(o.x, o.y, o.alpha)
 
@@ -811,6 +966,25 @@ class ParticleFilter:
 
         Defaults to the current particles. Always finite and <= 0 (each percept's likelihood
         lies in ``[floor, 1]``, or (0, 1] for floor = 0).
+
+        Parameters
+        ----------
+        percepts : sequence of LinePercept or LandmarkPercept
+            The frame's percepts (one percept alone is taken as a sequence of one).
+        poses : array_like, shape (m, 3) or (3,), or Pose2D, optional
+            Poses ``(x, y, alpha)`` (mm, mm, rad), finite (default None: the particles).
+
+        Returns
+        -------
+        numpy.ndarray, shape (m,)
+            The log-likelihood of each pose (0 for every pose without percepts).
+
+        Raises
+        ------
+        ValueError
+            If ``percepts`` holds an item that is not a percept or a colour not on the
+            field, ``poses`` is not finite of shape ``(m, 3)`` or ``(3,)``, or the result is
+            not finite.
         """
         packed = self._pack(percepts)
         if poses is None:
@@ -825,7 +999,18 @@ class ParticleFilter:
     # ------------------------------------------------------------------ update
 
     def update(self, percepts: Sequence[LinePercept | LandmarkPercept]) -> None:
-        """Weight the particles by the likelihood of ``percepts`` (no-op without percepts)."""
+        """Weight the particles by the likelihood of ``percepts`` (no-op without percepts).
+
+        Parameters
+        ----------
+        percepts : sequence of LinePercept or LandmarkPercept
+            The frame's percepts (one percept alone is taken as a sequence of one).
+
+        Raises
+        ------
+        ValueError
+            If ``percepts`` holds an item that is not a percept or a colour not on the field.
+        """
         self._update(self._pack(percepts))
 
     def _update(self, packed: Array) -> None:
@@ -892,6 +1077,21 @@ class ParticleFilter:
         and all weights become ``1/n``. Otherwise the ``k`` lightest particles are replaced
         by the new ones at weight ``1/n`` each and the weights renormalised -- resampling
         only when needed keeps the diversity of 100 particles. Returns whether it resampled.
+
+        Parameters
+        ----------
+        force : bool, optional
+            Resample whatever the ESS (default False).
+
+        Returns
+        -------
+        bool
+            Whether it resampled (also stored as ``last_resampled``).
+
+        Raises
+        ------
+        ValueError
+            If ``force`` is not a bool.
         """
         force = v.flag("force", force)
         r, n, pending = self.resampling, self.n, self._pending
@@ -931,6 +1131,11 @@ class ParticleFilter:
         ``switch_ratio`` times denser, so a few fresh injections do not make the estimate
         jump. ``cluster_weight`` is the weight within two kernel widths of the result.
         (Compiled: :func:`~worldmodel.localization.particle_kernels.estimate`.)
+
+        Returns
+        -------
+        Pose2D
+            The estimate ``(x, y, alpha)`` (mm, mm, rad); cached until the particles change.
         """
         if self._estimate is not None:
             return self._estimate
@@ -949,8 +1154,29 @@ class ParticleFilter:
 
     def step(self, odometry: Pose2D,
              percepts: Sequence[LinePercept | LandmarkPercept] = ()) -> Pose2D:
-        """One frame: :meth:`predict`, :meth:`update`, :meth:`resample`, :meth:`estimate`
-        (inputs validated once, then the array paths)."""
+        """One frame: :meth:`predict`, :meth:`update`, :meth:`resample`, :meth:`estimate`.
+
+        (Inputs validated once, then the array paths.)
+
+        Parameters
+        ----------
+        odometry : Pose2D
+            The increment since the last frame in the robot frame (mm, mm, rad), a step of
+            at most ``MAX_STEP`` mm.
+        percepts : sequence of LinePercept or LandmarkPercept, optional
+            The frame's percepts (default: none).
+
+        Returns
+        -------
+        Pose2D
+            The estimate after the frame (:meth:`estimate`).
+
+        Raises
+        ------
+        ValueError
+            If ``odometry`` is not a Pose2D of a step of at most ``MAX_STEP``, or
+            ``percepts`` holds an item that is not a percept or a colour not on the field.
+        """
         o = _motion(odometry)
         packed = self._pack(percepts)
         self._predict(o.x, o.y, o.alpha)

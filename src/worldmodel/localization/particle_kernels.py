@@ -1,10 +1,10 @@
 r"""Compiled kernels of the Monte Carlo particle filter (MCPF) of §4.3.2 (figures 4.8/4.9).
 
-:class:`worldmodel.localization.particle_filter.ParticleFilter` -- the competitor the thesis compares the
-constraint-based localization with -- runs its hot paths here, compiled with the same numba
-options as the constraint locator's kernels (:mod:`worldmodel.core.jit`), so that the timing
-comparison of figure 4.8 compares two equally optimised programs. The algorithm and its
-parameters are those documented in :mod:`worldmodel.localization.particle_filter`; the numpy implementations
+:class:`worldmodel.localization.particle_filter.ParticleFilter` -- the competitor the thesis
+compares the constraint-based localization with -- runs its hot paths here, compiled with the same
+numba options as the constraint locator's kernels (:mod:`worldmodel.core.jit`), so that the timing
+comparison of figure 4.8 compares two equally optimised programs. The algorithm and its parameters
+are those documented in :mod:`worldmodel.localization.particle_filter`; the numpy implementations
 kept there (``_loglik_reference``, ``_density_reference``, ``_mean_shift_reference``,
 ``_estimate_reference``) are the independent cross-check of the tests.
 
@@ -14,9 +14,9 @@ What is compiled:
   caller is composed with every particle (``p @ o``), positions are clipped to the carpet,
   headings wrapped into (-pi, pi];
 * :func:`loglik` -- the sensor model: ``sum log(floor + (1 - floor) exp(-cost / 2))`` over
-  the packed percepts of a frame (:func:`worldmodel.localization.percepts.pack_percepts`), with the line
-  cost (best-fitting field segment, residuals as angles) and the landmark cost (minimum
-  over the landmarks of the colour); :func:`update_weights` multiplies it into the weights;
+  the packed percepts of a frame (:func:`worldmodel.localization.percepts.pack_percepts`), with the
+  line cost (best-fitting field segment, residuals as angles) and the landmark cost (minimum over
+  the landmarks of the colour); :func:`update_weights` multiplies it into the weights;
 * :func:`reset_candidates`, :func:`draw_distinct`, :func:`sensor_reset` -- sensor resetting:
   candidate poses on the ring around a landmark of a seen colour, scored with the full
   likelihood, distinct ones drawn in proportion to it (successive sampling, by
@@ -28,9 +28,9 @@ What is compiled:
   hysteresis against the tracked mode, the cluster weight.
 
 Everything here works on float64 C-contiguous arrays and does no input validation: the
-public API of :mod:`worldmodel.localization.particle_filter` validates before it calls in. All random numbers
-are drawn by the caller from its :class:`numpy.random.Generator` and passed in, so the
-kernels are deterministic functions of their arguments.
+public API of :mod:`worldmodel.localization.particle_filter` validates before it calls in. All
+random numbers are drawn by the caller from its :class:`numpy.random.Generator` and passed in, so
+the kernels are deterministic functions of their arguments.
 
 Array layouts
 -------------
@@ -90,15 +90,56 @@ CANDIDATE_WEIGHT_FLOOR = 1e-3
 def sensor_params(camera_height: float, landmark_bearing: float, landmark_elevation: float,
                   line_bearing: float, line_elevation: float, line_direction: float,
                   floor: float) -> Array:
-    """The ``(7,)`` float vector of a :class:`~worldmodel.localization.particle_filter.SensorModel` read by
-    :func:`loglik` (indices ``S_*``)."""
+    """The ``(7,)`` float vector of a sensor model read by :func:`loglik` (indices ``S_*``).
+
+    The parameters are those of a
+    :class:`~worldmodel.localization.particle_filter.SensorModel`; they are not validated
+    here.
+
+    Parameters
+    ----------
+    camera_height : float
+        Camera height ``h``, mm (index ``S_HEIGHT``).
+    landmark_bearing : float
+        Landmark bearing sigma, rad (``S_LM_BEARING``).
+    landmark_elevation : float
+        Landmark elevation sigma, rad (``S_LM_ELEVATION``).
+    line_bearing : float
+        Line point bearing sigma, rad (``S_LINE_BEARING``).
+    line_elevation : float
+        Line point elevation sigma, rad (``S_LINE_ELEVATION``).
+    line_direction : float
+        Line direction sigma, rad (``S_LINE_DIRECTION``).
+    floor : float
+        Robust floor in [0, 1) (``S_FLOOR``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (7,)
+        The parameters as float64, in the order of the arguments.
+    """
     return np.array([camera_height, landmark_bearing, landmark_elevation, line_bearing,
                      line_elevation, line_direction, floor], dtype=np.float64)
 
 
 def segment_table(segments: Array) -> Array:
-    """The field lines ``(L, 2, 2)`` (end points ``a``, ``b``) as the ``(L, 6)`` table of
-    :func:`loglik`: ``a_x, a_y, (b - a)_x, (b - a)_y, |b - a|^2, atan2((b - a)_y, (b - a)_x)``.
+    """The field lines ``(L, 2, 2)`` as the ``(L, 6)`` table of :func:`loglik`.
+
+    Each line has the end points ``a``, ``b``; the table's columns are ``a_x, a_y,
+    (b - a)_x, (b - a)_y, |b - a|^2, atan2((b - a)_y, (b - a)_x)``.
+
+    Parameters
+    ----------
+    segments : array_like, shape (L, 2, 2)
+        The segments' end points ``a``, ``b`` (mm), such as
+        :attr:`worldmodel.core.field.Field.segments`; reshaped to ``(-1, 2, 2)``, not
+        validated.
+
+    Returns
+    -------
+    numpy.ndarray, shape (L, 6)
+        The C-contiguous float64 table: ``a`` (mm), ``b - a`` (mm), its squared length
+        (mm²) and its direction (rad).
     """
     s = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
     a = s[:, 0, :]
@@ -144,7 +185,8 @@ def log_add_exp(x: float, y: float) -> float:
 def predict(p: Array, dx: float, dy: float, da: float, uni: Array, gauss: Array,
             xy: float, angle: float, sigma_xy: float, sigma_angle: float, lo: Array,
             hi: Array, track: Array, has_track: bool) -> None:
-    """The motion model of the MCPF (§4.3.2, step 1 of :mod:`worldmodel.localization.particle_filter`), in place.
+    """The motion model of the MCPF (§4.3.2, step 1 of
+    :mod:`worldmodel.localization.particle_filter`), in place.
 
     Every particle ``p[i] = (x, y, a)`` is composed with its noisy robot-frame increment
     ``(ux, uy, ua) = (dx, dy, da) + (xy, xy, angle) * (2 uni[:, i] - 1) + (sigma_xy,
@@ -569,7 +611,8 @@ def draw_distinct(w: Array, race: Array, k: int) -> NDArray[np.int64]:
 @njit
 def sensor_reset(packed: Array, segs: Array, lms: Array, sp: Array, uni: Array,
                  gauss: Array, k: int, jitter: Array, lo: Array, hi: Array) -> Array:
-    """``k`` new particles by sensor resetting (§4.3.2, step 3 of :mod:`worldmodel.localization.particle_filter`).
+    """``k`` new particles by sensor resetting (§4.3.2, step 3 of
+    :mod:`worldmodel.localization.particle_filter`).
 
     ``m = uni.shape[1]`` candidates (:func:`reset_candidates` with ``uni[:6]`` and the normal
     numbers ``gauss[:m]``, ``gauss[m:2m]``) are scored with the full likelihood of the frame
@@ -611,9 +654,9 @@ def systematic_indices(w: Array, u: float, m: int) -> NDArray[np.int64]:
     """Low-variance (systematic) resampling (§4.3.2, step 3; *Probabilistic Robotics*, table
     4.4): ``m`` indices for the pointers ``u + i``, ``i = 0..m-1``, ``u`` in [0, 1), in the
     cumulative weights scaled to [0, m], as
-    :func:`worldmodel.localization.particle_filter.systematic_resample` (``searchsorted(..., side="right")``,
-    the last cumulative weight set to ``m`` exactly). ``w >= 0`` with a positive sum.
-    """
+    :func:`worldmodel.localization.particle_filter.systematic_resample` (``searchsorted(...,
+    side="right")``, the last cumulative weight set to ``m`` exactly). ``w >= 0`` with a positive
+    sum. """
     n = w.shape[0]
     wmax = 0.0
     for i in range(n):
@@ -640,11 +683,11 @@ def systematic_indices(w: Array, u: float, m: int) -> NDArray[np.int64]:
 
 @njit
 def replace_lightest(p: Array, w: Array, new: Array, w_new: float) -> None:
-    """Injection without resampling (§4.3.2, step 3 of :mod:`worldmodel.localization.particle_filter`), in
-    place: the ``k = len(new)`` lightest particles -- the first ``k`` of a stable sort of
-    ``w``, ``numpy.argsort(w, kind="stable")[:k]`` -- become the rows of ``new`` with weight
-    ``w_new`` each, and the weights are renormalised to sum 1.
-    """
+    """Injection without resampling (§4.3.2, step 3 of
+    :mod:`worldmodel.localization.particle_filter`), in place: the ``k = len(new)`` lightest
+    particles -- the first ``k`` of a stable sort of ``w``, ``numpy.argsort(w, kind="stable")[:k]``
+    -- become the rows of ``new`` with weight ``w_new`` each, and the weights are renormalised to
+    sum 1. """
     n = w.shape[0]
     k = new.shape[0]
     idx = k_smallest(w, k)
@@ -769,8 +812,8 @@ def mean_shift(p: Array, w: Array, sin_a: Array, cos_a: Array, start: Array, bx:
 @njit
 def estimate(p: Array, w: Array, stride: int, track: Array, has_track: bool, bx: float,
              ba: float, switch_ratio: float, out: Array) -> float:
-    """The MCPF's pose estimate (§4.3.2, step 4 of :mod:`worldmodel.localization.particle_filter`): the
-    dominant cluster.
+    """The MCPF's pose estimate (§4.3.2, step 4 of :mod:`worldmodel.localization.particle_filter`):
+    the dominant cluster.
 
     The kernel density (:func:`self_density`) at ``p[::stride]``; a mean shift
     (:func:`mean_shift`, 8 steps) from the densest of them. With hysteresis (``has_track``):

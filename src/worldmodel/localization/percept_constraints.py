@@ -3,8 +3,8 @@ r"""Percept constraints: from what a robot sees to sets of poses (thesis §4.1).
 A percept -- a seen goal post, pylon or line segment, in robot coordinates -- restricts the
 robot's pose ``(x, y, alpha)`` to the set of poses from which the robot *would* have seen
 (nearly) that percept. This module builds those sets, exactly as predicates on poses and
-conservatively as unions of boxes (:class:`~worldmodel.constraints.intervals.BoxUnion`, k = 3) for the
-interval localization of §4.2.
+conservatively as unions of boxes (:class:`~worldmodel.constraints.intervals.BoxUnion`, k = 3) for
+the interval localization of §4.2.
 
 The general construction (4.1)-(4.9)
 -------------------------------------
@@ -214,19 +214,28 @@ def percept_residual(g: Callable[[Array], ArrayLike], measured: float, points: A
 
     Parameters
     ----------
-    g
+    g : callable
         Sensor model (4.5): maps an ``(m, k)`` array of assignments ``beta`` of the other
-        variables to the ``(m,)`` perfect measurements (4.6)/(4.7).
-    measured
-        The measurement ``w^_i``.
-    points
-        ``(m, k)`` assignments (or one ``(k,)``, giving a float).
-    angular
-        Wrap the residual to (-pi, pi] (for bearings and other angles).
+        variables to the ``(m,)`` perfect measurements (4.6)/(4.7); it must return finite
+        values.
+    measured : float
+        The measurement ``w^_i`` (finite).
+    points : array_like, shape (m, k) or (k,)
+        ``(m, k)`` assignments (or one ``(k,)``, giving a float), finite.
+    angular : bool, optional
+        Wrap the residual to (-pi, pi] (for bearings and other angles); default False.
 
     Returns
     -------
-    ``(m,)`` residuals.
+    residual : numpy.ndarray, shape (m,), or float
+        The ``(m,)`` residuals ``g(points) - measured`` (a float for one ``(k,)`` point), in
+        the unit of the measurement.
+
+    Raises
+    ------
+    ValueError
+        If ``g`` is not callable, fails on ``points`` or returns a wrong shape or non-finite
+        values, or ``measured``, ``points`` or the residual are not finite.
     """
     _check_callable("g", g)
     w = v.finite_scalar("measured", measured)
@@ -253,18 +262,31 @@ def sensor_model_constraint(g: Callable[[Array], ArrayLike], measured: float, ep
 
     Parameters
     ----------
-    g
+    g : callable
         Sensor model (4.5): ``(m, k)`` assignments -> ``(m,)`` predicted measurements.
-    measured
-        The measurement ``w^_i``.
-    eps
-        Tolerance ``eps > 0`` of (4.3).
-    bounds
+    measured : float
+        The measurement ``w^_i`` (finite).
+    eps : float
+        Tolerance ``eps > 0`` of (4.3), in the unit of the measurement.
+    bounds : array_like, shape (k, 2), or BoxUnion
         The universe ``U`` as a ``(k, 2)`` array or a one-box :class:`BoxUnion`.
-    resolution
-        Grid spacing of the numerical :class:`SetConstraint`.
-    angular
-        Compare angles: the residual is wrapped to (-pi, pi].
+    resolution : float
+        Grid spacing of the numerical :class:`SetConstraint` (> 0, in the unit of the
+        variables).
+    angular : bool, optional
+        Compare angles: the residual is wrapped to (-pi, pi] (default False).
+
+    Returns
+    -------
+    SetConstraint
+        The set ``{beta in U | |g(beta) - measured| <= eps}`` on the grid.
+
+    Raises
+    ------
+    ValueError
+        If ``g`` is not callable, ``measured`` is not finite, ``eps`` is not > 0, ``bounds``
+        or ``resolution`` are invalid, or no grid node satisfies the constraint (it would be
+        empty).
     """
     _check_callable("g", g)
     w = v.finite_scalar("measured", measured)
@@ -292,11 +314,30 @@ def sensor_model_constraint(g: Callable[[Array], ArrayLike], measured: float, ep
 
 
 def landmark_distance(x: ArrayLike, y: ArrayLike, landmark: Any) -> Array | float:
-    r"""Distance from the robot at ``(x, y)`` to a point landmark ``P``, (4.10):
+    r"""Distance from the robot at ``(x, y)`` to a point landmark ``P``, (4.10).
+
     ``f^P_d = ||(x, y) - (x_P, y_P)||_2``.
 
-    ``landmark`` is a :class:`~worldmodel.core.field.PointLandmark` or a position ``(x_P, y_P)``;
-    ``x`` and ``y`` broadcast (scalars give a float).
+    ``landmark`` is a :class:`~worldmodel.core.field.PointLandmark` or a position
+    ``(x_P, y_P)``; ``x`` and ``y`` broadcast (scalars give a float).
+
+    Parameters
+    ----------
+    x, y : float or array_like
+        The robot's position, mm, finite; broadcast together.
+    landmark : PointLandmark or array_like, shape (2,)
+        The landmark, or its finite position ``(x_P, y_P)`` in mm.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The distance, mm, in the broadcast shape of ``x`` and ``y`` (a float for scalars).
+
+    Raises
+    ------
+    ValueError
+        If ``x``, ``y`` or ``landmark`` are not finite, do not broadcast, or the distance
+        overflows.
     """
     xp, yp = _landmark_xy(landmark)
     xx, yy = _coords(x=x, y=y)
@@ -312,6 +353,26 @@ def landmark_bearing(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
     .. math:: f^P_\beta(x, y, \alpha) = \operatorname{atan2}(y_P - y, x_P - x) - \alpha,
 
     normalised to (-pi, pi]. (At the landmark itself, atan2(0, 0) = 0.)
+
+    Parameters
+    ----------
+    x, y : float or array_like
+        The robot's position, mm, finite.
+    alpha : float or array_like
+        The robot's heading, rad, finite; broadcast with ``x`` and ``y``.
+    landmark : PointLandmark or array_like, shape (2,)
+        The landmark, or its finite position ``(x_P, y_P)`` in mm.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The bearing, rad, in (-pi, pi], in the broadcast shape of the pose (a float for
+        scalars).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite or the pose's arrays do not broadcast.
     """
     xp, yp = _landmark_xy(landmark)
     xx, yy, aa = _coords(x=x, y=y, alpha=alpha)
@@ -326,6 +387,26 @@ def landmark_bearing_printed(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landm
 
     This is the direction from the landmark to the robot: it differs from
     :func:`landmark_bearing` by pi (modulo 2 pi). Kept for the errata page.
+
+    Parameters
+    ----------
+    x, y : float or array_like
+        The robot's position, mm, finite.
+    alpha : float or array_like
+        The robot's heading, rad, finite; broadcast with ``x`` and ``y``.
+    landmark : PointLandmark or array_like, shape (2,)
+        The landmark, or its finite position ``(x_P, y_P)`` in mm.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The printed (4.11), rad, not normalised, in the broadcast shape of the pose (a float
+        for scalars).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite or the pose's arrays do not broadcast.
     """
     xp, yp = _landmark_xy(landmark)
     xx, yy, aa = _coords(x=x, y=y, alpha=alpha)
@@ -336,17 +417,29 @@ def landmark_bearing_printed(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landm
 
 
 def distance_constraint(landmark: Any, distance: float, eps: float) -> RingConstraint:
-    r"""The distance constraint (4.12) in ``(x, y)``: the ring
+    r"""The distance constraint (4.12) in ``(x, y)``: a ring about the landmark.
+
     ``{p | |f^P_d(p) - d| <= eps}`` = ``RingConstraint(P, max(0, d - eps), d + eps)``.
 
     Parameters
     ----------
-    landmark
-        :class:`~worldmodel.core.field.PointLandmark` or position ``(x_P, y_P)``.
-    distance
-        Measured distance ``d >= 0``.
-    eps
-        ``eps_d > 0``.
+    landmark : PointLandmark or array_like, shape (2,)
+        :class:`~worldmodel.core.field.PointLandmark` or position ``(x_P, y_P)``, mm.
+    distance : float
+        Measured distance ``d >= 0``, mm.
+    eps : float
+        ``eps_d > 0``, mm.
+
+    Returns
+    -------
+    RingConstraint
+        The ring of radii ``max(0, d - eps)`` and ``d + eps`` (mm) about the landmark.
+
+    Raises
+    ------
+    ValueError
+        If ``landmark`` is not a landmark or a finite position, ``distance < 0``,
+        ``eps <= 0``, or ``distance + eps`` overflows.
     """
     xp, yp = _landmark_xy(landmark)
     d = v.positive_scalar("distance", distance, allow_zero=True)
@@ -357,7 +450,30 @@ def distance_constraint(landmark: Any, distance: float, eps: float) -> RingConst
 
 def bearing_residual(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any,
                      bearing: float) -> Array | float:
-    r"""``f^P_beta(x, y, alpha) - beta^`` wrapped to (-pi, pi], the quantity bounded in (4.13)."""
+    r"""``f^P_beta(x, y, alpha) - beta^`` wrapped to (-pi, pi], the quantity bounded in (4.13).
+
+    Parameters
+    ----------
+    x, y : float or array_like
+        The robot's position, mm, finite.
+    alpha : float or array_like
+        The robot's heading, rad, finite; broadcast with ``x`` and ``y``.
+    landmark : PointLandmark or array_like, shape (2,)
+        The landmark, or its finite position ``(x_P, y_P)`` in mm.
+    bearing : float
+        The measured bearing ``beta^``, rad, finite.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The residual, rad, in (-pi, pi], in the broadcast shape of the pose (a float for
+        scalars).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite or the pose's arrays do not broadcast.
+    """
     b = v.finite_scalar("bearing", bearing)
     pred = landmark_bearing(x, y, alpha, landmark)
     return _scalar_out(wrap_angle(np.asarray(pred) - b))
@@ -365,8 +481,31 @@ def bearing_residual(x: ArrayLike, y: ArrayLike, alpha: ArrayLike, landmark: Any
 
 def bearing_predicate(landmark: Any, bearing: float, eps: float
                       ) -> Callable[[Array], BoolArray]:
-    r"""The bearing constraint (4.13) as a vectorised predicate on ``(m, 3)`` poses:
-    ``|wrap(f^P_beta(x, y, alpha) - beta^)| <= eps_beta`` (usable with :class:`SetConstraint`)."""
+    r"""The bearing constraint (4.13) as a vectorised predicate on ``(m, 3)`` poses.
+
+    ``|wrap(f^P_beta(x, y, alpha) - beta^)| <= eps_beta`` (usable with :class:`SetConstraint`).
+
+    Parameters
+    ----------
+    landmark : PointLandmark or array_like, shape (2,)
+        The landmark, or its finite position ``(x_P, y_P)`` in mm.
+    bearing : float
+        The measured bearing ``beta^``, rad, finite.
+    eps : float
+        The tolerance ``eps_beta > 0``, rad.
+
+    Returns
+    -------
+    callable
+        ``predicate(poses)``: for finite ``(m, 3)`` poses ``(x, y, alpha)`` (mm, mm, rad;
+        or one ``(3,)``) the ``(m,)`` bool array of those inside the constraint.
+
+    Raises
+    ------
+    ValueError
+        If ``landmark`` or ``bearing`` are not finite, or ``eps`` is not > 0 (the predicate
+        raises it for poses that are not finite ``(m, 3)``).
+    """
     xp, yp = _landmark_xy(landmark)
     b = v.finite_scalar("bearing", bearing)
     e = v.positive_scalar("eps", eps)
@@ -388,14 +527,27 @@ def in_landmark_constraint(percept: LandmarkPercept, landmark: Any, poses: Array
 
     Parameters
     ----------
-    percept
-        The :class:`~worldmodel.localization.percepts.LandmarkPercept` (its colour is not checked here).
-    landmark
-        :class:`~worldmodel.core.field.PointLandmark` or position ``(x_P, y_P)``.
-    poses
-        ``(m, 3)`` poses (or one ``(3,)`` pose, giving a bool).
-    tol
+    percept : LandmarkPercept
+        The :class:`~worldmodel.localization.percepts.LandmarkPercept` (its colour is not
+        checked here).
+    landmark : PointLandmark or array_like, shape (2,)
+        :class:`~worldmodel.core.field.PointLandmark` or position ``(x_P, y_P)``, mm.
+    poses : array_like, shape (m, 3) or (3,)
+        ``(m, 3)`` poses ``(x, y, alpha)`` (mm, mm, rad; or one ``(3,)`` pose, giving a
+        bool), finite.
+    tol : Tolerances
         :class:`~worldmodel.localization.percepts.Tolerances`.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (m,), or bool
+        Which poses lie in the set.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type, or ``poses`` is not a finite ``(m, 3)`` or
+        ``(3,)`` array.
     """
     _check_type("percept", percept, LandmarkPercept)
     _check_type("tol", tol, Tolerances)
@@ -469,15 +621,27 @@ def landmark_boxes(percept: LandmarkPercept, field: Field, tol: Tolerances,
 
     Parameters
     ----------
-    percept
+    percept : LandmarkPercept
         :class:`~worldmodel.localization.percepts.LandmarkPercept`.
-    field
-        :class:`~worldmodel.core.field.Field` (its landmarks of ``percept.colour`` and its domain).
-    tol
-        :class:`~worldmodel.localization.percepts.Tolerances`; ``eps_d = tol.landmark_distance(d^)``,
-        ``eps_beta = tol.landmark_beta``.
-    cell
-        Cell side, mm (> 0). Smaller cells give a tighter cover and more boxes.
+    field : Field
+        :class:`~worldmodel.core.field.Field` (its landmarks of ``percept.colour`` and its
+        domain).
+    tol : Tolerances
+        :class:`~worldmodel.localization.percepts.Tolerances`;
+        ``eps_d = tol.landmark_distance(d^)``, ``eps_beta = tol.landmark_beta``.
+    cell : float, optional
+        Cell side, mm (> 0; default 200). Smaller cells give a tighter cover and more boxes.
+
+    Returns
+    -------
+    BoxUnion
+        The cover, boxes ``(x, y, alpha)`` (mm, mm, rad) with headings in ``[-pi, pi]``.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type, ``cell`` is not > 0, or ``cell`` would give more
+        than about 4 million cells.
     """
     _check_type("percept", percept, LandmarkPercept)
     _check_type("field", field, Field)
@@ -513,14 +677,28 @@ def in_line_constraint(percept: LinePercept, landmark: LineLandmark, poses: Arra
 
     Parameters
     ----------
-    percept
-        :class:`~worldmodel.localization.percepts.LinePercept` ``(d^, beta^, t^_min, t^_max)`` (4.17).
-    landmark
+    percept : LinePercept
+        :class:`~worldmodel.localization.percepts.LinePercept`
+        ``(d^, beta^, t^_min, t^_max)`` (4.17).
+    landmark : LineLandmark
         :class:`~worldmodel.core.field.LineLandmark`.
-    poses
-        ``(m, 3)`` poses (or one ``(3,)`` pose, giving a bool).
-    tol
-        :class:`~worldmodel.localization.percepts.Tolerances` (``line_d``, ``line_beta``, ``line_t``).
+    poses : array_like, shape (m, 3) or (3,)
+        ``(m, 3)`` poses ``(x, y, alpha)`` (mm, mm, rad; or one ``(3,)`` pose, giving a
+        bool), finite.
+    tol : Tolerances
+        :class:`~worldmodel.localization.percepts.Tolerances` (``line_d``, ``line_beta``,
+        ``line_t``).
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (m,), or bool
+        Which poses lie in ``C_L``.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type, or ``poses`` is not a finite ``(m, 3)`` or
+        ``(3,)`` array.
     """
     _check_type("percept", percept, LinePercept)
     _check_type("landmark", landmark, LineLandmark)
@@ -536,10 +714,30 @@ def in_line_constraint(percept: LinePercept, landmark: LineLandmark, poses: Arra
 
 def line_side_ranges(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, s: int
                  ) -> tuple[tuple[float, float], tuple[float, float]]:
-    """The position rectangle of a line percept on side ``s`` (+1 or -1) of ``landmark``, in
-    the line's coordinates (4.28)-(4.30): ``(g0_lo, g0_hi), (u_lo, u_hi)`` -- the signed
+    """The position rectangle of a line percept on side ``s`` (+1 or -1) of ``landmark``.
+
+    In the line's coordinates (4.28)-(4.30): ``(g0_lo, g0_hi), (u_lo, u_hi)`` -- the signed
     distance ``g0`` to the line within the distance tolerance, and the foot ``u`` along it
-    (``u_lo > u_hi``: empty, the percept is longer than the line allows)."""
+    (``u_lo > u_hi``: empty, the percept is longer than the line allows).
+
+    Parameters
+    ----------
+    percept : LinePercept
+        The seen line.
+    landmark : LineLandmark
+        The field line.
+    tol : Tolerances
+        The tolerances (``eps_d = tol.line_distance(d^)``, ``eps_t = tol.line_t``).
+    s : int
+        The side: ``+1``, or ``-1`` (any ``s <= 0`` is taken as ``-1``). Not validated.
+
+    Returns
+    -------
+    g0 : tuple of float
+        ``(g0_lo, g0_hi)``, mm.
+    u : tuple of float
+        ``(u_lo, u_hi)``, mm.
+    """
     eps_d = tol.line_distance(percept.d)
     g_hi = percept.d + eps_d
     g_lo = max(0.0, percept.d - eps_d)
@@ -556,7 +754,23 @@ def line_rectangle_corners(landmark: LineLandmark, g: tuple[float, float] | Arra
     """World corners of ``{g0 in g, u in u}``, ``p = u nu + (d - g0) eta`` (4 corners x 2).
 
     ``g`` and ``u`` may be ``(..., 2)`` arrays; the result has shape ``(..., 4, 2)`` in the
-    order (g_lo, u_lo), (g_lo, u_hi), (g_hi, u_hi), (g_hi, u_lo)."""
+    order (g_lo, u_lo), (g_lo, u_hi), (g_hi, u_hi), (g_hi, u_lo).
+
+    Parameters
+    ----------
+    landmark : LineLandmark
+        The field line (exact unit axes are used for an axis-parallel line).
+    g : tuple of float or numpy.ndarray, shape (..., 2)
+        ``(lo, hi)`` of the signed distance ``g0`` (4.18), mm.
+    u : tuple of float or numpy.ndarray, shape (..., 2)
+        ``(lo, hi)`` of the shift ``u`` along the line (4.21), mm; broadcast with ``g``.
+        Neither is validated.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4, 2)
+        The corners in world coordinates, mm.
+    """
     ga, ua = np.asarray(g, dtype=float), np.asarray(u, dtype=float)
     ga, ua = np.broadcast_arrays(ga, ua)
     gg = np.stack((ga[..., 0], ga[..., 0], ga[..., 1], ga[..., 1]), axis=-1)
@@ -587,18 +801,28 @@ def line_boxes(percept: LinePercept, landmark: LineLandmark, tol: Tolerances, do
 
     Parameters
     ----------
-    percept, landmark, tol
+    percept : LinePercept
         As in :func:`in_line_constraint`.
-    domain
-        ``(lower, upper)`` of ``(x, y, alpha)``, e.g. :attr:`Field.domain`.
-    pieces
-        Number of parts (>= 1) along oblique lines.
+    landmark : LineLandmark
+        As in :func:`in_line_constraint`.
+    tol : Tolerances
+        As in :func:`in_line_constraint`.
+    domain : pair of array_like, shape (3,)
+        ``(lower, upper)`` of ``(x, y, alpha)`` (mm, mm, rad), e.g. :attr:`Field.domain`.
+    pieces : int, optional
+        Number of parts (>= 1, at most ``MAX_PIECES``; default 1) along oblique lines.
 
     Returns
     -------
     BoxUnion
         Empty if the seen segment is longer than the landmark plus ``2 eps_t`` or the region
         misses the domain.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type, ``domain`` is not a valid pose domain, or
+        ``pieces`` is out of range.
     """
     _check_type("percept", percept, LinePercept)
     _check_type("landmark", landmark, LineLandmark)
@@ -642,6 +866,28 @@ def line_percept_boxes(percept: LinePercept, field: Field, tol: Tolerances,
     A seen segment carries no identity: it may be any field line it fits, so one percept
     gives boxes at several places of the field (those of lines shorter than the seen segment
     minus ``2 eps_t`` are empty).
+
+    Parameters
+    ----------
+    percept : LinePercept
+        The seen line.
+    field : Field
+        The field: its lines and its domain.
+    tol : Tolerances
+        The tolerances (``line_d``, ``line_d_relative``, ``line_beta``, ``line_t``).
+    pieces : int, optional
+        Number of parts (>= 1, at most ``MAX_PIECES``; default 4) along oblique lines.
+
+    Returns
+    -------
+    BoxUnion
+        The union of the covers, boxes ``(x, y, alpha)`` (mm, mm, rad) with headings in
+        ``[-pi, pi]``; empty if no field line fits.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or ``pieces`` is out of range.
     """
     _check_type("percept", percept, LinePercept)
     _check_type("field", field, Field)
@@ -689,7 +935,8 @@ def _line_boxes_batch(percept: LinePercept, tol: Tolerances, t: dict[str, Array]
                       lo: Array, hi: Array, line_scale: float) -> Array:
     """:func:`line_boxes` for many lines at once (same formulas, vectorised); ``(n, 3, 2)``
     with unwrapped headings. ``line_scale`` is ``max |d_L| + max |t_L|`` over the field's
-    lines (the scale of the outward rounding, as :func:`worldmodel.localization.constraint_kernels.line_cover`)."""
+    lines (the scale of the outward rounding, as
+    :func:`worldmodel.localization.constraint_kernels.line_cover`)."""
     scale = (float(np.max(np.abs(np.concatenate((lo[:2], hi[:2]))))) + line_scale
              + percept.d + tol.line_distance(percept.d) + abs(percept.t_min)
              + abs(percept.t_max) + tol.line_t)
@@ -739,24 +986,30 @@ def _line_boxes_batch(percept: LinePercept, tol: Tolerances, t: dict[str, Array]
 class LineRegionSide:
     r"""The position part of ``C_L`` on one side of a line (figure 4.4), for drawing.
 
-    Attributes
+    Parameters
     ----------
-    side
+    side : int
         ``s = +1`` (the side of the origin for ``d_L > 0``, ``g_0 >= 0``) or ``-1``.
-    g0
-        ``(lo, hi)`` of the signed distance ``g_0`` (4.18) in the distance band (4.28).
-    u
-        ``(lo, hi)`` of the shift ``u = nu_L^T p`` allowed by (4.30); ``lo > hi`` means empty.
-    distance_band
-        ``(4, 2)`` corners of the distance band, drawn along ``u`` over ``draw_u``.
-    shift_band
+    g0 : tuple of float
+        ``(lo, hi)`` of the signed distance ``g_0`` (4.18) in the distance band (4.28), mm.
+    u : tuple of float
+        ``(lo, hi)`` of the shift ``u = nu_L^T p`` allowed by (4.30), mm; ``lo > hi`` means
+        empty.
+    distance_band : numpy.ndarray, shape (4, 2)
+        ``(4, 2)`` corners of the distance band, drawn along ``u`` over ``draw_u`` (world
+        coordinates, mm).
+    shift_band : numpy.ndarray, shape (4, 2), or None
         ``(4, 2)`` corners of the shift band, drawn across the line over ``draw_g0``, or
         ``None`` if (4.30) has no solution on this side (the seen segment is longer than the
         landmark plus ``2 eps_t``).
-    intersection
+    intersection : numpy.ndarray, shape (4, 2), or None
         ``(4, 2)`` corners of their intersection, or ``None`` if it is empty.
-    draw_u, draw_g0
-        The extents used to draw the (infinite) bands.
+    draw_u, draw_g0 : tuple of float
+        The extents used to draw the (infinite) bands, mm.
+
+    Notes
+    -----
+    A plain record: the fields are not validated.
     """
 
     side: int
@@ -778,6 +1031,29 @@ def line_position_region(percept: LinePercept, landmark: LineLandmark, tol: Tole
     :func:`line_boxes`) and their intersection, each as a polygon of 4 corners in world
     coordinates. The infinite bands are drawn ``margin`` beyond the landmark / the distance
     band (default: a quarter of landmark length plus ``d^ + eps_d``).
+
+    Parameters
+    ----------
+    percept : LinePercept
+        The seen line.
+    landmark : LineLandmark
+        The field line.
+    tol : Tolerances
+        The tolerances (``eps_d = tol.line_distance(d^)``, ``eps_t = tol.line_t``).
+    margin : float, optional
+        How far the bands are drawn beyond the landmark and the distance band, mm, >= 0
+        (default None: a quarter of landmark length plus ``d^ + eps_d``).
+
+    Returns
+    -------
+    plus, minus : LineRegionSide
+        The regions on the sides ``s = +1`` and ``s = -1``.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type, ``margin`` is negative or not finite, or so large
+        that the drawn bands overflow.
     """
     _check_type("percept", percept, LinePercept)
     _check_type("landmark", landmark, LineLandmark)
@@ -807,9 +1083,37 @@ def line_position_region(percept: LinePercept, landmark: LineLandmark, tol: Tole
 
 def percept_boxes(percept: LinePercept | LandmarkPercept, field: Field, tol: Tolerances, *,
                   pieces: int = 4, cell: float = 200.0) -> BoxUnion:
-    """Box cover of a percept's constraint: :func:`line_percept_boxes` (with ``pieces``) for a
-    :class:`~worldmodel.localization.percepts.LinePercept`, :func:`landmark_boxes` (with ``cell``) for a
-    :class:`~worldmodel.localization.percepts.LandmarkPercept`; the other keyword is ignored."""
+    """Box cover of a percept's constraint, dispatched on the percept's type.
+
+    :func:`line_percept_boxes` (with ``pieces``) for a
+    :class:`~worldmodel.localization.percepts.LinePercept`, :func:`landmark_boxes` (with
+    ``cell``) for a :class:`~worldmodel.localization.percepts.LandmarkPercept`; the other
+    keyword is ignored (but validated).
+
+    Parameters
+    ----------
+    percept : LinePercept or LandmarkPercept
+        The percept.
+    field : Field
+        The field (its lines or landmarks, and its domain).
+    tol : Tolerances
+        The tolerances of the constraints.
+    pieces : int, optional
+        Number of parts (>= 1, at most ``MAX_PIECES``; default 4) along oblique lines.
+    cell : float, optional
+        Cell side of a landmark cover, mm (> 0; default 200).
+
+    Returns
+    -------
+    BoxUnion
+        The cover, boxes ``(x, y, alpha)`` (mm, mm, rad) with headings in ``[-pi, pi]``.
+
+    Raises
+    ------
+    ValueError
+        If ``percept`` is not a percept, another argument has the wrong type, or ``pieces``
+        or ``cell`` are out of range.
+    """
     _pieces(pieces)
     v.positive_scalar("cell", cell)
     if isinstance(percept, LinePercept):
@@ -830,8 +1134,20 @@ def wrap_alpha_boxes(bounds: ArrayLike) -> BoxUnion:
 
     Parameters
     ----------
-    bounds
-        ``(n, 3, 2)`` array of (lower, upper) per box and axis, finite, lower <= upper.
+    bounds : array_like, shape (n, 3, 2)
+        ``(n, 3, 2)`` array of (lower, upper) per box and axis ``(x, y, alpha)`` (mm, mm,
+        rad), finite, lower <= upper.
+
+    Returns
+    -------
+    BoxUnion
+        The boxes, headings in ``[-pi, pi]``; a box whose interval crosses pi is split in two
+        (the extra boxes follow the ``n`` first ones).
+
+    Raises
+    ------
+    ValueError
+        If ``bounds`` is not a finite ``(n, 3, 2)`` array or a box has lower > upper.
     """
     arr = v.finite_array("bounds", bounds, shape=(None, 3, 2))
     bad = arr[..., 0] > arr[..., 1]

@@ -57,6 +57,25 @@ class LinePercept:
 
     ``false_positive`` is ground-truth metadata set by the simulator for spurious lines; the
     locators never read it.
+
+    Parameters
+    ----------
+    d : float
+        Distance from the robot to the (infinite) line, mm, in ``[0, MAX_PERCEPT_DISTANCE]``.
+    beta : float
+        Direction from the robot to the foot of its perpendicular on the line, rad, robot
+        coordinates; any finite value, stored normalized to (-pi, pi].
+    t_min, t_max : float
+        The segment's ends along the local line direction ``beta - pi/2``, mm,
+        ``t_min <= t_max``, each in ``[-MAX_PERCEPT_DISTANCE, MAX_PERCEPT_DISTANCE]``.
+    false_positive : bool, optional
+        True for a spurious line of the simulator (default False).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite, out of its range, ``t_min > t_max``, or
+        ``false_positive`` is not a bool.
     """
 
     d: float
@@ -80,7 +99,26 @@ class LinePercept:
     @classmethod
     def from_points(cls, q1: ArrayLike, q2: ArrayLike, false_positive: bool = False
                     ) -> "LinePercept":
-        """The percept of the segment ``q1``-``q2`` given in robot coordinates."""
+        """The percept of the segment ``q1``-``q2`` given in robot coordinates.
+
+        Parameters
+        ----------
+        q1, q2 : array_like, shape (2,)
+            The segment's end points in robot coordinates, mm; they must differ and lie
+            within ``MAX_PERCEPT_DISTANCE`` of the robot on each axis.
+        false_positive : bool, optional
+            True for a spurious line of the simulator (default False).
+
+        Returns
+        -------
+        LinePercept
+            The percept ``(d, beta, t_min, t_max)`` of the segment, ``d >= 0``.
+
+        Raises
+        ------
+        ValueError
+            If a point is not a finite 2-vector, the points coincide, or lie too far away.
+        """
         a = v.finite_array("q1", q1, ndim=(1,), last=2)
         b = v.finite_array("q2", q2, ndim=(1,), last=2)
         if np.allclose(a, b):
@@ -108,9 +146,17 @@ class LinePercept:
 
     @property
     def length(self) -> float:
+        """The seen segment's length ``t_max - t_min``, mm."""
         return self.t_max - self.t_min
 
     def as_tuple(self) -> tuple[float, float, float, float]:
+        """The percept as the tuple ``(d, beta, t_min, t_max)`` (4.17).
+
+        Returns
+        -------
+        d, beta, t_min, t_max : float
+            The distance (mm), the direction (rad) and the two ends (mm).
+        """
         return (self.d, self.beta, self.t_min, self.t_max)
 
 
@@ -120,6 +166,27 @@ class LandmarkPercept:
 
     ``colour`` is what tells landmarks apart (see :class:`worldmodel.core.field.PointLandmark`);
     ``kind`` is ``"pylon"`` or ``"post"``. ``false_positive`` as for :class:`LinePercept`.
+
+    Parameters
+    ----------
+    colour : str
+        The landmark's colour, a non-empty string.
+    distance : float
+        Distance from the robot to the landmark (4.10), mm, in
+        ``(0, MAX_PERCEPT_DISTANCE]``.
+    bearing : float
+        Direction from the robot to the landmark (the corrected (4.11)), rad, robot
+        coordinates; any finite value, stored normalized to (-pi, pi].
+    kind : {"post", "pylon"}, optional
+        The landmark's kind (default ``"post"``).
+    false_positive : bool, optional
+        True for a spurious landmark of the simulator (default False).
+
+    Raises
+    ------
+    ValueError
+        If ``colour`` is empty or not a string, ``kind`` is not one of the two, or a number
+        is not finite or out of its range.
     """
 
     colour: str
@@ -159,26 +226,34 @@ class Tolerances:
     Distances are measured less exactly the farther away they are, so the two distance
     tolerances grow with the measured distance ``d``: ``eps = a + b d``. The defaults are
     :data:`DEFAULT_K_SIGMA` = 3.5 times the standard deviations of the simulator's default
-    :class:`~worldmodel.simulation.simulator.SensorNoise` (line distance 30 mm + 2 %, direction 0.05 rad,
-    ends 50 mm; landmark distance 50 mm + 5 %, bearing 0.03 rad) -- see
+    :class:`~worldmodel.simulation.simulator.SensorNoise` (line distance 30 mm + 2 %,
+    direction 0.05 rad, ends 50 mm; landmark distance 50 mm + 5 %, bearing 0.03 rad) -- see
     :meth:`for_noise`.
 
-    Attributes
+    Parameters
     ----------
-    line_d, line_d_relative
-        ``eps_d = line_d + line_d_relative * d`` of (4.28), mm and a fraction of ``d``.
-    line_beta
-        ``eps_beta`` of (4.29), rad.
-    line_t
-        ``eps_t`` of (4.30), mm.
-    landmark_d, landmark_d_relative
-        ``eps_d = landmark_d + landmark_d_relative * d`` of (4.12).
-    landmark_beta
-        ``eps_beta`` of (4.13), rad.
-    k_sigma
-        How many standard deviations of the noise the tolerances span (> 0). Only the point
-        filter of the constraint locator reads it, to turn each ``eps`` into a standard
-        deviation ``eps / k_sigma``; the constraints themselves use the ``eps``.
+    line_d, line_d_relative : float, optional
+        ``eps_d = line_d + line_d_relative * d`` of (4.28), mm and a fraction of ``d``
+        (``line_d > 0``, ``line_d_relative >= 0``; defaults 105 mm and 0.07).
+    line_beta : float, optional
+        ``eps_beta`` of (4.29), rad, > 0 (default 0.175).
+    line_t : float, optional
+        ``eps_t`` of (4.30), mm, > 0 (default 175).
+    landmark_d, landmark_d_relative : float, optional
+        ``eps_d = landmark_d + landmark_d_relative * d`` of (4.12), mm and a fraction of ``d``
+        (``landmark_d > 0``, ``landmark_d_relative >= 0``; defaults 175 mm and 0.175).
+    landmark_beta : float, optional
+        ``eps_beta`` of (4.13), rad, > 0 (default 0.105).
+    k_sigma : float, optional
+        How many standard deviations of the noise the tolerances span (> 0; default
+        :data:`DEFAULT_K_SIGMA`). Only the point filter of the constraint locator reads it,
+        to turn each ``eps`` into a standard deviation ``eps / k_sigma``; the constraints
+        themselves use the ``eps``.
+
+    Raises
+    ------
+    ValueError
+        If a tolerance is not a finite number > 0 (a relative one >= 0).
     """
 
     line_d: float = 105.0
@@ -202,10 +277,30 @@ class Tolerances:
     def for_noise(cls, noise: object, k_sigma: float = DEFAULT_K_SIGMA) -> "Tolerances":
         """``k_sigma`` times the standard deviations of a noise model.
 
-        ``noise`` is anything with the attributes of :class:`~worldmodel.simulation.simulator.SensorNoise`
-        (``line_d``, ``line_d_relative``, ``line_beta``, ``line_t``, ``landmark_d``,
-        ``landmark_d_relative``, ``landmark_beta`` -- the names of this class's fields). Zero sigmas give the smallest
-        tolerance ``1e-9`` (a constraint needs ``eps > 0``).
+        ``noise`` is anything with the attributes of
+        :class:`~worldmodel.simulation.simulator.SensorNoise` (``line_d``, ``line_d_relative``,
+        ``line_beta``, ``line_t``, ``landmark_d``, ``landmark_d_relative``, ``landmark_beta``
+        -- the names of this class's fields).
+        Zero sigmas give the smallest tolerance ``1e-9`` (a constraint needs ``eps > 0``).
+
+        Parameters
+        ----------
+        noise : object
+            The noise model: its attributes are the standard deviations (mm, a fraction of
+            the distance, rad).
+        k_sigma : float, optional
+            The factor, > 0 (default :data:`DEFAULT_K_SIGMA`).
+
+        Returns
+        -------
+        Tolerances
+            The tolerances ``k_sigma`` times the sigmas, with this ``k_sigma``.
+
+        Raises
+        ------
+        ValueError
+            If ``k_sigma`` is not > 0, ``noise`` lacks an attribute, or the products are not
+            finite.
         """
         k = v.positive_scalar("k_sigma", k_sigma)
         try:
@@ -224,19 +319,67 @@ class Tolerances:
                    max(mb, tiny), k)
 
     def line_distance(self, d: float) -> float:
-        """The distance tolerance ``eps_d`` for a line seen at distance ``d``."""
+        """The distance tolerance ``eps_d`` for a line seen at distance ``d``.
+
+        Parameters
+        ----------
+        d : float
+            The line's seen distance, mm, >= 0.
+
+        Returns
+        -------
+        float
+            ``eps_d = line_d + line_d_relative * d`` of (4.28), mm.
+
+        Raises
+        ------
+        ValueError
+            If ``d`` is not a finite number >= 0, or the tolerance overflows.
+        """
         return v.finite_result(self.line_d + self.line_d_relative
                                * v.positive_scalar("d", d, allow_zero=True),
                                "the tolerance eps_d", d=d)
 
     def landmark_distance(self, distance: float) -> float:
-        """The distance tolerance for a landmark seen at ``distance``."""
+        """The distance tolerance for a landmark seen at ``distance``.
+
+        Parameters
+        ----------
+        distance : float
+            The landmark's seen distance, mm, >= 0.
+
+        Returns
+        -------
+        float
+            ``eps_d = landmark_d + landmark_d_relative * distance`` of (4.12), mm.
+
+        Raises
+        ------
+        ValueError
+            If ``distance`` is not a finite number >= 0, or the tolerance overflows.
+        """
         return v.finite_result(self.landmark_d + self.landmark_d_relative
                                * v.positive_scalar("distance", distance, allow_zero=True),
                                "the tolerance eps_d", distance=distance)
 
     def scaled(self, factor: float) -> "Tolerances":
-        """All tolerances times ``factor > 0`` (they then span ``factor * k_sigma`` sigmas)."""
+        """All tolerances times ``factor > 0`` (they then span ``factor * k_sigma`` sigmas).
+
+        Parameters
+        ----------
+        factor : float
+            The scale factor, > 0.
+
+        Returns
+        -------
+        Tolerances
+            Every field, ``k_sigma`` included, times ``factor``.
+
+        Raises
+        ------
+        ValueError
+            If ``factor`` is not > 0, or scales a tolerance out of the float range.
+        """
         f = v.positive_scalar("factor", factor)
         try:
             return Tolerances(self.line_d * f, self.line_d_relative * f, self.line_beta * f,
@@ -247,8 +390,16 @@ class Tolerances:
                              f"{exc}") from None
 
     def as_array(self) -> Array:
-        """``(line_d, line_d_relative, line_beta, line_t, landmark_d, landmark_d_relative,
-        landmark_beta)``, the order the compiled kernels read."""
+        """The tolerances as one vector, the order the compiled kernels read.
+
+        ``(line_d, line_d_relative, line_beta, line_t, landmark_d, landmark_d_relative,
+        landmark_beta)``.
+
+        Returns
+        -------
+        numpy.ndarray, shape (7,)
+            The seven tolerances (mm, fractions, rad), without ``k_sigma``.
+        """
         return np.array([self.line_d, self.line_d_relative, self.line_beta, self.line_t,
                          self.landmark_d, self.landmark_d_relative, self.landmark_beta])
 
@@ -270,6 +421,20 @@ def pack_percepts(percepts: "Sequence[Percept]",
     into ``colours`` (a field's :attr:`~worldmodel.core.field.Field.colours`, or a mapping colour
     -> index built from it once). The values are the percepts' own (already validated)
     numbers.
+
+    Parameters
+    ----------
+    percepts : sequence of LinePercept or LandmarkPercept
+        The frame's percepts.
+    colours : sequence of str or mapping of str to int
+        The field's colour names (their positions are the indices), or a mapping colour ->
+        index (>= 0).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 5)
+        One row per percept, in the order of ``percepts`` (mm, rad; kinds :data:`LINE`,
+        :data:`LANDMARK`).
 
     Raises
     ------

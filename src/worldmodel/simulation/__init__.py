@@ -8,17 +8,8 @@ replays a log into locators and compares them.
   truth coverage and step times, and the recovery after a kidnapping.
 """
 
-import importlib
+from worldmodel.core.lazy import lazy_modules
 
 __all__ = ["harness", "logs", "simulator"]
 
-
-def __getattr__(name: str):
-    """The modules, imported when first used (PEP 562)."""
-    if name in __all__:
-        return importlib.import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_modules(__name__, __all__)

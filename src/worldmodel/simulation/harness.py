@@ -8,8 +8,8 @@ errors, coverage and times the same way:
 
 * :class:`Locator` -- what a localization method must offer (``reset``, ``step``), and
   :class:`DeadReckoning`, the trivial one;
-* :func:`replay` -- play a :class:`~worldmodel.simulation.logs.Log` into a locator, timing each step,
-  recording the estimates and, for a locator that represents a set (``contains``), whether
+* :func:`replay` -- play a :class:`~worldmodel.simulation.logs.Log` into a locator, timing each
+  step, recording the estimates and, for a locator that represents a set (``contains``), whether
   the true pose lies inside it: a :class:`Replay`;
 * :func:`compare` -- the same log into several locators;
 * :func:`summarize` -- statistics over many runs (seeds): mean and 95 % interval of the
@@ -56,24 +56,79 @@ class Locator(Protocol):
     percepts)`` takes the measured increment and the frame's percepts and returns the pose
     estimate. A locator that represents a *set* of poses may also offer ``contains(pose)``;
     :func:`replay` then records the truth coverage.
+
+    Parameters
+    ----------
+    *args
+        None: a protocol is not instantiated; any class with these methods is a locator.
+    **kwargs
+        None, as ``*args``.
     """
 
-    def reset(self) -> None: ...
+    def reset(self) -> None:
+        """Forget everything; called once before the first frame."""
+        ...
 
-    def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D: ...
+    def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
+        """Take one frame and return the pose estimate.
+
+        Parameters
+        ----------
+        odometry : Pose2D
+            The measured increment since the previous frame, in the robot frame (mm, rad).
+        percepts : sequence of Percept
+            The frame's percepts.
+
+        Returns
+        -------
+        Pose2D
+            The pose estimate after this frame (mm, rad).
+        """
+        ...
 
 
 class DeadReckoning:
-    """The trivial locator: compose the odometry onto a known start, ignore the percepts."""
+    """The trivial locator: compose the odometry onto a known start, ignore the percepts.
+
+    Parameters
+    ----------
+    start : Pose2D
+        The known start pose (mm, rad).
+
+    Raises
+    ------
+    ValueError
+        If ``start`` is not a :class:`Pose2D`.
+    """
 
     def __init__(self, start: Pose2D) -> None:
         self.start = _pose("start", start)
         self.pose = start
 
     def reset(self) -> None:
+        """Go back to the start pose."""
         self.pose = self.start
 
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
+        """Compose ``odometry`` onto the current pose; the percepts are ignored.
+
+        Parameters
+        ----------
+        odometry : Pose2D
+            The measured increment in the robot frame (mm, rad).
+        percepts : sequence of Percept
+            Ignored.
+
+        Returns
+        -------
+        Pose2D
+            The new estimate ``pose @ odometry`` (mm, rad), also kept as ``self.pose``.
+
+        Raises
+        ------
+        ValueError
+            If ``odometry`` is not a :class:`Pose2D` or moves the pose beyond the float range.
+        """
         _pose("odometry", odometry)
         try:
             out = self.pose @ odometry
@@ -89,21 +144,23 @@ class DeadReckoning:
 class Replay:
     """The result of :func:`replay`.
 
-    Attributes
+    Parameters
     ----------
-    estimates, truth
-        ``(n, 3)`` poses ``(x, y, alpha)``.
-    step_times
+    estimates, truth : numpy.ndarray
+        ``(n, 3)`` poses ``(x, y, alpha)`` (mm, mm, rad).
+    step_times : numpy.ndarray
         ``(n,)`` wall-clock seconds of each ``locator.step`` (``time.perf_counter``).
-    position_errors
+    position_errors : numpy.ndarray
         ``(n,)`` Euclidean distance estimate-truth, mm.
-    heading_errors
+    heading_errors : numpy.ndarray
         ``(n,)`` estimate minus truth heading, wrapped to (-pi, pi], rad.
-    coverage
+    coverage : numpy.ndarray of bool or None, optional
         ``(n,)`` whether the locator's set contains the true pose after each step, or None
         for a locator without ``contains``.
-    name
+    name : str, optional
         The locator's name (its class name unless given).
+    metadata : dict, optional
+        The replayed log's metadata (a copy); not compared by ``==``.
     """
 
     estimates: Array
@@ -166,9 +223,10 @@ _WARM = {"done": False}
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's cache) the kernels of both chapter-4 locators, once per
-    process, by running each on a small made-up frame. :func:`replay` calls it before it
-    times anything."""
+    """Compile (or load from numba's cache) the kernels of both chapter-4 locators.
+
+    Once per process, by running each on a small made-up frame. :func:`replay` calls it
+    before it times anything."""
     if _WARM["done"]:
         return
     from worldmodel.core.field import SPL_2010
@@ -201,14 +259,29 @@ def replay(log: Log, locator: Locator, *,
 
     Parameters
     ----------
-    warm
+    log : Log
+        The recorded run.
+    locator : Locator
+        The localization method (``reset`` and ``step``, optionally ``contains``).
+    observe : callable or None, optional
+        ``observe(frame, locator, estimate)``, called after each step, untimed (default
+        None).
+    name : str or None, optional
+        The name of the result; ``None`` (default): the locator's class name.
+    warm : bool, optional
         Call :func:`warm_up` first (default), so that no step is charged compile time.
+
+    Returns
+    -------
+    Replay
+        The estimates, the truth, the step times (s), the errors (mm, rad) and the coverage.
 
     Raises
     ------
     ValueError
         If ``locator`` lacks ``reset``/``step`` or a step returns something other than a
-        :class:`~worldmodel.core.geometry.Pose2D`.
+        :class:`~worldmodel.core.geometry.Pose2D`; if ``log`` is not a :class:`Log`,
+        ``name`` not a string, ``observe`` not callable or ``warm`` not a bool.
     """
     v.instance("log", log, Log)
     if name is not None:
@@ -249,7 +322,27 @@ def replay(log: Log, locator: Locator, *,
 
 def compare(log: Log, locators: Mapping[str, Locator], *, warm: bool = True
             ) -> dict[str, Replay]:
-    """Replay the same ``log`` into each of ``locators`` (name -> locator), in order."""
+    """Replay the same ``log`` into each of ``locators`` (name -> locator), in order.
+
+    Parameters
+    ----------
+    log : Log
+        The recorded run.
+    locators : mapping of str to Locator
+        The locators by name, at least one.
+    warm : bool, optional
+        Call :func:`warm_up` first (default), as :func:`replay`.
+
+    Returns
+    -------
+    dict of str to Replay
+        The :func:`replay` of each locator, under its name.
+
+    Raises
+    ------
+    ValueError
+        If ``locators`` is not a non-empty mapping with string names, or as :func:`replay`.
+    """
     if not isinstance(locators, Mapping) or not locators:
         raise ValueError(f"locators must be a non-empty mapping name -> locator, got "
                          f"{type(locators).__name__}")
@@ -260,7 +353,23 @@ def compare(log: Log, locators: Mapping[str, Locator], *, warm: bool = True
 
 
 def time_stats(step_times: Sequence[float] | Array) -> dict[str, float]:
-    """Median, 90th and 99th percentile and maximum of step times, in milliseconds."""
+    """Median, 90th and 99th percentile and maximum of step times, in milliseconds.
+
+    Parameters
+    ----------
+    step_times : array_like
+        Step durations in seconds, each in [0, ``MAX_TIME``]; at least one.
+
+    Returns
+    -------
+    dict of str to float
+        ``median_ms``, ``p90_ms``, ``p99_ms`` and ``max_ms``, in ms.
+
+    Raises
+    ------
+    ValueError
+        If ``step_times`` is empty, not finite, or holds a duration outside [0, ``MAX_TIME``].
+    """
     t = v.finite_array("step_times", step_times, nonempty=True).ravel()
     if np.any(t < 0) or np.any(t > MAX_TIME):
         raise ValueError(f"step_times must be durations in [0, {MAX_TIME:g}] s, got "
@@ -271,8 +380,29 @@ def time_stats(step_times: Sequence[float] | Array) -> dict[str, float]:
 
 
 def mean_ci(values: Sequence[float] | Array, level: float = 0.95) -> tuple[float, float]:
-    """Mean and the half-width of its ``level`` confidence interval (Student's t over the
-    values, e.g. one per seed); the half-width is 0 for a single value."""
+    """Mean and the half-width of its ``level`` confidence interval.
+
+    Student's t over the values, e.g. one per seed; the half-width is 0 for a single value.
+
+    Parameters
+    ----------
+    values : array_like
+        The values, finite, at least one.
+    level : float, optional
+        Confidence level, in the open interval (0, 1) (default 0.95).
+
+    Returns
+    -------
+    mean, half_width : float
+        The mean of ``values`` and the half-width of its confidence interval, in the unit of
+        the values.
+
+    Raises
+    ------
+    ValueError
+        If ``values`` is empty or not finite, ``level`` lies outside (0, 1), or the result
+        overflows.
+    """
     from scipy import stats
     x = v.finite_array("values", values, nonempty=True).ravel()
     level = v.in_range("level", level, 0.0, 1.0, closed=False)
@@ -295,6 +425,22 @@ class Summary:
     ``times_ms`` the percentiles of all step times pooled (:func:`time_stats`, after the skip
     as well); ``runs`` the number of runs. Units are in the names, as in
     :meth:`Replay.summary`.
+
+    Parameters
+    ----------
+    position_error_mm : tuple of float
+        (mean, 95 % half-width) of the runs' mean position errors, mm.
+    heading_error_deg : tuple of float
+        (mean, 95 % half-width) of the runs' mean absolute heading errors, degrees.
+    coverage : tuple of float or None
+        (mean, 95 % half-width) of the runs' truth coverage (a share), or None for a locator
+        without ``contains``.
+    times_ms : dict of str to float
+        The pooled step-time percentiles of :func:`time_stats`, ms.
+    runs : int
+        The number of runs.
+    skip : int
+        The frames left out at the start of each run.
     """
 
     position_error_mm: tuple[float, float]
@@ -306,7 +452,28 @@ class Summary:
 
 
 def summarize(runs: Sequence[Replay], skip: int = 30) -> Summary:
-    """Pool replays of one locator (e.g. one per seed) into a :class:`Summary`."""
+    """Pool replays of one locator (e.g. one per seed) into a :class:`Summary`.
+
+    Parameters
+    ----------
+    runs : sequence of Replay
+        The replays, at least one.
+    skip : int, optional
+        Frames left out at the start of each run, ``>= 0`` and smaller than every run's
+        length (default 30).
+
+    Returns
+    -------
+    Summary
+        The errors' means and 95 % intervals over the runs, the coverage and the pooled
+        step times.
+
+    Raises
+    ------
+    ValueError
+        If ``runs`` is empty or holds something other than a :class:`Replay`, or ``skip`` is
+        negative or not smaller than a run's length.
+    """
     runs = v.sequence("runs", runs, "a non-empty sequence of Replay")
     if not runs or not all(isinstance(r, Replay) for r in runs):
         raise ValueError("runs must be a non-empty sequence of Replay")
@@ -364,6 +531,34 @@ def step_cost_scaling(rng: np.random.Generator, *, percepts: Sequence[int] = (1,
     step is timed ``reps`` times (best kept), with the box budget ``max_boxes`` and without a
     budget. Returns ``{"percepts": {n: stats}, "boxes": {n: stats}}`` with the medians over
     the frames: ``budget_us``, ``no_budget_us``, ``boxes_budget``, ``boxes_no_budget``.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Source of the frames and start beliefs.
+    percepts : sequence of int, optional
+        Numbers of percepts per frame, each in [1, ``MAX_SCALING_PERCEPTS``] (32).
+    boxes : sequence of int, optional
+        Numbers of boxes of the start belief, each in [1, ``MAX_SCALING_BOXES``] (100000).
+    frames : int, optional
+        Random frames per count, in [1, 10000] (default 20).
+    max_boxes : int, optional
+        The box budget of the budgeted step, in [1, 2**40] (default 60).
+    reps : int, optional
+        Timings of each step (the best is kept), in [1, 10000] (default 5).
+
+    Returns
+    -------
+    dict
+        ``{"percepts": {n: stats}, "boxes": {n: stats}}``; each ``stats`` a dict of the
+        medians ``budget_us`` and ``no_budget_us`` (step times, microseconds) and
+        ``boxes_budget`` and ``boxes_no_budget`` (boxes after the step).
+
+    Raises
+    ------
+    ValueError
+        If an argument lies out of range, or no random pose sees the number of percepts asked
+        for.
     """
     from worldmodel.simulation import simulator
     from worldmodel.core.field import SPL_2010
@@ -415,8 +610,10 @@ def step_cost_scaling(rng: np.random.Generator, *, percepts: Sequence[int] = (1,
 
 def recovery_time(position_errors: Sequence[float] | Array, start: int, *,
                   bound: float = 500.0, hold: int = 10) -> int | None:
-    """Frames after ``start`` (a kidnapping) until the position error stays below ``bound``
-    for ``hold`` frames in a row: the recovery time of chapter 4.2's kidnapping experiment.
+    """Frames after ``start`` (a kidnapping) until the position error stays below ``bound``.
+
+    Below ``bound`` for ``hold`` frames in a row: the recovery time of chapter 4.2's
+    kidnapping experiment.
 
     Parameters
     ----------

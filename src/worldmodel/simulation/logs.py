@@ -34,7 +34,8 @@ each percept ``P`` tagged by its type::
 
 (``"false_positive"`` may be omitted and then reads as false). Lengths in mm, angles in
 rad, times in s; ``odometry`` is the increment in the robot frame
-from the previous frame (:func:`worldmodel.core.geometry.relative_motion`, the identity at frame 0).
+from the previous frame (:func:`worldmodel.core.geometry.relative_motion`, the identity at
+frame 0).
 Floats are written with Python's ``repr`` (shortest round-tripping form), so every float reads
 back bit-identical.
 
@@ -47,16 +48,16 @@ refuses to write a log that breaks it, so whatever it writes reads back equal):
   :data:`MAX_METADATA_DEPTH` levels);
 * the objects have exactly the fields shown (no others; no field twice); ``"index"`` is the
   integer ``k`` of the frame's position (0, 1, ...), and the frame times strictly increase;
-* every number is finite -- ``NaN``, ``Infinity`` and literals beyond the float range such
-  as ``1e400`` are refused everywhere, the metadata included, as are integer literals of more
-  than 4300 digits (Python's limit) -- and a frame's numbers lie within sane bounds: a position,
+* every number is finite -- ``NaN``, ``Infinity`` and literals beyond the float range such as
+  ``1e400`` are refused everywhere, the metadata included, as are integer literals of more than
+  4300 digits (Python's limit) -- and a frame's numbers lie within sane bounds: a position,
   odometry step or percept length has magnitude at most :data:`MAX_COORDINATE` = 1e6 mm (1 km; a
   field is a few metres across), an angle (heading, pan, ``beta``, ``bearing``) at most
-  :data:`MAX_ANGLE` = 1e3 rad (angles are kept in (-pi, pi]; the bound only catches garbage),
-  a time at most :data:`MAX_TIME` = 1e9 s (about 32 years). The percept classes add their own
-  rules (``d >= 0``, ``t_min <= t_max``, ``distance > 0``, ``kind`` ``"pylon"`` or ``"post"``,
-  a non-empty ``colour``). The bounds keep a corrupted number (``1e308`` as an odometry step)
-  from reaching a locator, where it would overflow to infinities and NaN;
+  :data:`MAX_ANGLE` = 1e3 rad (angles are kept in (-pi, pi]; the bound only catches garbage), a
+  time at most :data:`MAX_TIME` = 1e9 s (about 32 years). The percept classes add their own
+  rules (``d >= 0``, ``t_min <= t_max``, ``distance > 0``, ``kind`` ``"pylon"`` or ``"post"``, a
+  non-empty ``colour``). The bounds keep a corrupted number (``1e308`` as an odometry step) from
+  reaching a locator, where it would overflow to infinities and NaN;
 * strings are valid Unicode (no lone surrogates such as ``"\ud800"``);
 * there are no blank lines except at the end of the file.
 
@@ -120,23 +121,33 @@ def _pose(name: str, p: Any) -> Pose2D:
 class Frame:
     """One frame of a log.
 
-    Attributes
+    Parameters
     ----------
-    index
-        Frame number, 0, 1, ...
-    time
-        Seconds since the start.
-    odometry
-        Measured increment since the previous frame, in the robot frame (identity at frame 0).
-    percepts
+    index : int
+        Frame number, 0, 1, ... (an integer >= 0).
+    time : float
+        Seconds since the start (finite).
+    odometry : Pose2D
+        Measured increment since the previous frame, in the robot frame (identity at frame 0),
+        mm and rad.
+    percepts : sequence of Percept
         What the robot reported (:class:`~worldmodel.localization.percepts.LinePercept`,
-        :class:`~worldmodel.localization.percepts.LandmarkPercept`), a tuple.
-    truth
-        The true pose (never shown to a locator by :func:`worldmodel.simulation.harness.replay`).
-    pan
-        Head pan, rad.
-    kidnapped
-        True at a frame where the robot was carried away (the odometry does not show it).
+        :class:`~worldmodel.localization.percepts.LandmarkPercept`), stored as a tuple.
+    truth : Pose2D
+        The true pose, mm and rad (never shown to a locator by
+        :func:`worldmodel.simulation.harness.replay`).
+    pan : float, optional
+        Head pan, rad (finite; default 0).
+    kidnapped : bool, optional
+        True at a frame where the robot was carried away (the odometry does not show it);
+        default False.
+
+    Raises
+    ------
+    ValueError
+        If ``index`` is not an integer >= 0, ``time`` or ``pan`` not finite, ``odometry`` or
+        ``truth`` not a :class:`Pose2D`, a percept of another type, or ``kidnapped`` not a
+        bool.
     """
 
     index: int
@@ -168,20 +179,37 @@ class Frame:
 
     @property
     def lines(self) -> tuple[LinePercept, ...]:
+        """The line percepts of the frame, in order."""
         return tuple(p for p in self.percepts if isinstance(p, LinePercept))
 
     @property
     def landmarks(self) -> tuple[LandmarkPercept, ...]:
+        """The landmark percepts of the frame, in order."""
         return tuple(p for p in self.percepts if isinstance(p, LandmarkPercept))
 
 
 @dataclass(frozen=True)
 class Log:
-    """A recorded run: ``metadata`` (JSON data: format version, field key, robot key, random
-    state, description, the models used) and the ``frames``.
+    """A recorded run: its ``metadata`` and its ``frames``.
+
+    ``metadata`` is JSON data: format version, field key, robot key, random state,
+    description, the models used.
 
     ``metadata`` is stored in its JSON form (tuples become lists, keys strings), so a log
     read back from a file compares equal to the one written.
+
+    Parameters
+    ----------
+    metadata : mapping
+        The run's metadata; must be JSON-serialisable (finite numbers).
+    frames : sequence of Frame
+        The frames, numbered 0, 1, ... in order; stored as a tuple.
+
+    Raises
+    ------
+    ValueError
+        If ``metadata`` is not a JSON-serialisable mapping, or a frame is not a
+        :class:`Frame` or has the wrong index.
     """
 
     metadata: dict[str, Any]
@@ -226,14 +254,17 @@ class Log:
 
     @property
     def pans(self) -> Array:
+        """Head pans, ``(n,)``, rad."""
         return np.array([f.pan for f in self.frames])
 
     @property
     def field_key(self) -> str | None:
+        """The metadata's ``"field"`` key, or None."""
         return self.metadata.get("field")
 
     @property
     def robot_key(self) -> str | None:
+        """The metadata's ``"robot"`` key, or None."""
         return self.metadata.get("robot")
 
 
@@ -561,7 +592,23 @@ def log_to_lines(log: Log) -> list[str]:
 
     Raises a ``ValueError`` for a log the file format cannot hold (a number beyond the bounds
     of the module docstring, frame times that do not strictly increase, invalid Unicode or
-    too deeply nested metadata), naming the line it would have been on."""
+    too deeply nested metadata), naming the line it would have been on.
+
+    Parameters
+    ----------
+    log : Log
+        The log to format.
+
+    Returns
+    -------
+    list of str
+        The header line and one line per frame, each a JSON object.
+
+    Raises
+    ------
+    ValueError
+        If ``log`` is not a :class:`Log` or the file format cannot hold it (above).
+    """
     return list(_iter_lines(log))
 
 
@@ -651,24 +698,41 @@ def write_log(log: Log, path: str | os.PathLike[str] | TextIO, *,
               overwrite: bool = False) -> None:
     """Write ``log`` in the JSON Lines format of this module (version 1).
 
-    Parameters
-    ----------
-    log
-        The :class:`Log`. Its numbers must lie within the bounds of the file format (see the
-        module docstring) and its frame times strictly increase; otherwise a ``ValueError``
-        names the frame and field, and nothing is written.
-    path
-        A file name (``str`` or ``os.PathLike``), or an open *text* file (a file object whose
-        ``write`` takes a ``str``, e.g. ``open(name, "w", encoding="utf-8")`` or
-        :class:`io.StringIO`), which is written with one ``write`` call and left open.
-        Binary files, file descriptors and other objects are refused (``ValueError``).
-    overwrite
-        If false (the default), a ``FileExistsError`` is raised when ``path`` exists.
-
     A file name is written atomically: the log goes to a temporary file in the same directory,
     which then replaces ``path`` (:func:`os.replace`; without ``overwrite`` it is linked to
     ``path``, which fails if ``path`` has appeared meanwhile). If anything fails, ``path`` is
     left as it was and the temporary file is removed.
+
+    Parameters
+    ----------
+    log : Log
+        The :class:`Log`. Its numbers must lie within the bounds of the file format (see the
+        module docstring) and its frame times strictly increase; otherwise a ``ValueError``
+        names the frame and field, and nothing is written.
+    path : str, os.PathLike or file object
+        A file name (``str`` or ``os.PathLike``), or an open *text* file (a file object whose
+        ``write`` takes a ``str``, e.g. ``open(name, "w", encoding="utf-8")`` or
+        :class:`io.StringIO`), which is written with one ``write`` call and left open.
+        Binary files, file descriptors and other objects are refused (``ValueError``).
+    overwrite : bool, optional
+        If false (the default), a ``FileExistsError`` is raised when ``path`` exists.
+
+    Raises
+    ------
+    ValueError
+        If ``log`` is not a :class:`Log` or the file format cannot hold it, ``overwrite`` is
+        not a bool, or ``path`` is not a file name or an open text file (a binary or closed
+        file, a file descriptor, an empty name or one with a NUL character), or a text file
+        cannot take the log (its ``write`` does not take a ``str``, or its encoding cannot
+        encode the log).
+    FileExistsError
+        If ``path`` exists and ``overwrite`` is false.
+    IsADirectoryError
+        If ``path`` is a directory.
+    FileNotFoundError
+        If the directory of ``path`` does not exist.
+    OSError
+        If writing, linking or replacing the file fails otherwise.
     """
     _check_log(log)
     if not isinstance(overwrite, (bool, np.bool_)):
@@ -711,7 +775,25 @@ def log_from_lines(lines: Iterable[str]) -> Log:
 
     ``lines`` are the file's lines as ``str`` (a trailing newline is allowed, so
     ``fh.readlines()`` works, as does ``text.split("\\n")``). Raises ``ValueError`` as
-    :func:`read_log`."""
+    :func:`read_log`.
+
+    Parameters
+    ----------
+    lines : iterable of str
+        The lines of a log file, the header first.
+
+    Returns
+    -------
+    Log
+        The log, validated.
+
+    Raises
+    ------
+    ValueError
+        ``"line N: ..."`` for a line that breaks a rule of the file format (as
+        :func:`read_log`); also if ``lines`` is a single string or bytes, not iterable, or
+        yields something other than a ``str``.
+    """
     if isinstance(lines, (str, bytes, bytearray)) or not isinstance(lines, Iterable):
         raise ValueError(f"lines must be a sequence of str (the lines of a log file), got "
                          f"{type(lines).__name__}")

@@ -9,9 +9,10 @@ replays it into any locator (the thesis' log player).
 The pieces
 ----------
 :class:`World`
-    A field (:data:`~worldmodel.core.field.SPL_2010` or :data:`~worldmodel.core.field.AIBO_2005`), a robot
-    (:data:`~worldmodel.vision.robots.NAO_V3` or :data:`~worldmodel.vision.robots.AIBO_ERS7`) with its camera
-    tilt and height, a ball, and other robots that hide what is behind them.
+    A field (:data:`~worldmodel.core.field.SPL_2010` or
+    :data:`~worldmodel.core.field.AIBO_2005`), a robot (:data:`~worldmodel.vision.robots.NAO_V3`
+    or :data:`~worldmodel.vision.robots.AIBO_ERS7`) with its camera tilt and height, a ball, and
+    other robots that hide what is behind them.
 paths
     :func:`circle_path` (the circle of figure 4.9), :func:`waypoint_path`,
     :func:`scan_on_the_spot` (walking on the spot with the head scanning, figure 4.11): each
@@ -151,25 +152,38 @@ class World:
 
     Parameters
     ----------
-    field
-        :data:`~worldmodel.core.field.SPL_2010` (default) or :data:`~worldmodel.core.field.AIBO_2005`.
-    robot
-        :data:`~worldmodel.vision.robots.NAO_V3` (default) or :data:`~worldmodel.vision.robots.AIBO_ERS7`
-        (any spec with opening angles and a camera height works).
-    camera_tilt
-        Camera tilt in rad (> 0 looks down); ``None`` takes :data:`DEFAULT_TILT`.
-    camera_height
-        Camera height in mm; ``None`` takes the robot spec's (Nao 460 mm, Aibo 150 mm).
-    max_range
-        Detection range in mm (far limit of the view); ``None`` takes :data:`DEFAULT_MAX_RANGE`.
-    ball
+    field : Field, optional
+        :data:`~worldmodel.core.field.SPL_2010` (default) or
+        :data:`~worldmodel.core.field.AIBO_2005`.
+    robot : RobotSpec, optional
+        :data:`~worldmodel.vision.robots.NAO_V3` (default) or
+        :data:`~worldmodel.vision.robots.AIBO_ERS7` (any spec with opening angles and a camera
+        height works).
+    camera_tilt : float or None, optional
+        Camera tilt in rad (> 0 looks down), in the open interval (-pi/2, pi/2); ``None``
+        takes :data:`DEFAULT_TILT`.
+    camera_height : float or None, optional
+        Camera height in mm, in (0, 1e4] (``MAX_CAMERA_HEIGHT``); ``None`` takes the robot
+        spec's (Nao 460 mm, Aibo 150 mm).
+    max_range : float or None, optional
+        Detection range in mm (far limit of the view, > 0); ``None`` takes
+        :data:`DEFAULT_MAX_RANGE`.
+    ball : tuple of float or None, optional
         Ball position ``(x, y)`` in mm, or ``None``. Recorded and drawn; it is not a
         localization percept and hides nothing.
-    others
-        Positions ``(x, y)`` of other robots. Each is a disc of radius ``other_radius`` that
+    others : sequence of (float, float), optional
+        Positions ``(x, y)`` of other robots, mm. Each is a disc of radius ``other_radius`` that
         hides the lines and landmarks behind it (a disc containing the observer is ignored).
-    other_radius
-        Radius of the other robots' discs, mm (default 150).
+    other_radius : float, optional
+        Radius of the other robots' discs, mm (> 0, default 150).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or lies out of range, if the robot has no opening
+        angles, if ``camera_tilt``, ``camera_height`` or ``max_range`` is ``None`` for a robot
+        without a default, or if the camera sees no ground or ``max_range`` is not beyond the
+        nearest visible distance (:meth:`ViewModel.from_camera`).
     """
 
     field: Field = SPL_2010
@@ -232,15 +246,34 @@ class World:
 
     @property
     def field_key(self) -> str:
-        """The key of :data:`worldmodel.core.field.FIELDS` (``"spl"``/``"aibo"``), or the field's name."""
+        """The key of :data:`worldmodel.core.field.FIELDS` (``"spl"``/``"aibo"``), or the
+        field's name."""
         return _key_of(self.field, FIELDS) or self.field.name
 
     @property
     def robot_key(self) -> str:
+        """The robot spec's key (``"nao"``/``"aibo"`` for the built-in robots)."""
         return self.robot.key
 
     def camera(self, pan: float = 0.0) -> Camera:
-        """The robot's camera with the head turned by ``pan`` (rad, positive to the left)."""
+        """The robot's camera with the head turned by ``pan`` (rad, positive to the left).
+
+        Parameters
+        ----------
+        pan : float, optional
+            Head pan, rad, in [-pi, pi] (positive to the left); default 0.
+
+        Returns
+        -------
+        Camera
+            The robot spec's camera (:meth:`RobotSpec.camera`) at this world's
+            ``camera_tilt`` and ``camera_height``.
+
+        Raises
+        ------
+        ValueError
+            If ``pan`` is not finite or lies outside [-pi, pi].
+        """
         return self.robot.camera(tilt=self.camera_tilt, pan=pan, height=self.camera_height)
 
     def view(self, pan: float = 0.0) -> "ViewModel":
@@ -249,6 +282,21 @@ class World:
         Equal to ``ViewModel.from_camera(self.camera(pan), self.max_range)`` (the pan turns the
         camera about the vertical through the robot's origin and changes no ground distance);
         computed from the view at pan 0 for speed.
+
+        Parameters
+        ----------
+        pan : float, optional
+            Head pan, rad, in [-pi, pi]; default 0.
+
+        Returns
+        -------
+        ViewModel
+            The view sector at head pan ``pan``.
+
+        Raises
+        ------
+        ValueError
+            If ``pan`` is not finite or lies outside [-pi, pi].
         """
         return self._view0.with_pan(v.in_range("pan", pan, -math.pi, math.pi))
 
@@ -257,6 +305,24 @@ class World:
 
         A point is hidden if the segment from the robot to it passes within ``other_radius``
         of another robot's position (discs containing the observer are ignored).
+
+        Parameters
+        ----------
+        pose : Pose2D
+            The observing robot's pose (mm, rad); only its position is used.
+        points_world : array_like
+            ``(N, 2)`` points in world coordinates, mm.
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            ``(N,)``: True where the point is hidden (all False without other robots).
+
+        Raises
+        ------
+        ValueError
+            If ``pose`` is not a :class:`Pose2D` or ``points_world`` is not a finite ``(N, 2)``
+            array.
         """
         v.instance("pose", pose, Pose2D)
         p = v.finite_array("points_world", points_world, ndim=(2,), last=2)
@@ -276,7 +342,15 @@ class World:
         return hidden
 
     def describe(self) -> dict[str, Any]:
-        """The world as JSON-ready metadata."""
+        """The world as JSON-ready metadata.
+
+        Returns
+        -------
+        dict
+            ``field`` and ``robot`` (their keys), ``camera_tilt`` (rad), ``camera_height`` and
+            ``max_range`` (mm), ``ball`` (``[x, y]`` mm or None), ``others`` (a list of
+            ``[x, y]``, mm) and ``other_radius`` (mm).
+        """
         return {"field": self.field_key, "robot": self.robot_key,
                 "camera_tilt": self.camera_tilt, "camera_height": self.camera_height,
                 "max_range": self.max_range,
@@ -291,16 +365,24 @@ class World:
 class ViewModel:
     """The limited view: an annular sector on the ground, in robot coordinates.
 
-    Attributes
-    ----------
-    fov_h
-        Horizontal opening angle (rad) of the camera.
-    near, far
-        Ground distances (mm) of the nearest and farthest visible ground points.
-    pan
-        Head pan (rad): the sector is centred on bearing ``pan``.
-
     See the module docstring for the derivation and its approximation.
+
+    Parameters
+    ----------
+    fov_h : float
+        Horizontal opening angle (rad) of the camera, in the open interval (0, pi).
+    near, far : float
+        Ground distances (mm) of the nearest and farthest visible ground points,
+        ``0 <= near < far``.
+    pan : float, optional
+        Head pan (rad): the sector is centred on bearing ``pan`` (stored normalized to
+        (-pi, pi]); default 0.
+
+    Raises
+    ------
+    ValueError
+        If ``fov_h`` lies outside (0, pi), ``near`` is negative, ``near >= far``, or a value
+        is not finite.
     """
 
     fov_h: float
@@ -320,14 +402,30 @@ class ViewModel:
 
     @classmethod
     def from_camera(cls, camera: Camera, max_range: float) -> "ViewModel":
-        """The view of ``camera``: opening angle, pan, and the ground distances of the
-        bottom and top pixel of the central image column (the top capped by ``max_range``).
+        """The view of ``camera``: its opening angle, pan and ground distances.
+
+        The ground distances are those of the bottom and top pixel of the central image
+        column (the top capped by ``max_range``; ``max_range`` itself if the top pixel lies
+        above the horizon).
+
+        Parameters
+        ----------
+        camera : Camera
+            The robot's camera (:meth:`World.camera`).
+        max_range : float
+            Detection range, mm (> 0).
+
+        Returns
+        -------
+        ViewModel
+            The view sector of the camera.
 
         Raises
         ------
         ValueError
-            If the bottom image row lies above the horizon (the camera sees no ground) or
-            ``max_range`` is not beyond the nearest visible distance.
+            If ``camera`` is not a :class:`Camera` or ``max_range`` not positive, if the bottom
+            image row lies above the horizon (the camera sees no ground) or ``max_range`` is
+            not beyond the nearest visible distance.
         """
         v.instance("camera", camera, Camera, "a worldmodel.vision.camera.Camera")
         mr = v.positive_scalar("max_range", max_range)
@@ -349,10 +447,43 @@ class ViewModel:
         return cls(k.fov_h, near, far, camera.pose.pan)
 
     def with_pan(self, pan: float) -> "ViewModel":
+        """The same view with the head turned to ``pan``.
+
+        Parameters
+        ----------
+        pan : float
+            Head pan, rad (normalized to (-pi, pi]).
+
+        Returns
+        -------
+        ViewModel
+            A copy with ``pan`` replaced.
+
+        Raises
+        ------
+        ValueError
+            If ``pan`` is not finite.
+        """
         return replace(self, pan=pan)
 
     def relative_bearing(self, points: ArrayLike) -> Array:
-        """Bearing of robot-frame points relative to the head pan, in (-pi, pi]."""
+        """Bearing of robot-frame points relative to the head pan, in (-pi, pi].
+
+        Parameters
+        ----------
+        points : array_like
+            A point ``(2,)`` or points ``(N, 2)`` in robot coordinates, mm.
+
+        Returns
+        -------
+        numpy.ndarray
+            The relative bearings, rad in (-pi, pi], shape ``()`` or ``(N,)``.
+
+        Raises
+        ------
+        ValueError
+            If ``points`` is not a finite array of shape ``(2,)`` or ``(N, 2)``.
+        """
         p = v.finite_array("points", points, ndim=(1, 2), last=2)
         return np.asarray(normalize_angle(np.arctan2(p[..., 1], p[..., 0]) - self.pan))
 
@@ -361,7 +492,23 @@ class ViewModel:
 
         The sector is closed, and a point on its border counts as in view up to round-off
         (``BORDER_RTOL``): the end point of a line clipped to the border is computed with an
-        error of an ulp or so and must not fall out of the view it was clipped to."""
+        error of an ulp or so and must not fall out of the view it was clipped to.
+
+        Parameters
+        ----------
+        points : array_like
+            A point ``(2,)`` or points ``(N, 2)`` in robot coordinates, mm.
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            Whether each point lies in the view, shape ``()`` or ``(N,)``.
+
+        Raises
+        ------
+        ValueError
+            If ``points`` is not a finite array of shape ``(2,)`` or ``(N, 2)``.
+        """
         p = v.finite_array("points", points, ndim=(1, 2), last=2)
         r = np.hypot(p[..., 0], p[..., 1])
         rel = np.pi - np.mod(np.pi - (np.arctan2(p[..., 1], p[..., 0]) - self.pan), 2 * np.pi)
@@ -370,7 +517,24 @@ class ViewModel:
                 & (r <= self.far * (1 + tol)))
 
     def footprint(self, n: int = 24) -> Array:
-        """The sector's outline as a closed polygon ``(2n + 3, 2)`` in robot coordinates."""
+        """The sector's outline as a closed polygon ``(2n + 3, 2)`` in robot coordinates.
+
+        Parameters
+        ----------
+        n : int, optional
+            Number of segments of each arc, 1 to ``MAX_FRAMES`` (default 24).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(2n + 3, 2)`` vertices, mm: the far arc (``n + 1`` points), the near arc back
+            (``n + 1`` points), and the first vertex again.
+
+        Raises
+        ------
+        ValueError
+            If ``n`` is not an integer in [1, ``MAX_FRAMES``].
+        """
         n = v.integer("n", n, minimum=1, maximum=MAX_FRAMES)
         a = self.pan + np.linspace(-self.fov_h / 2, self.fov_h / 2, n + 1)
         outer = self.far * np.stack((np.cos(a), np.sin(a)), axis=-1)
@@ -378,7 +542,26 @@ class ViewModel:
         return np.vstack((outer, inner, outer[:1]))
 
     def sample(self, rng: np.random.Generator, n: int = 1) -> Array:
-        """``n`` points uniformly distributed (by area) in the view, robot coordinates."""
+        """``n`` points uniformly distributed (by area) in the view, robot coordinates.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            Source of the random draws.
+        n : int, optional
+            Number of points, 0 to ``MAX_FRAMES`` (default 1).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(n, 2)`` points in robot coordinates, mm.
+
+        Raises
+        ------
+        ValueError
+            If ``rng`` is not a :class:`numpy.random.Generator` or ``n`` is not an integer in
+            [0, ``MAX_FRAMES``].
+        """
         g = _rng(rng)
         n = v.integer("n", n, minimum=0, maximum=MAX_FRAMES)
         r = np.sqrt(g.uniform(self.near ** 2, self.far ** 2, n))
@@ -391,7 +574,20 @@ class ViewModel:
 
 @dataclass(frozen=True)
 class PathFrame:
-    """One frame of a path: the robot's true pose and its head pan (rad)."""
+    """One frame of a path: the robot's true pose and its head pan (rad).
+
+    Parameters
+    ----------
+    pose : Pose2D
+        The robot's true pose (mm, rad).
+    pan : float, optional
+        Head pan, rad, in [-pi, pi] (default 0).
+
+    Raises
+    ------
+    ValueError
+        If ``pose`` is not a :class:`Pose2D` or ``pan`` lies outside [-pi, pi].
+    """
 
     pose: Pose2D
     pan: float = 0.0
@@ -406,6 +602,28 @@ def head_scan(n_frames: int, amplitude: float, period: float, phase: float = 0.0
     r"""Head pans of a scanning head: ``amplitude * sin(2 pi k / period + phase)``, k = 0..n-1.
 
     ``amplitude`` in [0, pi] rad, ``period`` > 0 frames.
+
+    Parameters
+    ----------
+    n_frames : int
+        Number of frames ``n``, 1 to ``MAX_FRAMES``.
+    amplitude : float
+        Amplitude of the scan, rad, in [0, pi].
+    period : float
+        Period of the scan, frames (> 0).
+    phase : float, optional
+        Phase at frame 0, rad (default 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n_frames,)`` head pans, rad, in [-amplitude, amplitude].
+
+    Raises
+    ------
+    ValueError
+        If an argument lies out of range or is not finite, or if the pans are not finite
+        (a tiny ``period``).
     """
     n = v.integer("n_frames", n_frames, minimum=1, maximum=MAX_FRAMES)
     amp = v.in_range("amplitude", amplitude, 0.0, math.pi)
@@ -438,19 +656,33 @@ def circle_path(centre: ArrayLike, radius: float, n_frames: int, speed: float | 
 
     Parameters
     ----------
-    centre, radius
-        The circle, mm (``radius > 0``).
-    n_frames
-        Number of frames.
-    speed
-        Arc length per frame, mm; ``None``: one lap in ``n_frames`` frames.
-    start_angle
-        Polar angle (about the centre) of the first pose; default -pi/2 (below the centre,
+    centre : array_like
+        The circle's centre ``(x, y)``, mm.
+    radius : float
+        The circle's radius, mm (``radius > 0``).
+    n_frames : int
+        Number of frames, 1 to ``MAX_FRAMES``.
+    speed : float or None, optional
+        Arc length per frame, mm (> 0); ``None``: one lap in ``n_frames`` frames.
+    start_angle : float, optional
+        Polar angle (about the centre) of the first pose, rad; default -pi/2 (below the centre,
         facing +x for a counter-clockwise walk).
-    clockwise
-        Walk direction; the heading is the tangent direction (+-pi/2 from the polar angle).
-    pan_amplitude, pan_period
-        Head scanning as in :func:`head_scan` (default: head straight).
+    clockwise : bool, optional
+        Walk direction (default False); the heading is the tangent direction (+-pi/2 from the
+        polar angle).
+    pan_amplitude, pan_period : float, optional
+        Head scanning as in :func:`head_scan` (default: head straight): amplitude in rad,
+        in [0, pi] (default 0), period in frames, > 0 (default 60).
+
+    Returns
+    -------
+    tuple of PathFrame
+        ``n_frames`` frames: the poses on the circle (mm, rad) and the head pans.
+
+    Raises
+    ------
+    ValueError
+        If an argument lies out of range or is not finite, or the circle's poses overflow.
     """
     c = v.finite_array("centre", centre, ndim=(1,), last=2)
     r = v.positive_scalar("radius", radius)
@@ -480,10 +712,26 @@ def waypoint_path(waypoints: ArrayLike, step: float, *, pan_amplitude: float = 0
 
     Parameters
     ----------
-    waypoints
-        ``(N, 2)`` positions, N >= 2, consecutive ones distinct.
-    step
-        Distance per frame, mm (> 0).
+    waypoints : array_like
+        ``(N, 2)`` positions, mm, N >= 2, consecutive ones distinct.
+    step : float
+        Distance per frame, mm (> 0); the path may have at most ``MAX_FRAMES`` frames.
+    pan_amplitude, pan_period : float, optional
+        Head scanning as in :func:`head_scan` (default: head straight): amplitude in rad,
+        in [0, pi] (default 0), period in frames, > 0 (default 60).
+
+    Returns
+    -------
+    tuple of PathFrame
+        The frames along the polyline: poses (mm, rad) and head pans; the last one at the last
+        waypoint.
+
+    Raises
+    ------
+    ValueError
+        If ``waypoints`` has fewer than 2 points, repeats a point in sequence or is so long
+        that its length overflows, if ``step`` gives more than ``MAX_FRAMES`` frames, or if an
+        argument lies out of range.
     """
     w = v.finite_array("waypoints", waypoints, ndim=(2,), last=2)
     if len(w) < 2:
@@ -519,8 +767,34 @@ def waypoint_path(waypoints: ArrayLike, step: float, *, pan_amplitude: float = 0
 
 def scan_on_the_spot(pose: Pose2D, n_frames: int, pan_amplitude: float = 1.0,
                      period: float = 60.0, phase: float = 0.0) -> tuple[PathFrame, ...]:
-    """Walking on the spot with the head scanning (figure 4.11): a fixed pose, pans of
-    :func:`head_scan` (``pan_amplitude`` rad, ``period`` frames)."""
+    """Walking on the spot with the head scanning (figure 4.11).
+
+    A fixed pose, pans of :func:`head_scan` (``pan_amplitude`` rad, ``period`` frames).
+
+    Parameters
+    ----------
+    pose : Pose2D
+        The fixed pose (mm, rad).
+    n_frames : int
+        Number of frames, 1 to ``MAX_FRAMES``.
+    pan_amplitude : float, optional
+        Amplitude of the head scan, rad, in [0, pi] (default 1).
+    period : float, optional
+        Period of the head scan, frames (> 0, default 60).
+    phase : float, optional
+        Phase of the head scan at frame 0, rad (default 0).
+
+    Returns
+    -------
+    tuple of PathFrame
+        ``n_frames`` frames, all at ``pose``, with the head pans.
+
+    Raises
+    ------
+    ValueError
+        If ``pose`` is not a :class:`Pose2D` or another argument lies out of range or is not
+        finite.
+    """
     v.instance("pose", pose, Pose2D)
     n = v.integer("n_frames", n_frames, minimum=1, maximum=MAX_FRAMES)
     ph = v.finite_scalar("phase", phase)
@@ -544,24 +818,34 @@ class SensorNoise:
     * ``"uniform"`` -- each parameter gets independent noise uniform in ``[-b, b]`` with ``b``
       the number below: bounded noise, for tests that need every error within epsilon.
 
-    The numbers (a standard deviation or a bound):
-
-    line_d, line_d_relative
-        Distance ``d`` of a line: ``line_d + line_d_relative * d`` (mm; grows with distance).
-        Default 30 mm + 2 %. A noisy ``d`` below 0 is clipped to 0.
-    line_beta
-        Direction ``beta`` of a line, rad (default 0.05).
-    line_t
-        Each end ``t_min``, ``t_max`` independently, mm (default 50); the two are re-sorted.
-    landmark_d, landmark_d_relative
-        Landmark distance: ``landmark_d + landmark_d_relative * distance``
-        (default 50 mm + 5 %); clipped to >= 1 mm.
-    landmark_beta
-        Landmark bearing, rad (default 0.03).
+    The numbers (a standard deviation or a bound, each >= 0) are the parameters after
+    ``model`` below.
 
     With ``"uniform"`` the defaults lie inside the default
     :class:`worldmodel.localization.percepts.Tolerances` for distances up to 6 m, so the percept
     constraints of exact data are consistent with the true pose.
+
+    Parameters
+    ----------
+    model : {"none", "gaussian", "uniform"}, optional
+        The noise model (default ``"gaussian"``), as above.
+    line_d, line_d_relative : float, optional
+        Distance ``d`` of a line: ``line_d + line_d_relative * d`` (mm; grows with distance).
+        Default 30 mm + 2 %. A noisy ``d`` below 0 is clipped to 0.
+    line_beta : float, optional
+        Direction ``beta`` of a line, rad (default 0.05).
+    line_t : float, optional
+        Each end ``t_min``, ``t_max`` independently, mm (default 50); the two are re-sorted.
+    landmark_d, landmark_d_relative : float, optional
+        Landmark distance: ``landmark_d + landmark_d_relative * distance``
+        (default 50 mm + 5 %); clipped to >= 1 mm.
+    landmark_beta : float, optional
+        Landmark bearing, rad (default 0.03).
+
+    Raises
+    ------
+    ValueError
+        If ``model`` is not one of the three or a number is negative or not finite.
     """
 
     model: Literal["none", "gaussian", "uniform"] = "gaussian"
@@ -581,12 +865,44 @@ class SensorNoise:
                                                              allow_zero=True))
 
     def line_d_scale(self, d: float) -> float:
-        """The sigma (or bound) of the distance of a line at distance ``d``."""
+        """The sigma (or bound) of the distance of a line at distance ``d``.
+
+        Parameters
+        ----------
+        d : float
+            Distance of the line, mm (>= 0).
+
+        Returns
+        -------
+        float
+            ``line_d + line_d_relative * d``, mm.
+
+        Raises
+        ------
+        ValueError
+            If ``d`` is negative or not finite, or the result overflows.
+        """
         dd = v.positive_scalar("d", d, allow_zero=True)
         return v.finite_result(self.line_d + self.line_d_relative * dd, "the sigma", d=dd)
 
     def landmark_d_scale(self, distance: float) -> float:
-        """The sigma (or bound) of a landmark distance ``distance``."""
+        """The sigma (or bound) of a landmark distance ``distance``.
+
+        Parameters
+        ----------
+        distance : float
+            Distance of the landmark, mm (>= 0).
+
+        Returns
+        -------
+        float
+            ``landmark_d + landmark_d_relative * distance``, mm.
+
+        Raises
+        ------
+        ValueError
+            If ``distance`` is negative or not finite, or the result overflows.
+        """
         dd = v.positive_scalar("distance", distance, allow_zero=True)
         return v.finite_result(self.landmark_d + self.landmark_d_relative * dd,
                                "the sigma", distance=dd)
@@ -600,7 +916,27 @@ class SensorNoise:
         return np.zeros(s.shape)
 
     def apply_line(self, p: LinePercept, rng: np.random.Generator) -> LinePercept:
-        """A noisy copy of a line percept."""
+        """A noisy copy of a line percept.
+
+        Parameters
+        ----------
+        p : LinePercept
+            The exact line percept.
+        rng : numpy.random.Generator
+            Source of the noise (four draws unless the model is ``"none"``).
+
+        Returns
+        -------
+        LinePercept
+            ``p`` with noise on ``d`` (clipped to >= 0 mm), ``beta`` and both ends (re-sorted),
+            its ``false_positive`` flag kept; ``p`` itself for the model ``"none"``.
+
+        Raises
+        ------
+        ValueError
+            If ``p`` is not a :class:`LinePercept` or ``rng`` not a
+            :class:`numpy.random.Generator`.
+        """
         v.instance("p", p, LinePercept)
         _rng(rng)
         if self.model == "none":
@@ -610,7 +946,27 @@ class SensorNoise:
         return LinePercept(max(p.d + e[0], 0.0), p.beta + e[1], t0, t1, p.false_positive)
 
     def apply_landmark(self, p: LandmarkPercept, rng: np.random.Generator) -> LandmarkPercept:
-        """A noisy copy of a landmark percept."""
+        """A noisy copy of a landmark percept.
+
+        Parameters
+        ----------
+        p : LandmarkPercept
+            The exact landmark percept.
+        rng : numpy.random.Generator
+            Source of the noise (two draws unless the model is ``"none"``).
+
+        Returns
+        -------
+        LandmarkPercept
+            ``p`` with noise on its distance (clipped to >= 1 mm) and bearing, its colour,
+            kind and ``false_positive`` flag kept; ``p`` itself for the model ``"none"``.
+
+        Raises
+        ------
+        ValueError
+            If ``p`` is not a :class:`LandmarkPercept` or ``rng`` not a
+            :class:`numpy.random.Generator`.
+        """
         v.instance("p", p, LandmarkPercept)
         _rng(rng)
         if self.model == "none":
@@ -624,30 +980,38 @@ class SensorNoise:
 class Perception:
     """What the robot reports of what it sees.
 
-    Attributes
+    Parameters
     ----------
-    noise
+    noise : SensorNoise, optional
         The :class:`SensorNoise` (default: gaussian with its default sigmas).
-    sample_step
-        Field lines are sampled every ``sample_step`` mm (default 20); the longest contiguous
-        run of visible, unoccluded samples is the seen part.
-    min_line_length
-        Seen parts shorter than this (mm, default 150) are not reported.
-    include_circle
+    sample_step : float, optional
+        Field lines are sampled every ``sample_step`` mm (> 0, default 20); the longest
+        contiguous run of visible, unoccluded samples is the seen part.
+    min_line_length : float, optional
+        Seen parts shorter than this (mm, >= 0, default 150) are not reported.
+    include_circle : bool, optional
         Report chords of the centre circle as lines (default True, so that the percepts
         match :attr:`worldmodel.core.field.Field.lines`).
-    line_detection, landmark_detection
-        Probability that a visible line / landmark is reported (default 1: no misses).
-    false_line_rate
-        Expected number of spurious lines per frame (Poisson; default 0). A spurious line is a
-        random segment (length uniform in ``false_line_length``) around a random point of the
-        view, cut to the view, flagged ``false_positive=True`` -- the "Linien, die so nicht
-        vorhanden sind" of the Nao experiment (§4.3.4). It gets no further noise.
-    false_line_length
-        ``(min, max)`` length of spurious lines, mm (default 300, 1500).
-    false_landmark_rate
-        Expected number of spurious landmark percepts per frame (default 0): a random colour
-        of the field's landmarks at a random point of the view.
+    line_detection, landmark_detection : float, optional
+        Probability that a visible line / landmark is reported, in [0, 1] (default 1: no
+        misses).
+    false_line_rate : float, optional
+        Expected number of spurious lines per frame (Poisson; in [0, 1000], default 0). A
+        spurious line is a random segment (length uniform in ``false_line_length``) around a
+        random point of the view, cut to the view, flagged ``false_positive=True`` -- the
+        "Linien, die so nicht vorhanden sind" of the Nao experiment (§4.3.4). It gets no
+        further noise.
+    false_line_length : tuple of float, optional
+        ``(min, max)`` length of spurious lines, mm, ``0 < min <= max`` (default 300, 1500).
+    false_landmark_rate : float, optional
+        Expected number of spurious landmark percepts per frame (in [0, 1000], default 0): a
+        random colour of the field's landmarks at a random point of the view.
+
+    Raises
+    ------
+    ValueError
+        If ``noise`` is not a :class:`SensorNoise` or another field has the wrong type or lies
+        out of range.
     """
 
     noise: SensorNoise = dc_field(default_factory=SensorNoise)
@@ -683,10 +1047,33 @@ class Perception:
 
     @classmethod
     def exact(cls, **changes: Any) -> "Perception":
-        """Noise-free perception: no noise, no misses, no false positives (§4.3.1, fig. 4.6 a)."""
+        """Noise-free perception: no noise, no misses, no false positives (§4.3.1, fig. 4.6 a).
+
+        Parameters
+        ----------
+        **changes : Any
+            Other fields of :class:`Perception` to set (not ``noise``).
+
+        Returns
+        -------
+        Perception
+            The perception with ``SensorNoise(model="none")`` and ``changes``.
+
+        Raises
+        ------
+        ValueError
+            If a changed field lies out of range.
+        """
         return cls(noise=SensorNoise(model="none"), **changes)
 
     def describe(self) -> dict[str, Any]:
+        """The perception model as JSON-ready metadata.
+
+        Returns
+        -------
+        dict
+            The fields by name, the noise as a nested dict of its fields, tuples as lists.
+        """
         return _jsonable(asdict(self))
 
 
@@ -792,6 +1179,30 @@ def perceive(world: World, pose: Pose2D, pan: float, perception: Perception,
     The exact line percept of a seen part ``[t_a, t_b]`` of a field line is
     :meth:`LineLandmark.local` of that part; it equals :meth:`LinePercept.from_points` of the
     part's end points in robot coordinates.
+
+    Parameters
+    ----------
+    world : World
+        The simulated world.
+    pose : Pose2D
+        The robot's true pose, mm and rad.
+    pan : float
+        Head pan, rad, in [-pi, pi].
+    perception : Perception
+        What is reported and how it is disturbed.
+    rng : numpy.random.Generator
+        Source of the misses, the noise and the false percepts.
+
+    Returns
+    -------
+    tuple of Percept
+        The :class:`LinePercept` and :class:`LandmarkPercept` of this frame, in the order
+        above.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or ``pan`` lies outside [-pi, pi].
     """
     if not isinstance(world, World):
         raise ValueError(f"world must be a World, got {type(world).__name__}")
@@ -850,18 +1261,25 @@ class OdometryNoise:
     The measured increment is ``Pose2D(t_m, da_m)``. Defaults: slip 5 % in translation and
     rotation, ``slip_turn`` 1e-4 rad/mm, no drift; :meth:`exact` has everything 0.
 
-    Attributes
+    Parameters
     ----------
-    slip_translation, slip_rotation
-        Relative standard deviations (dimensionless, >= 0).
-    slip_turn
-        Heading noise per mm walked, rad/mm (>= 0).
-    drift_scale
-        Relative error of the translation's length (> -1).
-    drift_angle
-        Rotation of the measured translation direction, rad (the walk drifts sideways).
-    drift_turn
-        Heading bias per mm walked, rad/mm (the robot believes it curves).
+    slip_translation, slip_rotation : float, optional
+        Relative standard deviations (dimensionless, >= 0; default 0.05).
+    slip_turn : float, optional
+        Heading noise per mm walked, rad/mm (>= 0; default 1e-4).
+    drift_scale : float, optional
+        Relative error of the translation's length (> -1; default 0).
+    drift_angle : float, optional
+        Rotation of the measured translation direction, rad, in [-pi, pi] (the walk drifts
+        sideways; default 0).
+    drift_turn : float, optional
+        Heading bias per mm walked, rad/mm (the robot believes it curves; finite, default 0).
+
+    Raises
+    ------
+    ValueError
+        If a slip is negative, ``drift_scale <= -1``, ``drift_angle`` lies outside
+        [-pi, pi], or a value is not finite.
     """
 
     slip_translation: float = 0.05
@@ -885,18 +1303,42 @@ class OdometryNoise:
 
     @classmethod
     def exact(cls, **changes: float) -> "OdometryNoise":
-        """No slip and (unless given) no drift: the measured increment is the true one."""
+        """No slip and (unless given) no drift: the measured increment is the true one.
+
+        Parameters
+        ----------
+        **changes : float
+            Fields of :class:`OdometryNoise` to set instead (e.g. a drift).
+
+        Returns
+        -------
+        OdometryNoise
+            The model with the slips 0, no drift, and ``changes``.
+
+        Raises
+        ------
+        ValueError
+            If a changed field lies out of range.
+        """
         base = dict(slip_translation=0.0, slip_rotation=0.0, slip_turn=0.0)
         base.update(changes)
         return cls(**base)
 
     @property
     def is_exact(self) -> bool:
+        """Whether every slip and drift is 0, so the measured increment is the true one."""
         return all(getattr(self, f) == 0 for f in ("slip_translation", "slip_rotation",
                                                      "slip_turn", "drift_scale", "drift_angle",
                                                      "drift_turn"))
 
     def describe(self) -> dict[str, Any]:
+        """The odometry model as JSON-ready metadata.
+
+        Returns
+        -------
+        dict
+            The six fields by name.
+        """
         return _jsonable(asdict(self))
 
 
@@ -906,6 +1348,28 @@ def measure_odometry(true_increment: Pose2D, noise: OdometryNoise,
 
     Draws four standard normals from ``rng`` unless the model has no slip; an exact model
     returns ``true_increment`` itself.
+
+    Parameters
+    ----------
+    true_increment : Pose2D
+        The true increment in the robot's frame (mm, rad); unless the model is exact, a step
+        of at most ``MAX_STEP`` mm.
+    noise : OdometryNoise
+        The odometry model.
+    rng : numpy.random.Generator
+        Source of the slip (used only if the model has slip).
+
+    Returns
+    -------
+    Pose2D
+        The measured increment (mm, rad).
+
+    Raises
+    ------
+    ValueError
+        If ``true_increment`` is not a :class:`Pose2D`, ``noise`` not an
+        :class:`OdometryNoise`, the step is longer than ``MAX_STEP`` (inexact model), or
+        ``rng`` is not a :class:`numpy.random.Generator` when slip is drawn.
     """
     v.instance("true_increment", true_increment, Pose2D)
     v.instance("noise", noise, OdometryNoise, "an OdometryNoise")
@@ -931,11 +1395,27 @@ def measure_odometry(true_increment: Pose2D, noise: OdometryNoise,
 
 @dataclass(frozen=True)
 class Kidnap:
-    """At frame ``frame`` the robot is carried to ``pose`` (None: a random pose inside the
-    field lines, heading uniform) without its odometry noticing (§4.2.2/§4.2.3).
+    """A kidnapping: the robot is carried away without its odometry noticing (§4.2.2/§4.2.3).
+
+    At frame ``frame`` the robot is carried to ``pose`` (None: a random pose inside the
+    field lines, heading uniform) without its odometry noticing.
 
     The rest of the path follows from the new pose with the same relative motions (the path
     is moved rigidly); the odometry increment of that frame is the path's own step.
+
+    Parameters
+    ----------
+    frame : int
+        The frame of the kidnapping, 1 to ``MAX_FRAMES`` (and before the path's end, checked
+        by :func:`simulate`).
+    pose : Pose2D or None, optional
+        Where the robot is carried (mm, rad); ``None`` (default): a random pose.
+
+    Raises
+    ------
+    ValueError
+        If ``frame`` is not an integer in [1, ``MAX_FRAMES``] or ``pose`` is neither a
+        :class:`Pose2D` nor None.
     """
 
     frame: int
@@ -993,19 +1473,28 @@ def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
 
     Parameters
     ----------
-    world, path
-        The world and a sequence of :class:`PathFrame` (at least one).
-    perception, odometry_noise
-        The sensor and odometry models.
-    rng
+    world : World
+        The world.
+    path : sequence of PathFrame
+        The true poses and head pans, at least one frame.
+    perception : Perception
+        The sensor model.
+    odometry_noise : OdometryNoise
+        The odometry model.
+    rng : numpy.random.Generator
         The only source of randomness. Three child seeds are drawn from it (perception,
         odometry, kidnap poses) so the models do not disturb each other's draws.
-    kidnap
-        Kidnaps (:class:`Kidnap`, frame numbers for random poses, or ``{frame: pose}``).
-    frame_time
-        Seconds between frames; default ``1 / robot.fps`` (30 fps for both robots).
-    description, metadata
-        Stored in the log's metadata (``metadata`` must be JSON-serialisable).
+    kidnap : Kidnap or sequence of Kidnap or int or mapping of int to Pose2D or None, optional
+        Kidnaps (:class:`Kidnap`, frame numbers for random poses, or ``{frame: pose}``); each
+        frame in [1, ``len(path) - 1``], none twice. Default None: no kidnap.
+    frame_time : float or None, optional
+        Seconds between frames (> 0); default ``1 / robot.fps`` (30 fps for both robots). The
+        run may last at most ``MAX_TIME`` s.
+    description : str, optional
+        Stored in the log's metadata.
+    metadata : mapping or None, optional
+        Stored in the log's metadata (must be JSON-serialisable); its keys override the
+        simulator's.
 
     Returns
     -------
@@ -1013,6 +1502,13 @@ def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
         Frame ``k`` holds the measured odometry from frame ``k-1`` to ``k`` (the identity at
         frame 0), the percepts at frame ``k``, the true pose and head pan, and whether the
         robot was kidnapped at ``k``.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or lies out of range, a kidnap frame is invalid or
+        repeated, a path step cannot be measured (longer than ``MAX_STEP``), the run is longer
+        than ``MAX_TIME``, or the metadata is not JSON-serialisable.
     """
     v.instance("world", world, World)
     frames_in = tuple(v.sequence("path", path, "a sequence of PathFrame"))
@@ -1115,6 +1611,35 @@ def circle_scenario(rng: np.random.Generator, n_frames: int = 300, *,
 
     Default sensor noise (gaussian) and odometry noise; the head scans +-0.5 rad. The circle
     around ``(-1500, 0)`` stays inside the field lines.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The source of randomness (see :func:`simulate`).
+    n_frames : int, optional
+        Number of frames of the lap, 1 to ``MAX_FRAMES`` (default 300).
+    centre : array_like, optional
+        The circle's centre ``(x, y)``, mm (default ``(-1500, 0)``).
+    radius : float, optional
+        The circle's radius, mm (> 0, default 1000).
+    pan_amplitude, pan_period : float, optional
+        Head scanning as in :func:`head_scan`: amplitude in rad, in [0, pi] (default 0.5),
+        period in frames, > 0 (default 60).
+    perception : Perception or None, optional
+        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    odometry_noise : OdometryNoise or None, optional
+        The odometry model; ``None`` (default): ``OdometryNoise()``.
+
+    Returns
+    -------
+    Log
+        The simulated run (see :func:`simulate`).
+
+    Raises
+    ------
+    ValueError
+        If an argument lies out of range or the circle does not lie within
+        ``MAX_FIELD_SIZE`` of the field's centre.
     """
     world = World(SPL_2010, NAO_V3)
     path = circle_path(centre, radius, n_frames, pan_amplitude=pan_amplitude,
@@ -1139,6 +1664,29 @@ def aibo_pylon_line_scenario(rng: np.random.Generator, n_frames: int = 1, *,
     It stands at :data:`AIBO_PYLON_LINE_POSE` (head straight) and sees the yellow-pink pylon
     and the side line it stands on; the ring around the pylon meets the strip along the line
     in two places, the two candidate positions of the figure.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The source of randomness (see :func:`simulate`).
+    n_frames : int, optional
+        Number of frames, 1 to ``MAX_FRAMES`` (default 1).
+    pose : Pose2D, optional
+        Where the Aibo stands (mm, rad); default :data:`AIBO_PYLON_LINE_POSE`.
+    perception : Perception or None, optional
+        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    odometry_noise : OdometryNoise or None, optional
+        The odometry model; ``None`` (default): ``OdometryNoise()``.
+
+    Returns
+    -------
+    Log
+        The simulated run (see :func:`simulate`).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or lies out of range.
     """
     world = World(AIBO_2005, AIBO_ERS7)
     path = scan_on_the_spot(pose, n_frames, pan_amplitude=0.0)
@@ -1157,6 +1705,35 @@ def nao_goal_scan_scenario(rng: np.random.Generator, n_frames: int = 200, *,
     It sees the goal posts and the penalty-area lines one after the other as the head turns
     (+-1 rad, 80 frames a sweep); spurious lines appear at ``false_line_rate`` per frame.
     ``perception`` overrides everything but the false-line rate.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The source of randomness (see :func:`simulate`).
+    n_frames : int, optional
+        Number of frames, 1 to ``MAX_FRAMES`` (default 200).
+    pose : Pose2D, optional
+        Where the Nao stands (mm, rad); default :data:`NAO_GOAL_SCAN_POSE`.
+    pan_amplitude : float, optional
+        Amplitude of the head scan, rad, in [0, pi] (default 1).
+    period : float, optional
+        Period of the head scan, frames (> 0, default 80).
+    false_line_rate : float, optional
+        Expected spurious lines per frame, in [0, 1000] (default 0.15).
+    perception : Perception or None, optional
+        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    odometry_noise : OdometryNoise or None, optional
+        The odometry model; ``None`` (default): ``OdometryNoise()``.
+
+    Returns
+    -------
+    Log
+        The simulated run (see :func:`simulate`).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or lies out of range.
     """
     world = World(SPL_2010, NAO_V3)
     path = scan_on_the_spot(pose, n_frames, pan_amplitude=pan_amplitude, period=period)
@@ -1171,11 +1748,40 @@ def kidnap_scenario(rng: np.random.Generator, n_frames: int = 300, *, kidnap_fra
                     target: Pose2D | None = Pose2D(1500.0, 1000.0, math.pi),
                     perception: Perception | None = None,
                     odometry_noise: OdometryNoise | None = None) -> Log:
-    """§4.2.3: the circle of :func:`circle_scenario`, and at ``kidnap_frame`` the robot is
-    carried to ``target`` (None: a random pose) without its odometry noticing.
+    """§4.2.3: the circle of :func:`circle_scenario` with the robot kidnapped on the way.
+
+    The circle of :func:`circle_scenario`, and at ``kidnap_frame`` the robot is carried to
+    ``target`` (None: a random pose) without its odometry noticing.
 
     The default target puts the rest of the lap on a circle around ``(1500, 0)``, the mirror
     image in the other half -- where the lines look alike.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The source of randomness (see :func:`simulate`).
+    n_frames : int, optional
+        Number of frames of the lap, 2 to ``MAX_FRAMES`` (default 300).
+    kidnap_frame : int, optional
+        The frame of the kidnapping, in [1, ``n_frames - 1``] (default 150).
+    target : Pose2D or None, optional
+        Where the robot is carried (mm, rad); default ``Pose2D(1500, 1000, pi)``; ``None``: a
+        random pose.
+    perception : Perception or None, optional
+        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    odometry_noise : OdometryNoise or None, optional
+        The odometry model; ``None`` (default): ``OdometryNoise()``.
+
+    Returns
+    -------
+    Log
+        The simulated run (see :func:`simulate`), frame ``kidnap_frame`` flagged kidnapped.
+
+    Raises
+    ------
+    ValueError
+        If ``kidnap_frame`` or ``n_frames`` is out of range, ``target`` is neither a
+        :class:`Pose2D` nor None, or another argument has the wrong type.
     """
     world = World(SPL_2010, NAO_V3)
     kf = v.integer("kidnap_frame", kidnap_frame, minimum=1, maximum=MAX_FRAMES)

@@ -20,18 +20,9 @@ objects (*Visuelle Distanzbestimmung anhand von Referenzobjekten*).
 The renderer and the detectors need OpenCV; they are imported only when used.
 """
 
-import importlib
+from worldmodel.core.lazy import lazy_modules
 
 __all__ = ["camera", "robots", "reference", "error_analysis", "walk", "render", "detection",
            "measurements", "experiments", "opencv"]
 
-
-def __getattr__(name: str):
-    """The modules, imported when first used (PEP 562)."""
-    if name in __all__:
-        return importlib.import_module(f"{__name__}.{name}")
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_modules(__name__, __all__)

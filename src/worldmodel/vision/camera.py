@@ -60,17 +60,21 @@ def pinhole_project(point_camera: ArrayLike, f: float) -> Array:
 
     Parameters
     ----------
-    point_camera
-        Points ``(3,)`` or ``(N, 3)`` in camera coordinates.
-    f
-        Focal length (> 0), in the unit of the result.
+    point_camera : array_like, shape (3,) or (n, 3)
+        Points in camera coordinates (finite), each in front of the camera (``x > 0``).
+    f : float
+        Focal length, > 0, in the unit of the result.
 
     Returns
     -------
-    The image-plane points ``(f, f y/x, f z/x)``, same shape as the input.
+    p_image : numpy.ndarray, shape (3,) or (n, 3)
+        The image-plane points ``(f, f y/x, f z/x)``, same shape as the input.
 
     Raises
     ------
+    ValueError
+        If ``point_camera`` is not a finite array of shape ``(3,)`` or ``(n, 3)``, ``f`` is not
+        > 0, or the result overflows.
     BehindCameraError
         If a point has ``x <= 0``.
     """
@@ -98,12 +102,27 @@ def pixel_to_camera(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
 
     Parameters
     ----------
-    u, vv
-        Pixel column(s) and row(s).
-    f
-        Focal length (> 0); ``dx``, ``dy`` the width and height of a pixel (> 0) in the same unit.
-    cx, cy
-        The principal point in pixels.
+    u, vv : array_like
+        Pixel column(s) and row(s), finite, in pixels; broadcast against each other (``vv`` is
+        named ``v`` in error messages).
+    f : float
+        Focal length, > 0.
+    cx, cy : float
+        The principal point in pixels (finite).
+    dx, dy : float
+        The width and height of a pixel, > 0, in the unit of ``f``.
+
+    Returns
+    -------
+    p_tilde : numpy.ndarray, shape (..., 3)
+        The camera points :math:`(f, (c_x - u)\delta_x, (c_y - v)\delta_y)` in the unit of ``f``;
+        the leading shape is the broadcast shape of ``u`` and ``vv``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite, ``f``, ``dx`` or ``dy`` is not > 0, ``u`` and ``vv`` do not
+        broadcast, or the result overflows.
     """
     uu = v.finite_array("u", u)
     rr = v.finite_array("v", vv)
@@ -120,7 +139,32 @@ def pixel_to_camera(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
 
 def pixel_to_camera_printed(u: ArrayLike, vv: ArrayLike, f: float, cx: float, cy: float,
                             dx: float, dy: float) -> Array:
-    r"""Thesis (2.10) exactly as printed, :math:`(f, (x - c_x)\delta_x, (c_y - y)\delta_y)` -- for the errata page."""
+    r"""Thesis (2.10) exactly as printed -- for the errata page.
+
+    The printed camera point is :math:`(f, (x - c_x)\delta_x, (c_y - y)\delta_y)`: that of
+    :func:`pixel_to_camera` with the second component negated.
+
+    Parameters
+    ----------
+    u, vv : array_like
+        Pixel column(s) and row(s), finite, in pixels; broadcast against each other.
+    f : float
+        Focal length, > 0.
+    cx, cy : float
+        The principal point in pixels (finite).
+    dx, dy : float
+        The width and height of a pixel, > 0, in the unit of ``f``.
+
+    Returns
+    -------
+    p_tilde : numpy.ndarray, shape (..., 3)
+        The camera points as printed, in the unit of ``f``.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, as :func:`pixel_to_camera`.
+    """
     p = pixel_to_camera(u, vv, f, cx, cy, dx, dy)
     p[..., 1] *= -1.0
     return p
@@ -136,15 +180,24 @@ def ground_intersection(omega: ArrayLike, rotation: ArrayLike, p_tilde: ArrayLik
 
     Parameters
     ----------
-    omega
-        Camera position (optical centre) in robot coordinates; ``omega[2] > 0``.
-    rotation
-        Camera-to-robot rotation ``R``.
-    p_tilde
-        Point(s) ``(3,)`` or ``(N, 3)`` in camera coordinates, e.g. from :func:`pixel_to_camera`.
+    omega : array_like, shape (3,)
+        Camera position (optical centre) in robot coordinates, mm; ``omega[2] > 0``.
+    rotation : array_like, shape (3, 3)
+        Camera-to-robot rotation ``R`` (orthonormal, determinant +1).
+    p_tilde : array_like, shape (3,) or (n, 3)
+        Point(s) in camera coordinates, e.g. from :func:`pixel_to_camera`; non-zero.
+
+    Returns
+    -------
+    ground : numpy.ndarray, shape (3,) or (n, 3)
+        The ground point(s) :math:`\tilde P` in robot coordinates (the unit of ``omega``, mm),
+        with ``z = 0`` exactly; same shape as ``p_tilde``.
 
     Raises
     ------
+    ValueError
+        If ``omega`` is not a finite 3-vector with ``omega[2] > 0``, ``rotation`` is not a
+        rotation, ``p_tilde`` is not finite or is zero, or the result overflows.
     HorizonError
         If a ray does not point below the horizon plane (``(R p~)_z >= 0``): such a pixel lies on
         or above the horizon line and has no ground point.
@@ -178,10 +231,27 @@ def ground_intersection(omega: ArrayLike, rotation: ArrayLike, p_tilde: ArrayLik
 
 
 def horizon_plane(origin: ArrayLike) -> tuple[Array, Array, Array]:
-    r"""The horizon plane of thesis (2.2): :math:`H: O + t(1,0,0) + s(0,1,0)`.
+    """The horizon plane of thesis (2.2): :math:`H: O + t(1,0,0) + s(0,1,0)`.
 
     Returns ``(O, (1, 0, 0), (0, 1, 0))`` -- a point and the two spanning directions of the
     plane through the optical centre parallel to the ground.
+
+    Parameters
+    ----------
+    origin : array_like, shape (3,)
+        The optical centre :math:`O` in robot coordinates, mm (finite).
+
+    Returns
+    -------
+    point : numpy.ndarray, shape (3,)
+        A copy of ``origin``.
+    e1, e2 : numpy.ndarray, shape (3,)
+        The spanning directions ``(1, 0, 0)`` and ``(0, 1, 0)``.
+
+    Raises
+    ------
+    ValueError
+        If ``origin`` is not a finite array of shape ``(3,)``.
     """
     o = v.finite_array("origin", origin, ndim=(1,), last=3)
     return o.copy(), np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
@@ -196,6 +266,20 @@ class CameraIntrinsics:
 
     ``fx``, ``fy`` are the focal length divided by the pixel width and height
     (``f/dx``, ``f/dy`` in (2.10)); ``(cx, cy)`` is the principal point.
+
+    Parameters
+    ----------
+    width, height : int
+        Image size in pixels, in [1, ``MAX_PIXELS``] (2**30).
+    fx, fy : float
+        Focal length in pixel widths and pixel heights, > 0.
+    cx, cy : float
+        The principal point in pixels (finite).
+
+    Raises
+    ------
+    ValueError
+        If a field is out of range or not finite.
     """
 
     width: int
@@ -221,6 +305,25 @@ class CameraIntrinsics:
         The image spans ``[0, width]``; the opening angle is measured edge to edge, so
         :math:`f_x = \frac{w/2}{\tan(\mathrm{fov}_h/2)}`, likewise :math:`f_y`, and the principal
         point is the image centre ``(width/2, height/2)``.
+
+        Parameters
+        ----------
+        width, height : int
+            Image size in pixels, in [1, ``MAX_PIXELS``].
+        fov_h, fov_v : float
+            Horizontal and vertical opening angles, rad, in (0, pi).
+
+        Returns
+        -------
+        intrinsics : CameraIntrinsics
+            The intrinsics with ``fx``, ``fy`` from the opening angles and the principal point at
+            the image centre.
+
+        Raises
+        ------
+        ValueError
+            For arguments out of range, or an opening angle so small that the focal length is not a
+            finite number of pixels.
         """
         w = v.integer("width", width, minimum=1, maximum=MAX_PIXELS)
         h = v.integer("height", height, minimum=1, maximum=MAX_PIXELS)
@@ -245,7 +348,13 @@ class CameraIntrinsics:
         return 2 * math.atan((self.height / 2) / self.fy)
 
     def matrix(self) -> Array:
-        """The 3x3 calibration matrix ``K`` in OpenCV's convention."""
+        """The 3x3 calibration matrix ``K`` in OpenCV's convention.
+
+        Returns
+        -------
+        K : numpy.ndarray, shape (3, 3)
+            ``[[fx, 0, cx], [0, fy, cy], [0, 0, 1]]``, pixels.
+        """
         return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
 
 
@@ -255,12 +364,18 @@ class CameraPose:
 
     Parameters
     ----------
-    height
+    height : float
         Height of the optical centre above the ground (mm, > 0).
-    tilt, roll, pan
-        Orientation angles in radians; ``tilt`` > 0 looks down. ``|tilt| < pi/2``.
-    x, y
-        Horizontal offset of the optical centre in the robot frame (mm).
+    tilt, roll, pan : float, optional
+        Orientation angles in radians (default 0); ``tilt`` > 0 looks down. ``|tilt| < pi/2``;
+        ``roll`` and ``pan`` in [-pi, pi].
+    x, y : float, optional
+        Horizontal offset of the optical centre in the robot frame (mm, finite; default 0).
+
+    Raises
+    ------
+    ValueError
+        If a field is out of range or not finite.
     """
 
     height: float
@@ -285,11 +400,25 @@ class CameraPose:
         return np.array([self.x, self.y, self.height])
 
     def rotation_camera_to_robot(self) -> Array:
-        """``R`` of (2.11): camera coordinates -> robot directions, ``Rz(pan) Ry_rh(tilt) Rx(roll)``."""
+        """``R`` of (2.11): camera coordinates -> robot directions.
+
+        ``R = Rz(pan) Ry_rh(tilt) Rx(roll)``.
+
+        Returns
+        -------
+        R : numpy.ndarray, shape (3, 3)
+            The camera-to-robot rotation.
+        """
         return rot_z(self.pan) @ rot_y_righthanded(self.tilt) @ rot_x(self.roll)
 
     def rotation_robot_to_camera(self) -> Array:
-        """The transpose; equals the thesis' ``R(-roll, tilt, -pan)`` of (2.3)."""
+        """The transpose; equals the thesis' ``R(-roll, tilt, -pan)`` of (2.3).
+
+        Returns
+        -------
+        R_T : numpy.ndarray, shape (3, 3)
+            The robot-to-camera rotation.
+        """
         return rotation_xyz(-self.roll, self.tilt, -self.pan)
 
 
@@ -298,6 +427,19 @@ class Camera:
     """A pinhole camera on a robot: intrinsics plus pose (thesis §2.1).
 
     All methods take and return numpy arrays and accept a single point or a stack of points.
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The internal camera parameters.
+    pose : CameraPose
+        Where the camera sits on the robot.
+
+    Raises
+    ------
+    ValueError
+        If ``intrinsics`` is not a :class:`CameraIntrinsics` or ``pose`` not a
+        :class:`CameraPose`.
     """
 
     intrinsics: CameraIntrinsics
@@ -316,18 +458,60 @@ class Camera:
         return self._r.copy()
 
     def transform(self) -> Array:
-        """Robot-to-camera homogeneous matrix ``M`` (the corrected (2.7)); see :func:`camera_transform`."""
+        """Robot-to-camera homogeneous matrix ``M`` (the corrected (2.7)).
+
+        See :func:`camera_transform`.
+
+        Returns
+        -------
+        M : numpy.ndarray, shape (4, 4)
+            Maps homogeneous robot coordinates to camera coordinates, mm.
+        """
         return camera_transform(self._r, self.pose.omega)
 
     def to_camera(self, points_robot: ArrayLike) -> Array:
-        """Robot coordinates -> camera coordinates, (2.8): ``R^T (x - omega)``."""
+        """Robot coordinates -> camera coordinates, (2.8): ``R^T (x - omega)``.
+
+        Parameters
+        ----------
+        points_robot : array_like, shape (3,) or (n, 3)
+            Points in robot coordinates, mm (finite).
+
+        Returns
+        -------
+        points_camera : numpy.ndarray, shape (3,) or (n, 3)
+            The points in camera coordinates, mm.
+
+        Raises
+        ------
+        ValueError
+            If ``points_robot`` is not a finite array of shape ``(3,)`` or ``(n, 3)``, or the result
+            overflows.
+        """
         p = v.finite_array("points_robot", points_robot, ndim=(1, 2), last=3)
         with np.errstate(over="ignore", invalid="ignore"):
             out = (p - self.pose.omega) @ self._r
         return v.finite_result(out, "the camera coordinates (2.8)", points_robot=p)
 
     def to_robot(self, points_camera: ArrayLike) -> Array:
-        """Camera coordinates -> robot coordinates, (2.11): ``R p~ + omega``."""
+        """Camera coordinates -> robot coordinates, (2.11): ``R p~ + omega``.
+
+        Parameters
+        ----------
+        points_camera : array_like, shape (3,) or (n, 3)
+            Points in camera coordinates, mm (finite).
+
+        Returns
+        -------
+        points_robot : numpy.ndarray, shape (3,) or (n, 3)
+            The points in robot coordinates, mm.
+
+        Raises
+        ------
+        ValueError
+            If ``points_camera`` is not a finite array of shape ``(3,)`` or ``(n, 3)``, or the
+            result overflows.
+        """
         p = v.finite_array("points_camera", points_camera, ndim=(1, 2), last=3)
         with np.errstate(over="ignore", invalid="ignore"):
             out = p @ self._r.T + self.pose.omega
@@ -337,8 +521,21 @@ class Camera:
     def project(self, points_robot: ArrayLike) -> Array:
         """Pixel coordinates ``(u, v)`` of robot-frame points, (2.8) then (2.1) then pixels.
 
+        Parameters
+        ----------
+        points_robot : array_like, shape (3,) or (n, 3)
+            Points in robot coordinates, mm (finite).
+
+        Returns
+        -------
+        pixels : numpy.ndarray, shape (2,) or (n, 2)
+            Pixel coordinates ``(u, v)``; not restricted to the image (see :meth:`in_image`).
+
         Raises
         ------
+        ValueError
+            If ``points_robot`` is not a finite array of shape ``(3,)`` or ``(n, 3)``, or the result
+            overflows.
         BehindCameraError
             If a point is not in front of the camera.
         """
@@ -359,19 +556,68 @@ class Camera:
         return v.finite_result(out, "the pixel coordinates", points_robot=points_robot)
 
     def in_image(self, pixels: ArrayLike) -> NDArray[np.bool_]:
-        """Whether pixels lie inside ``[0, width] x [0, height]``."""
+        """Whether pixels lie inside ``[0, width] x [0, height]``.
+
+        Parameters
+        ----------
+        pixels : array_like, shape (2,) or (n, 2)
+            Pixel coordinates ``(u, v)`` (finite).
+
+        Returns
+        -------
+        inside : bool or numpy.ndarray of bool, shape (n,)
+            True for the pixels inside the image, edges included (a numpy bool for a single pixel).
+
+        Raises
+        ------
+        ValueError
+            If ``pixels`` is not a finite array of shape ``(2,)`` or ``(n, 2)``.
+        """
         p = v.finite_array("pixels", pixels, ndim=(1, 2), last=2)
         k = self.intrinsics
         return (p[..., 0] >= 0) & (p[..., 0] <= k.width) & (p[..., 1] >= 0) & (p[..., 1] <= k.height)
 
     def pixel_to_camera(self, pixels: ArrayLike) -> Array:
-        """Pixels -> camera coordinates on the plane x = 1, (2.10) with f = 1, dx = 1/fx, dy = 1/fy."""
+        """Pixels -> camera coordinates on the plane x = 1, (2.10) with f = 1, dx = 1/fx, dy = 1/fy.
+
+        Parameters
+        ----------
+        pixels : array_like, shape (2,) or (n, 2)
+            Pixel coordinates ``(u, v)`` (finite).
+
+        Returns
+        -------
+        p_tilde : numpy.ndarray, shape (3,) or (n, 3)
+            The camera points ``(1, (cx - u)/fx, (cy - v)/fy)``.
+
+        Raises
+        ------
+        ValueError
+            If ``pixels`` is not a finite array of shape ``(2,)`` or ``(n, 2)``, or the result
+            overflows.
+        """
         p = v.finite_array("pixels", pixels, ndim=(1, 2), last=2)
         k = self.intrinsics
         return pixel_to_camera(p[..., 0], p[..., 1], 1.0, k.cx, k.cy, 1.0 / k.fx, 1.0 / k.fy)
 
     def pixel_ray(self, pixels: ArrayLike) -> Array:
-        """Unit viewing-ray direction(s) in robot coordinates, ``R p~ / |R p~|`` (2.11)."""
+        """Unit viewing-ray direction(s) in robot coordinates, ``R p~ / |R p~|`` (2.11).
+
+        Parameters
+        ----------
+        pixels : array_like, shape (2,) or (n, 2)
+            Pixel coordinates ``(u, v)`` (finite).
+
+        Returns
+        -------
+        rays : numpy.ndarray, shape (3,) or (n, 3)
+            Unit direction vectors in robot coordinates.
+
+        Raises
+        ------
+        ValueError
+            If ``pixels`` is not a finite array of shape ``(2,)`` or ``(n, 2)``.
+        """
         d = self.pixel_to_camera(pixels) @ self._r.T
         with np.errstate(over="ignore", invalid="ignore"):
             n = np.linalg.norm(d, axis=-1, keepdims=True)
@@ -386,8 +632,21 @@ class Camera:
     def ground_point(self, pixels: ArrayLike) -> Array:
         """The ground point(s) ``(x, y, 0)`` seen at pixel(s), (2.12)-(2.14).
 
+        Parameters
+        ----------
+        pixels : array_like, shape (2,) or (n, 2)
+            Pixel coordinates ``(u, v)`` (finite), all below the horizon line.
+
+        Returns
+        -------
+        points : numpy.ndarray, shape (3,) or (n, 3)
+            The ground points in robot coordinates, mm, with ``z = 0``.
+
         Raises
         ------
+        ValueError
+            If ``pixels`` is not a finite array of shape ``(2,)`` or ``(n, 2)``, or the result
+            overflows.
         HorizonError
             If a pixel lies on or above the horizon line.
         """
@@ -396,12 +655,22 @@ class Camera:
     def ground_points(self, pixels: ArrayLike) -> tuple[Array, NDArray[np.bool_]]:
         """Ground points of those pixels that have one.
 
+        Parameters
+        ----------
+        pixels : array_like, shape (n, 2)
+            Pixel coordinates ``(u, v)`` (finite).
+
         Returns
         -------
-        points
-            ``(M, 3)`` ground points of the pixels below the horizon, in input order.
-        below
+        points : numpy.ndarray, shape (m, 3)
+            ``(M, 3)`` ground points of the pixels below the horizon, in input order, mm.
+        below : numpy.ndarray of bool, shape (n,)
             Boolean mask of length ``N``: which pixels had a ground point.
+
+        Raises
+        ------
+        ValueError
+            If ``pixels`` is not a finite array of shape ``(n, 2)``, or a ground point overflows.
         """
         p = v.finite_array("pixels", pixels, ndim=(2,), last=2)
         d = self.pixel_to_camera(p) @ self._r.T
@@ -412,11 +681,21 @@ class Camera:
 
     # -- horizon -----------------------------------------------------------------------
     def horizon_line(self) -> Array:
-        """Coefficients ``(a, b, c)`` of the horizon line ``a u + b v + c = 0`` in the image (§2.1.3).
+        """Coefficients ``(a, b, c)`` of the image's horizon line ``a u + b v + c = 0`` (§2.1.3).
 
         The horizon line is where the horizon plane (2.2) cuts the image plane: the pixels whose
         ray is horizontal, ``(R p~)_z = 0``. The coefficients are scaled to ``a^2 + b^2 = 1``;
         ``a u + b v + c > 0`` on the side of the sky.
+
+        Returns
+        -------
+        line : numpy.ndarray, shape (3,)
+            The coefficients ``(a, b, c)``, ``c`` in pixels.
+
+        Raises
+        ------
+        HorizonError
+            If the image plane is parallel to the horizon plane (no horizon line).
         """
         k = self.intrinsics
         r0, r1, r2 = self._r[2]                     # z row: (R p~)_z = r0 + r1 (cx-u)/fx + r2 (cy-v)/fy
@@ -428,7 +707,19 @@ class Camera:
         return np.array([a, b, c]) / n
 
     def horizon_segment(self) -> Array | None:
-        """The part of the horizon line inside the image as a ``(2, 2)`` array of endpoints, or None."""
+        """The part of the horizon line inside the image, or None.
+
+        Returns
+        -------
+        segment : numpy.ndarray, shape (2, 2), or None
+            The two endpoints ``(u, v)`` (pixels) of the horizon line's part inside the image,
+            sorted by ``u``; None if the horizon line misses the image (or only touches it).
+
+        Raises
+        ------
+        HorizonError
+            If the camera has no horizon line (:meth:`horizon_line`).
+        """
         a, b, c = self.horizon_line()
         k = self.intrinsics
         pts: list[tuple[float, float]] = []
@@ -452,12 +743,46 @@ class Camera:
         return np.array([uniq[0], uniq[-1]])
 
     def is_below_horizon(self, pixels: ArrayLike) -> NDArray[np.bool_]:
-        """True for pixels strictly below the horizon line (those with a ground point)."""
+        """True for pixels strictly below the horizon line (those with a ground point).
+
+        Parameters
+        ----------
+        pixels : array_like, shape (2,) or (n, 2)
+            Pixel coordinates ``(u, v)`` (finite).
+
+        Returns
+        -------
+        below : bool or numpy.ndarray of bool, shape (n,)
+            True where the pixel's ray points below the horizon plane (a numpy bool for a single
+            pixel).
+
+        Raises
+        ------
+        ValueError
+            If ``pixels`` is not a finite array of shape ``(2,)`` or ``(n, 2)``.
+        """
         d = self.pixel_to_camera(pixels) @ self._r.T
         return d[..., 2] < -HORIZON_EPS * np.linalg.norm(d, axis=-1)
 
     def with_pose(self, **changes: float) -> "Camera":
-        """A copy with some pose fields replaced, e.g. ``cam.with_pose(tilt=0.3)``."""
+        """A copy with some pose fields replaced, e.g. ``cam.with_pose(tilt=0.3)``.
+
+        Parameters
+        ----------
+        **changes : float
+            New values of :class:`CameraPose` fields (``height``, ``tilt``, ``roll``, ``pan``,
+            ``x``, ``y``), with that class's units and ranges.
+
+        Returns
+        -------
+        camera : Camera
+            A camera with the same intrinsics and the changed pose.
+
+        Raises
+        ------
+        ValueError
+            For an unknown field name or a value :class:`CameraPose` rejects.
+        """
         fields = {name: getattr(self.pose, name) for name in ("height", "tilt", "roll", "pan", "x", "y")}
         unknown = set(changes) - set(fields)
         if unknown:

@@ -1,16 +1,16 @@
 r"""Seeing the reference objects of §2.2 in a camera image, with OpenCV -- not from ground truth.
 
 The experiments of thesis §2.4 measure the reference objects in the robot's images. These
-detectors do that for the images of :mod:`worldmodel.vision.render` (and would for any RGB image of a
-similarly coloured scene); they read only the pixels:
+detectors do that for the images of :mod:`worldmodel.vision.render` (and would for any RGB
+image of a similarly coloured scene); they read only the pixels:
 
-* :func:`detect_ball` -- colour segmentation (HSV) -> the largest orange connected component
-  -> its contour refined to sub-pixel edge points (the 50 % crossing of an orange-minus-blue
+* :func:`detect_ball` -- colour segmentation (HSV) -> the largest orange connected component ->
+  its contour refined to sub-pixel edge points (the 50 % crossing of an orange-minus-blue
   profile along rays from the blob's centre) -> an ellipse fit (``cv2.fitEllipse``) -> centre
-  and radius in pixels. :func:`~worldmodel.vision.measurements.ball_measurement` inverts the projection of a sphere (the
-  silhouette of a ball off the optical axis is an ellipse, elongated along the line to the
-  principal point) into the angular radius :math:`\alpha` of (2.17) and the centre's
-  elevation :math:`\gamma` of (2.18) (in :mod:`worldmodel.vision.measurements`);
+  and radius in pixels. :func:`~worldmodel.vision.measurements.ball_measurement` inverts the
+  projection of a sphere (the silhouette of a ball off the optical axis is an ellipse, elongated
+  along the line to the principal point) into the angular radius :math:`\alpha` of (2.17) and
+  the centre's elevation :math:`\gamma` of (2.18) (in :mod:`worldmodel.vision.measurements`);
 * :func:`detect_lines` -- white segmentation -> edge segments (OpenCV's line segment
   detector, LSD, on the whiteness of the pixels) -> two facing edges paired into a strip ->
   collinear strips merged into lines -> each line fitted by weighted total least squares to
@@ -19,8 +19,8 @@ similarly coloured scene); they read only the pixels:
   §2.2.2), :func:`detect_grid` orders them into the calibration grid of fig. 2.14;
 * :func:`detect_posts` -- yellow or blue segmentation -> the posts of a goal (the columns of
   the goal's blob that reach below its crossbar) -> each post's axis -> the sub-pixel top and
-  foot along it (§2.2.3); :func:`~worldmodel.vision.measurements.horizon_from_posts` marks the horizon on two posts by
-  the intercept theorem (2.28) and reads off tilt and roll (§2.2.4);
+  foot along it (§2.2.3); :func:`~worldmodel.vision.measurements.horizon_from_posts` marks the
+  horizon on two posts by the intercept theorem (2.28) and reads off tilt and roll (§2.2.4);
 * :func:`detect_robot` -- dark segmentation -> the other robot's blob -> its foot point, the
   middle of the lowest edge of the blob, refined to sub-pixel;
 * :func:`ground_image` -- the image projected onto the ground with a camera matrix, the
@@ -30,8 +30,8 @@ similarly coloured scene); they read only the pixels:
 object is not in the image (or too small to be measured); none returns None. Bad *input* (not
 an RGB uint8 image) is a plain :class:`ValueError` naming the argument.
 
-Pixels are in the camera module's convention (:mod:`worldmodel.vision.render`): ``(u, v)``, the pixel
-in row ``i``, column ``j`` has its centre at ``(j + 0.5, i + 0.5)``. The error bounds of each
+Pixels are in the camera module's convention (:mod:`worldmodel.vision.render`): ``(u, v)``, the
+pixel in row ``i``, column ``j`` has its centre at ``(j + 0.5, i + 0.5)``. The error bounds of each
 detector against the renderer's ground truth are stated and checked in the tests
 (``tests/unit/test_perception.py``).
 """
@@ -85,8 +85,29 @@ def _image(image) -> NDArray[np.uint8]:
 
 
 def colour_mask(image: NDArray[np.uint8], colour: str) -> NDArray[np.bool_]:
-    """The pixels of one colour class of :data:`COLOUR_CLASSES` (``"orange"``, ``"yellow"``,
-    ``"blue"``, ``"white"``, ``"dark"``) as a boolean ``(height, width)`` mask."""
+    """The pixels of one colour class of :data:`COLOUR_CLASSES` as a boolean mask.
+
+    The classes are ``"orange"``, ``"yellow"``, ``"blue"``, ``"white"`` and ``"dark"``; the
+    mask has the shape ``(height, width)``.
+
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    colour : str
+        The colour class: ``"orange"``, ``"yellow"``, ``"blue"``, ``"white"`` or ``"dark"``.
+
+    Returns
+    -------
+    numpy.ndarray of bool, shape (height, width)
+        True where the pixel's HSV values lie in the class's ranges.
+
+    Raises
+    ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        or ``colour`` is not one of the classes.
+    """
     img = _image(image)
     v.choice("colour", colour, tuple(COLOUR_CLASSES))
     cv2 = _cv2()
@@ -146,10 +167,30 @@ def _inside(img_shape, u, w, margin: float = 0.0):
 
 @dataclass(frozen=True)
 class BallDetection:
-    """A ball found by :func:`detect_ball`: the fitted ellipse's ``centre`` ``(u, v)``,
-    semi-``axes`` ``(a, b)`` (px, ``a >= b``) and ``angle`` (rad, major axis from the u axis),
-    ``radius = sqrt(a b)`` (px), the sub-pixel ``edge_points`` ``(N, 2)`` it was fitted to,
-    the blob's ``pixels`` and whether it ``touches_border`` (then the ball may be cut)."""
+    """A ball found by :func:`detect_ball`.
+
+    The fitted ellipse's ``centre`` ``(u, v)``, semi-``axes`` ``(a, b)`` (px, ``a >= b``) and
+    ``angle`` (rad, major axis from the u axis), ``radius = sqrt(a b)`` (px), the sub-pixel
+    ``edge_points`` ``(N, 2)`` it was fitted to, the blob's ``pixels`` and whether it
+    ``touches_border`` (then the ball may be cut).
+
+    Parameters
+    ----------
+    centre : tuple of float
+        The fitted ellipse's centre ``(u, v)``, px.
+    axes : tuple of float
+        Its semi-axes ``(a, b)``, px, ``a >= b``.
+    angle : float
+        Angle of the major axis from the u axis, rad.
+    radius : float
+        ``sqrt(a b)``, px.
+    edge_points : numpy.ndarray, shape (N, 2)
+        The sub-pixel edge points the ellipse was fitted to, px.
+    pixels : int
+        Number of pixels of the orange blob.
+    touches_border : bool
+        Whether the ball touches the image border (then it may be cut).
+    """
 
     centre: tuple[float, float]
     axes: tuple[float, float]
@@ -181,13 +222,21 @@ def detect_ball(image: NDArray[np.uint8], *, min_pixels: int = 6) -> BallDetecti
 
     Parameters
     ----------
-    image
-        RGB uint8 image ``(height, width, 3)``.
-    min_pixels
-        The smallest blob (pixels, >= 1) that counts as a ball.
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    min_pixels : int, optional
+        The smallest blob (pixels, >= 1) that counts as a ball; 6 by default.
+
+    Returns
+    -------
+    BallDetection
+        The fitted ellipse, its edge points, the blob's size and whether it touches the border.
 
     Raises
     ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        or ``min_pixels`` is not an integer in [1, 1e7].
     NotDetectedError
         No orange blob of ``min_pixels``, or fewer than 8 rays with a clear edge.
     """
@@ -253,9 +302,23 @@ def detect_ball(image: NDArray[np.uint8], *, min_pixels: int = 6) -> BallDetecti
 
 @dataclass(frozen=True)
 class DetectedLine:
-    """A white line found by :func:`detect_lines`: the centreline ``a u + b v + c = 0`` with
-    ``(a, b)`` a unit normal (``line = (a, b, c)``), its visible ``endpoints`` ``(2, 2)``, its
-    ``thickness`` (px) and the number of white ``pixels`` it was fitted to."""
+    """A white line found by :func:`detect_lines`.
+
+    The centreline ``a u + b v + c = 0`` with ``(a, b)`` a unit normal (``line = (a, b, c)``),
+    its visible ``endpoints`` ``(2, 2)``, its ``thickness`` (px) and the number of white
+    ``pixels`` it was fitted to.
+
+    Parameters
+    ----------
+    line : tuple of float
+        The centreline ``(a, b, c)``, ``(a, b)`` a unit normal.
+    endpoints : numpy.ndarray, shape (2, 2)
+        The visible ends of the line, px.
+    thickness : float
+        The line's thickness, px.
+    pixels : int
+        Number of white pixels it was fitted to.
+    """
 
     line: tuple[float, float, float]
     endpoints: Array = field(repr=False)
@@ -273,13 +336,45 @@ class DetectedLine:
         return float(np.linalg.norm(self.endpoints[1] - self.endpoints[0]))
 
     def distance(self, points: ArrayLike) -> Array:
-        """Signed distances (px) of pixels ``(..., 2)`` from the centreline."""
+        """Signed distances (px) of pixels ``(..., 2)`` from the centreline.
+
+        Parameters
+        ----------
+        points : array_like, shape (2,) or (N, 2)
+            Pixels ``(u, v)``, finite.
+
+        Returns
+        -------
+        numpy.ndarray
+            ``a u + b v + c`` per point, px: a scalar array for one point, shape ``(N,)`` for N.
+
+        Raises
+        ------
+        ValueError
+            If ``points`` is not a finite array of that shape.
+        """
         p = v.finite_array("points", points, ndim=(1, 2), last=2)
         a, b, c = self.line
         return p @ np.array([a, b]) + c
 
     def intersection(self, other: "DetectedLine") -> Array:
-        """The pixel where the two centrelines cross (ValueError if they are parallel)."""
+        """The pixel where the two centrelines cross (ValueError if they are parallel).
+
+        Parameters
+        ----------
+        other : DetectedLine
+            The other line.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2,)
+            The crossing ``(u, v)``, px.
+
+        Raises
+        ------
+        ValueError
+            If ``other`` is not a :class:`DetectedLine` or is parallel to this line.
+        """
         v.instance("other", other, DetectedLine)
         m = np.array([self.line[:2], other.line[:2]])
         if abs(float(np.linalg.det(m))) < 1e-9:
@@ -474,19 +569,34 @@ def _edge_centreline(wmap: NDArray[np.float32], c: Array, d: Array, thick: float
 
 
 def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple[DetectedLine, ...]:
-    """Find the white lines: edge segments, paired into strips, merged into lines, each fitted
-    to its strip's pixels.
+    """Find the white lines: edge segments, paired into strips, merged into lines.
 
-    The whiteness of the pixels near white ones (:func:`colour_mask`: low saturation, high
-    value; the smallest channel rescaled as a weight, so that anti-aliased edges count in part)
-    gives edge segments (OpenCV's line segment detector, LSD). Two edges facing each other
-    across white pixels are the sides of one strip piece; collinear pieces are merged into a
-    line, longest first; each line is then fitted by weighted total least squares to the white
-    pixels of its band (its thickness estimated from their spread), and its extent is that of
-    its white pixels. Lines shorter than ``min_length`` px are dropped. Longest first.
+    Each line is fitted to its strip's pixels. The whiteness of the pixels near white ones
+    (:func:`colour_mask`: low saturation, high value; the smallest channel rescaled as a weight,
+    so that anti-aliased edges count in part) gives edge segments (OpenCV's line segment
+    detector, LSD). Two edges facing each other across white pixels are the sides of one strip
+    piece; collinear pieces are merged into a line, longest first; each line is then fitted by
+    weighted total least squares to the white pixels of its band (its thickness estimated from
+    their spread), and its extent is that of its white pixels. Lines shorter than
+    ``min_length`` px are dropped. Longest first.
+
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    min_length : float, optional
+        The shortest line kept, px, in [2, 1e5]; 10 by default.
+
+    Returns
+    -------
+    tuple of DetectedLine
+        The lines, longest first.
 
     Raises
     ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        or ``min_length`` is out of range.
     NotDetectedError
         No white line of ``min_length`` px.
     """
@@ -590,14 +700,27 @@ def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple
 
 @dataclass(frozen=True)
 class DetectedCorner:
-    """A corner of two detected lines (:func:`detect_corners`): its ``kind`` (``"L"``: both
-    lines end there, ``"T"``: one does, ``"X"``: they cross), the corner ``point`` (the
-    centrelines' intersection, px), and for an L the points ``p2``, ``p3`` (the lines' far
-    ends) ordered as the thesis numbers them (fig. 2.5;
+    """A corner of two detected lines (:func:`detect_corners`).
+
+    Its ``kind`` (``"L"``: both lines end there, ``"T"``: one does, ``"X"``: they cross), the
+    corner ``point`` (the centrelines' intersection, px), and for an L the points ``p2``,
+    ``p3`` (the lines' far ends) ordered as the thesis numbers them (fig. 2.5;
     :func:`worldmodel.vision.reference.order_corner_points` in the pixel frame), so that
-    ``pixels = (point, p2, p3)`` feeds :func:`worldmodel.vision.reference.tilt_from_corner`. For T
-    and X corners ``p2``, ``p3`` are the far ends of the two lines, unordered. ``lines`` are the
-    indices of the two lines in the list they came from."""
+    ``pixels = (point, p2, p3)`` feeds :func:`worldmodel.vision.reference.tilt_from_corner`.
+    For T and X corners ``p2``, ``p3`` are the far ends of the two lines, unordered. ``lines``
+    are the indices of the two lines in the list they came from.
+
+    Parameters
+    ----------
+    kind : str
+        ``"L"``, ``"T"`` or ``"X"``.
+    point : tuple of float
+        The corner point, px.
+    p2, p3 : tuple of float
+        The lines' far ends, px (ordered as in fig. 2.5 for an L).
+    lines : tuple of int
+        Indices of the two lines in the list of :func:`detect_lines`.
+    """
 
     kind: str
     point: tuple[float, float]
@@ -613,17 +736,35 @@ class DetectedCorner:
 
 def detect_corners(image: NDArray[np.uint8], *, min_angle: float = math.radians(10),
                    min_length: float = 10.0) -> tuple[DetectedCorner, ...]:
-    """The corners where detected lines meet (§2.2.2): intersections of two lines at an angle
-    of at least ``min_angle`` (rad) that lie within both lines' extent, up to a margin of
-    the two strips' mean thickness divided by the sine of their angle, plus 2 px (the stretch
-    where one strip runs inside the other's band). A line ends at the corner if the corner
-    lies within that margin of its end. L corners first, then T, then X; of corners closer
-    than the lines' thickness plus 3 px only the one of the longest lines is kept. The
-    default ``min_angle`` is 10°: a right-angled corner seen from inside or outside, at a
-    camera height of 15 cm, is a very flat angle in the image.
+    """The corners where detected lines meet (§2.2.2).
+
+    Intersections of two lines at an angle of at least ``min_angle`` (rad) that lie within both
+    lines' extent, up to a margin of the two strips' mean thickness divided by the sine of their
+    angle, plus 2 px (the stretch where one strip runs inside the other's band). A line ends at
+    the corner if the corner lies within that margin of its end. L corners first, then T, then
+    X; of corners closer than the lines' thickness plus 3 px only the one of the longest lines
+    is kept. The default ``min_angle`` is 10°: a right-angled corner seen from inside or
+    outside, at a camera height of 15 cm, is a very flat angle in the image.
+
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    min_angle : float, optional
+        The smallest angle between two lines that meet, rad, in (0, pi/2); 10° by default.
+    min_length : float, optional
+        The shortest line used, px (as for :func:`detect_lines`); 10 by default.
+
+    Returns
+    -------
+    tuple of DetectedCorner
+        The corners: L first, then T, then X.
 
     Raises
     ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        or ``min_angle`` or ``min_length`` is out of range.
     NotDetectedError
         No lines, or no two lines meeting.
     """
@@ -681,10 +822,23 @@ def detect_corners(image: NDArray[np.uint8], *, min_angle: float = math.radians(
 
 @dataclass(frozen=True)
 class GridDetection:
-    """The calibration grid of fig. 2.14 in the image (:func:`detect_grid`): its two families
-    of lines, each ordered across the grid, the ``vertices`` ``(n1, n2, 2)`` (px) where line
-    ``i`` of the first family meets line ``j`` of the second, and ``valid`` ``(n1, n2)``:
-    whether that crossing lies on both lines' visible extent."""
+    """The calibration grid of fig. 2.14 in the image (:func:`detect_grid`).
+
+    Its two families of lines, each ordered across the grid, the ``vertices`` ``(n1, n2, 2)``
+    (px) where line ``i`` of the first family meets line ``j`` of the second, and ``valid``
+    ``(n1, n2)``: whether that crossing lies on both lines' visible extent.
+
+    Parameters
+    ----------
+    lines1 : tuple of DetectedLine
+        The first family of lines, ordered across the grid (``n1`` lines).
+    lines2 : tuple of DetectedLine
+        The second family, ordered across the grid (``n2`` lines).
+    vertices : numpy.ndarray, shape (n1, n2, 2)
+        Where line ``i`` of the first family meets line ``j`` of the second, px.
+    valid : numpy.ndarray of bool, shape (n1, n2)
+        Whether that crossing lies on both lines' visible extent.
+    """
 
     lines1: tuple[DetectedLine, ...]
     lines2: tuple[DetectedLine, ...]
@@ -699,20 +853,35 @@ def _on_extent(L: DetectedLine, other: DetectedLine, P: Array) -> bool:
 
 
 def detect_grid(image: NDArray[np.uint8], *, min_length: float = 10.0) -> GridDetection:
-    """The calibration grid: the detected lines that cross others within both lines' extent,
-    split into the grid's two directions and ordered across each, with their crossings.
+    """The calibration grid: the detected lines that cross others within both lines' extent.
 
-    Two lines of one direction never cross on the grid, two of different directions always do
-    (their images converge in perspective, so the split is made by crossing, not by angle):
-    the directions are the two colours of the graph "crosses within both extents" (its
+    They are split into the grid's two directions and ordered across each, with their
+    crossings. Two lines of one direction never cross on the grid, two of different directions
+    always do (their images converge in perspective, so the split is made by crossing, not by
+    angle): the directions are the two colours of the graph "crosses within both extents" (its
     largest connected part). Each direction is ordered by where its lines meet the line of the
     other direction that crosses most of them. Lines that cross nothing (a field line beyond
     the grid) are left out.
 
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    min_length : float, optional
+        The shortest line used, px (as for :func:`detect_lines`); 10 by default.
+
+    Returns
+    -------
+    GridDetection
+        The two families of lines and their crossings.
+
     Raises
     ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        or ``min_length`` is out of range.
     NotDetectedError
-        Fewer than two lines in either direction.
+        No white line, or fewer than two lines in either direction.
     """
     lines = list(detect_lines(image, min_length=min_length))
     m = len(lines)
@@ -766,9 +935,25 @@ def detect_grid(image: NDArray[np.uint8], *, min_length: float = 10.0) -> GridDe
 
 @dataclass(frozen=True)
 class PostDetection:
-    """A goal post found by :func:`detect_posts`: its ``colour``, the sub-pixel ``top`` and
-    ``foot`` on its axis (px), its ``width`` (px) and whether the top or the foot lies at the
-    image border (``touches_border``: then the post is cut and its height unknown)."""
+    """A goal post found by :func:`detect_posts`.
+
+    Its ``colour``, the sub-pixel ``top`` and ``foot`` on its axis (px), its ``width`` (px) and
+    whether the top or the foot lies at the image border (``touches_border``: then the post is
+    cut and its height unknown).
+
+    Parameters
+    ----------
+    colour : str
+        ``"yellow"`` or ``"blue"``.
+    top : tuple of float
+        The post's top on its axis, px.
+    foot : tuple of float
+        The post's foot on its axis, px.
+    width : float
+        The post's width, px.
+    touches_border : bool
+        Whether the top or the foot lies at the image border.
+    """
 
     colour: str
     top: tuple[float, float]
@@ -798,8 +983,25 @@ def detect_posts(image: NDArray[np.uint8], colour: str, *,
     a line fitted through the centres of its rows below the bar; top and foot are the 50 %
     crossings of a colour-minus-background profile sampled along the axis, at both ends.
 
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    colour : str
+        ``"yellow"`` or ``"blue"``.
+    min_pixels : int, optional
+        The smallest blob (pixels, in [1, 1e7]) searched for posts; 12 by default.
+
+    Returns
+    -------
+    tuple of PostDetection
+        The posts, left to right (by the foot's ``u``).
+
     Raises
     ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        ``colour`` is not ``"yellow"`` or ``"blue"``, or ``min_pixels`` is out of range.
     NotDetectedError
         No blob of the colour, or no post in it.
     """
@@ -893,8 +1095,19 @@ def detect_posts(image: NDArray[np.uint8], colour: str, *,
 
 @dataclass(frozen=True)
 class RobotDetection:
-    """Another robot found by :func:`detect_robot`: its ``foot`` point (px), the blob's
-    bounding ``box`` ``(u0, v0, u1, v1)`` and ``pixels``."""
+    """Another robot found by :func:`detect_robot`.
+
+    Its ``foot`` point (px), the blob's bounding ``box`` ``(u0, v0, u1, v1)`` and ``pixels``.
+
+    Parameters
+    ----------
+    foot : tuple of float
+        The foot point ``(u, v)``, px.
+    box : tuple of float
+        The dark blob's bounding box ``(u0, v0, u1, v1)``, px.
+    pixels : int
+        Number of pixels of the blob.
+    """
 
     foot: tuple[float, float]
     box: tuple[float, float, float, float]
@@ -909,8 +1122,23 @@ def detect_robot(image: NDArray[np.uint8], *, min_pixels: int = 20) -> RobotDete
     the foot's ``u``; the foot's ``v`` is the 50 % crossing of the luminance from the robot's
     level to the ground's below it, in that column (sub-pixel).
 
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    min_pixels : int, optional
+        The smallest dark blob (pixels, in [1, 1e7]) that counts as a robot; 20 by default.
+
+    Returns
+    -------
+    RobotDetection
+        The foot point, the blob's bounding box and its size.
+
     Raises
     ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        or ``min_pixels`` is out of range.
     NotDetectedError
         No dark blob of ``min_pixels``.
     """
@@ -974,6 +1202,32 @@ def ground_image(image: NDArray[np.uint8], camera: Camera, x_range: tuple[float,
     picture is what that matrix believes the ground looks like. Row ``i`` is
     ``x = x_range[1] - i step`` (ahead at the top), column ``j`` is ``y = y_range[1] - j step``
     (left at the left): ``imshow(..., extent=(y1, y0, x0, x1))`` shows it as seen from above.
+
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        RGB image, 8 to 10000 pixels high and wide.
+    camera : Camera
+        The camera matrix to project with (intrinsics and pose, robot frame).
+    x_range : tuple of float
+        ``(x0, x1)``, the raster's extent ahead, robot frame, mm, ``x0 <= x1``, within 1e6.
+    y_range : tuple of float
+        ``(y0, y1)``, the raster's extent to the left, robot frame, mm, ``y0 <= y1``, within 1e6.
+    step : float, optional
+        The raster's spacing, mm, > 0; 5 by default. The raster has at most 4 000 000 points.
+
+    Returns
+    -------
+    numpy.ndarray of uint8, shape (nx, ny, 3)
+        The RGB image of the ground, ``nx = int((x1 - x0) / step + 1)`` rows,
+        ``ny = int((y1 - y0) / step + 1)`` columns.
+
+    Raises
+    ------
+    ValueError
+        If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
+        ``camera`` is not a :class:`~worldmodel.vision.camera.Camera`, or the ranges
+        or ``step`` are out of range or give too large a raster.
     """
     img = _image(image)
     cam = v.instance("camera", camera, Camera, "a worldmodel Camera")

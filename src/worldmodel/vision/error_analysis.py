@@ -12,8 +12,8 @@ Three error sources of §2.3 and one comparison the book adds:
   angular size (2.47) (:func:`landmark_angular_size`) and the largest deviation over the
   visible tilts, fig. 2.12 right (:func:`max_intercept_deviation`).
 * §2.3.3 -- neglecting the roll :math:`\theta` in the ball method, (2.48)-(2.52), fig. 2.13:
-  :func:`worldmodel.vision.reference.measured_image_height` and :func:`roll_tilt_error` (vectorised; the scalar tilts with the
-  roll neglected, corrected and printed, are
+  :func:`worldmodel.vision.reference.measured_image_height` and :func:`roll_tilt_error`
+  (vectorised; the scalar tilts with the roll neglected, corrected and printed, are
   :func:`worldmodel.vision.reference.tilt_from_ball_ignoring_roll` and ``..._printed``).
 * The book's comparison table: how much a one-pixel measurement error moves each method's tilt
   and the distance computed with it (:func:`pixel_sensitivity`, :func:`sensitivity_table`).
@@ -39,8 +39,8 @@ to the landmark's foot; :math:`h` is the camera height, :math:`H` the landmark h
 point right and up (checked against :meth:`worldmodel.vision.camera.Camera.project` by the tests).
 
 The tilt formulas themselves -- (2.18), (2.32) corrected and printed, the implicit method
-(2.35) and the corner method (2.27) -- live in :mod:`worldmodel.vision.reference`; this module applies
-them (element-wise where it evaluates grids), so every curve and table here is computed with
+(2.35) and the corner method (2.27) -- live in :mod:`worldmodel.vision.reference`; this module
+applies them (element-wise where it evaluates grids), so every curve and table here is computed with
 exactly the functions the book's chapters use.
 """
 
@@ -103,7 +103,8 @@ _landmark_heights = _reference._landmark_heights
 
 
 def _elementwise(func: Callable[..., float], *args: Any) -> Array:
-    """Apply a scalar function of :mod:`worldmodel.vision.reference` element-wise over broadcast arrays."""
+    """Apply a scalar function of :mod:`worldmodel.vision.reference` element-wise over broadcast
+    arrays."""
     arrays = np.broadcast_arrays(*[np.asarray(a, dtype=float) for a in args])
     ufunc = np.frompyfunc(func, len(arrays), 1)
     return np.asarray(ufunc(*arrays), dtype=float)
@@ -128,15 +129,21 @@ def horizon_tilt_error(h_error: ArrayLike, d: ArrayLike) -> FloatOrArray:
 
     Parameters
     ----------
-    h_error
-        Error of the camera height :math:`h_e` (mm, any sign); array-like.
-    d
-        Distance to the landmark on which the horizon is marked (mm, > 0); array-like,
-        broadcast against ``h_error``.
+    h_error : array_like
+        Error of the camera height :math:`h_e` (mm, any sign, finite).
+    d : array_like
+        Distance to the landmark on which the horizon is marked (mm, > 0); broadcast against
+        ``h_error``.
 
     Returns
     -------
-    The signed tilt error :math:`\beta_e` (rad), a float for scalar input.
+    beta_e : float or numpy.ndarray
+        The signed tilt error :math:`\beta_e` (rad), a float for scalar input.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite, ``d`` is not > 0, or the shapes do not broadcast.
 
     Notes
     -----
@@ -161,9 +168,30 @@ def landmark_angles_from_tilt_printed(beta_true: ArrayLike, d: ArrayLike, h: flo
 
     .. math:: \gamma = \tan\frac{H-h}{d} + \beta^*,\qquad \delta = \tan\frac{h}{d} - \beta^*
 
-    Agrees with :func:`~worldmodel.vision.reference.landmark_angles_from_tilt` only to first order: the difference is
-    :math:`\tan x - \arctan x = \frac23 x^3 + O(x^5)` with :math:`x = (H-h)/d` resp.
-    :math:`h/d`, independent of the tilt.
+    Agrees with :func:`~worldmodel.vision.reference.landmark_angles_from_tilt` only to first
+    order: the difference is :math:`\tan x - \arctan x = \frac23 x^3 + O(x^5)` with
+    :math:`x = (H-h)/d` resp. :math:`h/d`, independent of the tilt.
+
+    Parameters
+    ----------
+    beta_true : array_like
+        True tilt(s) :math:`\beta^*` (rad, finite).
+    d : array_like
+        Ground distance to the landmark (mm, > 0); broadcast against ``beta_true``.
+    h, H : float
+        Camera and landmark height (mm, > 0).
+
+    Returns
+    -------
+    gamma : float or numpy.ndarray
+        The printed (2.43): angle up to the landmark's top (rad), a float for scalar input.
+    delta : float or numpy.ndarray
+        The printed (2.44): angle down to the landmark's foot (rad), a float for scalar input.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite or not > 0, or the shapes do not broadcast.
     """
     b = v.finite_array("beta_true", beta_true)
     dd = v.positive_array("d", unit="mm", value=d)
@@ -197,22 +225,29 @@ def intercept_deviation(beta_true: ArrayLike, d: ArrayLike, h: float, H: float) 
 
     with :math:`\beta(\cdot)` the corrected (2.32)/(2.42)
     (:func:`worldmodel.vision.reference.tilt_intercept`) applied to the exact angles
-    :math:`\gamma, \delta` of (2.43)/(2.44) (:func:`~worldmodel.vision.reference.landmark_angles_from_tilt`). The
-    Strahlensatz (2.28) is exact for a level camera, so the deviation vanishes at
-    :math:`\beta^* = 0`.
+    :math:`\gamma, \delta` of (2.43)/(2.44)
+    (:func:`~worldmodel.vision.reference.landmark_angles_from_tilt`). The Strahlensatz (2.28) is
+    exact for a level camera, so the deviation vanishes at :math:`\beta^* = 0`.
 
     Parameters
     ----------
-    beta_true
-        True tilt(s) :math:`\beta^*` (rad); array-like (a grid for the figure).
-    d
+    beta_true : array_like
+        True tilt(s) :math:`\beta^*` (rad); a grid for the figure.
+    d : array_like
         Distance to the landmark (mm, > 0); broadcast against ``beta_true``.
-    h, H
+    h, H : float
         Camera and landmark height (mm), :math:`0 < h < H`.
 
     Returns
     -------
-    The deviation in rad (float for scalar input).
+    deviation : float or numpy.ndarray
+        The deviation in rad (float for scalar input).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (not finite, ``d`` not > 0, not ``0 < h < H``), or if ``d`` is so
+        large that the landmark's angular size rounds to 0.
     """
     return _deviation(tilt_intercept, beta_true, d, h, H)
 
@@ -220,10 +255,31 @@ def intercept_deviation(beta_true: ArrayLike, d: ArrayLike, h: float, H: float) 
 @v.returns_finite
 def intercept_deviation_printed(beta_true: ArrayLike, d: ArrayLike, h: float,
                                 H: float) -> FloatOrArray:
-    r"""(2.45) with the printed (2.42)/(2.32) (minus before :math:`\frac hH\tan\gamma`), for the errata.
+    r"""(2.45) with the printed (2.42)/(2.32), for the errata.
 
-    Uses :func:`worldmodel.vision.reference.tilt_intercept_printed`. With exact angles and a level
-    camera it returns :math:`\arctan\frac{2h(H-h)}{dH}` instead of 0: the printed sign is wrong.
+    The printed formula has a minus before :math:`\frac hH\tan\gamma`.
+    Uses :func:`worldmodel.vision.reference.tilt_intercept_printed`. With exact angles and a
+    level camera it returns :math:`\arctan\frac{2h(H-h)}{dH}` instead of 0: the printed sign is
+    wrong.
+
+    Parameters
+    ----------
+    beta_true : array_like
+        True tilt(s) :math:`\beta^*` (rad).
+    d : array_like
+        Distance to the landmark (mm, > 0); broadcast against ``beta_true``.
+    h, H : float
+        Camera and landmark height (mm), :math:`0 < h < H`.
+
+    Returns
+    -------
+    deviation : float or numpy.ndarray
+        The deviation of the printed formula, rad (float for scalar input).
+
+    Raises
+    ------
+    ValueError
+        As :func:`intercept_deviation`.
     """
     return _deviation(tilt_intercept_printed, beta_true, d, h, H)
 
@@ -238,10 +294,20 @@ def landmark_angular_size(d: ArrayLike, h: float, H: float) -> FloatOrArray:
 
     Parameters
     ----------
-    d
-        Ground distance (mm, > 0); array-like.
-    h, H
+    d : array_like
+        Ground distance (mm, > 0).
+    h, H : float
         Camera and landmark height (mm, > 0).
+
+    Returns
+    -------
+    size : float or numpy.ndarray
+        The angle :math:`\gamma + \delta`, rad (float for scalar ``d``).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite or not > 0.
     """
     dd = v.positive_array("d", unit="mm", value=d)
     hh = v.positive_scalar("h", h)
@@ -264,10 +330,20 @@ def landmark_fit_distance(h: float, H: float, fov_v: float) -> float:
 
     Parameters
     ----------
-    h, H
+    h, H : float
         Camera and landmark height (mm), :math:`0 < h < H`.
-    fov_v
+    fov_v : float
         Vertical opening angle :math:`\theta` (rad, in (0, pi)).
+
+    Returns
+    -------
+    d_min : float
+        The distance :math:`d_{\min}`, mm.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite, not ``0 < h < H``, or ``fov_v`` is not in (0, pi).
     """
     hh, HH = _landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
@@ -311,22 +387,23 @@ def visible_tilt_range(d: ArrayLike, h: float, H: float,
 
     Parameters
     ----------
-    d
-        Ground distance (mm); array-like, every entry >= :func:`landmark_fit_distance`.
-    h, H
+    d : array_like
+        Ground distance (mm, > 0); every entry >= :func:`landmark_fit_distance`.
+    h, H : float
         Camera and landmark height (mm), :math:`0 < h < H`.
-    fov_v
+    fov_v : float
         Vertical opening angle :math:`\theta` (rad, in (0, pi)), e.g. 44 deg for the Aibo.
 
     Returns
     -------
-    lo, hi
+    lo, hi : float or numpy.ndarray
         The bounds (rad), floats for scalar ``d``.
 
     Raises
     ------
     ValueError
-        If at some ``d`` the landmark does not fit into the view (the range is empty).
+        For bad arguments, or if at some ``d`` the landmark does not fit into the view (the
+        range is empty).
     """
     hh, HH = _landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
@@ -340,8 +417,9 @@ def visible_tilt_range(d: ArrayLike, h: float, H: float,
 @v.returns_finite
 def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
                                fov_v: float) -> tuple[FloatOrArray, FloatOrArray]:
-    r"""(2.46) as printed, read as the symmetric interval :math:`\pm\frac12(\theta - (\gamma+\delta))`.
+    r"""(2.46) as printed, read as a symmetric interval.
 
+    The interval is :math:`\pm\frac12(\theta - (\gamma+\delta))`.
     The thesis prints ":math:`\frac{-\theta - \gamma + \delta}{2} \le \beta^* \le
     \frac{\theta - \gamma + \delta}{2}`" and says that :math:`\gamma + \delta` is the angle of
     the whole landmark; the only reading consistent with that remark is
@@ -351,6 +429,25 @@ def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
     with :math:`\gamma + \delta` from (2.47). Its width is right, but it is centred on 0
     instead of on :math:`\frac12(\arctan\frac hd - \arctan\frac{H-h}d)`
     (:func:`visible_tilt_range`). Same arguments and errors as :func:`visible_tilt_range`.
+
+    Parameters
+    ----------
+    d : array_like
+        Ground distance (mm, > 0); every entry >= :func:`landmark_fit_distance`.
+    h, H : float
+        Camera and landmark height (mm), :math:`0 < h < H`.
+    fov_v : float
+        Vertical opening angle :math:`\theta` (rad, in (0, pi)).
+
+    Returns
+    -------
+    lo, hi : float or numpy.ndarray
+        The bounds :math:`\mp\frac12(\theta - (\gamma+\delta))` (rad), floats for scalar ``d``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`visible_tilt_range`.
     """
     hh, HH = _landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
@@ -363,14 +460,35 @@ def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
 @v.returns_finite
 def visible_tilt_range_literal(d: ArrayLike, h: float, H: float,
                                fov_v: float) -> tuple[FloatOrArray, FloatOrArray]:
-    r"""(2.46) read literally: :math:`\frac{-\theta - \gamma + \delta}{2} \le \beta^* \le
-    \frac{\theta - \gamma + \delta}{2}`, with :math:`\gamma, \delta` of the level camera,
-    :math:`\gamma = \arctan\frac{H-h}d`, :math:`\delta = \arctan\frac hd` (2.47).
+    r"""(2.46) read literally, with the angles of the level camera (2.47).
+
+    :math:`\frac{-\theta - \gamma + \delta}{2} \le \beta^* \le \frac{\theta - \gamma + \delta}{2}`,
+    with :math:`\gamma, \delta` of the level camera, :math:`\gamma = \arctan\frac{H-h}d`,
+    :math:`\delta = \arctan\frac hd` (2.47).
 
     Its centre :math:`\frac{\delta - \gamma}2` is the centre of the derived range
     (:func:`visible_tilt_range`), but its width is :math:`\theta`: the landmark's own angle
     :math:`\gamma + \delta` is not subtracted, so at its ends the landmark is partly out of
     view. Same arguments and errors as :func:`visible_tilt_range`.
+
+    Parameters
+    ----------
+    d : array_like
+        Ground distance (mm, > 0); every entry >= :func:`landmark_fit_distance`.
+    h, H : float
+        Camera and landmark height (mm), :math:`0 < h < H`.
+    fov_v : float
+        Vertical opening angle :math:`\theta` (rad, in (0, pi)).
+
+    Returns
+    -------
+    lo, hi : float or numpy.ndarray
+        The bounds (rad), floats for scalar ``d``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`visible_tilt_range`.
     """
     hh, HH = _landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
@@ -382,6 +500,21 @@ def visible_tilt_range_literal(d: ArrayLike, h: float, H: float,
 @dataclass(frozen=True)
 class MaxDeviation:
     r"""Result of :func:`max_intercept_deviation` (arrays of the shape of ``d``; angles in rad).
+
+    Parameters
+    ----------
+    d : numpy.ndarray
+        The distances (mm).
+    maximum : numpy.ndarray
+        The largest deviation (2.45) over the tilt range, rad.
+    tilt_at_max : numpy.ndarray
+        The tilt where the maximum is attained, rad.
+    lo, hi : numpy.ndarray
+        The tilt range searched, rad.
+    at_end : numpy.ndarray of bool
+        True where the maximum lies at an end of the range.
+    at_lower_end : numpy.ndarray of bool
+        True where it is attained at ``lo``.
 
     Attributes
     ----------
@@ -409,7 +542,13 @@ class MaxDeviation:
     at_lower_end: NDArray[np.bool_]
 
     def maximum_deg(self) -> Array:
-        """The maximum deviation in degrees (as plotted in fig. 2.12 right)."""
+        """The maximum deviation in degrees (as plotted in fig. 2.12 right).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``maximum`` converted to degrees, of the shape of ``d``.
+        """
         return np.degrees(self.maximum)
 
 
@@ -417,7 +556,7 @@ class MaxDeviation:
 def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
                             samples: int = 201, tilt_range: str = "derived",
                             formula: str = "corrected") -> MaxDeviation:
-    r"""The largest intercept-theorem deviation (2.45) over the visible tilts (2.46), fig. 2.12 right.
+    r"""Largest intercept-theorem deviation (2.45) over the visible tilts (2.46), fig. 2.12 right.
 
     For each distance the deviation :func:`intercept_deviation` is evaluated on ``samples``
     equally spaced tilts spanning the range, both ends included; where the largest sample is an
@@ -426,19 +565,19 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
 
     Parameters
     ----------
-    d
-        Distances (mm); array-like, each >= :func:`landmark_fit_distance` ``(h, H, fov_v)``.
-    h, H
+    d : array_like
+        Distances (mm, > 0); each >= :func:`landmark_fit_distance` ``(h, H, fov_v)``.
+    h, H : float
         Camera and landmark height (mm), :math:`0 < h < H`; fig. 2.12: h = 150, H = 350.
-    fov_v
-        Vertical opening angle :math:`\theta` (rad); the Aibo's is 44 deg.
-    samples
-        Number of tilts per distance (>= 3).
-    tilt_range
+    fov_v : float
+        Vertical opening angle :math:`\theta` (rad, in (0, pi)); the Aibo's is 44 deg.
+    samples : int, optional
+        Number of tilts per distance (3 to 100000; 201 by default).
+    tilt_range : str, optional
         ``"derived"`` (default, :func:`visible_tilt_range`), ``"printed"``
         (:func:`visible_tilt_range_printed`, the symmetric reading of the printed (2.46)) or
         ``"literal"`` (:func:`visible_tilt_range_literal`, the printed grouping as it stands).
-    formula
+    formula : str, optional
         ``"corrected"`` (default, :func:`intercept_deviation`) or ``"printed"``
         (:func:`intercept_deviation_printed`).
 
@@ -446,6 +585,11 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
     -------
     MaxDeviation
         The maxima, where they are attained, and whether that is an end of the range.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if at some ``d`` the landmark does not fit into the view.
     """
     samples = v.integer("samples", samples, minimum=3, maximum=100_000)
     ranges = {"derived": visible_tilt_range, "printed": visible_tilt_range_printed,
@@ -490,7 +634,7 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
 @v.returns_finite
 def roll_tilt_error(x: ArrayLike, roll: ArrayLike, y: ArrayLike = 1.0,
                     f: float = 3.5) -> FloatOrArray:
-    r"""Tilt error of the ball method when the roll is neglected, thesis (2.48)-(2.52), fig. 2.13 right.
+    r"""Tilt error of the ball method when the roll is neglected, (2.48)-(2.52), fig. 2.13 right.
 
     The method reads the ball centre's elevation from the measured height :math:`\tilde y`
     (2.50) as :math:`\tilde\gamma = \arctan(\tilde y/f)` (2.51) where the unrolled image gives
@@ -509,23 +653,31 @@ def roll_tilt_error(x: ArrayLike, roll: ArrayLike, y: ArrayLike = 1.0,
 
     Parameters
     ----------
-    x
+    x : array_like
         Horizontal position of the ball centre in the unrolled image, relative to the centre
-        (mm on the chip); array-like.
-    roll
-        Roll :math:`\theta` (rad); array-like, broadcast against ``x``.
-    y
-        Vertical position (mm); fig. 2.13: 1 mm, nearly the top of the Aibo ERS-7's chip.
-    f
-        Focal length (mm, > 0); fig. 2.13: 3.5 mm.
+        (mm on the chip).
+    roll : array_like
+        Roll :math:`\theta` (rad, in [-pi, pi]); broadcast against ``x``.
+    y : array_like, optional
+        Vertical position (mm); fig. 2.13: 1 mm (the default), nearly the top of the Aibo
+        ERS-7's chip.
+    f : float, optional
+        Focal length (mm, > 0); fig. 2.13: 3.5 mm (the default).
 
     Returns
     -------
-    The error (rad), a float for scalar input. It equals
-    the absolute difference of ``tilt_from_ball_ignoring_roll(alpha, x, y, roll, f, h, rho)``
-    and ``tilt_from_ball_ignoring_roll(alpha, x, y, 0, f, h, rho)`` of
-    :mod:`worldmodel.vision.reference`
-    for every ball (alpha, h, rho) -- the tests check that.
+    error : float or numpy.ndarray
+        The error (rad), a float for scalar input. It equals the absolute difference of
+        ``tilt_from_ball_ignoring_roll(alpha, x, y, roll, f, h, rho)`` and
+        ``tilt_from_ball_ignoring_roll(alpha, x, y, 0, f, h, rho)`` of
+        :mod:`worldmodel.vision.reference` for every ball (alpha, h, rho) -- the tests check
+        that.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite, ``f`` is not > 0, ``roll`` lies outside [-pi, pi], or
+        the shapes do not broadcast.
     """
     ff = v.positive_scalar("f", f)
     yy = v.finite_array("y", y)
@@ -554,6 +706,31 @@ _MEASUREMENTS = {"ball": ("radius", "centre row"),
 @dataclass(frozen=True)
 class PixelSensitivity:
     """One row of the sensitivity table: a method, a measurement, a pixel error.
+
+    Parameters
+    ----------
+    robot : str
+        Robot key (``'aibo'``, ``'nao'``).
+    method : str
+        ``'ball'``, ``'intercept'``, ``'implicit'`` or ``'corner'``.
+    measurement : str
+        Which pixel measurement is perturbed.
+    d : float
+        True ground distance of the reference object, mm.
+    h : float
+        Camera height, mm.
+    size : float
+        Ball radius, landmark height or corner arm length, mm.
+    tilt_deg : float
+        True camera tilt, deg.
+    px : float
+        Size of the measurement error, pixels.
+    estimate_deg : float
+        The method's tilt from the exact pixels, deg.
+    dtilt_deg, dtilt_deg_minus : float
+        Change of the estimated tilt, deg, for the measurement larger / smaller by ``px``.
+    ddist_mm, ddist_mm_minus : float
+        The resulting change of the ground distance of the object's foot point, mm.
 
     Attributes
     ----------
@@ -595,6 +772,13 @@ class PixelSensitivity:
     ddist_mm_minus: float
 
     def as_dict(self) -> dict[str, Any]:
+        """The row as a plain dict.
+
+        Returns
+        -------
+        dict of str to object
+            The fields by name (:func:`dataclasses.asdict`).
+        """
         return asdict(self)
 
 
@@ -691,7 +875,8 @@ def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float
     differences of size ``px``). Image rows on the central column are converted to angles
     above the optical axis by :math:`\epsilon = \arctan((c_y - v)/f_y)`.
 
-    * ``"ball"`` -- the ball method (2.17)/(2.18) (:func:`worldmodel.vision.reference.tilt_from_ball`).
+    * ``"ball"`` -- the ball method (2.17)/(2.18)
+      (:func:`worldmodel.vision.reference.tilt_from_ball`).
       Measured are the rows :math:`v_t, v_b` where the ball's outline crosses the central
       column, as radius :math:`r = (v_b - v_t)/2` and centre row :math:`(v_t + v_b)/2`; then
       :math:`\alpha = \frac12(\epsilon_t - \epsilon_b)` and
@@ -699,12 +884,13 @@ def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float
       angles :math:`\pm\alpha` with the ray to the centre). Perturbed: the radius (both rows
       move apart by ``px``), and the centre row.
     * ``"intercept"`` -- the intercept estimate (2.32) corrected
-      (:func:`worldmodel.vision.reference.tilt_intercept`); measured are the landmark's top and foot
-      rows, :math:`\gamma = \epsilon_{top}`, :math:`\delta = -\epsilon_{foot}`. Perturbed: each
+      (:func:`worldmodel.vision.reference.tilt_intercept`); measured are the landmark's top and
+      foot rows, :math:`\gamma = \epsilon_{top}`, :math:`\delta = -\epsilon_{foot}`. Perturbed: each
       row.
     * ``"implicit"`` -- the implicit method (2.35)/(2.36)
       (:func:`worldmodel.vision.reference.tilt_implicit`); same measurements.
-    * ``"corner"`` -- the corner method (2.27) (:func:`worldmodel.vision.reference.tilt_from_corner`,
+    * ``"corner"`` -- the corner method (2.27)
+      (:func:`worldmodel.vision.reference.tilt_from_corner`,
       start value the true tilt). The corner: a right angle of field lines with its point at
       ``(d, 0)``, seen from inside (its bisector points at the robot), p2 and p3 taken ``size``
       mm along its lines. Perturbed: the row of the corner point p1, and of p2.
@@ -715,24 +901,24 @@ def pixel_sensitivity(method: str, robot: RobotSpec | str, d: float, *, h: float
 
     Parameters
     ----------
-    method
+    method : str
         ``"ball"``, ``"intercept"``, ``"implicit"`` or ``"corner"``.
-    robot
+    robot : RobotSpec or str
         A :class:`~worldmodel.vision.robots.RobotSpec` or its key; its intrinsics are used.
-    d
+    d : float
         Ground distance of the reference object (mm, > 0).
-    h
-        Camera height (mm); default the robot's typical height (Aibo 150, Nao 460).
-    tilt
+    h : float, optional
+        Camera height (mm, > 0); default the robot's typical height (Aibo 150, Nao 460).
+    tilt : float, optional
         True tilt (rad, in (-pi/2, pi/2)). Default: the object centred in the image -- the ball
         centre on the optical axis, :math:`\arctan((h-\rho)/d)`; the landmark centred
         vertically, :math:`\frac12(\arctan\frac hd - \arctan\frac{H-h}d)`; the corner point on
         the optical axis, :math:`\arctan(h/d)`.
-    size
+    size : float, optional
         Ball radius :math:`\rho`, landmark height :math:`H` or corner arm length (mm); default
         :data:`BALL_RADIUS`, :data:`LANDMARK_HEIGHT`, :data:`CORNER_ARM` of the robot.
-    px
-        Size of the measurement error (pixels, > 0).
+    px : float, optional
+        Size of the measurement error (pixels, > 0); 1 by default.
 
     Returns
     -------
@@ -844,6 +1030,31 @@ def sensitivity_table(robots: tuple[str, ...] = ("aibo", "nao"),
     not fit into the image -- the Nao's 800 mm goal post at 1000 mm does not fit into its
     34.5 deg vertical view -- each measurement's dict has ``feasible: False``, the reason in
     ``note`` and None for the numbers (no silent NaN).
+
+    Parameters
+    ----------
+    robots : sequence of str or RobotSpec, optional
+        Robot keys (or :class:`~worldmodel.vision.robots.RobotSpec`); ``("aibo", "nao")`` by
+        default.
+    distances : sequence of float, optional
+        Ground distances of the reference object, mm, each > 0; ``(1000, 2000)`` by default.
+    methods : sequence of str, optional
+        Methods among ``"ball"``, ``"intercept"``, ``"implicit"``, ``"corner"``; all four by
+        default.
+    px : float, optional
+        Size of the measurement error, pixels, > 0; 1 by default.
+
+    Returns
+    -------
+    list of dict
+        One dict per robot, distance, method and measurement, in that nesting order.
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (an entry is named in the message). Errors of the methods
+        themselves (documented domain errors other than
+        :class:`~worldmodel.core.exceptions.NotInViewError`) propagate.
     """
     specs = [_resolve_robot(key, f"robots[{i}]")
              for i, key in enumerate(v.sequence("robots", robots, "a sequence of robot keys"))]

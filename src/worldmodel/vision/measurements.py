@@ -4,11 +4,12 @@ r"""From detections to the quantities the methods of §2.2 take: angles and dist
 module turns what it found into the inputs of :mod:`worldmodel.vision.reference`:
 
 * :func:`ball_measurement` (and :func:`ball_from_pixels` for a circle fitted to the ball,
-  :func:`tilt_from_ball_pixels` for the tilt from it) inverts the projection of a sphere (the silhouette of a ball off
-  the optical axis is an ellipse, elongated along the line to the principal point) into the
-  angular radius :math:`\alpha` of (2.17) and the centre's elevation :math:`\gamma` of (2.18);
-  :func:`size_distance` and :func:`bearing_distance` are the two distances of §2.4.2 (by the
-  ball's size, (2.17); by the direction to a point on the ground, (2.12)-(2.14));
+  :func:`tilt_from_ball_pixels` for the tilt from it) inverts the projection of a sphere (the
+  silhouette of a ball off the optical axis is an ellipse, elongated along the line to the
+  principal point) into the angular radius :math:`\alpha` of (2.17) and the centre's elevation
+  :math:`\gamma` of (2.18); :func:`size_distance` and :func:`bearing_distance` are the two
+  distances of §2.4.2 (by the ball's size, (2.17); by the direction to a point on the ground,
+  (2.12)-(2.14));
 * :func:`post_angles` gives the angles to a goal post's top and foot, and
   :func:`horizon_from_posts` marks the horizon on two posts by the intercept theorem (2.28)
   and reads off tilt and roll (§2.2.4).
@@ -52,9 +53,29 @@ def ball_measurement(intrinsics: CameraIntrinsics, detection: BallDetection) -> 
 
     The centre's image point is :math:`\tan\psi` along that line; its height above the
     principal point gives :math:`\gamma = \arctan y` (the elevation of (2.18) in the camera's
-    x-z plane). Returns a :class:`~worldmodel.vision.reference.BallObservation` like
-    :func:`worldmodel.vision.reference.ball_observation` synthesizes it: ``alpha``, ``gamma`` and the
-    centre's normalized image coordinates ``x`` (right) and ``y`` (up).
+    x-z plane).
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's pixel geometry (focal lengths and principal point, pixels).
+    detection : BallDetection
+        The ball found by :func:`~worldmodel.vision.detection.detect_ball`: its fitted
+        ellipse's centre, semi-axes (px) and angle (rad).
+
+    Returns
+    -------
+    BallObservation
+        A :class:`~worldmodel.vision.reference.BallObservation` like
+        :func:`worldmodel.vision.reference.ball_observation` synthesizes it: ``alpha``
+        (angular radius, rad), ``gamma`` (elevation of the centre, rad) and the centre's
+        normalized image coordinates ``x`` (right) and ``y`` (up).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not of its type, or the ellipse gives no angular radius in
+        (0, pi/2).
     """
     k = v.instance("intrinsics", intrinsics, CameraIntrinsics)
     d = v.instance("detection", detection, BallDetection)
@@ -89,7 +110,7 @@ def ball_from_pixels(intrinsics: CameraIntrinsics, centre: ArrayLike, radius: fl
 
     The pixel-level entry to the ball method of §2.2.1: a detector that fits a circle to the
     ball (centre and radius in pixels) gives, through :func:`ball_measurement`'s inversion of
-    the sphere's projection, the :math:`lpha` of (2.17) and :math:`\gamma` of (2.18) that
+    the sphere's projection, the :math:`\alpha` of (2.17) and :math:`\gamma` of (2.18) that
     :func:`~worldmodel.vision.reference.tilt_from_ball` takes. The radius is read as the
     silhouette's half-extent along the line to the principal point (where the ellipse of an
     off-axis ball is longest).
@@ -134,7 +155,7 @@ def tilt_from_ball_pixels(intrinsics: CameraIntrinsics, centre: ArrayLike, radiu
     r"""The camera tilt from a ball seen as a circle of pixels: (2.18) from pixels.
 
     :func:`ball_from_pixels`, then :func:`~worldmodel.vision.reference.tilt_from_ball` with its
-    :math:`lpha` and :math:`\gamma`. The 2D model of fig. 2.4 is assumed as there: the camera
+    :math:`\alpha` and :math:`\gamma`. The 2D model of fig. 2.4 is assumed as there: the camera
     is not rolled, and the ball is near the image's central column.
 
     Parameters
@@ -167,15 +188,32 @@ def tilt_from_ball_pixels(intrinsics: CameraIntrinsics, centre: ArrayLike, radiu
 
 @v.returns_finite
 def size_distance(alpha: float, h: float, rho: float) -> float:
-    r"""The ground distance to a ball from its size: :math:`q = \rho/\sin\alpha` (2.17), and
-    :math:`d = \sqrt{q^2 - (h - \rho)^2}` from the point below the optical centre (mm).
+    r"""The ground distance to a ball from its size (2.17).
+
+    :math:`q = \rho/\sin\alpha` (2.17), and :math:`d = \sqrt{q^2 - (h - \rho)^2}` from the
+    point below the optical centre (mm).
 
     Only the camera height ``h`` (mm) of the camera matrix enters, and it enters weakly.
+
+    Parameters
+    ----------
+    alpha : float
+        Angular radius of the ball, rad, in (0, pi/2).
+    h : float
+        Camera height above the ground, mm, > 0.
+    rho : float
+        Ball radius, mm, > 0.
+
+    Returns
+    -------
+    float
+        The ground distance :math:`d` from the point below the optical centre to the ball, mm.
 
     Raises
     ------
     ValueError
-        If :math:`q < |h - \rho|` (the ball would be nearer than its height difference).
+        For bad arguments, or if :math:`q < |h - \rho|` (the ball would be nearer than its
+        height difference).
     """
     hh = v.positive_scalar("h", h)
     r = v.positive_scalar("rho", rho)
@@ -189,12 +227,31 @@ def size_distance(alpha: float, h: float, rho: float) -> float:
 
 
 def bearing_distance(camera: Camera, pixel: ArrayLike, height: float = 0.0) -> float:
-    """The bearing-based distance: where the ray of ``pixel`` meets the horizontal plane at
-    ``height`` mm (0: the ground, (2.12)-(2.14); a ball's radius for its centre), as the ground
-    distance from the robot's origin (mm).
+    """The bearing-based distance to a point seen at a pixel, (2.12)-(2.14).
+
+    Where the ray of ``pixel`` meets the horizontal plane at ``height`` mm (0: the ground,
+    (2.12)-(2.14); a ball's radius for its centre), as the ground distance from the robot's
+    origin (mm).
+
+    Parameters
+    ----------
+    camera : Camera
+        The camera (intrinsics and pose) that saw the pixel.
+    pixel : array_like, shape (2,)
+        The pixel ``(u, v)``, finite.
+    height : float, optional
+        Height of the horizontal plane above the ground, mm, in [0, 1e4] and below the camera's
+        height; 0 (the ground) by default.
+
+    Returns
+    -------
+    float
+        The horizontal distance from the robot's origin to where the ray meets the plane, mm.
 
     Raises
     ------
+    ValueError
+        For bad arguments, or if ``height`` is not below the camera.
     HorizonError
         If the pixel's ray does not descend to that plane (on or above the horizon line).
     """
@@ -208,19 +265,52 @@ def bearing_distance(camera: Camera, pixel: ArrayLike, height: float = 0.0) -> f
 
 
 def post_angles(intrinsics: CameraIntrinsics, post: PostDetection) -> tuple[float, float]:
-    r"""The angles :math:`(\gamma, \delta)` of §2.2.3 (fig. 2.8) for a detected post: from the
-    image centre up to its top, :math:`\gamma = \arctan\frac{c_y - v_{top}}{f_y}`, and down to
-    its foot, :math:`\delta = \arctan\frac{v_{foot} - c_y}{f_y}` -- the 2D model (an unrolled
-    camera, the post near the central column), for :func:`worldmodel.vision.reference.tilt_intercept`
-    and :func:`worldmodel.vision.reference.tilt_implicit`."""
+    r"""The angles :math:`(\gamma, \delta)` of §2.2.3 (fig. 2.8) for a detected post.
+
+    From the image centre up to its top, :math:`\gamma = \arctan\frac{c_y - v_{top}}{f_y}`, and
+    down to its foot, :math:`\delta = \arctan\frac{v_{foot} - c_y}{f_y}` -- the 2D model (an
+    unrolled camera, the post near the central column), for
+    :func:`worldmodel.vision.reference.tilt_intercept` and
+    :func:`worldmodel.vision.reference.tilt_implicit`.
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's pixel geometry (focal length ``fy`` and principal point ``cy``, pixels).
+    post : PostDetection
+        The post found by :func:`~worldmodel.vision.detection.detect_posts`.
+
+    Returns
+    -------
+    gamma : float
+        Angle from the image centre up to the post's top, rad.
+    delta : float
+        Angle from the image centre down to the post's foot, rad.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not of its type.
+    """
     k = v.instance("intrinsics", intrinsics, CameraIntrinsics)
     p = v.instance("post", post, PostDetection)
     return (math.atan((k.cy - p.top[1]) / k.fy), math.atan((p.foot[1] - k.cy) / k.fy))
 
 
 class HorizonEstimate(NamedTuple):
-    """What :func:`horizon_from_posts` reads off the goal: ``tilt`` and ``roll`` (rad) and the
-    horizon's marks on the posts (px, ``(n, 2)``)."""
+    """What :func:`horizon_from_posts` reads off the goal.
+
+    ``tilt`` and ``roll`` (rad) and the horizon's marks on the posts (px, ``(n, 2)``).
+
+    Parameters
+    ----------
+    tilt : float
+        Camera tilt, rad (positive looks down).
+    roll : float
+        Camera roll, rad.
+    points : numpy.ndarray, shape (n, 2)
+        The horizon's marks on the posts, pixels ``(u, v)``.
+    """
 
     tilt: float
     roll: float
@@ -232,20 +322,37 @@ def horizon_from_posts(intrinsics: CameraIntrinsics, posts, h: float, H: float, 
     r"""Tilt and roll from the horizon marked on goal posts (§2.2.3, §2.2.4).
 
     On each post the horizon lies at the fraction :math:`h/h_R` of its image from the foot
-    (the intercept theorem (2.28), :func:`worldmodel.vision.reference.horizon_point_on_post`). Two
-    posts give the horizon line, whose slope is the roll
-    (:func:`worldmodel.vision.reference.roll_from_horizon_points`); a single post leaves the roll at
-    ``roll``. The tilt follows from the horizon's distance to the principal point: in
+    (the intercept theorem (2.28), :func:`worldmodel.vision.reference.horizon_point_on_post`).
+    Two posts give the horizon line, whose slope is the roll
+    (:func:`worldmodel.vision.reference.roll_from_horizon_points`); a single post leaves the
+    roll at ``roll``. The tilt follows from the horizon's distance to the principal point: in
     normalized coordinates :math:`X = (u - c_x)/f_x`, :math:`Z = (c_y - v)/f_y` the horizon of
     a camera with tilt :math:`\beta` and roll :math:`\theta` is
     :math:`-X\sin\theta + Z\cos\theta = \tan\beta`, averaged over the marks.
 
     Parameters
     ----------
-    posts
+    intrinsics : CameraIntrinsics
+        The camera's pixel geometry (focal lengths and principal point, pixels).
+    posts : sequence of PostDetection
         One or more :class:`PostDetection` (the two leftmost are used).
-    h, H
+    h, H : float
         Camera height and post height :math:`h_R` (mm, ``H > h``).
+    roll : float, optional
+        The roll assumed for a single post, rad, in [-pi/2, pi/2]; 0 by default. Two posts
+        (the right one to the right of the left one's mark) replace it by the measured roll.
+
+    Returns
+    -------
+    HorizonEstimate
+        ``tilt`` (rad), ``roll`` (rad) and the horizon's marks ``points`` (px, ``(n, 2)``,
+        ``n`` = 1 or 2).
+
+    Raises
+    ------
+    ValueError
+        If ``posts`` is empty or holds something other than a :class:`PostDetection`, or an
+        argument is out of range (``h`` > 0, ``H > h``, ``roll``).
     """
     k = v.instance("intrinsics", intrinsics, CameraIntrinsics)
     items = v.sequence("posts", posts, "a sequence of PostDetection")

@@ -135,15 +135,20 @@ def distance_from_angular_radius(alpha: float, rho: float) -> float:
 
     Parameters
     ----------
-    alpha
-        Angular radius of the ball (half the angle it subtends), in (0, pi/2).
-    rho
+    alpha : float
+        Angular radius of the ball (half the angle it subtends), rad, in (0, pi/2).
+    rho : float
         Ball radius (> 0), mm.
 
     Returns
     -------
-    q
+    q : float
         The distance (> rho), mm.
+
+    Raises
+    ------
+    ValueError
+        If ``alpha`` or ``rho`` is out of range, or the distance overflows.
     """
     a = _angular_radius(alpha)
     r = v.positive_scalar("rho", rho)
@@ -179,18 +184,23 @@ def tilt_from_distance(q: float, gamma: float, h: float, h_object: float) -> flo
 
     Parameters
     ----------
-    q
+    q : float
         Distance from the optical centre to the object's centre (> 0), mm.
-    gamma
-        Vertical angle of the object's centre above the optical axis (positive up), in
+    gamma : float
+        Vertical angle of the object's centre above the optical axis (positive up), rad, in
         (-pi/2, pi/2).
-    h, h_object
+    h, h_object : float
         Heights of the camera (> 0) and of the object's centre (>= 0), mm.
+
+    Returns
+    -------
+    beta : float
+        The tilt (positive looks down), rad.
 
     Raises
     ------
     ValueError
-        If ``|h - h_object| > q`` (no such triangle).
+        For bad arguments, or if ``|h - h_object| > q`` (no such triangle).
     """
     qq = v.positive_scalar("q", q)
     g = _elevation("gamma", gamma)
@@ -201,11 +211,33 @@ def tilt_from_distance(q: float, gamma: float, h: float, h_object: float) -> flo
 
 @v.returns_finite
 def tilt_from_distance_printed(q: float, gamma: float, h: float, h_object: float) -> float:
-    r"""Thesis (2.16) exactly as printed: :math:`\beta = \arccos\bigl(\frac{h-h_{object}}{q}\bigr) - \gamma + \frac{\pi}{2}`.
+    r"""Thesis (2.16) exactly as printed, for the errata page.
+
+    .. math:: \beta = \arccos\bigl(\frac{h-h_{object}}{q}\bigr) - \gamma + \frac{\pi}{2}
 
     Kept for the errata page: it is not the solution of (2.15); for a ball on the optical axis
     (:math:`\gamma = 0`) of a camera tilted by :math:`\beta` it returns :math:`\pi - \beta`.
     Same arguments and checks as :func:`tilt_from_distance`.
+
+    Parameters
+    ----------
+    q : float
+        Distance from the optical centre to the object's centre (> 0), mm.
+    gamma : float
+        Vertical angle of the object's centre above the optical axis (positive up), rad, in
+        (-pi/2, pi/2).
+    h, h_object : float
+        Heights of the camera (> 0) and of the object's centre (>= 0), mm.
+
+    Returns
+    -------
+    beta : float
+        The printed formula's tilt, rad.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if ``|h - h_object| > q`` (no such triangle).
     """
     qq = v.positive_scalar("q", q)
     g = _elevation("gamma", gamma)
@@ -229,18 +261,19 @@ def tilt_from_ball(alpha: float, gamma: float, h: float, rho: float) -> float:
 
     Parameters
     ----------
-    alpha
-        Angular radius of the ball, in (0, pi/2).
-    gamma
-        Vertical angle of the ball centre above the optical axis (positive up), in (-pi/2, pi/2).
-    h
+    alpha : float
+        Angular radius of the ball, rad, in (0, pi/2).
+    gamma : float
+        Vertical angle of the ball centre above the optical axis (positive up), rad, in
+        (-pi/2, pi/2).
+    h : float
         Camera height (> 0), mm.
-    rho
+    rho : float
         Ball radius (> 0), mm.
 
     Returns
     -------
-    beta
+    beta : float
         The tilt (positive looks down), rad.
 
     Raises
@@ -258,9 +291,33 @@ def tilt_from_ball(alpha: float, gamma: float, h: float, rho: float) -> float:
 
 @v.returns_finite
 def tilt_from_ball_printed(alpha: float, gamma: float, h: float, rho: float) -> float:
-    r"""Thesis (2.18) exactly as printed: :math:`\arccos\bigl(\frac{h-\rho}{\rho}\sin\alpha\bigr) - \gamma + \frac{\pi}{2}`.
+    r"""Thesis (2.18) exactly as printed, for the errata page.
 
-    For the errata page; same arguments and checks as :func:`tilt_from_ball`.
+    .. math:: \beta = \arccos\bigl(\frac{h-\rho}{\rho}\sin\alpha\bigr) - \gamma + \frac{\pi}{2}
+
+    Same arguments and checks as :func:`tilt_from_ball`.
+
+    Parameters
+    ----------
+    alpha : float
+        Angular radius of the ball, rad, in (0, pi/2).
+    gamma : float
+        Vertical angle of the ball centre above the optical axis (positive up), rad, in
+        (-pi/2, pi/2).
+    h : float
+        Camera height (> 0), mm.
+    rho : float
+        Ball radius (> 0), mm.
+
+    Returns
+    -------
+    beta : float
+        The printed formula's tilt, rad.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if :math:`|(h-\rho)\sin\alpha/\rho| > 1`.
     """
     a = _angular_radius(alpha)
     g = _elevation("gamma", gamma)
@@ -270,16 +327,16 @@ def tilt_from_ball_printed(alpha: float, gamma: float, h: float, rho: float) -> 
 
 
 class BallObservation(NamedTuple):
-    """What a camera measures of a ball (:func:`ball_observation`).
+    r"""What a camera measures of a ball (:func:`ball_observation`).
 
-    Attributes
+    Parameters
     ----------
-    alpha
-        Angular radius, :math:`\\arcsin(\\rho / |c - \\omega|)`.
-    gamma
+    alpha : float
+        Angular radius, :math:`\arcsin(\rho / |c - \omega|)`, rad.
+    gamma : float
         Elevation of the centre above the optical axis in the camera's x-z plane,
-        ``atan2(z_C, x_C)`` (= ``arctan(y)``).
-    x, y
+        ``atan2(z_C, x_C)`` (= ``arctan(y)``), rad.
+    x, y : float
         The centre's image-plane coordinates relative to the principal point in focal-length
         units (f = 1): ``x = -y_C/x_C`` to the right, ``y = z_C/x_C`` up -- the ``(x, y)`` of
         (2.48) (pixels: ``x = (u - cx)/fx``, ``y = (cy - v)/fy``).
@@ -311,10 +368,27 @@ def ball_observation(camera: Camera, centre_robot: ArrayLike, rho: float) -> Bal
     :math:`-\varepsilon(1/\cos\psi - 1)`; a rolled camera moves the measured height to
     :math:`\tilde y = x\sin\theta + y\cos\theta` (2.50). Both are quantified in the tests.
 
+    Parameters
+    ----------
+    camera : Camera
+        The camera that sees the ball.
+    centre_robot : array_like, shape (3,)
+        The ball centre in robot coordinates, mm (finite).
+    rho : float
+        Ball radius (> 0), mm.
+
+    Returns
+    -------
+    observation : BallObservation
+        ``(alpha, gamma, x, y)``: angular radius and elevation (rad) and the centre's image-plane
+        coordinates in focal-length units.
+
     Raises
     ------
     ValueError
-        If ``rho`` is not positive or the optical centre lies inside the ball.
+        If ``camera`` is not a :class:`~worldmodel.vision.camera.Camera`, ``centre_robot`` is
+        not a finite 3-vector (or its camera coordinates overflow), ``rho`` is not positive or
+        the optical centre lies inside the ball.
     BehindCameraError
         If the ball centre is not in front of the camera (``x_C <= 0``).
     """
@@ -347,7 +421,8 @@ def ball_observation(camera: Camera, centre_robot: ArrayLike, rho: float) -> Bal
 def measured_image_height(x: ArrayLike, y: ArrayLike, roll: ArrayLike) -> Array | float:
     r"""The measured height :math:`\tilde y` of an image point under roll, thesis (2.49)/(2.50).
 
-    .. math:: \tilde p = \begin{pmatrix}\cos(-\theta) & \sin(-\theta)\\ -\sin(-\theta) & \cos(-\theta)\end{pmatrix}
+    .. math:: \tilde p = \begin{pmatrix}\cos(-\theta) & \sin(-\theta)\\
+              -\sin(-\theta) & \cos(-\theta)\end{pmatrix}
               \begin{pmatrix} x\\ y\end{pmatrix},\qquad \tilde y = x\sin\theta + y\cos\theta
 
     with ``(x, y)`` the point in the unrolled image, ``x`` to the right and ``y`` up (any unit,
@@ -355,10 +430,30 @@ def measured_image_height(x: ArrayLike, y: ArrayLike, roll: ArrayLike) -> Array 
     ``x`` to the right the thesis' :math:`\theta` equals the package's ``roll`` (positive roll
     turns the camera's y axis towards z and the image content counter-clockwise by ``roll``
     about the principal point); with ``x`` measured to the left (the camera's y axis) it would
-    be ``-roll``. Checked numerically against :class:`~worldmodel.vision.camera.Camera` in the tests.
+    be ``-roll``. Checked numerically against :class:`~worldmodel.vision.camera.Camera` in the
+    tests.
 
     Vectorised: ``x``, ``y`` and ``roll`` (rad, in [-pi, pi]) broadcast against each other;
     floats give a float. The error analysis of §2.3.3 (fig. 2.13) uses this function.
+
+    Parameters
+    ----------
+    x, y : array_like
+        The point in the unrolled image, ``x`` to the right and ``y`` up, any unit (finite).
+    roll : array_like
+        The camera's roll :math:`\theta`, rad, in [-pi, pi].
+
+    Returns
+    -------
+    y_tilde : float or numpy.ndarray
+        The measured height :math:`\tilde y`, in the unit of ``x`` and ``y``; the broadcast
+        shape of the arguments (a float for scalars).
+
+    Raises
+    ------
+    ValueError
+        If an argument is not finite, ``roll`` lies outside [-pi, pi], the shapes do not
+        broadcast, or the result overflows.
     """
     xx = v.finite_array("x", x)
     yy = v.finite_array("y", y)
@@ -386,7 +481,7 @@ def _ignoring_roll_args(alpha, x, y, roll, f, h, rho):
 @v.returns_finite
 def tilt_from_ball_ignoring_roll(alpha: float, x: float, y: float, roll: float, f: float,
                                  h: float, rho: float) -> float:
-    r"""The tilt computed from a ball when the camera's roll is ignored, thesis (2.48)-(2.52) corrected.
+    r"""The tilt from a ball when the camera's roll is ignored, thesis (2.48)-(2.52) corrected.
 
     The ball centre is at ``(x, y)`` in the unrolled image (2.48) (``x`` right, ``y`` up, same
     unit as ``f``); the rolled camera measures :math:`\tilde y = x\sin\theta + y\cos\theta`
@@ -399,6 +494,32 @@ def tilt_from_ball_ignoring_roll(alpha: float, x: float, y: float, roll: float, 
     The error of ignoring the roll is ``tilt_from_ball_ignoring_roll(...) -
     tilt_from_ball_ignoring_roll(..., roll=0, ...)``. The printed (2.52),
     :math:`\arccos(\cdot) + \arctan(\tilde y/f)`, is :func:`tilt_from_ball_ignoring_roll_printed`.
+
+    Parameters
+    ----------
+    alpha : float
+        Angular radius of the ball, rad, in (0, pi/2).
+    x, y : float
+        The ball centre in the unrolled image, ``x`` right, ``y`` up, in the unit of ``f``
+        (finite).
+    roll : float
+        The camera's roll :math:`\theta`, rad, in [-pi, pi].
+    f : float
+        Focal length (> 0), in the unit of ``x`` and ``y``.
+    h : float
+        Camera height (> 0), mm.
+    rho : float
+        Ball radius (> 0), mm.
+
+    Returns
+    -------
+    beta_tilde : float
+        The tilt :math:`\tilde\beta` computed from the measured height, rad.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if :math:`|(h-\rho)\sin\alpha/\rho| > 1`.
     """
     a, g, hh, r = _ignoring_roll_args(alpha, x, y, roll, f, h, rho)
     return HALF_PI + g - math.acos(_ball_cosine(a, hh, r))
@@ -407,9 +528,37 @@ def tilt_from_ball_ignoring_roll(alpha: float, x: float, y: float, roll: float, 
 @v.returns_finite
 def tilt_from_ball_ignoring_roll_printed(alpha: float, x: float, y: float, roll: float, f: float,
                                          h: float, rho: float) -> float:
-    r"""Thesis (2.52) exactly as printed: :math:`\beta = \arccos\bigl(\frac{h-\rho}{\rho}\sin\alpha\bigr) + \arctan\frac{\tilde y}{f}`.
+    r"""Thesis (2.52) exactly as printed, for the errata page.
+
+    .. math:: \beta = \arccos\bigl(\frac{h-\rho}{\rho}\sin\alpha\bigr) + \arctan\frac{\tilde y}{f}
 
     For the errata page; for a ball on the optical axis of a camera tilted by 20° it gives 70°.
+
+    Parameters
+    ----------
+    alpha : float
+        Angular radius of the ball, rad, in (0, pi/2).
+    x, y : float
+        The ball centre in the unrolled image, ``x`` right, ``y`` up, in the unit of ``f``
+        (finite).
+    roll : float
+        The camera's roll :math:`\theta`, rad, in [-pi, pi].
+    f : float
+        Focal length (> 0), in the unit of ``x`` and ``y``.
+    h : float
+        Camera height (> 0), mm.
+    rho : float
+        Ball radius (> 0), mm.
+
+    Returns
+    -------
+    beta : float
+        The printed formula's tilt, rad.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if :math:`|(h-\rho)\sin\alpha/\rho| > 1`.
     """
     a, g, hh, r = _ignoring_roll_args(alpha, x, y, roll, f, h, rho)
     return math.acos(_ball_cosine(a, hh, r)) + g
@@ -456,24 +605,28 @@ def corner_vectors(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
 
     Parameters
     ----------
-    intrinsics
+    intrinsics : CameraIntrinsics
         The camera's intrinsics.
-    pixels
-        ``(3, 2)`` pixel coordinates ``(u, v)`` of p1, p2, p3.
-    tilt, height, roll
-        The camera pose to project with (tilt in (-pi/2, pi/2), height > 0).
-    allow_behind
+    pixels : array_like, shape (3, 2)
+        Pixel coordinates ``(u, v)`` of p1, p2, p3 (three distinct points).
+    tilt, height, roll : float
+        The camera pose to project with (tilt in (-pi/2, pi/2) rad, height > 0 mm, roll in
+        [-pi, pi] rad, default 0).
+    allow_behind : bool, optional
         Apply (2.14) literally also to rays on the sky side of the horizon: the ray's backward
         extension meets the ground *behind* the camera (t < 0 in (2.13)) -- what fig. 2.6 (left)
         shows for negative tilts. By default such a pixel raises :class:`HorizonError`.
 
     Returns
     -------
-    v, w
+    v, w : numpy.ndarray, shape (2,)
         The 2D ground vectors (x, y) in robot coordinates, mm.
 
     Raises
     ------
+    ValueError
+        For bad arguments (``pixels`` not three distinct finite points, ``tilt``, ``height`` or
+        ``roll`` out of range), or if the vectors overflow.
     HorizonError
         If a pixel's ray lies on (or, without ``allow_behind``, above) the horizon.
     """
@@ -526,7 +679,39 @@ def _shape_vectors(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
 @v.returns_finite
 def corner_dot(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float, height: float,
                *, roll: float = 0.0, allow_behind: bool = False) -> float:
-    r""":math:`\langle v, w\rangle` of the projected corner, thesis (2.22) (zero for a right angle), mm²."""
+    r""":math:`\langle v, w\rangle` of the projected corner, thesis (2.22), mm².
+
+    Zero for a right angle.
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's intrinsics.
+    pixels : array_like, shape (3, 2)
+        Pixel coordinates ``(u, v)`` of p1 (the corner point), p2, p3; three distinct points.
+    tilt : float
+        The camera tilt to project with, rad, in (-pi/2, pi/2).
+    height : float
+        Camera height (> 0), mm.
+    roll : float, optional
+        Camera roll, rad, in [-pi, pi] (default 0).
+    allow_behind : bool, optional
+        Project also rays on the sky side of the horizon, onto the ground behind the camera
+        (see :func:`corner_vectors`); default False.
+
+    Returns
+    -------
+    dot : float
+        The scalar product :math:`\langle v, w\rangle` of the corner vectors
+        (:func:`corner_vectors`), mm².
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if the product overflows.
+    HorizonError
+        If a pixel's ray lies on (or, without ``allow_behind``, above) the horizon.
+    """
     a, b, h_used = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
     hh = v.positive_scalar("height", height)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -537,10 +722,40 @@ def corner_dot(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float, hei
 @v.returns_finite
 def corner_cosine(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float, height: float,
                   *, roll: float = 0.0, allow_behind: bool = False) -> float:
-    r"""The cosine of the projected corner's angle, thesis (2.21): :math:`\cos\varphi = \frac{\langle v, w\rangle}{\|v\|\,\|w\|}`.
+    r"""The cosine of the projected corner's angle, thesis (2.21).
+
+    .. math:: \cos\varphi = \frac{\langle v, w\rangle}{\|v\|\,\|w\|}
 
     The function of fig. 2.6 (left): it ignores the corner's orientation, so the mirrored
     corner behind the robot (``allow_behind=True``, negative tilts) is a second root.
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's intrinsics.
+    pixels : array_like, shape (3, 2)
+        Pixel coordinates ``(u, v)`` of p1 (the corner point), p2, p3; three distinct points.
+    tilt : float
+        The camera tilt to project with, rad, in (-pi/2, pi/2).
+    height : float
+        Camera height (> 0), mm.
+    roll : float, optional
+        Camera roll, rad, in [-pi, pi] (default 0).
+    allow_behind : bool, optional
+        Project also rays on the sky side of the horizon, onto the ground behind the camera
+        (see :func:`corner_vectors`); default False.
+
+    Returns
+    -------
+    cos_phi : float
+        :math:`\cos\varphi`, in [-1, 1].
+
+    Raises
+    ------
+    ValueError
+        For bad arguments.
+    HorizonError
+        If a pixel's ray lies on (or, without ``allow_behind``, above) the horizon.
     """
     a, b, _ = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
     cos = float(np.clip(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)), -1.0, 1.0))
@@ -559,9 +774,22 @@ def corner_decomposition(vv: ArrayLike, w: ArrayLike) -> tuple[float, float]:
     :math:`\operatorname{atan2}(a, b)` is the angle from ``w`` to ``v``, counter-clockwise
     positive, in (-pi, pi]. :math:`R_z(\pi/2)` acts in the plane as :func:`geometry.rot_2d`.
 
+    Parameters
+    ----------
+    vv : array_like, shape (2,)
+        The vector ``v`` (named ``v`` in error messages), non-zero, finite.
+    w : array_like, shape (2,)
+        The vector ``w``, non-zero, finite.
+
     Returns
     -------
-    a, b
+    a, b : float
+        The components of ``v`` orthogonal to and along ``w``, in the unit of ``v``.
+
+    Raises
+    ------
+    ValueError
+        If ``v`` or ``w`` is not a finite non-zero 2-vector.
     """
     a_ = v.finite_array("v", vv, ndim=(1,), last=2)
     b_ = v.finite_array("w", w, ndim=(1,), last=2)
@@ -585,7 +813,7 @@ def corner_decomposition(vv: ArrayLike, w: ArrayLike) -> tuple[float, float]:
 @v.returns_finite
 def order_corner_points(p1: ArrayLike, p2: ArrayLike, p3: ArrayLike, *,
                         frame: str = "ground") -> tuple[Array, Array, Array]:
-    r"""Label the outer points of a corner as the thesis does (fig. 2.5, top right).
+    """Label the outer points of a corner as the thesis does (fig. 2.5, top right).
 
     ``p1`` is the corner point. Of the other two, the one in the mathematically positive
     (counter-clockwise) direction from the bisector of the angle becomes ``p2``, the other
@@ -603,19 +831,22 @@ def order_corner_points(p1: ArrayLike, p2: ArrayLike, p3: ArrayLike, *,
 
     Parameters
     ----------
-    p1, p2, p3
+    p1, p2, p3 : array_like, shape (2,)
         2D points: ground coordinates (``frame="ground"``) or pixels ``(u, v)``
         (``frame="pixel"``).
+    frame : {'ground', 'pixel'}, optional
+        The frame the points are given in (default ``"ground"``).
 
     Returns
     -------
-    (p1, p2, p3)
+    p1, p2, p3 : numpy.ndarray, shape (2,)
         The corner point and the two others in the thesis' order.
 
     Raises
     ------
     ValueError
-        If the three points are collinear (no bisector side can be told) or coincide.
+        If the three points are collinear (no bisector side can be told) or coincide, or
+        ``frame`` is not ``"ground"`` or ``"pixel"``.
     """
     v.choice("frame", frame, ("ground", "pixel"))
     a = v.finite_array("p1", p1, ndim=(1,), last=2)
@@ -638,11 +869,41 @@ def order_corner_points(p1: ArrayLike, p2: ArrayLike, p3: ArrayLike, *,
 @v.returns_finite
 def corner_angle_oriented(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
                           height: float, *, roll: float = 0.0, allow_behind: bool = False) -> float:
-    r""":math:`\varphi = \pi - \operatorname{atan2}(a, b)`, thesis (2.26), with ``a``, ``b`` of (2.23)/(2.24).
+    r"""The corner angle of thesis (2.26), :math:`\varphi = \pi - \operatorname{atan2}(a, b)`.
+
+    ``a``, ``b`` are those of (2.23)/(2.24) (:func:`corner_decomposition`).
 
     Note: :math:`\operatorname{atan2}(a, b)` is the angle from ``w`` to ``v``; (2.26) is its
     supplement -- for a 60° corner it returns 120°. It equals the corner's angle only for the
     right angle the method looks for, so (2.27) is unaffected. Result in [0, 2 pi).
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's intrinsics.
+    pixels : array_like, shape (3, 2)
+        Pixel coordinates ``(u, v)`` of p1 (the corner point), p2, p3; three distinct points.
+    tilt : float
+        The camera tilt to project with, rad, in (-pi/2, pi/2).
+    height : float
+        Camera height (> 0), mm.
+    roll : float, optional
+        Camera roll, rad, in [-pi, pi] (default 0).
+    allow_behind : bool, optional
+        Project also rays on the sky side of the horizon, onto the ground behind the camera
+        (see :func:`corner_vectors`); default False.
+
+    Returns
+    -------
+    phi : float
+        :math:`\varphi`, rad, in [0, 2 pi).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments.
+    HorizonError
+        If a pixel's ray lies on (or, without ``allow_behind``, above) the horizon.
     """
     vv, w, _ = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
     a, b = corner_decomposition(vv, w)
@@ -653,12 +914,42 @@ def corner_angle_oriented(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt:
 def corner_residual_oriented(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
                              height: float, *, roll: float = 0.0,
                              allow_behind: bool = False) -> float:
-    r"""The oriented corner residual of thesis (2.27): :math:`\frac{\pi}{2} - \operatorname{atan2}(a, b)`.
+    r"""The oriented corner residual of thesis (2.27).
+
+    .. math:: \frac{\pi}{2} - \operatorname{atan2}(a, b)
 
     Zero where the projected corner (points ordered by :func:`order_corner_points`) is a right
     angle with the correct orientation; the mirrored corner behind the robot gives about
     :math:`\pi`, not 0 (fig. 2.6 right). Values in [-pi/2, 3 pi/2); the jump from -pi/2 to
     3 pi/2 (``v`` anti-parallel to ``w``) is not a root.
+
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's intrinsics.
+    pixels : array_like, shape (3, 2)
+        Pixel coordinates ``(u, v)`` of p1 (the corner point), p2, p3; three distinct points.
+    tilt : float
+        The camera tilt to project with, rad, in (-pi/2, pi/2).
+    height : float
+        Camera height (> 0), mm.
+    roll : float, optional
+        Camera roll, rad, in [-pi, pi] (default 0).
+    allow_behind : bool, optional
+        Project also rays on the sky side of the horizon, onto the ground behind the camera
+        (see :func:`corner_vectors`); default False.
+
+    Returns
+    -------
+    residual : float
+        The residual, rad, in [-pi/2, 3 pi/2).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments.
+    HorizonError
+        If a pixel's ray lies on (or, without ``allow_behind``, above) the horizon.
     """
     vv, w, _ = _shape_vectors(intrinsics, pixels, tilt, height, roll, allow_behind)
     a, b = corner_decomposition(vv, w)
@@ -697,14 +988,32 @@ def corner_profile(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilts: Array
                    *, roll: float = 0.0, allow_behind: bool = False) -> tuple[Array, Array]:
     r"""(2.21) and (2.27) over many tilts at once -- the two curves of fig. 2.6.
 
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's intrinsics.
+    pixels : array_like, shape (3, 2)
+        Pixel coordinates ``(u, v)`` of p1 (the corner point), p2, p3; three distinct points.
+    tilts : array_like, shape () or (n,)
+        The tilts to evaluate at, rad, each in (-pi/2, pi/2).
+    height : float
+        Camera height (> 0), mm.
+    roll : float, optional
+        Camera roll, rad, in [-pi, pi] (default 0).
+    allow_behind : bool, optional
+        Project also rays on the sky side of the horizon, onto the ground behind the camera
+        (see :func:`corner_vectors`); default False.
+
     Returns
     -------
-    cosine, residual
+    cosine, residual : numpy.ndarray
         :math:`\cos\varphi(\beta)` (2.21) and :math:`\frac{\pi}{2} - \operatorname{atan2}(a, b)`
         (2.27), arrays shaped like ``tilts``.
 
     Raises
     ------
+    ValueError
+        For bad arguments (e.g. a tilt outside (-pi/2, pi/2)), or if a value is not finite.
     HorizonError
         If for some tilt a pixel's ray lies on (without ``allow_behind``: or above) the horizon.
     """
@@ -743,8 +1052,31 @@ def corner_admissible_tilts(intrinsics: CameraIntrinsics, pixels: ArrayLike, *, 
     the horizon exactly when :math:`\beta > \arctan z` (its ray points down after the tilt), so
     the admissible range is :math:`(\max_i \arctan z_i + \text{margin},\ \text{bracket}[1]]`.
 
+    Parameters
+    ----------
+    intrinsics : CameraIntrinsics
+        The camera's intrinsics.
+    pixels : array_like, shape (3, 2)
+        Pixel coordinates ``(u, v)`` of p1 (the corner point), p2, p3; three distinct points.
+    roll : float, optional
+        Camera roll, rad, in [-pi, pi] (default 0).
+    bracket : tuple of float, optional
+        ``(lo, hi)``, the tilts to consider, rad, each in [-pi/2, pi/2], ``lo < hi``; default
+        :data:`TILT_RANGE`, (-pi/2, pi/2) less 1e-6.
+    horizon_margin : float, optional
+        The margin (> 0, rad, default 1e-4) kept above the tilt at which a pixel reaches the
+        horizon.
+
+    Returns
+    -------
+    lo, hi : float
+        The admissible tilts, rad: ``lo = max(bracket[0], max_i arctan z_i + horizon_margin)``,
+        ``hi = min(bracket[1], pi/2 - 1e-9)``.
+
     Raises
     ------
+    ValueError
+        For bad arguments.
     HorizonError
         If the range is empty: a pixel stays on or above the horizon for every tilt in the bracket.
     """
@@ -774,7 +1106,7 @@ def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: fl
                      bracket: tuple[float, float] = TILT_RANGE,
                      degenerate_tol: float = 1e-6, samples: int = 400,
                      horizon_margin: float = 1e-4) -> float:
-    r"""The camera tilt at which the projected corner is a right angle, thesis (2.27) and A.1.
+    """The camera tilt at which the projected corner is a right angle, thesis (2.27) and A.1.
 
     The root of the oriented residual :func:`corner_residual_oriented` (points ordered by
     :func:`order_corner_points`) over the **admissible range**: the tilts in ``bracket`` for
@@ -807,26 +1139,38 @@ def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: fl
 
     Parameters
     ----------
-    intrinsics
+    intrinsics : CameraIntrinsics
         Camera intrinsics.
-    pixels
-        ``(3, 2)`` pixels (p1 corner point, p2, p3 ordered as in :func:`order_corner_points`).
-    height
+    pixels : array_like, shape (3, 2)
+        Pixels (p1 corner point, p2, p3 ordered as in :func:`order_corner_points`); three
+        distinct points.
+    height : float
         Camera height (> 0), mm.
-    tilt0
-        Start value for Newton/secant, e.g. the tilt from the joint angles (A.1).
-    roll
-        Known roll of the camera (rad).
-    bracket
+    tilt0 : float
+        Start value for Newton/secant, e.g. the tilt from the joint angles (A.1); rad, in
+        [-pi/2, pi/2].
+    roll : float, optional
+        Known roll of the camera (rad, in [-pi, pi]; default 0).
+    bracket : tuple of float, optional
         The admissible tilt range (within [-pi/2, pi/2]); default (-pi/2, pi/2) less 1e-6.
-    degenerate_tol
-        If the residual varies by less than this (rad) over the admissible range, the corner
-        gives no information: :class:`DegenerateCornerError`.
-    samples
-        Number of sample tilts (>= 10).
+    degenerate_tol : float, optional
+        If the residual varies by less than this (rad, > 0, default 1e-6) over the admissible
+        range, the corner gives no information: :class:`DegenerateCornerError`.
+    samples : int, optional
+        Number of sample tilts (>= 10, at most :data:`MAX_GRID`; default 400).
+    horizon_margin : float, optional
+        Margin (> 0, rad, default 1e-4) kept from the tilts at which a pixel reaches the horizon
+        (:func:`corner_admissible_tilts`).
+
+    Returns
+    -------
+    beta : float
+        The tilt (positive looks down), rad.
 
     Raises
     ------
+    ValueError
+        For bad arguments.
     DegenerateCornerError
         See above.
     HorizonError
@@ -912,16 +1256,23 @@ def horizon_height_intercept(h: float, h_image: float, H: float) -> float:
 
     Parameters
     ----------
-    h
+    h : float
         Camera height (> 0), mm.
-    h_image
+    h_image : float
         The landmark's height in the image (any unit, e.g. pixels; finite).
-    H
+    H : float
         The landmark's real height :math:`h_R` (> h), mm.
 
     Returns
     -------
-    The height of the horizon above the landmark's foot in the image, in the unit of ``h_image``.
+    h_H : float
+        The height of the horizon above the landmark's foot in the image, in the unit of
+        ``h_image``.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments; if ``H <= h``.
     """
     hh, HH = _landmark_heights(h, H)
     return hh * v.finite_scalar("h_image", h_image) / HH
@@ -929,23 +1280,92 @@ def horizon_height_intercept(h: float, h_image: float, H: float) -> float:
 
 @v.returns_finite
 def horizon_height_image(f: float, beta: float, delta: float) -> float:
-    r"""Height of the horizon above the landmark's foot in the image, thesis (2.29): :math:`h_H = f(\tan\beta + \tan\delta)`."""
+    r"""Height of the horizon above the landmark's foot in the image, thesis (2.29).
+
+    .. math:: h_H = f(\tan\beta + \tan\delta)
+
+    Parameters
+    ----------
+    f : float
+        Focal length (> 0), in the unit of the result.
+    beta : float
+        Camera tilt, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to the landmark's foot, rad, in (-pi/2, pi/2).
+
+    Returns
+    -------
+    h_H : float
+        The horizon's height above the foot in the image, in the unit of ``f``.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if the result overflows.
+    """
     ff = v.positive_scalar("f", f)
     return ff * (math.tan(_elevation("beta", beta)) + math.tan(_elevation("delta", delta)))
 
 
 @v.returns_finite
 def landmark_height_image(f: float, delta: float, gamma: float) -> float:
-    r"""The landmark's height in the image, thesis (2.30): :math:`h_I = f(\tan\delta + \tan\gamma)`."""
+    r"""The landmark's height in the image, thesis (2.30).
+
+    .. math:: h_I = f(\tan\delta + \tan\gamma)
+
+    Parameters
+    ----------
+    f : float
+        Focal length (> 0), in the unit of the result.
+    delta : float
+        Angle from the image centre down to the landmark's foot, rad, in (-pi/2, pi/2).
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+
+    Returns
+    -------
+    h_I : float
+        The landmark's height in the image, in the unit of ``f``.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if the result overflows.
+    """
     ff = v.positive_scalar("f", f)
     return ff * (math.tan(_elevation("delta", delta)) + math.tan(_elevation("gamma", gamma)))
 
 
 @v.returns_finite
 def tilt_intercept_image(h_image: float, f: float, delta: float, h: float, H: float) -> float:
-    r"""Tilt from the landmark's image height, thesis (2.31): :math:`\beta = \arctan\bigl(\frac{h\,h_I}{f\,h_R} - \tan\delta\bigr)`.
+    r"""Tilt from the landmark's image height, thesis (2.31).
+
+    .. math:: \beta = \arctan\bigl(\frac{h\,h_I}{f\,h_R} - \tan\delta\bigr)
 
     (2.29) solved for :math:`\beta` with :math:`h_H` from (2.28).
+
+    Parameters
+    ----------
+    h_image : float
+        The landmark's height :math:`h_I` in the image, in the unit of ``f`` (finite).
+    f : float
+        Focal length (> 0).
+    delta : float
+        Angle from the image centre down to the landmark's foot, rad, in (-pi/2, pi/2).
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h), mm.
+
+    Returns
+    -------
+    beta : float
+        The tilt (positive looks down), rad.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments; if ``H <= h``.
     """
     hh, HH = _landmark_heights(h, H)
     hi = v.finite_scalar("h_image", h_image)
@@ -978,15 +1398,20 @@ def tilt_intercept(gamma: float, delta: float, h: float, H: float) -> float:
 
     Parameters
     ----------
-    gamma
-        Angle from the image centre up to the landmark's top, in (-pi/2, pi/2).
-    delta
-        Angle from the image centre down to its foot on the ground, in (-pi/2, pi/2);
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to its foot on the ground, rad, in (-pi/2, pi/2);
         ``gamma + delta > 0``.
-    h
+    h : float
         Camera height (> 0), mm.
-    H
+    H : float
         Landmark height :math:`h_R` (> h: the object must reach above the camera), mm.
+
+    Returns
+    -------
+    beta : float
+        The tilt (positive looks down), rad.
 
     Raises
     ------
@@ -1000,9 +1425,33 @@ def tilt_intercept(gamma: float, delta: float, h: float, H: float) -> float:
 
 @v.returns_finite
 def tilt_intercept_printed(gamma: float, delta: float, h: float, H: float) -> float:
-    r"""Thesis (2.32) exactly as printed: :math:`\beta = \arctan\bigl(\frac{h-H}{H}\tan\delta - \frac{h}{H}\tan\gamma\bigr)`.
+    r"""Thesis (2.32) exactly as printed, for the errata page.
+
+    .. math:: \beta = \arctan\bigl(\frac{h-H}{H}\tan\delta - \frac{h}{H}\tan\gamma\bigr)
 
     For the errata page; same arguments and checks as :func:`tilt_intercept`.
+
+    Parameters
+    ----------
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to its foot on the ground, rad, in (-pi/2, pi/2);
+        ``gamma + delta > 0``.
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h: the object must reach above the camera), mm.
+
+    Returns
+    -------
+    beta : float
+        The printed formula's tilt, rad.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments; if ``H <= h``.
     """
     g, d = _landmark_measurement(gamma, delta)
     hh, HH = _landmark_heights(h, H)
@@ -1017,7 +1466,9 @@ def _landmark_angles(beta: Array, d: Array, h: float, H: float) -> tuple[Array, 
 @v.returns_finite
 def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
                               H: float) -> tuple[Array | float, Array | float]:
-    r"""The angles of a landmark's top and foot for a known tilt, (2.33)/(2.34) (= (2.43)/(2.44) corrected).
+    r"""The angles of a landmark's top and foot for a known tilt, (2.33)/(2.34).
+
+    (2.33)/(2.34) are (2.43)/(2.44) corrected:
 
     .. math:: \gamma = \arctan\frac{H-h}{d} + \beta^*,\qquad
               \delta = \arctan\frac{h}{d} - \beta^*
@@ -1032,22 +1483,22 @@ def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
 
     Parameters
     ----------
-    beta_true
-        True tilt :math:`\beta^*` (rad); array-like.
-    d
-        Ground distance to the landmark (mm, > 0); array-like, broadcast against ``beta_true``.
-    h, H
+    beta_true : array_like
+        True tilt :math:`\beta^*` (rad, finite).
+    d : array_like
+        Ground distance to the landmark (mm, > 0), broadcast against ``beta_true``.
+    h, H : float
         Camera height and landmark height (mm, > 0).
 
     Returns
     -------
-    gamma, delta
+    gamma, delta : float or numpy.ndarray
         In rad, floats for scalar input.
 
     Raises
     ------
     ValueError
-        If the top or the foot would not lie in front of the camera
+        For bad arguments, or if the top or the foot would not lie in front of the camera
         (:math:`|\gamma| \ge \pi/2` or :math:`|\delta| \ge \pi/2`).
     """
     b = v.finite_array("beta_true", beta_true)
@@ -1067,7 +1518,7 @@ def landmark_angles_from_tilt(beta_true: ArrayLike, d: ArrayLike, h: float,
 
 @v.returns_finite
 def landmark_angles(camera: Camera, d: float, H: float) -> tuple[float, float]:
-    r"""The angles :math:`(\gamma, \delta)` at which an unrolled camera sees a landmark straight ahead.
+    r"""The angles :math:`(\gamma, \delta)` at which an unrolled camera sees a landmark ahead.
 
     For a landmark of height ``H`` standing on the ground at horizontal distance ``d`` from the
     optical centre, in the camera's viewing direction (its pan), (2.33)/(2.34) give
@@ -1078,11 +1529,25 @@ def landmark_angles(camera: Camera, d: float, H: float) -> tuple[float, float]:
     with ``h``, :math:`\beta` the camera's height and tilt -- the correct form of (2.43)/(2.44),
     which print tan for arctan.
 
+    Parameters
+    ----------
+    camera : Camera
+        The camera, not rolled (``camera.pose.roll == 0``).
+    d : float
+        Horizontal distance from the optical centre to the landmark (> 0), mm.
+    H : float
+        Landmark height (> 0), mm.
+
+    Returns
+    -------
+    gamma, delta : float
+        The angles from the image centre up to the top and down to the foot, rad.
+
     Raises
     ------
     ValueError
-        If the camera is rolled (the 2D model of fig. 2.8 has no roll), or ``d``/``H`` are not
-        positive.
+        If ``camera`` is not a :class:`~worldmodel.vision.camera.Camera` or is rolled (the 2D
+        model of fig. 2.8 has no roll), or ``d``/``H`` are not positive.
     """
     if not isinstance(camera, Camera):
         raise ValueError(f"camera must be a worldmodel Camera, got {type(camera).__name__}")
@@ -1099,10 +1564,25 @@ def landmark_angles(camera: Camera, d: float, H: float) -> tuple[float, float]:
 def landmark_distance_from_foot(beta: float, delta: float, h: float) -> float:
     r"""Distance to a landmark from its foot, thesis (2.33): :math:`\tan(\beta + \delta) = h/d`.
 
+    Parameters
+    ----------
+    beta : float
+        Camera tilt, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to the landmark's foot, rad, in (-pi/2, pi/2).
+    h : float
+        Camera height (> 0), mm.
+
+    Returns
+    -------
+    d : float
+        Ground distance to the landmark, mm.
+
     Raises
     ------
     ValueError
-        If :math:`\beta + \delta \notin (0, \pi/2)` (the foot is not seen below the horizon).
+        For bad arguments, or if :math:`\beta + \delta \notin (0, \pi/2)` (the foot is not seen
+        below the horizon).
     """
     b = _elevation("beta", beta)
     dl = _elevation("delta", delta)
@@ -1115,12 +1595,31 @@ def landmark_distance_from_foot(beta: float, delta: float, h: float) -> float:
 
 @v.returns_finite
 def landmark_distance_from_top(beta: float, gamma: float, h: float, H: float) -> float:
-    r"""Distance to a landmark from its top, thesis (2.34): :math:`\tan(\gamma - \beta) = (h_R - h)/d`.
+    r"""Distance to a landmark from its top, thesis (2.34).
+
+    .. math:: \tan(\gamma - \beta) = (h_R - h)/d
+
+    Parameters
+    ----------
+    beta : float
+        Camera tilt, rad, in (-pi/2, pi/2).
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h), mm.
+
+    Returns
+    -------
+    d : float
+        Ground distance to the landmark, mm.
 
     Raises
     ------
     ValueError
-        If :math:`\gamma - \beta \notin (0, \pi/2)` (the top is not seen above the horizon).
+        For bad arguments (also ``H <= h``), or if :math:`\gamma - \beta \notin (0, \pi/2)` (the
+        top is not seen above the horizon).
     """
     b = _elevation("beta", beta)
     g = _elevation("gamma", gamma)
@@ -1133,9 +1632,36 @@ def landmark_distance_from_top(beta: float, gamma: float, h: float, H: float) ->
 
 @v.returns_finite
 def implicit_relation(beta: ArrayLike, gamma: float, delta: float, h: float, H: float) -> Array | float:
-    r"""Thesis (2.35) as a residual: :math:`\tan(\gamma - \beta) - \frac{h_R - h}{h}\tan(\beta + \delta)`.
+    r"""Thesis (2.35) as a residual.
+
+    .. math:: \tan(\gamma - \beta) - \frac{h_R - h}{h}\tan(\beta + \delta)
 
     (2.33) solved for ``d`` and put into (2.34); zero at the true tilt.
+
+    Parameters
+    ----------
+    beta : array_like
+        Candidate tilt(s), rad (finite); scalar or array.
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to its foot on the ground, rad, in (-pi/2, pi/2);
+        ``gamma + delta > 0``.
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h: the object must reach above the camera), mm.
+
+    Returns
+    -------
+    residual : float or numpy.ndarray
+        The residual, shaped like ``beta`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (also ``gamma + delta <= 0`` or ``H <= h``), or if a value is not
+        finite.
     """
     b, scalar = _scalar_or_array("beta", beta)
     g, d = _landmark_measurement(gamma, delta)
@@ -1146,10 +1672,37 @@ def implicit_relation(beta: ArrayLike, gamma: float, delta: float, h: float, H: 
 @v.returns_finite
 def implicit_residual_f_signed(beta: ArrayLike, gamma: float, delta: float, h: float,
                                H: float) -> Array | float:
-    r"""The expression squared in (2.36): :math:`\gamma - \beta - \arctan\bigl(\frac{h_R-h}{h}\tan(\beta+\delta)\bigr)`.
+    r"""The expression squared in (2.36).
+
+    .. math:: \gamma - \beta - \arctan\bigl(\frac{h_R-h}{h}\tan(\beta+\delta)\bigr)
 
     Strictly decreasing in :math:`\beta` on :math:`\beta + \delta \in (-\pi/2, \pi/2)`, so it has
     exactly one (simple) root there.
+
+    Parameters
+    ----------
+    beta : array_like
+        Candidate tilt(s), rad (finite); scalar or array.
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to its foot on the ground, rad, in (-pi/2, pi/2);
+        ``gamma + delta > 0``.
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h: the object must reach above the camera), mm.
+
+    Returns
+    -------
+    residual : float or numpy.ndarray
+        The expression, rad, shaped like ``beta`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (also ``gamma + delta <= 0`` or ``H <= h``), or if a value is not
+        finite.
     """
     b, scalar = _scalar_or_array("beta", beta)
     g, d = _landmark_measurement(gamma, delta)
@@ -1160,7 +1713,35 @@ def implicit_residual_f_signed(beta: ArrayLike, gamma: float, delta: float, h: f
 @v.returns_finite
 def implicit_residual_g_signed(beta: ArrayLike, gamma: float, delta: float, h: float,
                                H: float) -> Array | float:
-    r"""The expression squared in (2.37): :math:`h\tan(\gamma - \beta) - (h_R - h)\tan(\beta + \delta)`."""
+    r"""The expression squared in (2.37).
+
+    .. math:: h\tan(\gamma - \beta) - (h_R - h)\tan(\beta + \delta)
+
+    Parameters
+    ----------
+    beta : array_like
+        Candidate tilt(s), rad (finite); scalar or array.
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to its foot on the ground, rad, in (-pi/2, pi/2);
+        ``gamma + delta > 0``.
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h: the object must reach above the camera), mm.
+
+    Returns
+    -------
+    residual : float or numpy.ndarray
+        The expression, mm, shaped like ``beta`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (also ``gamma + delta <= 0`` or ``H <= h``), or if a value is not
+        finite.
+    """
     b, scalar = _scalar_or_array("beta", beta)
     g, d = _landmark_measurement(gamma, delta)
     hh, HH = _landmark_heights(h, H)
@@ -1170,10 +1751,38 @@ def implicit_residual_g_signed(beta: ArrayLike, gamma: float, delta: float, h: f
 @v.returns_finite
 def implicit_residual_f(beta: ArrayLike, gamma: float, delta: float, h: float,
                         H: float) -> Array | float:
-    r"""Thesis (2.36): :math:`f(\beta) = \bigl[\gamma - \beta - \arctan\bigl(\frac{h_R-h}{h}\tan(\beta+\delta)\bigr)\bigr]^2`.
+    r"""Thesis (2.36), the squared residual :math:`f(\beta)`.
+
+    .. math:: f(\beta) = \bigl[\gamma - \beta
+              - \arctan\bigl(\frac{h_R-h}{h}\tan(\beta+\delta)\bigr)\bigr]^2
 
     A square: its zero at the true tilt is a double root without a sign change (fig. 2.9
     left). ``beta`` may be an array (for plotting).
+
+    Parameters
+    ----------
+    beta : array_like
+        Candidate tilt(s), rad (finite); scalar or array.
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to its foot on the ground, rad, in (-pi/2, pi/2);
+        ``gamma + delta > 0``.
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h: the object must reach above the camera), mm.
+
+    Returns
+    -------
+    f : float or numpy.ndarray
+        :math:`f(\beta)`, rad², shaped like ``beta`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (also ``gamma + delta <= 0`` or ``H <= h``), or if a value is not
+        finite.
     """
     out = np.asarray(implicit_residual_f_signed(beta, gamma, delta, h, H)) ** 2
     return _out(out, out.ndim == 0)
@@ -1182,10 +1791,37 @@ def implicit_residual_f(beta: ArrayLike, gamma: float, delta: float, h: float,
 @v.returns_finite
 def implicit_residual_g(beta: ArrayLike, gamma: float, delta: float, h: float,
                         H: float) -> Array | float:
-    r"""Thesis (2.37): :math:`g(\beta) = \bigl(h\tan(\gamma - \beta) - (h_R - h)\tan(\beta + \delta)\bigr)^2`.
+    r"""Thesis (2.37), the squared residual :math:`g(\beta)`.
+
+    .. math:: g(\beta) = \bigl(h\tan(\gamma - \beta) - (h_R - h)\tan(\beta + \delta)\bigr)^2
 
     Poles where :math:`\gamma - \beta` or :math:`\beta + \delta` reach :math:`\pm\pi/2`
     (fig. 2.9 right). ``beta`` may be an array.
+
+    Parameters
+    ----------
+    beta : array_like
+        Candidate tilt(s), rad (finite); scalar or array.
+    gamma : float
+        Angle from the image centre up to the landmark's top, rad, in (-pi/2, pi/2).
+    delta : float
+        Angle from the image centre down to its foot on the ground, rad, in (-pi/2, pi/2);
+        ``gamma + delta > 0``.
+    h : float
+        Camera height (> 0), mm.
+    H : float
+        Landmark height :math:`h_R` (> h: the object must reach above the camera), mm.
+
+    Returns
+    -------
+    g : float or numpy.ndarray
+        :math:`g(\beta)`, mm², shaped like ``beta`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments (also ``gamma + delta <= 0`` or ``H <= h``), or if a value is not
+        finite.
     """
     out = np.asarray(implicit_residual_g_signed(beta, gamma, delta, h, H)) ** 2
     return _out(out, out.ndim == 0)
@@ -1207,18 +1843,26 @@ def tilt_implicit(gamma: float, delta: float, h: float, H: float, *, tilt0: floa
 
     Parameters
     ----------
-    gamma, delta
-        As in :func:`tilt_intercept`.
-    h, H
+    gamma, delta : float
+        As in :func:`tilt_intercept` (rad, each in (-pi/2, pi/2), ``gamma + delta > 0``).
+    h, H : float
         Camera height (> 0) and landmark height (> h), mm.
-    tilt0
+    tilt0 : float, optional
         Optional start value (the joint-based tilt or :func:`tilt_intercept`, as the thesis
-        suggests); used only as a fallback for Newton/secant should the bracket fail.
-    residual
+        suggests; rad, in [-pi/2, pi/2]); used only as a fallback for Newton/secant should the
+        bracket fail.
+    residual : {'f', 'g'}, optional
         ``'f'`` (2.36) or ``'g'`` (2.37); the root is the same.
+
+    Returns
+    -------
+    beta : float
+        The tilt (positive looks down), rad, in (-pi/2, pi/2).
 
     Raises
     ------
+    ValueError
+        For bad arguments.
     NoRootError
         If no tilt puts the foot below and the top above the horizon (impossible for a real
         landmark) or the root lies outside (-pi/2, pi/2).
@@ -1261,12 +1905,22 @@ def horizon_point_on_post(pixels_top: ArrayLike, pixels_foot: ArrayLike, h: floa
 
     Parameters
     ----------
-    pixels_top, pixels_foot
-        Pixel coordinates ``(u, v)`` of the post's top and foot.
-    h
+    pixels_top, pixels_foot : array_like, shape (2,)
+        Pixel coordinates ``(u, v)`` of the post's top and foot (finite).
+    h : float
         Camera height (> 0), mm.
-    H
+    H : float
         Post height (> h), mm.
+
+    Returns
+    -------
+    p_H : numpy.ndarray, shape (2,)
+        Pixel coordinates ``(u, v)`` of the horizon's crossing.
+
+    Raises
+    ------
+    ValueError
+        For bad arguments; if ``H <= h``.
     """
     top = v.finite_array("pixels_top", pixels_top, ndim=(1,), last=2)
     foot = v.finite_array("pixels_foot", pixels_foot, ndim=(1,), last=2)
@@ -1283,7 +1937,8 @@ def roll_from_horizon_points(p_left: ArrayLike, p_right: ArrayLike, fx: float, f
     :math:`\theta` is the line :math:`-X\sin\theta + Z\cos\theta = \tan\beta`: its direction
     makes exactly the angle :math:`\theta` with the image's rows, whatever the tilt. Hence
 
-    .. math:: \theta = \operatorname{atan2}\Bigl(-\frac{v_r - v_l}{f_y},\ \frac{u_r - u_l}{f_x}\Bigr)
+    .. math:: \theta = \operatorname{atan2}\Bigl(-\frac{v_r - v_l}{f_y},\
+              \frac{u_r - u_l}{f_x}\Bigr)
 
     -- positive when the horizon rises to the right (the package's roll sign). The thesis'
     "slope" is this angle; with non-square pixels the pixel slope
@@ -1291,15 +1946,20 @@ def roll_from_horizon_points(p_left: ArrayLike, p_right: ArrayLike, fx: float, f
 
     Parameters
     ----------
-    p_left, p_right
+    p_left, p_right : array_like, shape (2,)
         Pixels ``(u, v)`` of two horizon points, ``p_left`` left of ``p_right`` (smaller ``u``).
-    fx, fy
+    fx, fy : float
         Focal lengths in pixels (> 0).
 
     Returns
     -------
-    roll
-        In (-pi/2, pi/2).
+    roll : float
+        The roll, rad, in (-pi/2, pi/2).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if ``p_right`` does not lie right of ``p_left``.
     """
     a = v.finite_array("p_left", p_left, ndim=(1,), last=2)
     b = v.finite_array("p_right", p_right, ndim=(1,), last=2)
@@ -1322,14 +1982,24 @@ def aibo_camera_height(phi: ArrayLike, H: float, l1: float, l2: float, theta: fl
 
     Parameters
     ----------
-    phi
-        Neck joint angle (rad), scalar or array.
-    H
+    phi : array_like
+        Neck joint angle (rad, finite), scalar or array.
+    H : float
         Height of the neck joint (> 0), mm.
-    l1, l2
+    l1, l2 : float
         Lengths of the neck links (>= 0), mm.
-    theta
-        Fixed angle between the links (rad).
+    theta : float
+        Fixed angle between the links (rad, finite).
+
+    Returns
+    -------
+    h : float or numpy.ndarray
+        The camera height, mm, shaped like ``phi`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if the result is not finite.
     """
     p, scalar = _scalar_or_array("phi", phi)
     HH = v.positive_scalar("H", H)
@@ -1341,7 +2011,27 @@ def aibo_camera_height(phi: ArrayLike, H: float, l1: float, l2: float, theta: fl
 
 @v.returns_finite
 def aibo_tilt(phi: ArrayLike, theta: float) -> Array | float:
-    r"""The Aibo's camera tilt from its neck angle, thesis (2.39): :math:`\beta = \pi - \theta + \varphi`."""
+    r"""The Aibo's camera tilt from its neck angle, thesis (2.39).
+
+    .. math:: \beta = \pi - \theta + \varphi
+
+    Parameters
+    ----------
+    phi : array_like
+        Neck joint angle (rad, finite), scalar or array.
+    theta : float
+        Fixed angle between the neck links (rad, finite).
+
+    Returns
+    -------
+    beta : float or numpy.ndarray
+        The tilt, rad, shaped like ``phi`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if the result is not finite.
+    """
     p, scalar = _scalar_or_array("phi", phi)
     th = v.finite_scalar("theta", theta)
     return _out(math.pi - th + p, scalar)
@@ -1361,7 +2051,7 @@ def _neck_args(alpha, gamma, H, l1, l2, theta, rho):
 @v.returns_finite
 def neck_residual(beta: ArrayLike, alpha: float, gamma: float, H: float, l1: float, l2: float,
                   theta: float, rho: float) -> Array | float:
-    r"""The neck residual of thesis (2.40), with the sign of :math:`\gamma` made consistent with (2.15).
+    r"""The neck residual of thesis (2.40), the sign of :math:`\gamma` made consistent with (2.15).
 
     .. math:: f(\beta) = \frac{h(\theta + \beta - \pi) - \rho}{\rho}\sin\alpha
               - \cos\Bigl(\frac{\pi}{2} - \beta + \gamma\Bigr)
@@ -1372,6 +2062,34 @@ def neck_residual(beta: ArrayLike, alpha: float, gamma: float, H: float, l1: flo
     (2.15) only with :math:`\gamma \to -\gamma`: for :math:`\gamma` measured positive upwards
     (the convention of (2.15) and fig. 2.4) the printed residual does not vanish at the true
     tilt. ``beta`` may be an array.
+
+    Parameters
+    ----------
+    beta : array_like
+        Candidate tilt(s), rad (finite); scalar or array.
+    alpha : float
+        Angular radius of the ball, rad, in (0, pi/2).
+    gamma : float
+        Vertical angle of the ball centre above the optical axis (positive up), rad, in
+        (-pi/2, pi/2).
+    H : float
+        Height of the neck joint (> 0), mm.
+    l1, l2 : float
+        Lengths of the neck links (>= 0), mm.
+    theta : float
+        Fixed angle between the links (rad, finite).
+    rho : float
+        Ball radius (> 0), mm.
+
+    Returns
+    -------
+    residual : float or numpy.ndarray
+        :math:`f(\beta)` (dimensionless), shaped like ``beta`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if a value is not finite.
     """
     b, scalar = _scalar_or_array("beta", beta)
     a, g, HH, a1, a2, th, r = _neck_args(alpha, gamma, H, l1, l2, theta, rho)
@@ -1384,9 +2102,39 @@ def neck_residual(beta: ArrayLike, alpha: float, gamma: float, H: float, l1: flo
 @v.returns_finite
 def neck_residual_printed(beta: ArrayLike, alpha: float, gamma: float, H: float, l1: float,
                           l2: float, theta: float, rho: float) -> Array | float:
-    r"""Thesis (2.40) exactly as printed: :math:`\frac{h(\theta+\beta-\pi)-\rho}{\rho}\sin\alpha - \cos(\beta + \gamma - \frac{\pi}{2})`.
+    r"""Thesis (2.40) exactly as printed, for the errata page.
+
+    .. math:: \frac{h(\theta+\beta-\pi)-\rho}{\rho}\sin\alpha - \cos(\beta + \gamma - \frac{\pi}{2})
 
     For the errata page (a sign error in :math:`\gamma`, see :func:`neck_residual`).
+
+    Parameters
+    ----------
+    beta : array_like
+        Candidate tilt(s), rad (finite); scalar or array.
+    alpha : float
+        Angular radius of the ball, rad, in (0, pi/2).
+    gamma : float
+        Vertical angle of the ball centre above the optical axis (positive up), rad, in
+        (-pi/2, pi/2).
+    H : float
+        Height of the neck joint (> 0), mm.
+    l1, l2 : float
+        Lengths of the neck links (>= 0), mm.
+    theta : float
+        Fixed angle between the links (rad, finite).
+    rho : float
+        Ball radius (> 0), mm.
+
+    Returns
+    -------
+    residual : float or numpy.ndarray
+        The printed residual (dimensionless), shaped like ``beta`` (a float for a scalar).
+
+    Raises
+    ------
+    ValueError
+        For bad arguments, or if a value is not finite.
     """
     b, scalar = _scalar_or_array("beta", beta)
     a, g, HH, a1, a2, th, r = _neck_args(alpha, gamma, H, l1, l2, theta, rho)
@@ -1397,7 +2145,17 @@ def neck_residual_printed(beta: ArrayLike, alpha: float, gamma: float, H: float,
 
 
 class NeckSolution(NamedTuple):
-    """Result of :func:`tilt_from_neck`: the tilt and the neck angle ``phi = beta - pi + theta`` (2.39)."""
+    """Result of :func:`tilt_from_neck`: the tilt and the neck angle.
+
+    The neck angle is ``phi = beta - pi + theta`` (2.39).
+
+    Parameters
+    ----------
+    beta : float
+        The camera tilt, rad.
+    phi : float
+        The neck joint angle, rad.
+    """
 
     beta: float
     phi: float
@@ -1407,7 +2165,7 @@ class NeckSolution(NamedTuple):
 def tilt_from_neck(alpha: float, gamma: float, H: float, l1: float, l2: float, theta: float,
                    rho: float, *, bracket: tuple[float, float] = (-HALF_PI, HALF_PI),
                    samples: int = 721) -> NeckSolution:
-    r"""Tilt and neck angle of the Aibo from a ball, the root of (2.40) (:func:`neck_residual`).
+    """Tilt and neck angle of the Aibo from a ball, the root of (2.40) (:func:`neck_residual`).
 
     The neck joint's sensor drops out: the camera height is expressed through the tilt by
     (2.38)/(2.39). The residual is sampled at ``samples`` tilts of ``bracket``; every sign change
@@ -1417,19 +2175,26 @@ def tilt_from_neck(alpha: float, gamma: float, H: float, l1: float, l2: float, t
 
     Parameters
     ----------
-    alpha, gamma, rho
-        The ball measurement and radius as in :func:`tilt_from_ball`.
-    H, l1, l2, theta
-        The neck geometry of (2.38).
-    bracket
-        Admissible tilts (default [-pi/2, pi/2], the range of fig. 2.11; within [-pi, pi]).
+    alpha, gamma, rho : float
+        The ball measurement and radius as in :func:`tilt_from_ball` (rad, rad, mm).
+    H, l1, l2, theta : float
+        The neck geometry of (2.38) (neck joint height > 0 and link lengths >= 0 in mm, the
+        angle between the links in rad).
+    bracket : tuple of float, optional
+        Admissible tilts (default [-pi/2, pi/2], the range of fig. 2.11; within [-pi, pi]),
+        ``bracket[0] < bracket[1]``.
+    samples : int, optional
+        Number of sample tilts (>= 10, at most :data:`MAX_GRID`; default 721).
 
     Returns
     -------
-    NeckSolution(beta, phi)
+    solution : NeckSolution
+        ``NeckSolution(beta, phi)``: the tilt and the neck angle, rad.
 
     Raises
     ------
+    ValueError
+        For bad arguments.
     NoRootError
         No root in the bracket.
     AmbiguousRootError

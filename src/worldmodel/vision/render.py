@@ -2,12 +2,12 @@ r"""Synthetic camera images for the experiments of thesis §2.4: what a robot's 
 
 The thesis evaluates the reference-object methods of §2.2 on images of real robots (figs. 2.1,
 2.7, 2.14-2.19). This book has no robots, so :func:`render` draws those images: from the
-camera's *true* pose (a :class:`~worldmodel.vision.camera.Camera` of :mod:`worldmodel.vision.robots`, at the
-robot's resolution) it paints a :class:`Scene` -- green carpet, white field lines
-(:mod:`worldmodel.core.field`), a 20 x 20 cm calibration grid, an orange ball, yellow and blue goals
-with posts and a crossbar, other robots as dark boxes -- and returns the image with its ground
-truth (:class:`Truth`: the pixel positions of the ball, the corners, the post tops and feet,
-the other robots' foot points, and whether each is in view).
+camera's *true* pose (a :class:`~worldmodel.vision.camera.Camera` of
+:mod:`worldmodel.vision.robots`, at the robot's resolution) it paints a :class:`Scene` -- green
+carpet, white field lines (:mod:`worldmodel.core.field`), a 20 x 20 cm calibration grid, an
+orange ball, yellow and blue goals with posts and a crossbar, other robots as dark boxes -- and
+returns the image with its ground truth (:class:`Truth`: the pixel positions of the ball, the
+corners, the post tops and feet, the other robots' foot points, and whether each is in view).
 
 How it draws
 ------------
@@ -103,9 +103,25 @@ def _length(name: str, value: Any, hi: float = 1e5) -> float:
 
 @dataclass(frozen=True)
 class Strip:
-    """A white line on the ground: the strip of ``width`` mm around the segment from ``start``
-    to ``end`` (field coordinates, mm), extended by half the width at both ends so that two
-    strips meeting at a corner fill it. The *centreline* is the line landmark of (4.14)."""
+    """A white line on the ground: the strip of ``width`` mm around a segment.
+
+    The strip of ``width`` mm around the segment from ``start`` to ``end`` (field coordinates,
+    mm), extended by half the width at both ends so that two strips meeting at a corner fill
+    it. The *centreline* is the line landmark of (4.14).
+
+    Parameters
+    ----------
+    start, end : tuple of float
+        The centreline's ends ``(x, y)`` in field coordinates, mm, within ``MAX_FIELD_SIZE`` of
+        the origin; they must differ.
+    width : float, optional
+        The strip's width, mm, in (0, 1e4]; 50 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is out of range or ``start`` and ``end`` coincide.
+    """
 
     start: tuple[float, float]
     end: tuple[float, float]
@@ -131,8 +147,23 @@ class Strip:
 
 @dataclass(frozen=True)
 class Ball:
-    """A ball of ``radius`` mm lying on the ground at ``(x, y)`` (field coordinates): its centre
-    is at height ``radius``. The Aibo ball of fig. 2.11 has radius 45 mm."""
+    """A ball of ``radius`` mm lying on the ground at ``(x, y)`` (field coordinates).
+
+    Its centre is at height ``radius``. The Aibo ball of fig. 2.11 has radius 45 mm.
+
+    Parameters
+    ----------
+    x, y : float
+        The ball's position on the ground in field coordinates, mm, within
+        ``MAX_FIELD_SIZE`` of the origin.
+    radius : float, optional
+        The ball's radius, mm, in (0, 1e4]; 45 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is not finite or out of range.
+    """
 
     x: float
     y: float
@@ -152,11 +183,35 @@ class Ball:
 
 @dataclass(frozen=True)
 class Goal:
-    """A goal: two posts of ``post_width`` mm, ``width`` mm apart (centre to centre), joined at
+    """A goal: two posts joined at the top by a crossbar.
+
+    Two posts of ``post_width`` mm, ``width`` mm apart (centre to centre), joined at
     the top by a crossbar of the same thickness; the top of the bar is ``height`` mm above the
     ground, the height :math:`h_R` of the landmark in (2.28). The goal line through the posts
     runs in direction ``axis`` (rad) through the goal's centre ``(x, y)``. Posts are drawn as
-    upright rectangles facing the camera (the image of a cylinder)."""
+    upright rectangles facing the camera (the image of a cylinder).
+
+    Parameters
+    ----------
+    x, y : float
+        The goal's centre in field coordinates, mm, within ``MAX_FIELD_SIZE`` of the origin.
+    width : float
+        Distance between the posts' centres, mm, in (0, 1e4].
+    height : float
+        Height of the top of the crossbar above the ground (:math:`h_R`), mm, in (0, 1e4].
+    colour : str, optional
+        ``"yellow"`` (default) or ``"blue"``.
+    post_width : float, optional
+        Thickness of the posts and the crossbar, mm, in (0, 1e3] and smaller than ``width``;
+        100 by default.
+    axis : float, optional
+        Direction of the goal line, rad, in [-pi, pi]; pi/2 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is out of range or ``post_width >= width``.
+    """
 
     x: float
     y: float
@@ -189,10 +244,30 @@ class Goal:
 
 @dataclass(frozen=True)
 class Robot:
-    """Another robot as a simple dark box standing on the ground: footprint ``length`` x
-    ``width`` mm centred at ``(x, y)`` (field coordinates), turned by ``heading`` (rad, its
-    length along the heading), ``height`` mm high. Its *foot point* is the midpoint of the
-    bottom edge of the side that faces the camera (:class:`RobotTruth`)."""
+    """Another robot as a simple dark box standing on the ground.
+
+    Footprint ``length`` x ``width`` mm centred at ``(x, y)`` (field coordinates), turned by
+    ``heading`` (rad, its length along the heading), ``height`` mm high. Its *foot point* is
+    the midpoint of the bottom edge of the side that faces the camera (:class:`RobotTruth`).
+
+    Parameters
+    ----------
+    x, y : float
+        The footprint's centre in field coordinates, mm, within ``MAX_FIELD_SIZE`` of the origin.
+    heading : float, optional
+        The box's heading, rad, in [-pi, pi]; 0 by default.
+    length : float, optional
+        Footprint length along the heading, mm, in (0, 1e4]; 300 by default.
+    width : float, optional
+        Footprint width, mm, in (0, 1e4]; 180 by default.
+    height : float, optional
+        Box height, mm, in (0, 1e4]; 250 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is not finite or out of range.
+    """
 
     x: float
     y: float
@@ -219,10 +294,30 @@ class Robot:
 
 @dataclass(frozen=True)
 class Grid:
-    """A white calibration grid on the ground (fig. 2.14): ``nx`` x ``ny`` square cells of
-    ``cell`` mm (20 cm in the thesis), lines ``line_width`` mm wide. Vertex ``(i, j)`` is at
-    ``(x, y) + i cell e1 + j cell e2`` with ``e1 = (cos heading, sin heading)`` and ``e2`` its
-    left normal (field coordinates)."""
+    """A white calibration grid on the ground (fig. 2.14).
+
+    ``nx`` x ``ny`` square cells of ``cell`` mm (20 cm in the thesis), lines ``line_width`` mm
+    wide. Vertex ``(i, j)`` is at ``(x, y) + i cell e1 + j cell e2`` with
+    ``e1 = (cos heading, sin heading)`` and ``e2`` its left normal (field coordinates).
+
+    Parameters
+    ----------
+    x, y : float
+        Vertex ``(0, 0)`` in field coordinates, mm, within ``MAX_FIELD_SIZE`` of the origin.
+    nx, ny : int, optional
+        Number of cells along ``e1`` and ``e2``, in [1, 50]; 3 and 4 by default.
+    cell : float, optional
+        Cell size, mm, in (0, 1e4]; 200 by default.
+    line_width : float, optional
+        Width of the lines, mm, in (0, 1e3] and smaller than ``cell``; 30 by default.
+    heading : float, optional
+        Direction of ``e1``, rad, in [-pi, pi]; 0 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is out of range or ``line_width >= cell``.
+    """
 
     x: float
     y: float
@@ -274,10 +369,34 @@ def _items(name: str, value: Any, cls: type) -> tuple:
 
 @dataclass(frozen=True)
 class Scene:
-    """What the camera can see, in field coordinates (mm): white ``strips`` (field lines),
-    ``balls``, ``goals``, other ``robots``, calibration ``grids`` and the ``carpet`` polygon
-    ``(K, 2)`` (None: the floor everywhere). Build one from a field with :meth:`from_field`;
-    add objects with ``dataclasses.replace(scene, balls=...)``."""
+    """What the camera can see, in field coordinates (mm).
+
+    White ``strips`` (field lines), ``balls``, ``goals``, other ``robots``, calibration
+    ``grids`` and the ``carpet`` polygon ``(K, 2)`` (None: the floor everywhere). Build one from
+    a field with :meth:`from_field`; add objects with ``dataclasses.replace(scene, balls=...)``.
+
+    Parameters
+    ----------
+    strips : sequence of Strip, optional
+        The white lines on the ground; none by default.
+    balls : sequence of Ball, optional
+        The balls; none by default.
+    goals : sequence of Goal, optional
+        The goals; none by default.
+    robots : sequence of Robot, optional
+        Other robots; none by default.
+    grids : sequence of Grid, optional
+        Calibration grids; none by default.
+    carpet : array_like, shape (K, 2), optional
+        The carpet's polygon (at least 3 points, within ``MAX_FIELD_SIZE`` of the origin), mm;
+        None (the floor everywhere) by default.
+
+    Raises
+    ------
+    ValueError
+        If an item is not of its class, or ``carpet`` is not a finite polygon of at least 3
+        points within ``MAX_FIELD_SIZE``.
+    """
 
     strips: tuple[Strip, ...] = ()
     balls: tuple[Ball, ...] = ()
@@ -310,11 +429,35 @@ class Scene:
     @classmethod
     def from_field(cls, field: Field, *, goal_height: float | None = None,
                    post_width: float = 100.0) -> "Scene":
-        """The field's lines (:attr:`Field.lines <worldmodel.core.field.Field.lines>`, as strips of
+        """A scene of a field: its lines, its carpet and two goals.
+
+        The field's lines (:attr:`Field.lines <worldmodel.core.field.Field.lines>`, as strips of
         its line width), its carpet, and a blue goal at ``x = -length/2`` and a yellow one at
         ``x = +length/2`` of the field's goal width (the field module's convention: x points
         to the yellow goal). ``goal_height`` (mm) defaults to the height of the field's post
-        landmarks; a field without posts (the four-legged field) needs it."""
+        landmarks; a field without posts (the four-legged field) needs it.
+
+        Parameters
+        ----------
+        field : Field
+            The field.
+        goal_height : float, optional
+            Height of the goals (top of the crossbar), mm, in (0, 1e4]; the height of the field's
+            post landmarks by default.
+        post_width : float, optional
+            Thickness of the goal posts, mm, in (0, 1e3]; 100 by default.
+
+        Returns
+        -------
+        Scene
+            The field's strips, the two goals and the carpet rectangle.
+
+        Raises
+        ------
+        ValueError
+            If ``field`` is not a :class:`~worldmodel.core.field.Field`, ``goal_height`` is missing
+            for a field without post landmarks, or an argument is out of range.
+        """
         v.instance("field", field, Field)
         if goal_height is None:
             posts = [lm for lm in field.landmarks if lm.kind == "post"]
@@ -338,8 +481,20 @@ class Scene:
 
 @dataclass(frozen=True)
 class PointTruth:
-    """A ground point of the scene: ``ground`` ``(x, y)`` in the robot frame (mm), its pixel
-    (None if it is not in front of the camera) and whether that pixel lies in the image."""
+    """A ground point of the scene.
+
+    ``ground`` ``(x, y)`` in the robot frame (mm), its pixel (None if it is not in front of the
+    camera) and whether that pixel lies in the image.
+
+    Parameters
+    ----------
+    ground : tuple of float
+        The point ``(x, y)`` on the ground in the robot frame, mm.
+    pixel : tuple of float or None
+        Its pixel ``(u, v)``, or None if it is not in front of the camera.
+    in_image : bool
+        Whether the pixel lies in the image.
+    """
 
     ground: tuple[float, float]
     pixel: tuple[float, float] | None
@@ -348,13 +503,38 @@ class PointTruth:
 
 @dataclass(frozen=True)
 class BallTruth:
-    """The ball as drawn. ``centre``: the pixel of the sphere's centre (its projection);
-    ``ellipse_centre``, ``axes`` ``(a, b)`` (semi-axes, px, ``a >= b``) and ``angle`` (rad,
-    of the major axis from the u axis) describe the silhouette; ``radius = sqrt(a b)`` (px).
-    ``alpha`` (angular radius, (2.17)) and ``gamma`` (elevation of the centre above the
-    optical axis) are what :func:`worldmodel.vision.reference.ball_observation` gives. ``distance`` is
-    the ground distance from the robot's origin to the ball (mm). ``in_image``: the whole
-    silhouette is an ellipse inside the image."""
+    """The ball as drawn.
+
+    ``centre``: the pixel of the sphere's centre (its projection); ``ellipse_centre``, ``axes``
+    ``(a, b)`` (semi-axes, px, ``a >= b``) and ``angle`` (rad, of the major axis from the u
+    axis) describe the silhouette; ``radius = sqrt(a b)`` (px). ``alpha`` (angular radius,
+    (2.17)) and ``gamma`` (elevation of the centre above the optical axis) are what
+    :func:`worldmodel.vision.reference.ball_observation` gives. ``distance`` is the ground
+    distance from the robot's origin to the ball (mm). ``in_image``: the whole silhouette is an
+    ellipse inside the image.
+
+    Parameters
+    ----------
+    centre : tuple of float or None
+        Pixel of the sphere's centre, or None if it is not in front of the camera.
+    ellipse_centre : tuple of float or None
+        Centre of the elliptic silhouette, px; None if the silhouette is no ellipse.
+    axes : tuple of float or None
+        Semi-axes ``(a, b)`` of the silhouette, px, ``a >= b``; None if no ellipse.
+    angle : float or None
+        Angle of the major axis from the u axis, rad; None if no ellipse.
+    radius : float or None
+        ``sqrt(a b)``, px; None if no ellipse.
+    alpha : float
+        Angular radius (2.17), rad (pi/2 with the camera inside the ball).
+    gamma : float or None
+        Elevation of the centre above the optical axis, rad; None if the centre is behind
+        the camera.
+    distance : float
+        Ground distance from the robot's origin to the ball, mm.
+    in_image : bool
+        Whether the whole silhouette is an ellipse inside the image.
+    """
 
     centre: tuple[float, float] | None
     ellipse_centre: tuple[float, float] | None
@@ -369,9 +549,25 @@ class BallTruth:
 
 @dataclass(frozen=True)
 class PostTruth:
-    """A goal post: ``colour``, its ``ground`` position (robot frame), the pixels of its
-    ``top`` (the top of the crossbar above the post's axis, height :math:`h_R`) and of its
-    ``foot`` (None if not in front of the camera), and whether both lie in the image."""
+    """A goal post.
+
+    ``colour``, its ``ground`` position (robot frame), the pixels of its ``top`` (the top of
+    the crossbar above the post's axis, height :math:`h_R`) and of its ``foot`` (None if not in
+    front of the camera), and whether both lie in the image.
+
+    Parameters
+    ----------
+    colour : str
+        ``"yellow"`` or ``"blue"``.
+    ground : tuple of float
+        The post's position ``(x, y)`` on the ground, robot frame, mm.
+    top : tuple of float or None
+        Pixel of the post's top (height :math:`h_R`), or None if not in front of the camera.
+    foot : tuple of float or None
+        Pixel of the post's foot, or None if not in front of the camera.
+    in_image : bool
+        Whether both top and foot lie in the image.
+    """
 
     colour: str
     ground: tuple[float, float]
@@ -382,9 +578,23 @@ class PostTruth:
 
 @dataclass(frozen=True)
 class RobotTruth:
-    """Another robot: its ``foot`` point (robot frame, the midpoint of the bottom edge of its
-    side that faces the camera), that point's ``pixel`` (or None), the ground ``distance`` from
-    the robot's origin to it (mm), and whether the pixel is in the image."""
+    """Another robot, as seen.
+
+    Its ``foot`` point (robot frame, the midpoint of the bottom edge of its side that faces the
+    camera), that point's ``pixel`` (or None), the ground ``distance`` from the robot's origin
+    to it (mm), and whether the pixel is in the image.
+
+    Parameters
+    ----------
+    foot : tuple of float
+        The foot point ``(x, y)``, robot frame, mm.
+    pixel : tuple of float or None
+        Its pixel ``(u, v)``, or None if not in front of the camera.
+    distance : float
+        Ground distance from the robot's origin to the foot point, mm.
+    in_image : bool
+        Whether the pixel is in the image.
+    """
 
     foot: tuple[float, float]
     pixel: tuple[float, float] | None
@@ -394,9 +604,18 @@ class RobotTruth:
 
 @dataclass(frozen=True)
 class LineTruth:
-    """A strip's centreline: its ends on the ground (robot frame) and its image line
-    ``(a, b, c)`` with ``a u + b v + c = 0`` and ``a^2 + b^2 = 1`` (None if no part of the
-    centreline lies in front of the camera)."""
+    """A strip's centreline: its ends on the ground (robot frame) and its image line.
+
+    The image line ``(a, b, c)`` with ``a u + b v + c = 0`` and ``a^2 + b^2 = 1`` (None if no
+    part of the centreline lies in front of the camera).
+
+    Parameters
+    ----------
+    start, end : tuple of float
+        The centreline's ends ``(x, y)``, robot frame, mm.
+    line : tuple of float or None
+        The image line ``(a, b, c)``, normalized, or None.
+    """
 
     start: tuple[float, float]
     end: tuple[float, float]
@@ -405,12 +624,31 @@ class LineTruth:
 
 @dataclass(frozen=True)
 class Truth:
-    """The ground truth of a rendered image (robot frame, pixels): the true camera's
-    ``horizon`` line ``(a, b, c)`` (:meth:`Camera.horizon_line`, None if it has none), the
-    ``balls``, goal ``posts``, other ``robots``, the strips' centre``lines``, the ``corners``
-    (points where two strips' centrelines meet at an end, at an angle of more than 30°) and
-    each grid's ``grid_vertices`` (a tuple per grid of ``(nx + 1) * (ny + 1)`` points, vertex
-    ``(i, j)`` at index ``i * (ny + 1) + j``)."""
+    """The ground truth of a rendered image (robot frame, pixels).
+
+    The true camera's ``horizon`` line ``(a, b, c)`` (:meth:`Camera.horizon_line`, None if it
+    has none), the ``balls``, goal ``posts``, other ``robots``, the strips' centre ``lines``,
+    the ``corners`` (points where two strips' centrelines meet at an end, at an angle of more
+    than 30°) and each grid's ``grid_vertices`` (a tuple per grid of ``(nx + 1) * (ny + 1)``
+    points, vertex ``(i, j)`` at index ``i * (ny + 1) + j``).
+
+    Parameters
+    ----------
+    horizon : tuple of float or None
+        The horizon line ``(a, b, c)`` in the image, or None.
+    balls : tuple of BallTruth
+        One per ball of the scene.
+    posts : tuple of PostTruth
+        Two per goal of the scene.
+    robots : tuple of RobotTruth
+        One per other robot of the scene.
+    lines : tuple of LineTruth
+        One per strip (the grids' lines included).
+    corners : tuple of PointTruth
+        The corners of the strips.
+    grid_vertices : tuple of tuple of PointTruth
+        Per grid, its vertices.
+    """
 
     horizon: tuple[float, float, float] | None
     balls: tuple[BallTruth, ...]
@@ -423,8 +661,22 @@ class Truth:
 
 @dataclass(frozen=True)
 class Rendering:
-    """What :func:`render` returns: the RGB ``image`` ``(height, width, 3)`` (uint8), the
-    :class:`Truth`, the ``camera`` it was drawn with and the robot's ``pose`` on the field."""
+    """What :func:`render` returns.
+
+    The RGB ``image`` ``(height, width, 3)`` (uint8), the :class:`Truth`, the ``camera`` it was
+    drawn with and the robot's ``pose`` on the field.
+
+    Parameters
+    ----------
+    image : numpy.ndarray of uint8, shape (height, width, 3)
+        The RGB image.
+    truth : Truth
+        Its ground truth.
+    camera : Camera
+        The camera (true pose) it was drawn with.
+    pose : Pose2D
+        The robot's pose on the field.
+    """
 
     image: NDArray[np.uint8] = field(repr=False)
     truth: Truth
@@ -436,8 +688,28 @@ class Rendering:
 
 
 def ground_to_robot(pose: Pose2D, points: ArrayLike) -> Array:
-    """Field coordinates ``(..., 2)`` -> the robot frame of a robot at ``pose``: the inverse of
-    (A.3), :math:`R(-\\alpha)(p - t)`."""
+    r"""Field coordinates ``(..., 2)`` -> the robot frame of a robot at ``pose``.
+
+    The inverse of (A.3), :math:`R(-\alpha)(p - t)`.
+
+    Parameters
+    ----------
+    pose : Pose2D
+        The robot's pose on the field (translation :math:`t`, mm; heading :math:`\alpha`, rad).
+    points : array_like, shape (2,), (N, 2) or (M, N, 2)
+        Points in field coordinates, mm, finite.
+
+    Returns
+    -------
+    numpy.ndarray
+        The points in the robot frame, mm, of the shape of ``points``.
+
+    Raises
+    ------
+    ValueError
+        If ``pose`` is not a :class:`~worldmodel.core.geometry.Pose2D`, ``points`` is not a
+        finite array of that shape, or the result overflows.
+    """
     v.instance("pose", pose, Pose2D)
     p = v.finite_array("points", points, ndim=(1, 2, 3), last=2)
     with np.errstate(over="ignore", invalid="ignore"):
@@ -711,32 +983,45 @@ def _motion_kernel(length: float, angle: float) -> Array:
 def render(camera: Camera, scene: Scene, *, rng: np.random.Generator, pose: Pose2D | None = None,
            noise: float = 4.0, blur: float = 0.0, blur_angle: float = math.pi / 2,
            supersample: int = 3) -> Rendering:
-    r"""Draw what ``camera`` (its true pose, in the robot frame) sees of ``scene`` (module docs).
+    """Draw what ``camera`` (its true pose, in the robot frame) sees of ``scene`` (module docs).
 
     Parameters
     ----------
-    camera
-        The camera with its *true* pose: intrinsics from :mod:`worldmodel.vision.robots` (the robot's
-        resolution and opening angles), pose in the robot frame.
-    scene
+    camera : Camera
+        The camera with its *true* pose: intrinsics from :mod:`worldmodel.vision.robots` (the
+        robot's resolution and opening angles), pose in the robot frame.
+    scene : Scene
         The scene in field coordinates.
-    rng
+    rng : numpy.random.Generator
         The random generator of the sensor noise.
-    pose
-        The robot's pose on the field (the origin of its frame); default the field's origin,
-        heading 0 (robot frame = field frame).
-    noise
-        Standard deviation of the Gaussian sensor noise, grey levels of 255, in [0, 100].
-    blur
-        Length of the motion blur, pixels, in [0, 50] (0: none); a line kernel of that length
-        in the image direction ``blur_angle`` (rad; pi/2: vertical, as from a tilt sway).
-    supersample
-        Drawing resolution relative to the camera's, 1-8 (3 by default): the anti-aliasing.
+    pose : Pose2D, optional
+        The robot's pose on the field (the origin of its frame), within ``MAX_FIELD_SIZE`` of
+        the origin; default the field's origin, heading 0 (robot frame = field frame).
+    noise : float, optional
+        Standard deviation of the Gaussian sensor noise, grey levels of 255, in [0, 100]
+        (4 by default).
+    blur : float, optional
+        Length of the motion blur, pixels, in [0, 50] (0: none, the default); a line kernel of
+        that length in the image direction ``blur_angle``.
+    blur_angle : float, optional
+        Direction of the motion blur in the image, rad, in [-pi, pi] (pi/2, the default:
+        vertical, as from a tilt sway).
+    supersample : int, optional
+        Drawing resolution relative to the camera's, 1-8 (3 by default): the anti-aliasing;
+        the canvas must stay within ``MAX_CANVAS_PIXELS``.
 
     Returns
     -------
     Rendering
         The uint8 RGB image, its :class:`Truth`, the camera and the pose.
+
+    Raises
+    ------
+    ValueError
+        If an argument is of the wrong type or out of range (named in the message), or the
+        canvas would exceed ``MAX_CANVAS_PIXELS``.
+    ImportError
+        If OpenCV is not installed.
     """
     cam = v.instance("camera", camera, Camera, "a worldmodel Camera")
     sc = v.instance("scene", scene, Scene)

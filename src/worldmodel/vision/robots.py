@@ -32,6 +32,46 @@ class RobotSpec:
 
     Angles are stored in degrees as the tables print them; ``None`` where the thesis gives no
     value. ``notes`` records where a value comes from or why it is doubtful.
+
+    Parameters
+    ----------
+    key : str
+        Short name to look the robot up by (:func:`get_robot`), non-empty.
+    name : str
+        The robot's name.
+    maker : str
+        Its maker.
+    resolution : tuple of int
+        Camera resolution ``(width, height)``, pixels, each in [1, ``MAX_PIXELS``].
+    fps : float
+        Camera frame rate, frames per second, > 0.
+    fov_h_deg, fov_v_deg : float or None
+        Horizontal and vertical opening angles of the camera, degrees, in (0, 180); ``None``
+        where the table gives none.
+    system : str
+        Operating system.
+    cpu : str
+        Processor.
+    ram : str
+        Memory.
+    dof : int
+        Degrees of freedom, >= 0.
+    size_cm : float or None
+        Size of the robot, cm, > 0; ``None`` if not given.
+    weight_kg : float
+        Weight, kg, > 0.
+    camera_height_mm : float or None
+        Typical camera height above the ground, mm, > 0; ``None`` if not known.
+    table : str
+        The thesis table the entry reproduces (``"B.1"`` ...).
+    notes : dict of str to str, optional
+        Where a value comes from or why it is doubtful, by field name.
+
+    Raises
+    ------
+    ValueError
+        If a field is of the wrong type or out of range (named in the message), or ``notes`` is
+        not a dict of strings.
     """
 
     key: str
@@ -91,9 +131,22 @@ class RobotSpec:
 
         Parameters
         ----------
-        fov_h_deg, fov_v_deg
+        fov_h_deg, fov_v_deg : float, optional
             Override the table's opening angles (degrees, in (0, 180)); required for a robot
             whose table gives none (the A-series).
+
+        Returns
+        -------
+        CameraIntrinsics
+            Focal lengths (pixels) from the resolution and the opening angles
+            (:meth:`~worldmodel.vision.camera.CameraIntrinsics.from_fov`), principal point at the
+            image centre as ``from_fov`` places it.
+
+        Raises
+        ------
+        ValueError
+            If no opening angle is known (neither in the table nor passed), an angle is not in
+            (0, 180), or the angles give no camera (a subnormal angle).
         """
         fh = self.fov_h_deg if fov_h_deg is None else fov_h_deg
         fv = self.fov_v_deg if fov_v_deg is None else fov_v_deg
@@ -117,6 +170,30 @@ class RobotSpec:
 
         ``height`` defaults to the spec's typical camera height (mm); ``fov`` may hold
         ``fov_h_deg``/``fov_v_deg`` overrides as for :meth:`intrinsics`.
+
+        Parameters
+        ----------
+        tilt : float, optional
+            Camera tilt, rad, in (-pi/2, pi/2) (positive looks down); 0 by default.
+        roll : float, optional
+            Camera roll, rad, in [-pi, pi]; 0 by default.
+        pan : float, optional
+            Camera pan, rad, in [-pi, pi]; 0 by default.
+        height : float, optional
+            Camera height above the ground, mm, > 0; the spec's ``camera_height_mm`` by default.
+        **fov : float
+            ``fov_h_deg`` and/or ``fov_v_deg`` (degrees, in (0, 180)), passed to :meth:`intrinsics`.
+
+        Returns
+        -------
+        Camera
+            The robot's camera intrinsics with the pose ``(height, tilt, roll, pan)``.
+
+        Raises
+        ------
+        ValueError
+            If no camera height is known and none is passed, or an argument is out of range (see
+            :meth:`intrinsics` and :class:`~worldmodel.vision.camera.CameraPose`).
         """
         h = self.camera_height_mm if height is None else height
         if h is None:
@@ -159,7 +236,23 @@ ROBOTS: dict[str, RobotSpec] = {r.key: r for r in (AIBO_ERS7, NAO_V3, A_SERIES)}
 
 
 def get_robot(key: str) -> RobotSpec:
-    """Look a robot up by key: ``'aibo'``, ``'nao'`` or ``'a-series'``."""
+    """Look a robot up by key: ``'aibo'``, ``'nao'`` or ``'a-series'``.
+
+    Parameters
+    ----------
+    key : str
+        The robot's key, one of ``'aibo'``, ``'nao'``, ``'a-series'``.
+
+    Returns
+    -------
+    RobotSpec
+        The robot's entry of appendix B (:data:`AIBO_ERS7`, :data:`NAO_V3` or :data:`A_SERIES`).
+
+    Raises
+    ------
+    ValueError
+        If ``key`` is not a string or not one of the keys.
+    """
     v.text("key", key)
     try:
         return ROBOTS[key]

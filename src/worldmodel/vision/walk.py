@@ -72,8 +72,10 @@ def _angle(name: str, value, hi: float = math.pi / 2) -> float:
 
 @dataclass(frozen=True)
 class NeckChain:
-    r"""The Aibo ERS-7's neck of thesis fig. 2.10: the neck joint at height ``H`` (mm) above the
-    ground, links ``l1``, ``l2`` (mm) and the fixed angle ``theta`` (rad) between them.
+    r"""The Aibo ERS-7's neck of thesis fig. 2.10.
+
+    The neck joint at height ``H`` (mm) above the ground, links ``l1``, ``l2`` (mm) and the
+    fixed angle ``theta`` (rad) between them.
 
     Camera height and tilt from the neck angle :math:`\varphi`, (2.38)/(2.39):
 
@@ -83,6 +85,20 @@ class NeckChain:
     The defaults take the links of fig. 2.11 (50 mm, 40 mm, :math:`\theta = \pi/2`) and a neck
     joint 180 mm high, which puts the camera at about 150 mm for the tilts of §2.4 (the
     ERS-7's camera height, appendix B.1); the thesis gives no neck height for the real robot.
+
+    Parameters
+    ----------
+    H : float, optional
+        Height of the neck joint above the ground, mm, in [1, 1e4]; 180 by default.
+    l1, l2 : float, optional
+        Lengths of the neck links, mm, in [0, 1e3]; 50 and 40 by default.
+    theta : float, optional
+        Fixed angle between the links, rad, in [-pi, pi]; pi/2 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is not a finite number in its range.
     """
 
     H: float = 180.0
@@ -97,12 +113,49 @@ class NeckChain:
         object.__setattr__(self, "theta", v.in_range("theta", self.theta, -math.pi, math.pi))
 
     def neck_angle(self, tilt: float) -> float:
-        r"""The neck angle for a camera tilt, (2.39) solved: :math:`\varphi = \theta + \beta - \pi`."""
+        r"""The neck angle for a camera tilt, (2.39) solved: :math:`\varphi = \theta + \beta - \pi`.
+
+        Parameters
+        ----------
+        tilt : float
+            Camera tilt :math:`\beta`, rad, in [-pi/2, pi/2] (positive looks down).
+
+        Returns
+        -------
+        float
+            The neck angle :math:`\varphi`, rad.
+
+        Raises
+        ------
+        ValueError
+            If ``tilt`` is not a finite number in its range.
+        """
         return self.theta + _angle("tilt", tilt) - math.pi
 
     def camera(self, phi: float, H: float | None = None) -> tuple[float, float]:
-        """``(height, tilt)`` of the camera for the neck angle ``phi`` (rad), (2.38)/(2.39);
-        ``H`` overrides the neck joint's height (mm)."""
+        r"""``(height, tilt)`` of the camera for the neck angle ``phi`` (rad), (2.38)/(2.39).
+
+        ``H`` overrides the neck joint's height (mm).
+
+        Parameters
+        ----------
+        phi : float
+            Neck angle :math:`\varphi`, rad, in [-2 pi, 2 pi].
+        H : float, optional
+            Height of the neck joint, mm, in [1, 1e4]; the chain's ``H`` by default.
+
+        Returns
+        -------
+        height : float
+            Camera height above the ground (2.38), mm.
+        tilt : float
+            Camera tilt (2.39), rad.
+
+        Raises
+        ------
+        ValueError
+            If an argument is not a finite number in its range.
+        """
         p = v.in_range("phi", phi, -2 * math.pi, 2 * math.pi)
         hh = self.H if H is None else v.in_range("H", H, 1.0, 1e4)
         return (float(aibo_camera_height(p, hh, self.l1, self.l2, self.theta)),
@@ -115,15 +168,22 @@ class Body:
 
     Parameters
     ----------
-    head_tilt
-        The commanded camera tilt relative to the level body (rad, positive down).
-    height
-        Camera height (mm) of the level body; ignored with a ``neck``, whose (2.38) gives it.
-    neck
+    head_tilt : float
+        The commanded camera tilt relative to the level body (rad, positive down), in
+        [-1.4, 1.4].
+    height : float, optional
+        Camera height (mm) of the level body, in [1, 1e4]; ignored with a ``neck``, whose
+        (2.38) gives it. 150 by default.
+    neck : NeckChain, optional
         The Aibo's neck chain, or None (the camera tilt is the head tilt).
-    pivot
+    pivot : float, optional
         How far (mm) the camera sits ahead of the line on the ground about which the body
-        pitches (the front paws, the ankles), >= 0.
+        pitches (the front paws, the ankles), in [0, 1e4]; 0 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is out of range or ``neck`` is not a :class:`NeckChain`.
     """
 
     head_tilt: float
@@ -139,8 +199,27 @@ class Body:
         object.__setattr__(self, "pivot", v.in_range("pivot", self.pivot, 0.0, 1e4))
 
     def level_camera(self, neck_error: float = 0.0) -> tuple[float, float]:
-        """``(height, tilt)`` of the camera of the level body whose head (neck) angle is off the
-        commanded one by ``neck_error`` (rad)."""
+        """``(height, tilt)`` of the camera of the level body with a head (neck) angle error.
+
+        The head (neck) angle is off the commanded one by ``neck_error`` (rad).
+
+        Parameters
+        ----------
+        neck_error : float, optional
+            Error of the head (neck) angle, rad, in [-pi/2, pi/2]; 0 by default.
+
+        Returns
+        -------
+        height : float
+            Camera height above the ground, mm (``height``, or by (2.38) with a neck).
+        tilt : float
+            Camera tilt, rad (the head tilt plus the error, or by (2.39) with a neck).
+
+        Raises
+        ------
+        ValueError
+            If ``neck_error`` is not a finite number in its range.
+        """
         e = _angle("neck_error", neck_error)
         if self.neck is None:
             return self.height, self.head_tilt + e
@@ -149,9 +228,40 @@ class Body:
 
 @dataclass(frozen=True)
 class Gait:
-    """How a robot sways and how its joints err (module docs). Angles in rad, frequencies in
-    Hz, lengths in mm. The presets :data:`AIBO_STANDING`, :data:`AIBO_WALKING` and
-    :data:`HUMANOID_WALKING` say where their values come from."""
+    r"""How a robot sways and how its joints err (module docs).
+
+    Angles in rad, frequencies in Hz, lengths in mm. The presets :data:`AIBO_STANDING`,
+    :data:`AIBO_WALKING` and :data:`HUMANOID_WALKING` say where their values come from.
+
+    Parameters
+    ----------
+    tilt_amplitude : float, optional
+        Amplitude :math:`A_p` of the body's pitch sway, rad, in [0, 0.5]; 0 by default.
+    tilt_frequency : float, optional
+        Frequency :math:`f_p` of the pitch sway and the bob, Hz, in [0, 100]; 2 by default.
+    roll_amplitude : float, optional
+        Amplitude :math:`A_r` of the body's roll sway, rad, in [0, 0.5]; 0 by default.
+    roll_frequency : float, optional
+        Frequency :math:`f_r` of the roll sway, Hz, in [0, 100]; 1 by default.
+    bob_amplitude : float, optional
+        Amplitude :math:`A_h` of the vertical bob, mm, in [0, 100]; 0 by default.
+    seen_fraction : float, optional
+        The fraction of the sway and bob the kinematic chain reports, in [0, 1]; 0.3 by default.
+    neck_noise : float, optional
+        Standard deviation of the neck sensor's white noise, rad, in [0, 0.5]; 0.5° by default.
+    neck_offset : float, optional
+        The neck's play (true minus commanded angle), rad, in [-0.5, 0.5]; 0 by default.
+    contact_noise : float, optional
+        Standard deviation :math:`\sigma_c` of the unseen body pitch drawn per step, rad, in
+        [0, 0.5]; 0 by default.
+    step_frequency : float, optional
+        Steps per second :math:`f_{step}`, Hz, in [0, 100]; 2 by default.
+
+    Raises
+    ------
+    ValueError
+        If a field is not a finite number in its range.
+    """
 
     tilt_amplitude: float = 0.0
     tilt_frequency: float = 2.0
@@ -211,10 +321,32 @@ HUMANOID_WALKING = Gait(tilt_amplitude=3.0 * _DEG, tilt_frequency=2.0, roll_ampl
 
 def pose_from_rotation(rotation, *, height: float, x: float = 0.0,
                        y: float = 0.0) -> CameraPose:
-    """The :class:`~worldmodel.vision.camera.CameraPose` whose camera-to-robot rotation is
-    ``rotation`` (= ``Rz(pan) Ry(tilt) Rx(roll)``, the camera module's convention): the
-    Z-Y-X angles ``tilt = -asin(R[2, 0])``, ``roll = atan2(R[2, 1], R[2, 2])``,
-    ``pan = atan2(R[1, 0], R[0, 0])``."""
+    """The :class:`~worldmodel.vision.camera.CameraPose` whose camera-to-robot rotation is given.
+
+    The rotation ``rotation`` (= ``Rz(pan) Ry(tilt) Rx(roll)``, the camera module's
+    convention) is split into the Z-Y-X angles ``tilt = -asin(R[2, 0])``,
+    ``roll = atan2(R[2, 1], R[2, 2])``, ``pan = atan2(R[1, 0], R[0, 0])``.
+
+    Parameters
+    ----------
+    rotation : array_like, shape (3, 3)
+        The camera-to-robot rotation matrix (orthonormal, determinant +1).
+    height : float
+        Height of the optical centre above the ground, mm, > 0.
+    x, y : float, optional
+        Horizontal offset of the optical centre in the robot frame, mm; 0 by default.
+
+    Returns
+    -------
+    CameraPose
+        The pose with these angles (rad), ``height``, ``x`` and ``y``.
+
+    Raises
+    ------
+    ValueError
+        If ``rotation`` is not a rotation matrix or points the optical axis straight up or
+        down, or ``height``, ``x``, ``y`` are out of range.
+    """
     r = v.rotation_matrix("rotation", rotation)
     tilt = -math.asin(max(-1.0, min(1.0, float(r[2, 0]))))
     if abs(tilt) >= math.pi / 2 - 1e-9:
@@ -227,10 +359,32 @@ def pose_from_rotation(rotation, *, height: float, x: float = 0.0,
 
 @dataclass(frozen=True)
 class WalkTrace:
-    """What :func:`walk` returns: per frame, the time ``t`` (s), the ``true`` and the
-    ``joint`` (kinematic chain) camera poses, and the pieces of the model -- the true and the
-    seen body pitch and roll (rad), the neck angle and the neck joint's height as the chain
-    knows them (for (2.40); NaN-free zeros for a body without a neck)."""
+    """What :func:`walk` returns, per frame.
+
+    Per frame, the time ``t`` (s), the ``true`` and the ``joint`` (kinematic chain) camera
+    poses, and the pieces of the model -- the true and the seen body pitch and roll (rad), the
+    neck angle and the neck joint's height as the chain knows them (for (2.40); NaN-free zeros
+    for a body without a neck).
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Time of each frame, s.
+    true : tuple of CameraPose
+        The true camera pose of each frame (what the renderer draws with).
+    joint : tuple of CameraPose
+        The camera pose the kinematic chain computes for each frame.
+    body_pitch : numpy.ndarray, shape (n,)
+        True body pitch per frame (sway, contact and lift), rad.
+    body_roll : numpy.ndarray, shape (n,)
+        True body roll per frame, rad.
+    joint_pitch : numpy.ndarray, shape (n,)
+        Body pitch the joints register per frame, rad.
+    joint_roll : numpy.ndarray, shape (n,)
+        Body roll the joints register per frame, rad.
+    joint_neck_height : numpy.ndarray, shape (n,)
+        Height of the neck joint as the chain knows it per frame, mm (zeros without a neck).
+    """
 
     t: Array = field(repr=False)
     true: tuple[CameraPose, ...] = field(repr=False)
@@ -248,12 +402,48 @@ class WalkTrace:
         return v.integer("i", i, minimum=0, maximum=len(self.t) - 1)
 
     def true_camera(self, i: int, intrinsics: CameraIntrinsics) -> Camera:
-        """The camera with frame ``i``'s true pose."""
+        """The camera with frame ``i``'s true pose.
+
+        Parameters
+        ----------
+        i : int
+            Frame index, in [0, n - 1].
+        intrinsics : CameraIntrinsics
+            The camera's pixel geometry.
+
+        Returns
+        -------
+        Camera
+            ``intrinsics`` with the true pose of frame ``i``.
+
+        Raises
+        ------
+        ValueError
+            If ``i`` is not an integer in range or ``intrinsics`` not a ``CameraIntrinsics``.
+        """
         return Camera(v.instance("intrinsics", intrinsics, CameraIntrinsics),
                       self.true[self._index(i)])
 
     def joint_camera(self, i: int, intrinsics: CameraIntrinsics) -> Camera:
-        """The camera with frame ``i``'s pose from the kinematic chain."""
+        """The camera with frame ``i``'s pose from the kinematic chain.
+
+        Parameters
+        ----------
+        i : int
+            Frame index, in [0, n - 1].
+        intrinsics : CameraIntrinsics
+            The camera's pixel geometry.
+
+        Returns
+        -------
+        Camera
+            ``intrinsics`` with the joint-based pose of frame ``i``.
+
+        Raises
+        ------
+        ValueError
+            If ``i`` is not an integer in range or ``intrinsics`` not a ``CameraIntrinsics``.
+        """
         return Camera(v.instance("intrinsics", intrinsics, CameraIntrinsics),
                       self.joint[self._index(i)])
 
@@ -286,31 +476,46 @@ def _camera_pose(level: tuple[float, float], pitch: float, roll: float, bob: flo
 def walk(body: Body, gait: Gait, *, duration: float, fps: float, rng: np.random.Generator,
          lift: float = 0.0, lift_start: float = 1.0, lift_ramp: float = 1.0,
          head_tilt=None) -> WalkTrace:
-    r"""The true and the joint-based camera pose of a swaying robot, frame by frame (module docs).
+    """The true and the joint-based camera pose of a swaying robot, frame by frame (module docs).
 
     Parameters
     ----------
-    body
+    body : Body
         Where the camera sits (:data:`AIBO`, :data:`HUMANOID` or your own :class:`Body`).
-    gait
+    gait : Gait
         The sway and the joint errors (:data:`AIBO_STANDING`, :data:`AIBO_WALKING`,
         :data:`HUMANOID_WALKING`, or a :class:`Gait`).
-    duration
-        Seconds, > 0.
-    fps
-        Frames per second, > 0 (30 for the Aibo and the Nao, 5 for the A-series, appendix B).
-    rng
+    duration : float
+        Seconds, > 0 (at most 1e5).
+    fps : float
+        Frames per second, > 0 (30 for the Aibo and the Nao, 5 for the A-series, appendix B;
+        at most 1e4); ``round(duration * fps)`` must be 1 to :data:`MAX_FRAMES`.
+    rng : numpy.random.Generator
         The random generator: the sway's phases, the contacts, the neck noise.
-    lift
+    lift : float, optional
         Unseen body pitch (rad, in [-pi/3, pi/3]; positive: nose down, as with the rear legs
         lifted), ramped in from ``lift_start`` over ``lift_ramp`` seconds (both >= 0).
-    head_tilt
+        0 by default.
+    lift_start : float, optional
+        When the lift begins, s, in [0, 1e5]; 1 by default.
+    lift_ramp : float, optional
+        How long the lift takes to ramp in (smoothly), s, in [0, 1e5]; 0 applies it at once
+        at ``lift_start``. 1 by default.
+    head_tilt : array_like, shape (n,), optional
         Optional commanded head tilt per frame (rad, ``round(duration * fps)`` values in
         [-1.4, 1.4]), e.g. a head that tracks the ball; default ``body.head_tilt`` throughout.
 
     Returns
     -------
     WalkTrace
+        Per frame the time, the true and the joint-based camera poses and the model's pieces.
+
+    Raises
+    ------
+    ValueError
+        If an argument is out of range or of the wrong type (named in the message), the
+        frame count is not 1 to :data:`MAX_FRAMES`, or the sway or lift would put the camera
+        at or below the ground.
     """
     v.instance("body", body, Body)
     v.instance("gait", gait, Gait)
