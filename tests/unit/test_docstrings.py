@@ -67,19 +67,13 @@ def test_the_walk_finds_the_package():
     assert "worldmodel.vision.reference.tilt_from_ball" in CALLABLES
 
 
-def test_the_validator_finds_a_missing_section():
-    # the check itself can fail: a function documenting nothing of its signature
-    bare = "def f(x):\n    '''Half of x.'''\n    return x / 2\n"
-    namespace: dict = {}
-    exec(compile(bare, "<bare>", "exec"), namespace)
-    mod = type(sys)("bare_module_for_numpydoc")
-    mod.f = namespace["f"]
-    mod.f.__module__ = mod.__name__
-    sys.modules[mod.__name__] = mod
-    try:
-        found = {p.split(":")[0] for p in problems(f"{mod.__name__}.f")}
-    finally:
-        del sys.modules[mod.__name__]
+def test_the_validator_finds_a_missing_section(tmp_path, monkeypatch):
+    # the check itself can fail: a function that documents nothing of its signature
+    source = 'def f(x):\n    """Half of x."""\n    return x / 2\n'
+    (tmp_path / "bare_module_for_numpydoc.py").write_text(source, encoding="utf-8")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    importlib.import_module("bare_module_for_numpydoc")
+    found = {p.split(":")[0] for p in problems("bare_module_for_numpydoc.f")}
     assert found == {"PR01", "RT01"}
 
 

@@ -186,8 +186,9 @@ def test_camera_transform_printed_is_not_the_inverse_eq_2_7_eq_2_9(a, b, g, w):
     image_of_centre = transform_points(printed, w)
     np.testing.assert_allclose(image_of_centre, r @ w - w, atol=1e-8)
     assert np.linalg.norm(image_of_centre) > 1e-4
-    assert not np.allclose(printed, camera_transform(r, w), atol=1e-6)
-    assert not np.allclose(printed @ homogeneous(r, w), np.eye(4), atol=1e-6)
+    # absolute differences (np.allclose's relative tolerance would call a large omega close)
+    assert np.abs(printed - camera_transform(r, w)).max() > 1e-6
+    assert np.abs(printed @ homogeneous(r, w) - np.eye(4)).max() > 1e-6
 
 
 def test_camera_transform_printed_counterexample_eq_2_7():

@@ -723,8 +723,8 @@ def approach(rng: np.random.Generator, intrinsics: CameraIntrinsics, *, noise: f
     d_first, d_last = (float(x) for x in v.finite_array("distances", distances, shape=(2,)))
     for d_end in (d_first, d_last):
         v.in_range("distances", d_end, 0.0, 1e4, closed=False)
-    body = v.instance("body", body, walk.Body)
-    gait = v.instance("gait", gait, walk.Gait)
+    body = walk.HUMANOID if body is None else v.instance("body", body, walk.Body)
+    gait = walk.HUMANOID_WALKING if gait is None else v.instance("gait", gait, walk.Gait)
     d = np.linspace(d_first, d_last, n)           # to the ball, mm
     heads = np.arctan((body.height - rho) / d)
     trace = walk.walk(body, gait, duration=n / fps, fps=fps, rng=rng, head_tilt=heads)
