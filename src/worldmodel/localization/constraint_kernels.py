@@ -36,7 +36,7 @@ removes a true pose from a box (the property tests use exact data and zero margi
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -47,7 +47,7 @@ __all__ = [
     "constraint_step", "predict_boxes", "enlarge_box_array", "line_table", "line_cover",
     "landmark_cover", "intersect", "meets", "sum_volume", "remove_contained", "reduce_box_array",
     "component_labels", "centre_estimate", "contains_pose", "point_filter", "PAD_ULPS",
-    "StepParams", "POINT_FILTER_GATE", "POINT_FILTER_RESTART_WIDTH", "MODE_GREEDY", "MODE_ALL",
+    "STEP_PARAMS", "step_params", "POINT_FILTER_GATE", "POINT_FILTER_RESTART_WIDTH", "MODE_GREEDY", "MODE_ALL",
     "MODE_MAXIMAL",
 ]
 
@@ -73,79 +73,69 @@ POINT_FILTER_GATE = 16.0
 POINT_FILTER_RESTART_WIDTH = (2000.0, 2.0)
 
 
-class StepParams(NamedTuple):
-    """The parameters of :func:`constraint_step`, a record the compiled code reads by field.
+#: The parameters of :func:`constraint_step`: a named, typed record (a numpy structured
+#: dtype) that the compiled code reads by field -- ``params.lam``, ``params.max_boxes`` --
+#: and that crosses into the compiled step as one small array (a named tuple of arrays costs
+#: about 10 us per call to unbox, a record about 1 us). :func:`step_params` makes one;
+#: :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` fills it from its
+#: own, validated, parameters. The fields:
+#:
+#: ``lam`` (3) the enlargement factor per axis of the prediction (4.33); ``margin`` (3) the
+#: additive enlargement per step (mm, mm, rad); ``grow``, ``grow_margin`` (3 each) the factor
+#: and margin of increaseBoundaries (Algorithms 4/5); ``domain_lo``, ``domain_hi`` (3 each)
+#: the domain (carpet x [-pi, pi]); ``idr_threshold`` the IDR (4.35) above which the belief is
+#: re-seeded; ``landmark_cell`` the cell size (mm) of the landmark covers (4.12)/(4.13);
+#: ``tolerances`` (7) line_d, line_d_rel, line_beta, line_t, lm_d, lm_d_rel, lm_beta;
+#: ``k_sigma`` the tolerance factor k (eps = k sigma) of the point filter; ``motion`` (5) its
+#: motion noise (xy, angle, slip_translation, slip_rotation, slip_drift); ``gate``
+#: (:data:`POINT_FILTER_GATE`); ``restart_width`` (2, :data:`POINT_FILTER_RESTART_WIDTH`);
+#: ``mode`` the integration (:data:`MODE_GREEDY`, :data:`MODE_ALL`, :data:`MODE_MAXIMAL`);
+#: ``max_boxes`` the belief's box budget; ``pieces`` boxes per line-constraint cover;
+#: ``window`` frames of the IDR window; ``budget`` intersections the maximal-subset search
+#: may try; ``chain_cap`` boxes at which a running intersection is reduced.
+STEP_PARAMS = np.dtype([
+    ("lam", np.float64, (3,)), ("margin", np.float64, (3,)), ("grow", np.float64, (3,)),
+    ("grow_margin", np.float64, (3,)), ("domain_lo", np.float64, (3,)),
+    ("domain_hi", np.float64, (3,)), ("idr_threshold", np.float64),
+    ("landmark_cell", np.float64), ("tolerances", np.float64, (7,)),
+    ("k_sigma", np.float64), ("motion", np.float64, (5,)), ("gate", np.float64),
+    ("restart_width", np.float64, (2,)), ("mode", np.int64), ("max_boxes", np.int64),
+    ("pieces", np.int64), ("window", np.int64), ("budget", np.int64),
+    ("chain_cap", np.int64),
+], align=True)
 
-    (numba compiles a named tuple of arrays and numbers.)
-    :class:`~worldmodel.localization.constraint_locator.ConstraintLocator` fills it from its
-    own, validated, parameters; the record itself validates nothing. Arrays are float64.
+
+def step_params(**fields: Any) -> NDArray[np.void]:
+    """A :data:`STEP_PARAMS` record (an array of one), every field given by name.
 
     Parameters
     ----------
-    lam : numpy.ndarray, shape (3,)
-        Enlargement factor per axis of the prediction (4.33).
-    margin : numpy.ndarray, shape (3,)
-        Additive enlargement per step (mm, mm, rad).
-    grow : numpy.ndarray, shape (3,)
-        Factor of increaseBoundaries (Algorithms 4/5).
-    grow_margin : numpy.ndarray, shape (3,)
-        Its margin (mm, mm, rad).
-    domain_lo : numpy.ndarray, shape (3,)
-        Lower corner of the domain (carpet x [-pi, pi]), (mm, mm, rad).
-    domain_hi : numpy.ndarray, shape (3,)
-        Upper corner of the domain (mm, mm, rad).
-    idr_threshold : float
-        The IDR (4.35) above which the belief is re-seeded.
-    landmark_cell : float
-        The cell size (mm) of the landmark covers (4.12)/(4.13).
-    tolerances : numpy.ndarray, shape (7,)
-        ``line_d, line_d_rel, line_beta, line_t, lm_d, lm_d_rel, lm_beta``
-        (:meth:`worldmodel.localization.percepts.Tolerances.as_array`).
-    k_sigma : float
-        Tolerance factor k (eps = k sigma) of the point filter.
-    motion : numpy.ndarray, shape (5,)
-        Motion noise: ``xy, angle, slip_translation, slip_rotation, slip_drift``.
-    gate : float
-        The point filter's association gate, :data:`POINT_FILTER_GATE`.
-    restart_width : numpy.ndarray, shape (2,)
-        :data:`POINT_FILTER_RESTART_WIDTH` (mm, rad).
-    mode : int
-        Integration: 0 greedy (Alg. 4), 1 all (Alg. 5 as printed), 2 maximal subset
-        (:data:`MODE_GREEDY`, :data:`MODE_ALL`, :data:`MODE_MAXIMAL`).
-    max_boxes : int
-        The box budget of the belief.
-    pieces : int
-        Boxes per line-constraint cover.
-    window : int
-        Frames of the IDR window.
-    budget : int
-        Intersections the maximal-subset search may try.
-    chain_cap : int
-        Boxes at which a running intersection is reduced.
+    **fields
+        One value per field of :data:`STEP_PARAMS` (numbers, or sequences of the field's
+        length); unchecked, as the compiled step that reads them -- the constraint locator
+        validates first.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(1,)``, dtype :data:`STEP_PARAMS`.
+
+    Raises
+    ------
+    ValueError
+        If a field is missing or unknown.
     """
-
-    lam: Array                 #: (3,) enlargement factor per axis of the prediction (4.33)
-    margin: Array              #: (3,) additive enlargement per step (mm, mm, rad)
-    grow: Array                #: (3,) factor of increaseBoundaries (Algorithms 4/5)
-    grow_margin: Array         #: (3,) its margin (mm, mm, rad)
-    domain_lo: Array           #: (3,) lower corner of the domain (carpet x [-pi, pi])
-    domain_hi: Array           #: (3,) upper corner
-    idr_threshold: float       #: the IDR (4.35) above which the belief is re-seeded
-    landmark_cell: float       #: the cell size (mm) of the landmark covers (4.12)/(4.13)
-    tolerances: Array          #: (7,) line_d, line_d_rel, line_beta, line_t, lm_d, lm_d_rel, lm_beta
-    k_sigma: float             #: tolerance factor k (eps = k sigma) of the point filter
-    motion: Array              #: (5,) motion noise: xy, angle, slip_translation, slip_rotation, slip_drift
-    gate: float                #: :data:`POINT_FILTER_GATE`
-    restart_width: Array       #: (2,) :data:`POINT_FILTER_RESTART_WIDTH`
-    mode: int                  #: integration: 0 greedy (Alg. 4), 1 all (Alg. 5 as printed), 2 maximal subset
-    max_boxes: int             #: the box budget of the belief
-    pieces: int                #: boxes per line-constraint cover
-    window: int                #: frames of the IDR window
-    budget: int                #: intersections the maximal-subset search may try
-    chain_cap: int             #: boxes at which a running intersection is reduced
+    names = set(STEP_PARAMS.names)
+    if set(fields) != names:
+        raise ValueError(f"fields must be exactly the fields of STEP_PARAMS; missing "
+                         f"{sorted(names - set(fields))}, unknown {sorted(set(fields) - names)}")
+    rec = np.zeros(1, dtype=STEP_PARAMS)
+    for name, value in fields.items():
+        rec[name][0] = value
+    return rec
 
 
-#: the integration modes of :attr:`StepParams.mode`
+#: the integration modes of the ``mode`` field of :data:`STEP_PARAMS`
 MODE_GREEDY, MODE_ALL, MODE_MAXIMAL = 0, 1, 2
 
 
@@ -1047,7 +1037,7 @@ def _line_residual(m: Array, row: Array, table: Array, sig_d: float, sig_b: floa
 @njit
 def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: float,
                  percepts: Array, used: NDArray[np.bool_], table: Array, landmarks: Array,
-                 params: StepParams, restart: bool, centre: Array, hull: Array
+                 params: Any, restart: bool, centre: Array, hull: Array
                  ) -> tuple[float, float, float]:
     r"""A best point inside the constraint (beyond the thesis, which leaves this open, §4.4).
 
@@ -1210,7 +1200,7 @@ def point_filter(state: Array, boxes: Array, nb: int, dx: float, dy: float, da: 
 
 
 @njit
-def _percept_cover(row: Array, table: Array, landmarks: Array, params: StepParams,
+def _percept_cover(row: Array, table: Array, landmarks: Array, params: Any,
                    roi: Array) -> tuple[Array, int, bool]:
     """The box cover of one packed percept (line or landmark) within ``roi``; the flag says
     whether the full cover is non-empty."""
@@ -1343,7 +1333,7 @@ def _integrate_maximal(pred: Array, npred: int, cov: Array, start: NDArray[np.in
 
 @njit
 def _idr_switch(new: Array, nnew: int, percepts: Array, table: Array, landmarks: Array,
-                params: StepParams, nonempty: NDArray[np.bool_],
+                params: Any, nonempty: NDArray[np.bool_],
                 consistent: NDArray[np.bool_], history: NDArray[np.int64], cap: int,
                 keep: int) -> tuple[Array, int, bool, int, int]:
     """The inconsistent data ratio (4.35) over the window, and the switch of §4.2.3: if it
@@ -1401,7 +1391,7 @@ def _idr_switch(new: Array, nnew: int, percepts: Array, table: Array, landmarks:
 
 @njit
 def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, percepts: Array,
-                    table: Array, landmarks: Array, params: StepParams,
+                    table: Array, landmarks: Array, param_record: NDArray[np.void],
                     history: NDArray[np.int64], pf_state: Array
                     ) -> tuple[Array, int, Array, int, Array]:
     r"""One step of the constraint locator (§4.2) on arrays.
@@ -1416,8 +1406,8 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
         The frame's percepts, packed by :func:`worldmodel.localization.percepts.pack_percepts`.
     table, landmarks
         The field's :func:`line_table` and :meth:`~worldmodel.core.field.Field.landmark_table`.
-    params
-        The step's parameters (:class:`StepParams`).
+    param_record
+        The step's parameters, a :data:`STEP_PARAMS` record (:func:`step_params`).
     history
         ``(window, 2)`` counts (inconsistent, consistent) of the last frames, oldest first,
         rows of ``-1`` unused; updated in place (the IDR window of §4.2.3).
@@ -1436,6 +1426,7 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
         it was intersected into the belief (``used``), then whether it meets the prediction
         (``consistent``), as 0/1.
     """
+    params = param_record[0]
     dlo, dhi = params.domain_lo, params.domain_hi
     info = np.zeros(N_INFO + 2 * percepts.shape[0])
     # ---- prediction (4.31)-(4.34); a belief that left the carpet restarts from all of it

@@ -1038,7 +1038,7 @@ def _ekf_step(m: Array, P: Array, H: Array, r: Array, R: Array) -> tuple[Array, 
 
 def point_filter_reference(state: Array, boxes: Array, dx: float, dy: float, da: float,
                            percepts: Array, used: Array, table: Array, landmarks: Array,
-                           params: "bk.StepParams", restart: bool, centre: Array,
+                           params: NDArray[np.void], restart: bool, centre: Array,
                            hull: Array) -> tuple[Array, Array]:
     r"""The constraint locator's point estimate, in numpy: the independent check of the
     compiled :func:`~worldmodel.localization.constraint_kernels.point_filter` (beyond the
@@ -1068,8 +1068,9 @@ def point_filter_reference(state: Array, boxes: Array, dx: float, dy: float, da:
         Which percepts the integration used.
     table, landmarks : ndarray
         The field's line table and landmark table.
-    params : StepParams
-        The step's parameters (:class:`~worldmodel.localization.constraint_kernels.StepParams`).
+    params : numpy.ndarray
+        The step's parameters, a record of
+        :data:`~worldmodel.localization.constraint_kernels.STEP_PARAMS` (shape ``(1,)``).
     restart : bool
         Whether the belief was reset or re-seeded in this step.
     centre : ndarray, shape (3,)
@@ -1084,13 +1085,14 @@ def point_filter_reference(state: Array, boxes: Array, dx: float, dy: float, da:
     P : ndarray, shape (3, 3)
         The new covariance (also in ``state[4:]``).
     """
-    tol, k = np.asarray(params.tolerances), params.k_sigma
+    rec = params[0]
+    tol, k = np.asarray(rec["tolerances"]), float(rec["k_sigma"])
     sigma = tol / k
     eps_t = tol[3]
-    gate = params.gate
+    gate = float(rec["gate"])
     m = np.array(state[1:4], dtype=float)
     P = np.array(state[4:13], dtype=float).reshape(3, 3)
-    width = np.asarray(params.restart_width)
+    width = np.asarray(rec["restart_width"])
     extent = hull[:, 1] - hull[:, 0]
     wide = extent[0] > width[0] or extent[1] > width[0] or extent[2] > width[1]
     tracking = state[0] > 0.5 and not restart and not wide
@@ -1100,7 +1102,7 @@ def point_filter_reference(state: Array, boxes: Array, dx: float, dy: float, da:
                       [0.0, 0.0, 1.0]])
         m = m + np.array([c * dx - s * dy, s * dx + c * dy, 0.0])
         m[2] = wrap_angle(m[2] + da)
-        mo = np.asarray(params.motion)
+        mo = np.asarray(rec["motion"])
         dist = math.hypot(dx, dy)
         q_xy = mo[0] / math.sqrt(3.0) + mo[2] * dist
         q_a = mo[1] / math.sqrt(3.0) + mo[3] * abs(da) + mo[4] * dist
@@ -1274,7 +1276,7 @@ class ConstraintLocator:
         self._landmarks = np.ascontiguousarray(field.landmark_table())
         mo = self.motion
         lo, hi = self.domain
-        self._params = bk.StepParams(
+        self._params = bk.step_params(
             lam=_vec(self.lam), margin=_vec(self.margin), grow=_vec(self.grow),
             grow_margin=_vec(self.grow_margin), domain_lo=_vec(lo), domain_hi=_vec(hi),
             idr_threshold=float(self.idr_threshold), landmark_cell=float(self.cell),
