@@ -3,7 +3,8 @@
 ``book/api/<part>.md`` holds one directive, ``{api-modules} worldmodel.<part>``: it lists the
 part's modules as the package has them at build time (:mod:`pkgutil`, private modules left
 out) and documents each with ``automodule`` (``:members:`` by the module's ``__all__``), so the
-reference cannot drift from the code. The docstrings are numpydoc (``numpydoc`` renders their
+reference cannot drift from the code (in the web edition; the PDF says where to find it).
+The docstrings are numpydoc (``numpydoc`` renders their
 Parameters / Returns / Raises sections).
 
 The docstrings cite the thesis as the chapters do -- "(2.28)", "Figure 3.2", "Algorithm 2",
@@ -61,6 +62,11 @@ class ApiModules(SphinxDirective):
 
     def run(self) -> list[nodes.Node]:
         package = self.arguments[0]
+        if self.env.app.builder.format != "html":
+            # the PDF edition is the book; the reference of every parameter is the web's
+            para = nodes.paragraph(text=f"The reference of {package}, generated from its "
+                                        "docstrings, is part of the web edition of the book.")
+            return [para]
         # MyST markdown (the pages are MyST): each module a section, its reference by autodoc
         lines = ["```{eval-rst}", ".. automodule:: " + package, "   :no-members:", "```", ""]
         for name in public_modules(package)[1:]:
