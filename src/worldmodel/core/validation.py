@@ -426,7 +426,7 @@ def instance(name: str, value: Any, cls: type | tuple[type, ...], what: str | No
     value : object
         The value to check.
     cls : type or tuple of type
-        The accepted type(s), as for :func:`isinstance`.
+        The accepted type(s), as for the built-in ``isinstance``.
     what : str, optional
         The expected type in words, e.g. ``"a Field"`` (default: ``"a "`` and the name(s) of
         ``cls``).
