@@ -80,33 +80,41 @@ class ApiModules(SphinxDirective):
         return node.children
 
 
+#: the mentions of thesis items in prose (as tests/site/test_reading.py finds them): a word,
+#: then one number or a list ("figs. 2.1, 2.7", "algorithms 4 and 5", "tables B.1-B.3")
+_LIST = rf"(?:{NUM}|\d\.\d\.\d|\d)(?:\s*(?:,|and|–|-|or)\s*(?:{NUM}|\d\.\d\.\d|\d))*"
+MENTIONS = [
+    ("fig", re.compile(rf"\b([Ff]ig(?:ure|s?\.|ures)\s+)({_LIST})")),
+    ("tab", re.compile(rf"\b([Tt]ables?\s+)({_LIST})")),
+    ("alg", re.compile(rf"\b([Aa]lgorithms?\s+)({_LIST})")),
+    ("def", re.compile(rf"\b((?:Definition|Def\.)\s+)({_LIST})")),
+    ("thm", re.compile(rf"\b((?:Theorem|Satz)\s+)({_LIST})")),
+    ("cor", re.compile(rf"\b((?:Corollary|Korollar)\s+)({_LIST})")),
+]
+_NUMBER = re.compile(rf"{NUM}|\d\.\d\.\d|\b\d\b")
+
+
 def _link(labels: set[str]):
     def eq(m: re.Match) -> str:
         item = f"eq-{m[1].replace('.', '-')}"
         return f":eq:`{item}`" if item in labels else m[0]
 
-    def numref(kind: str, word: str):
+    def numbers(kind: str):
+        def one(n: re.Match) -> str:
+            item = f"{kind}-{n[0].replace('.', '-')}"
+            if item not in labels:
+                return n[0]
+            if kind in ("fig", "tab"):
+                return f":numref:`%s <{item}>`"           # shows the number, a link
+            return f":prf:ref:`{n[0]} <{item}>`"
+
         def sub(m: re.Match) -> str:
-            item = f"{kind}-{m[2].replace('.', '-')}"
-            return f":numref:`{m[1]} %s <{item}>`" if item in labels else m[0]
+            return m[1] + _NUMBER.sub(one, m[2])
         return sub
 
-    def prf(kind: str):
-        def sub(m: re.Match) -> str:
-            item = f"{kind}-{m[2].replace('.', '-')}"
-            return f":prf:ref:`{m[1]} {m[2]} <{item}>`" if item in labels else m[0]
-        return sub
-
-    rules = [
-        (re.compile(rf"(?<![`\w])\(({NUM})\)"), eq),
-        (re.compile(rf"\b(Figure|Fig\.)\s+({NUM})\b"), numref("fig", "Figure")),
-        (re.compile(rf"\b(Table)\s+({NUM})\b"), numref("tab", "Table")),
-        (re.compile(r"\b(Algorithm)\s+(\d)\b"), prf("alg")),
-        (re.compile(r"\b(Definition|Def\.)\s+(\d\.\d\.\d)\b"), prf("def")),
-        (re.compile(r"\b(Theorem|Satz)\s+(\d\.\d\.\d)\b"), prf("thm")),
-        (re.compile(r"\b(Corollary|Korollar)\s+(\d\.\d\.\d)\b"), prf("cor")),
-    ]
-    literal = re.compile(r"(``.*?``|:math:`[^`]*`|`[^`]*`)")
+    rules = [(re.compile(rf"(?<![`\w])\(({NUM})\)"), eq)]
+    rules += [(rx, numbers(kind)) for kind, rx in MENTIONS]
+    literal = re.compile(r"(``.*?``|:[\w:]+:`[^`]*`|`[^`]*`)", re.S)
 
     def link(text: str) -> str:
         parts = literal.split(text)
@@ -120,25 +128,38 @@ def _link(labels: set[str]):
 def link_thesis_items(app: Sphinx, what: str, name: str, obj: Any, options: Any,
                       lines: list[str]) -> None:
     """Link the thesis items a docstring cites -- in its prose, not in math, code examples,
-    section titles or simple tables (where a longer text would break the layout)."""
+    section titles or simple tables (where a longer text would break the layout). A mention
+    may run over a line break ("figs.\\n2.1"): the lines of a paragraph are linked together."""
     link = _LINK[0]
     rule = re.compile(r"^\s*([=\-~^\"'`#*+]{3,})\s*$")
+    skip = [False] * len(lines)
     in_math = in_table = False
     for i, line in enumerate(lines):
         stripped = line.strip()
         nxt = lines[i + 1] if i + 1 < len(lines) else ""
         if stripped.startswith("=" * 3) and set(stripped) <= {"=", " "}:
             in_table = not in_table if not in_table else not (nxt.strip() == "")
+            skip[i] = True
             continue
         if stripped.startswith(".. math::"):
             in_math = True
+            skip[i] = True
             continue
         if in_math and stripped and not line.startswith((" ", "\t")):
             in_math = False
-        if in_math or in_table or stripped.startswith(">>>") or rule.match(line) \
-                or (stripped and rule.match(nxt)):
+        skip[i] = (in_math or in_table or stripped.startswith(">>>") or bool(rule.match(line))
+                   or bool(stripped and rule.match(nxt)))
+    i = 0
+    while i < len(lines):                         # runs of linkable lines, up to a blank one
+        if skip[i] or not lines[i].strip():
+            i += 1
             continue
-        lines[i] = link(line)
+        j = i
+        while j < len(lines) and not skip[j] and lines[j].strip():
+            j += 1
+        joined = link("\n".join(lines[i:j])).split("\n")
+        lines[i:j] = joined
+        i = j
 
 
 #: the linker of this build (a closure: not kept in the pickled environment)

@@ -7,18 +7,22 @@ that treats all refusals alike can catch that. This module is their one import p
 ``from worldmodel.core.exceptions import HorizonError`` (the modules that raise them do not
 re-export them).
 
-=====================  ==========================================================  ==========
-exception              raised when                                                 by
-=====================  ==========================================================  ==========
-HorizonError           a pixel on or above the horizon: its ray never meets the     camera
-                       ground (2.14)
-BehindCameraError      a point on or behind the image plane has no image (2.1)      camera
-NoRootError            no root in the admissible range, or no convergence (A.1)     roots
-AmbiguousRootError     several roots: the data do not decide                        reference
-DegenerateCornerError  the projected corner angle does not depend on the tilt       reference
-NotInViewError         the reference object is not completely inside the image      error_analysis
-NotDetectedError       a detector finds no such object in the image                 detection 
-=====================  ==========================================================  ==========
+The exceptions, when they are raised and by which module:
+
+* ``HorizonError`` -- a pixel on or above the horizon: its ray never meets the ground (2.14);
+  :mod:`~worldmodel.vision.camera`.
+* ``BehindCameraError`` -- a point on or behind the image plane has no image (2.1);
+  :mod:`~worldmodel.vision.camera`.
+* ``NoRootError`` -- no root in the admissible range, or no convergence (A.1);
+  :mod:`~worldmodel.core.roots`.
+* ``AmbiguousRootError`` -- several roots: the data do not decide;
+  :mod:`~worldmodel.vision.reference`.
+* ``DegenerateCornerError`` -- the projected corner angle does not depend on the tilt;
+  :mod:`~worldmodel.vision.reference`.
+* ``NotInViewError`` -- the reference object is not completely inside the image;
+  :mod:`~worldmodel.vision.error_analysis`.
+* ``NotDetectedError`` -- a detector finds no such object in the image;
+  :mod:`~worldmodel.vision.detection`.
 """
 
 from __future__ import annotations
