@@ -53,6 +53,7 @@ MATH_PAGES = [p for p in PAGES if (SITE / p).is_file() and 'class="math' in page
 WIDGET_PAGES = [
     p for p in PAGES
     if (SITE / p).is_file() and "application/vnd.jupyter.widget-view+json" in page_html(p)
+    and not p.startswith("book/api/")       # the reference names the MIME type, has no widget
 ]
 GEOMETRY = "book/ch2_1_geometry.html"
 GEOMETRY_EQUATIONS = [f"(2.{n})" for n in range(1, 15)]

@@ -67,6 +67,8 @@ EXEMPT_MODULES = {
     "worldmodel.core.validation": "the argument checks themselves (a ValueError naming the "
                                   "argument is their result); every public function that uses "
                                   "them is walked",
+    "worldmodel.core.lazy": "the subpackages' on-demand import (PEP 562): takes the package's "
+                            "own __name__ and __all__, no user input",
     "worldmodel.core.jit": "the numba options and the njit decorator of the compiled kernels",
     "worldmodel.plotting": "drawing helpers for the book's figures (matplotlib); not a "
                            "computational API",

@@ -360,7 +360,9 @@ class LineLandmark:
         (4.24)-(4.27) with (4.19), the corrected (4.20) and the corrected (4.22)/(4.23):
 
         .. math::
-            d' = |g_0|,\quad \beta' = \beta_L + s\frac{\pi}{2} - \alpha,\quad
+            d' = |g_0|,\quad \beta' = \beta_L + s\frac{\pi}{2} - \alpha,
+
+        .. math::
             t'_{0,1} = s\,(t^L_{\min,\max} - \nu_L^T p),\quad s = \mathrm{sign}(g_0)
 
         (``s = +1`` for ``g_0 = 0``); ``beta'`` is normalised to (-pi, pi]. Vectorised over

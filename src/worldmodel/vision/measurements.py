@@ -48,8 +48,9 @@ def ball_measurement(intrinsics: CameraIntrinsics, detection: BallDetection) -> 
     with :math:`r_c` the normalized distance of the ellipse's centre from the principal point
     and :math:`a` its half-chord along that line,
 
-    .. math:: \psi = \tfrac12\bigl(\arctan(r_c + a) + \arctan(r_c - a)\bigr),\qquad
-              \alpha = \tfrac12\bigl(\arctan(r_c + a) - \arctan(r_c - a)\bigr).
+    .. math:: \psi = \tfrac12\bigl(\arctan(r_c + a) + \arctan(r_c - a)\bigr),
+
+    .. math:: \alpha = \tfrac12\bigl(\arctan(r_c + a) - \arctan(r_c - a)\bigr).
 
     The centre's image point is :math:`\tan\psi` along that line; its height above the
     principal point gives :math:`\gamma = \arctan y` (the elevation of (2.18) in the camera's
@@ -146,7 +147,13 @@ def ball_from_pixels(intrinsics: CameraIntrinsics, centre: ArrayLike, radius: fl
     """
     k = v.instance("intrinsics", intrinsics, CameraIntrinsics)
     c = v.finite_array("centre", centre, ndim=(1,), last=2)
+    bound = 100.0 * max(k.width, k.height)
+    if np.any(np.abs(c) > bound):
+        raise ValueError(f"centre must lie within {bound:g} px of the image (100 image sizes), "
+                         f"got {v.show(c)}")
     r = v.positive_scalar("radius", radius)
+    if not r <= bound:
+        raise ValueError(f"radius must be at most {bound:g} px (100 image sizes), got {r!r}")
     return _sphere_silhouette(k, c, (r, r), 0.0)
 
 
