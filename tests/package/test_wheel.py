@@ -6,6 +6,7 @@ from __future__ import annotations
 import email
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -32,9 +33,16 @@ print(len(names), where)
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory) -> pathlib.Path:
     out = tmp_path_factory.mktemp("wheel")
-    # no build isolation: the build uses this environment's setuptools (no network)
+    # built from a copy of what the wheel is made of, so that setuptools' build/ directory
+    # is not written into the repository; no build isolation: this environment's
+    # setuptools (no network)
+    source = tmp_path_factory.mktemp("source")
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, source / name)
+    shutil.copytree(ROOT / "src", source / "src",
+                    ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps",
-                    "--no-build-isolation", "--wheel-dir", str(out), str(ROOT)],
+                    "--no-build-isolation", "--wheel-dir", str(out), str(source)],
                    check=True, cwd=out)
     (found,) = out.glob("worldmodel-*.whl")
     return found
