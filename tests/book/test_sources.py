@@ -312,3 +312,64 @@ def test_inline_values_are_computed_above_their_text(path):
                     bad.append(f"{{eval}}`{expression}`: {name!r} is bound but not glued "
                                f"(book.glue_text({name}={name}))")
     assert not bad, f"{path.name}: " + "; ".join(bad[:40])
+
+
+#: a shown cell holds the computation a section explains, the package call with its
+#: parameters: at most this many non-blank lines (issue 23); checks, glue and plotting go in
+#: folded cells after it
+MAX_SHOWN_LINES = 25
+#: the share of a chapter's code lines (outside folded solutions) a reader sees
+MAX_SHOWN_SHARE = 0.30
+#: pages whose code *is* the subject: the quickstart teaches the package by its calls
+CODE_PAGES = {"quickstart.md"}
+
+
+def _shown_lines(path: pathlib.Path) -> list[tuple[int, int, bool]]:
+    """``(cell index, non-blank lines, shown)`` of each code cell; a cell inside an exercise's
+    solution (``solution-start`` … ``solution-end``, folded on the site) counts as folded."""
+    nb = jupytext.read(path)
+    out, in_solution, k = [], False, 0
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            for m in re.finditer(r"\{solution-(start|end)\}", cell.source):
+                in_solution = m.group(1) == "start"
+            continue
+        if cell.cell_type != "code":
+            continue
+        n = sum(1 for line in cell.source.split("\n") if line.strip())
+        out.append((k, n, not (_is_folded(cell) or in_solution)))
+        k += 1
+    return out
+
+
+def test_shown_lines_count_solutions_as_folded(tmp_path):
+    p = tmp_path / "x.md"
+    p.write_text("---\njupytext:\n  text_representation:\n    extension: .md\n"
+                 "    format_name: myst\nkernelspec:\n  name: python3\n  language: python\n"
+                 "  display_name: Python 3\n---\n"
+                 "```{code-cell} ipython3\na = 1\n```\n\n```{solution-start} s\n```\n\n"
+                 "```{code-cell} ipython3\nb = 2\nc = 3\n```\n\n```{solution-end}\n```\n\n"
+                 "```{code-cell} ipython3\n:tags: [hide-input]\n\nd = 4\n```\n", encoding="utf-8")
+    assert _shown_lines(p) == [(0, 1, True), (1, 2, False), (2, 1, False)]
+
+
+@pytest.mark.parametrize("path", CHAPTERS, ids=lambda p: p.name)
+def test_shown_cells_are_short(path):
+    """Visible code is the computation: no shown cell over MAX_SHOWN_LINES lines (issue 23)."""
+    long = [f"cell {i} ({n} lines)" for i, n, shown in _shown_lines(path)
+            if shown and n > MAX_SHOWN_LINES]
+    assert not long, (f"{path.name}: shown cells longer than {MAX_SHOWN_LINES} lines: "
+                      + ", ".join(long) + " - fold the checks, glue and plotting after it")
+
+
+@pytest.mark.parametrize("path", [p for p in CHAPTERS if p.name not in CODE_PAGES],
+                         ids=lambda p: p.name)
+def test_most_code_is_folded(path):
+    """At most MAX_SHOWN_SHARE of a page's code lines are shown (issue 23): the reader sees
+    explanation, a short computation and the figure, the checks are folded."""
+    cells = _shown_lines(path)
+    total = sum(n for _, n, _ in cells)
+    shown = sum(n for _, n, s in cells if s)
+    assert shown <= MAX_SHOWN_SHARE * total, (
+        f"{path.name}: {shown} of {total} code lines shown ({shown / total:.0%}), at most "
+        f"{MAX_SHOWN_SHARE:.0%} allowed")

@@ -1179,7 +1179,7 @@ def test_bad_input_is_refused_by_name(key):
     counts = {n for n, _ in slots if isinstance(example_of(n), (int, np.integer))
               and not isinstance(example_of(n), (bool, np.bool_))}
 
-    @settings(max_examples=min(40, 10 * len(slots)), deadline=None, database=None,
+    @settings(max_examples=min(40, 10 * len(slots)), deadline=None, database=None, derandomize=True,
               suppress_health_check=list(HealthCheck))
     @given(st.sampled_from([s for s, _ in slots]), st.data())
     def fuzz(name: str, data: Any) -> None:

@@ -190,7 +190,13 @@ def tilt_from_ball_pixels(intrinsics: CameraIntrinsics, centre: ArrayLike, radiu
         :func:`~worldmodel.vision.reference.tilt_from_ball`).
     """
     obs = ball_from_pixels(intrinsics, centre, radius)
-    return tilt_from_ball(obs.alpha, obs.gamma, h, rho)
+    try:
+        return tilt_from_ball(obs.alpha, obs.gamma, h, rho)
+    except ValueError as exc:
+        raise ValueError(
+            f"radius = {radius!r} px (centre = {tuple(np.asarray(centre, float))!r}) gives a "
+            f"ball no tilt fits: {exc}"
+        ) from exc
 
 
 @v.returns_finite
