@@ -102,6 +102,15 @@ sphinx:
     numpydoc_show_class_members: false
     numpydoc_class_members_toctree: false
     numpydoc_xref_param_type: false
+    # the book's math macros, one definition for every page: MathJax reads them here, the
+    # PDF's preamble is written from them (book/_ext/latex_numbers.py), the JupyterLab copy
+    # expands them (tools/lab_notebooks.py); operators are upright, not products of letters
+    mathjax3_config:
+      tex:
+        macros:
+          Amb: "\\operatorname{Amb}"
+          IK: "\\operatorname{IK}"
+          atantwo: "\\operatorname{atan2}"
     numfig: true
     math_numfig: true
     math_eqref_format: "({number})"

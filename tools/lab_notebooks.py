@@ -418,6 +418,24 @@ def fold_solutions(cells: list, book: Book) -> list:
     return out
 
 
+@functools.lru_cache(maxsize=None)
+def math_macros(root: pathlib.Path) -> dict[str, str]:
+    """The book's math macros (``mathjax3_config.tex.macros`` in _config.yml): name -> body."""
+    import yaml
+
+    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
+    mj = ((config.get("sphinx") or {}).get("config") or {}).get("mathjax3_config") or {}
+    return dict((mj.get("tex") or {}).get("macros") or {})
+
+
+def expand_macros(md: str, macros: dict[str, str]) -> str:
+    r"""``\Amb`` -> ``\operatorname{Amb}``: jupyterlab-myst's KaTeX does not know the book's
+    macros, so the copy writes them out (a longer name such as ``\Ambx`` is left alone)."""
+    for name, body in macros.items():
+        md = re.sub(r"\\" + re.escape(name) + r"(?![A-Za-z])", lambda _m, b=body: b, md)
+    return md
+
+
 def lab_notebook(root: pathlib.Path, page: str, book: Book) -> nbformat.NotebookNode:
     """The notebook of one page, as the working copy holds it."""
     text, is_nb = _page_text(root, page)
@@ -437,6 +455,7 @@ def lab_notebook(root: pathlib.Path, page: str, book: Book) -> nbformat.Notebook
             md = number_math(cell.source, book)
             md = number_directives(md, page, book)
             md = rewrite_roles(md, page, book)
+            md = expand_macros(md, math_macros(root))
             cells.append(markdown_cell(md, **cell.metadata))
         else:
             tags = set(cell.metadata.get("tags", []))

@@ -179,7 +179,20 @@ def configure(app: Sphinx, config: Config) -> None:
     # the Greek letters, and it makes every label whose caption holds one (β, ε) "change"
     # between the reading and the writing of the .aux, so that LaTeX always asks for a rerun
     preamble = elements.get("preamble", "").replace(r"\usepackage[Latin,Greek]{ucharclasses}", "")
-    elements["preamble"] = preamble + PREAMBLE
+    elements["preamble"] = preamble + PREAMBLE + math_macros_latex(config)
+
+
+def math_macros(config: Config) -> dict[str, str]:
+    """The book's math macros (``mathjax3_config.tex.macros`` in _config.yml): name -> body."""
+    mj = config["mathjax3_config"] or {}
+    return dict((mj.get("tex") or {}).get("macros") or {})
+
+
+def math_macros_latex(config: Config) -> str:
+    r"""The same macros for LaTeX: ``\providecommand{\Amb}{\operatorname{Amb}}`` each."""
+    lines = [r"\providecommand{\%s}{%s}" % (name, body)
+             for name, body in sorted(math_macros(config).items())]
+    return "% the book's math macros (_config.yml)\n" + "\n".join(lines) + "\n"
 
 
 def setup(app: Sphinx) -> dict[str, Any]:
