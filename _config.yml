@@ -47,11 +47,11 @@ parse:
 bibtex_bibfiles:
   - book/references.bib
 
-# Launch buttons (Binder) and the repository button need the published repository:
-# PLACEHOLDER - the URL below is not yet a real repository; replace it when the book is
-# published.
+# The book's published repository: the one setting for its address. While it is empty, the
+# site shows no repository or launch button and no page names an address (book/_ext/
+# repository.py, which also turns the repository button on once it is set).
 repository:
-  url: https://github.com/worldmodel-book/worldmodel
+  url: ""
   path_to_book: ""
   branch: main
 
@@ -63,7 +63,7 @@ launch_buttons:
   binderhub_url: "https://mybinder.org"
 
 html:
-  use_repository_button: true
+  use_repository_button: false
   use_issues_button: false
   use_edit_page_button: false
   home_page_in_navbar: false
@@ -88,6 +88,7 @@ sphinx:
     solutions: book/_ext
     shared_forms: book/_ext
     api_reference: book/_ext
+    repository: book/_ext
   extra_extensions:
     # the API reference (book/api): autodoc reads the installed package's docstrings,
     # numpydoc renders their Parameters/Returns/Raises sections

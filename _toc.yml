@@ -25,6 +25,7 @@ parts:
       - file: book/appendix_b
   - caption: Exercises
     chapters:
+      - file: exercises/index
       - file: exercises/ex_2_1_geometry
       - file: exercises/ex_2_2_methods
       - file: exercises/ex_2_3_errors

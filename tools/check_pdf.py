@@ -75,12 +75,29 @@ def held_items(pages: list[pathlib.Path]) -> dict[str, list[str]]:
         items["figures with an image"] += [n for n in figures if not n.startswith("tab-")]
         m = re.match(r"ex_([0-9]+|[a-z])(?:_([0-9]+))?(?:_|$)", page.stem)
         if page.parent.name == "exercises" and m:
-            section = ".".join(p.upper() for p in m.groups() if p)
-            count = len(re.findall(r"^```\{exercise\}", src, flags=re.M))
-            items["exercise"] += [f"Exercise {section}.{k}" for k in range(1, count + 1)]
+            # numbered as the site numbers them (book/_ext/thesis_numbers.exercise_numbers):
+            # by the page's section, or on a chapter's page by the "## 3.2 ..." heading above
+            section = tuple(p.upper() for p in m.groups() if p)
+            headings, heading = [], None
+            for line in src.split("\n"):
+                if line.startswith("## "):
+                    heading = line[3:].strip()
+                elif line.startswith("```{exercise}"):
+                    headings.append(heading)
+            items["exercise"] += [f"Exercise {'.'.join(n)}"
+                                  for n in _thesis_numbers().exercise_numbers(section, headings)]
     out = {k: sorted(set(v)) for k, v in items.items()}
     out["figures with an image"] = len(out.get("figures with an image", []))
     return out
+
+
+def _thesis_numbers():
+    """book/_ext/thesis_numbers.py, the rules the site numbers by (needs Sphinx: run with the
+    book's Python)."""
+    sys.path.insert(0, str(ROOT / "book" / "_ext"))
+    import thesis_numbers
+
+    return thesis_numbers
 
 
 def bib_labels() -> list[str]:

@@ -161,7 +161,8 @@ def index_book(root: pathlib.Path) -> Book:
     for page in book.pages:
         text, is_nb = _page_text(root, page)
         own_figures: list[str] = []
-        n_exercise = 0
+        exercises: list[tuple[str, str | None, str]] = []   # (label, heading above, title)
+        heading: str | None = None
         for md in _markdown(text, is_nb):
             if page not in book.titles:
                 m = re.search(r"^# (.+)$", md, re.M)
@@ -183,6 +184,8 @@ def index_book(root: pathlib.Path) -> Book:
                 head = re.match(r"^#+ (.+)$", line)
                 if sec and head:
                     book.targets[sec.group(1)] = Target(page, "section", title=head.group(1))
+                if head and line.startswith("## "):
+                    heading = head.group(1).strip()
                 prev = line
                 if not directive:
                     continue
@@ -205,13 +208,14 @@ def index_book(root: pathlib.Path) -> Book:
                         book.targets[label] = Target(page, "prf", ".".join(number or ()),
                                                      word, arg)
                 elif name == "exercise":
-                    n_exercise += 1
-                    label = opts.get("label", (0, ""))[1]
-                    section = tn.exercise_section(page)
-                    if label and section is not None:
-                        book.targets[label] = Target(page, "exercise",
-                                                     ".".join((*section, str(n_exercise))),
-                                                     "Exercise", arg)
+                    exercises.append((opts.get("label", (0, ""))[1], heading, arg))
+        page_section = tn.exercise_section(page)
+        if page_section is not None and exercises:
+            numbers = tn.exercise_numbers(page_section, [h for _, h, _ in exercises])
+            for (label, _, arg), number in zip(exercises, numbers):
+                if label:
+                    book.targets[label] = Target(page, "exercise", ".".join(number),
+                                                 "Exercise", arg)
         section = tn.book_section(page)
         for k, label in enumerate(own_figures):
             if section is not None:
@@ -423,7 +427,10 @@ def math_macros(root: pathlib.Path) -> dict[str, str]:
     """The book's math macros (``mathjax3_config.tex.macros`` in _config.yml): name -> body."""
     import yaml
 
-    config = yaml.safe_load((root / "_config.yml").read_text(encoding="utf-8"))
+    path = root / "_config.yml"
+    if not path.is_file():
+        return {}
+    config = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
     mj = ((config.get("sphinx") or {}).get("config") or {}).get("mathjax3_config") or {}
     return dict((mj.get("tex") or {}).get("macros") or {})
 

@@ -31,10 +31,11 @@ on the errata page "Ea", the package page "Pa", the exercises "Xa".
 Reference proofs (definitions, theorems, algorithms) with ``{prf:ref}``, equations with
 ``{eq}``, figures and tables with ``{numref}``.
 
-Exercises (sphinx-exercise) are numbered by the section their page practises and their place
-on the page: the third exercise of ``exercises/ex_2_1_geometry`` is "Exercise 2.1.3", of
-``exercises/ex_3_constraints`` "Exercise 3.3", of ``exercises/ex_a_foundations`` "Exercise A.3"
-(see :func:`exercise_section`).
+Exercises (sphinx-exercise) are numbered by the thesis section they practise and their place
+in it: the third exercise of ``exercises/ex_2_1_geometry`` is "Exercise 2.1.3"; a page for a
+whole chapter or appendix numbers by its section headings, so the second exercise under "3.2
+Optimality criteria" of ``exercises/ex_3_constraints`` is "Exercise 3.2.2" (see
+:func:`exercise_section` and :func:`exercise_numbers`).
 
 A displayed equation may instead carry ``\\tag{...}``; the tag is taken out of the LaTeX and
 becomes that equation's number (for equations without a ledger label).
@@ -120,6 +121,42 @@ def exercise_section(docname: str) -> tuple[str, ...] | None:
     return tuple(part.upper() for part in m.groups() if part is not None)
 
 
+#: a section heading that carries a thesis section number: "3.2 Optimality criteria"
+SECTION_HEADING = re.compile(r"^((?:[0-9]+|[A-Z])\.[0-9]+)\s")
+
+
+def exercise_numbers(page_section: tuple[str, ...],
+                     headings: list[str | None]) -> list[tuple[str, ...]]:
+    """The numbers of a page's exercises: thesis section and place, ``(2, 1, 3)`` = 2.1.3.
+
+    A page that practises one section (``ex_2_1_geometry``, section 2.1) numbers its exercises
+    2.1.1, 2.1.2, ...; a page that practises a whole chapter or appendix (``ex_3_constraints``,
+    ``ex_a_foundations``) numbers each exercise by the section heading above it ("3.2
+    Optimality criteria" -> 3.2.1, 3.2.2, ...), so that every exercise number has the same
+    form: section, then place. ``headings`` holds, for each exercise in page order, the title
+    of the section it is in (or ``None``).
+    """
+    counts: dict[tuple[str, ...], int] = {}
+    out = []
+    for heading in headings:
+        section = page_section
+        m = SECTION_HEADING.match(heading or "")
+        if len(page_section) == 1 and m and m.group(1).split(".")[0] == page_section[0]:
+            section = tuple(m.group(1).split("."))
+        counts[section] = counts.get(section, 0) + 1
+        out.append((*section, str(counts[section])))
+    return out
+
+
+def _section_title(node: nodes.Node) -> str | None:
+    n = node.parent
+    while n is not None and not isinstance(n, nodes.section):
+        n = n.parent
+    if n is None or not len(n) or not isinstance(n[0], nodes.title):
+        return None
+    return n[0].astext()
+
+
 def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
     """After Sphinx numbered everything, put the thesis numbers in place, and give the book's
     own figures their section-and-letter numbers."""
@@ -132,8 +169,12 @@ def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
                 section = exercise_section(docname)
                 if section is not None:
                     # Sphinx numbered them in page order
-                    for k, node_id in enumerate(sorted(numbers, key=numbers.get)):
-                        numbers[node_id] = (*section, str(k + 1))
+                    ids = sorted(numbers, key=numbers.get)
+                    doctree = env.get_doctree(docname)
+                    headings = [_section_title(doctree.ids[i]) if i in doctree.ids else None
+                                for i in ids]
+                    for node_id, number in zip(ids, exercise_numbers(section, headings)):
+                        numbers[node_id] = number
                 continue
             own = []
             for node_id in list(numbers):

@@ -342,15 +342,16 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
 def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.Figure:
     """Figure 2.3: robot and camera frames with the horizon plane (left), and the image (right).
 
-    Drawn for the book's column: the 3-D panel has three ticks per axis (no colliding tick
-    labels) and gets the wider share of the figure.
+    Drawn for the book's column: the 3-D panel has at most three ticks per axis, two on y (no
+    colliding tick labels, the y label clear of them), and gets the wider share of the figure.
 
     Parameters
     ----------
     cam : Camera
         The camera whose frame, horizon plane and image are drawn.
     axis_length : float, optional
-        The length of the frames' axis arrows (mm).
+        The length of the camera frame's axis arrows (mm); the robot frame's are 0.6 of it,
+        so that the label of z_R stays clear of the camera frame above it.
 
     Returns
     -------
@@ -361,7 +362,8 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
     grid = fig.add_gridspec(1, 2, width_ratios=[1.2, 1.0])
     ax = fig.add_subplot(grid[0, 0], projection="3d")
     o = cam.pose.omega
-    draw_frame_3d(ax, (0, 0, 0), np.eye(3), axis_length, ("$x_R$", "$y_R$", "$z_R$"))
+    # the robot frame's arrows shorter: z_R's label stays below the camera frame's origin
+    draw_frame_3d(ax, (0, 0, 0), np.eye(3), 0.6 * axis_length, ("$x_R$", "$y_R$", "$z_R$"))
     draw_frame_3d(ax, o, cam.rotation, axis_length, ("$x_C$", "$y_C$", "$z_C$"))
     ax.plot([0, o[0]], [0, o[1]], [0, o[2]], color="0.5", ls=":")
     # ground grid and horizon plane patch
@@ -383,14 +385,14 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
     ax.set_zlim(0, z_top)
     ax.set_box_aspect((800, 600, z_top), zoom=1.1)
     ax.view_init(elev=16, azim=-120)
-    # three ticks an axis, off the box's corners: at the column's width more would collide
+    # three ticks an axis (two on y), off the box's corners: at the column's width more collide
     ax.set_xticks([0, 300, 600])
-    ax.set_yticks([-200, 0, 200])
+    ax.set_yticks([-200, 200])
     step = 50 * math.floor(z_top / 100)
     ax.set_zticks([0, step, 2 * step])
     ax.tick_params(pad=0)
     ax.set_xlabel("x (mm)", labelpad=2)
-    ax.set_ylabel("y (mm)", labelpad=0)
+    ax.set_ylabel("y (mm)", labelpad=6)
     ax.set_zlabel("z (mm)", labelpad=-2)
     ax.set_title("frames R and C, horizon plane")
     ax2 = fig.add_subplot(grid[0, 1])

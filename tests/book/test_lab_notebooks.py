@@ -83,7 +83,7 @@ def test_references_to_other_pages_become_links_with_their_numbers(copies):
     ex = _markdown(copies["exercises/ex_2_1_geometry"])
     assert "[(2.2)](../book/ch2_1_geometry.ipynb#eq-2-2)" in ex
     ch3 = _markdown(copies["book/ch3_constraints"])
-    assert "[Exercise 3.1](../exercises/ex_3_constraints.ipynb#ex-net-segment)" in ch3
+    assert "[Exercise 3.1.1](../exercises/ex_3_constraints.ipynb#ex-net-segment)" in ch3
     # a reference within the page stays a role (jupyterlab-myst resolves it)
     assert "{eq}`eq-3-12`" in ch3
     # citations as author and year, linked to the bibliography
@@ -202,3 +202,15 @@ def test_sync_never_overwrites_a_file_it_did_not_write(tmp_path):
     report = ln.sync(root, out, quiet=True)
     assert "book/ch9" in report["kept"]
     assert _cell_sources(out / "book" / "ch9.ipynb") == ["mine = True"]
+
+
+def test_math_macros_are_written_out_for_katex():
+    """The book's macros (_config.yml, issue 23) reach the Lab copy expanded: KaTeX in
+    jupyterlab-myst does not know \\Amb or \\IK."""
+    macros = ln.math_macros(ROOT)
+    assert macros["Amb"] == r"\operatorname{Amb}" and macros["IK"] == r"\operatorname{IK}"
+    assert ln.expand_macros(r"$\Amb(P) \le \IK + \Ambig$", macros) == (
+        r"$\operatorname{Amb}(P) \le \operatorname{IK} + \Ambig$")
+    nb = ln.lab_notebook(ROOT, "book/ch3_constraints", ln.index_book(ROOT))
+    md = "\n".join(c.source for c in nb.cells if c.cell_type == "markdown")
+    assert not re.search(r"\\(?:Amb|IK|atantwo)(?![A-Za-z])", md)

@@ -55,3 +55,18 @@ def test_other_ids_keep_sphinx_numbers(ext, node_id):
 def test_exercise_pages_number_by_their_section(ext, docname, section):
     """Exercises are numbered by the section their page practises: Exercise 2.1.3, A.2."""
     assert ext.exercise_section(docname) == section
+
+
+def test_exercises_are_numbered_by_section_and_place(ext):
+    """One scheme for every exercise: thesis section, then place in it (issue 23). A page for
+    one section counts through; a page for a chapter counts within each "## 3.2 ..." heading."""
+    assert ext.exercise_numbers(("2", "1"), [None, "whatever", None]) == [
+        ("2", "1", "1"), ("2", "1", "2"), ("2", "1", "3")]
+    headings = ["3.1 Formal definition", "3.1 Formal definition", "3.2 Optimality criteria",
+                "3.4 Interval constraints", "3.4 Interval constraints"]
+    assert ext.exercise_numbers(("3",), headings) == [
+        ("3", "1", "1"), ("3", "1", "2"), ("3", "2", "1"), ("3", "4", "1"), ("3", "4", "2")]
+    assert ext.exercise_numbers(("A",), ["A.2 Odometry", "A.3 The arc tangent"]) == [
+        ("A", "2", "1"), ("A", "3", "1")]
+    # a heading of another chapter does not renumber the page's exercises
+    assert ext.exercise_numbers(("3",), ["2.1 Something", None]) == [("3", "1"), ("3", "2")]

@@ -31,7 +31,7 @@ def test_count_refuses_what_is_no_count(bad):
 
 
 @pytest.mark.parametrize("share, want", [
-    (0.0, "0.0 %"), (0.0004, "less than 0.1 %"), (0.123, "12.3 %"), (1.0, "100.0 %"),
+    (0.0, "0 %"), (0.0004, "less than 0.1 %"), (0.123, "12.3 %"), (1.0, "100 %"),
     (0.99996, "more than 99.9 %"), (0.5, "50.0 %"),
 ])
 def test_percent_never_says_zero_for_a_nonzero_share(share, want):

@@ -116,7 +116,8 @@ def number(x: float, digits: int = 3) -> str:
 
 def percent(share: float, decimals: int = 1) -> str:
     """A share (0.123) as a percentage (``"12.3 %"``); one that rounds to zero is said as
-    ``"less than 0.1 %"``, and a share just under one as ``"more than 99.9 %"``.
+    ``"less than 0.1 %"``, a share just under one as ``"more than 99.9 %"``, and exactly 0 and
+    1 as ``"0 %"`` and ``"100 %"``.
 
     Parameters
     ----------
@@ -136,6 +137,8 @@ def percent(share: float, decimals: int = 1) -> str:
         raise ValueError(f"decimals = {decimals!r} must lie in [0, 3]")
     step = 10.0 ** -decimals
     p = 100.0 * s
+    if p in (0.0, 100.0):
+        return f"{p:.0f} %"
     if 0 < p < 0.5 * step:
         return f"less than {step:.{decimals}f} %"
     if 100 - 0.5 * step < p < 100:

@@ -1121,13 +1121,13 @@ def format_table(summary: Sequence[dict[str, Any]]) -> str:
         If ``summary`` is not a sequence.
     """
     rs = v.sequence("summary", summary, "rows of summarize_study")
-    head = (f"{'problem':<8}{'solver':<9}{'res mm':>7}{'n':>5}{'truth %':>9}"
-            f"{'vol/exact':>10}{'comp (exact)':>14}{'boxes':>8}{'ms':>9}")
+    head = (f"{'problem':<8}{'solver':<8}{'res mm':>7}{'n':>5}{'truth %':>8}"
+            f"{'vol/exact':>10}{'comp (exact)':>13}{'boxes':>8}{'ms':>9}")
     lines = [head, "-" * len(head)]
     for r in rs:
         comp = f"{r['components']:.1f} ({r['components_exact']:.1f})"
-        lines.append(f"{r['kind']:<8}{r['solver']:<9}{r['resolution']:>7.0f}{r['n']:>5d}"
-                     f"{r['truth_pct']:>9.1f}{r['volume_ratio']:>10.2f}{comp:>14}"
+        lines.append(f"{r['kind']:<8}{r['solver']:<8}{r['resolution']:>7.0f}{r['n']:>5d}"
+                     f"{r['truth_pct']:>8.1f}{r['volume_ratio']:>10.2f}{comp:>13}"
                      f"{r['boxes']:>8.0f}{r['time_ms']:>9.1f}")
     return "\n".join(lines)
 
