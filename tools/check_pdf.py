@@ -17,6 +17,8 @@ _toc.yml):
 * the text has no "??" (LaTeX's mark of an unresolved reference), and LaTeX's log reports no
   undefined reference or citation, no multiply-defined label, no missing character and no
   pending rerun;
+* LaTeX's log has no overfull box wider than ``OVERFULL_PT`` (20 pt): outputs, tables and
+  equations stay inside the page;
 * the page count lies in PAGES (a sanity bound: far fewer pages mean missing chapters or
   outputs, far more runaway outputs).
 
@@ -47,6 +49,19 @@ LOG_PROBLEMS = [
     (re.compile(r"Missing character: There is no .*"), "missing character"),
     (re.compile(r"Rerun to get (?:cross-references|outlines) right"), "rerun pending"),
 ]
+
+
+#: an overfull box wider than this runs visibly into the margin (a long output line, a wide
+#: table or equation): the PDF check fails on it (issue 23)
+OVERFULL_PT = 20.0
+OVERFULL = re.compile(r"^Overfull \\hbox \((\d+(?:\.\d+)?)pt too wide\)([^\n]*)", re.M)
+
+
+def overfull_boxes(log_text: str, limit: float = OVERFULL_PT) -> list[str]:
+    """LaTeX's overfull horizontal boxes wider than ``limit`` pt: "25.3pt: in paragraph at
+    lines 4101--4104"."""
+    return [f"{float(w):.1f}pt:{where}" for w, where in OVERFULL.findall(log_text)
+            if float(w) > limit]
 
 
 def toc_pages() -> list[pathlib.Path]:
@@ -168,6 +183,11 @@ def main(argv: list[str] | None = None) -> int:
         hits = rx.findall(log_text)
         if hits:
             failures.append(f"LaTeX log: {len(hits)} × {what}, e.g. {hits[0]!r}")
+    wide = overfull_boxes(log_text)
+    report.append(f"{'overfull':10s} {len(wide)} boxes wider than {OVERFULL_PT:.0f} pt")
+    if wide:
+        failures.append(f"{len(wide)} overfull boxes wider than {OVERFULL_PT:.0f} pt (into the "
+                        f"margin): {'; '.join(wide[:8])}")
     # every figure over an executed image: at least as many raster images (not counting their
     # alpha masks) as the sources have figures (glued tables, tab-*, have none)
     images = [line.split() for line in run("pdfimages", "-list", str(pdf)).splitlines()[2:]]
