@@ -370,3 +370,24 @@ def test_reads_at_1280px(visit, path):
     if found["contrast"]:
         problems.append(f"captions below 4.5:1 contrast: {found['contrast'][:3]}")
     assert not problems, f"{path}: " + "; ".join(problems)
+
+
+# ----------------------------------------------------------------------- placeholders
+
+PLACEHOLDERS = [
+    ("another project's Binder", re.compile(r"binder-examples|jupyter-stacks-datascience")),
+    ("a placeholder repository", re.compile(r"worldmodel-book/worldmodel|<this repository>")),
+    ("a placeholder sentence", re.compile(r"address is a placeholder", re.I)),
+]
+
+
+@pytest.mark.parametrize("path", PAGES, ids=_rel)
+def test_no_page_pretends_an_address(path):
+    """While ``repository.url`` in _config.yml is empty, no page has a repository or launch
+    button, a clone command with a made-up address, or another project's Thebe/Binder."""
+    html = path.read_text(encoding="utf-8")
+    bad = [what for what, rx in PLACEHOLDERS if rx.search(html)]
+    s = BeautifulSoup(html, "html.parser")
+    if s.select('a[href*="mybinder.org/v2"], .btn-launch, [title="Source repository"]'):
+        bad.append("a launch or repository button")
+    assert not bad, f"{_rel(path)}: {bad}"
