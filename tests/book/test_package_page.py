@@ -1,6 +1,7 @@
-"""The package page's module table (book/package.md, "Which module holds which part of the
-thesis") names only what exists: every name of a row is public in one of the modules that row
-names."""
+"""The package page (book/package.md): its module table ("Which module holds which part of the
+thesis") names only what exists -- every name of a row is public in one of the modules that row
+names --, and its thesis index counts the tests that name each item as the project's ledger
+check does, in tables that fit the page's column."""
 from __future__ import annotations
 
 import importlib
@@ -11,14 +12,16 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 
 
 def table_rows() -> list[tuple[list[str], list[str]]]:
+    """The rows of the module table as (the row's modules, its names): a row's second cell lists
+    its modules (without the package's name), a colon, then its names."""
     text = (ROOT / "book" / "package.md").read_text(encoding="utf-8")
-    start = text.index("| thesis | module | main names |")
+    start = text.index("| thesis | modules of `worldmodel`: their main names |")
     rows = []
     for line in text[start:].splitlines()[2:]:
         if not line.startswith("|"):
             break
-        modules, names = line.split("|")[2:4]
-        rows.append((re.findall(r"`(worldmodel[\w.]*)`", modules),
+        modules, names = re.split(r"(?<=`):\s", line.split("|")[2], maxsplit=1)
+        rows.append(([f"worldmodel.{m}" for m in re.findall(r"`([\w.]+)`", modules)],
                      [n.split(".")[0] for n in re.findall(r"`([\w.]+)`", names)]))
     return rows
 
