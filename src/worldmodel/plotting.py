@@ -466,9 +466,9 @@ def _arc(ax: Axes, centre: ArrayLike, radius: float, a0: float, a1: float, label
 def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Figure:
     """Figure 2.4: the tilt and the ball as reference object, from a camera and a ball.
 
-    Left: side view with the tilt beta, the vertical angle gamma of the ball centre in the
+    Top: side view with the tilt beta, the vertical angle gamma of the ball centre in the
     image (measured by projecting it with ``cam``), the bearing angle pi/2 - beta + gamma to
-    the vertical, d and q. Right: the ball's angular radius alpha, sin(alpha) = rho/q (2.17).
+    the vertical, d and q. Bottom: the ball's angular radius alpha, sin(alpha) = rho/q (2.17).
 
     Parameters
     ----------
@@ -492,7 +492,10 @@ def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Fig
     gamma = math.atan((k.cy - v) / k.fy)                 # above the optical axis, as measured
     q = float(np.linalg.norm(centre - cam.pose.omega))
     alpha = math.asin(rho / q)
-    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.4), gridspec_kw={"width_ratios": [1.6, 1]})
+    # stacked: side by side, the angular radius would be under 300 px wide in the site's
+    # 700 px column (issue 23)
+    fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.0, 6.2),
+                                  gridspec_kw={"height_ratios": [1.15, 1.0]})
     _side_view_axes(ax, 1.1 * ball_distance, 2.2 * h)
     c = np.array([0.0, h])
     ax.plot(*c, "ko")
@@ -513,7 +516,7 @@ def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Fig
                 ha="center", va="top")
     ax.text(0.55 * ball_distance, h - 0.55 * (h - rho) + 0.05 * h, "q", color="C1")
     ax.set_title(f"tilt β = {math.degrees(beta):.0f}°, γ = {math.degrees(gamma):.1f}°")
-    # right: angular radius
+    # bottom: angular radius
     ax2.set_aspect("equal")
     ax2.axis("off")
     ax2.plot(0, 0, "ko")
@@ -530,7 +533,7 @@ def draw_ball_geometry(cam: Camera, ball_distance: float, rho: float) -> plt.Fig
     ax2.text(0.5, -0.08, "q", ha="center")
     _arc(ax2, (0, 0), 0.3, 0, a_draw, "α", color="k")
     ax2.set_xlim(-0.15, 1.4)
-    ax2.set_ylim(-0.6, 0.6)
+    ax2.set_ylim(-0.45, 0.45)
     ax2.set_title(f"angular radius α = {math.degrees(alpha):.2f}°\n(drawn enlarged)")
     fig.tight_layout()
     return fig

@@ -585,8 +585,11 @@ def _project_literal(omega: Array, d: Array) -> Array:
     length = np.linalg.norm(d, axis=-1)
     on = np.abs(dz) <= HORIZON_EPS * length
     if np.any(on):
-        raise HorizonError(f"{int(np.count_nonzero(on))} ray(s) lie in the horizon plane "
-                           f"((R p~)_z = {v.show(dz[on])}): (2.14) is singular")
+        n, z = int(np.count_nonzero(on)), dz[on]
+        rays = "1 ray lies" if n == 1 else f"{n} rays lie"
+        shown = v.show(float(z[0])) if n == 1 else v.show(z)
+        raise HorizonError(f"{rays} in the horizon plane ((R p~)_z = {shown}): "
+                           "(2.14) is singular")
     out = omega - (omega[2] / dz)[..., None] * d
     out[..., 2] = 0.0
     return out
