@@ -15,7 +15,7 @@ def table_rows() -> list[tuple[list[str], list[str]]]:
     """The rows of the module table as (the row's modules, its names): a row's second cell lists
     its modules (without the package's name), a colon, then its names."""
     text = (ROOT / "book" / "package.md").read_text(encoding="utf-8")
-    start = text.index("| thesis | modules of `worldmodel`: their main names |")
+    start = text.index("| thesis | modules of `worldmodel`: a few of their names |")
     rows = []
     for line in text[start:].splitlines()[2:]:
         if not line.startswith("|"):

@@ -197,8 +197,10 @@ MACHINE_PHRASES = [
 ]
 
 
-@pytest.mark.parametrize("path", PAGES, ids=_rel)
+@pytest.mark.parametrize("path", CHAPTERS, ids=_rel)
 def test_prose_has_no_machine_made_phrases(path):
+    """(The API reference is left out: its docstrings say "the angle(s)" of an array_like
+    argument and show defaults such as ``rtol=1e-12``, as numpy's do.)"""
     text = prose(path)
     bad = [f"{what}: …{text[max(0, m.start() - 40):m.end() + 20]}…"
            for what, rx in MACHINE_PHRASES for m in rx.finditer(text)]
@@ -326,10 +328,15 @@ def test_reads_at_1280px(visit, path):
         out.page = document.documentElement.scrollWidth;
         for (const td of article.querySelectorAll('td')) {
             if (!visible(td) || td.closest('.wm-explorer')) continue;
+            // the cell's own lines of text (not the row's height): the distinct line boxes
+            // of its contents
             const lh = parseFloat(getComputedStyle(td).lineHeight) || 24;
-            const pad = parseFloat(getComputedStyle(td).paddingTop) +
-                        parseFloat(getComputedStyle(td).paddingBottom);
-            const lines = Math.round((td.clientHeight - pad) / lh);
+            const range = document.createRange();
+            range.selectNodeContents(td);
+            const bottoms = [...range.getClientRects()].filter((r) => r.width > 0)
+                .map((r) => r.bottom).sort((a, b) => a - b);
+            let lines = 0, last = -1e9;
+            for (const b of bottoms) { if (b - last > 0.5 * lh) { lines += 1; last = b; } }
             if (lines >= 5 && !td.querySelector('img, svg, mjx-container, table, details, pre'))
                 out.cells.push(`${lines} lines: ` + td.textContent.trim().slice(0, 50));
         }

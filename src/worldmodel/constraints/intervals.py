@@ -530,7 +530,7 @@ class BoxUnion:
     def projection_box(self) -> Array | None:
         r"""``I_{v1}(M) x ... x I_{vk}(M)`` as a ``(k, 2)`` array (None if empty).
 
-        By Satz 3.4.1 (2) this product of projection intervals is the minimal conservative
+        By Theorem 3.4.1 (2) this product of projection intervals is the minimal conservative
         interval containing ``M``; it is the interval hull (3.40) of the boxes, see
         :meth:`hull`.
 

@@ -301,7 +301,7 @@ def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None,
     r"""Inconsistency measure ``IK(C) = min{s | P_C(s) ≠ ∅}`` (3.11), Def. 3.2.2.
 
     Inconsistency measure ``IK(C) = min{s | P_C(s) ≠ ∅}`` (3.11), Def. 3.2.2, computed by
-    Korollar 3.2.2 as ``IK(C) = min_p sum_i d(p, C_i)`` (3.12).
+    Corollary 3.2.2 as ``IK(C) = min_p sum_i d(p, C_i)`` (3.12).
 
     Strategy. ``f(p) = d^(p, C)`` (3.9) is convex for convex constraints (discs, boxes,
     half-spaces, segments) but has kinks, flat valleys and -- for rings and unions of boxes --
@@ -558,7 +558,7 @@ def solution_sample(net: ConstraintNet | Sequence[Constraint], s: float, bounds:
                     rng: np.random.Generator, *, method: str = "grid", tol: float = 0.0) -> Array:
     r"""A finite sample of ``P_C(s) = {p | d^(p, C) <= s}`` (3.10) inside ``bounds``.
 
-    ``s = 0`` samples the solution set ``⋂ C`` (Korollar 3.2.1); ``s = IK(C)`` the best estimate
+    ``s = 0`` samples the solution set ``⋂ C`` (Corollary 3.2.1); ``s = IK(C)`` the best estimate
     ``P_C(IK(C))`` of §3.2.3, whose ambiguity figure 3.3 plots. ``P_C(IK)`` often has no
     interior (e.g. the segment (3.13)), so a grid rarely hits it: use ``tol > 0`` to sample
     ``P_C(s + tol)`` instead.

@@ -150,7 +150,7 @@ def propagate_intersection(D: BoxUnion, C: Constraint) -> BoxUnion:
     r"""``d(D, C) = D ∩ C`` -- the exact intersection (3.28).
 
     ``d(D, C) = D ∩ C`` -- the exact intersection (3.28), for constraints that are unions of
-    boxes (:class:`UnionConstraint`, :class:`BoxConstraint`) or points; Korollar 3.3.1.
+    boxes (:class:`UnionConstraint`, :class:`BoxConstraint`) or points; Corollary 3.3.1.
 
     Other constraints have no exact box representation: use :func:`propagate_minc`.
 
@@ -185,7 +185,7 @@ def propagate_minc(D: BoxUnion, C: Constraint) -> BoxUnion:
     r"""``d(D, C) = d_minc(D, C)`` (Def. 3.4.1), i.e. :meth:`Constraint.propagate_box`.
 
     ``d(D, C) = d_minc(D, C)`` (Def. 3.4.1), i.e. :meth:`Constraint.propagate_box`: per box
-    of ``D`` the product of the projection intervals of ``D ∩ C`` (Satz 3.4.1); conservative.
+    of ``D`` the product of the projection intervals of ``D ∩ C`` (Theorem 3.4.1); conservative.
 
     Parameters
     ----------
@@ -405,7 +405,7 @@ def mci(net: ConstraintNet | Sequence[Constraint], domain: BoxUnion, *,
     ``C``: ``D(v) <- I_v(D ∩ C)`` for every variable and ``D <- D(v_1) x ... x D(v_k)`` (printed
     ``D(v_n)``), i.e. ``D <- d_minc(D, C)`` (:meth:`Constraint.propagate_box`); ``s <- s + 1``.
     On a union ``D`` every box is propagated (the extension of §3.4.1); union constraints keep
-    their pieces (3.28). An empty result means the net is inconsistent (Satz 3.3.1, 2.).
+    their pieces (3.28). An empty result means the net is inconsistent (Theorem 3.3.1, 2.).
 
     Parameters
     ----------

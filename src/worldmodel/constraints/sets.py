@@ -102,7 +102,7 @@ class Constraint(ABC):
     def propagate_box(self, box: BoxUnion) -> BoxUnion:
         r"""Minimal conservative interval propagation ``d_minc(D, C)`` (Def. 3.4.1), per box.
 
-        For one box ``D`` the result is the smallest box containing ``D ∩ C``, i.e. by Satz 3.4.1
+        For one box ``D`` the result is the smallest box containing ``D ∩ C``, i.e. by Theorem 3.4.1
         the product of the projection intervals (Def. 3.4.2)
 
         .. math:: d_{minc}(D, C) = I_{v_1}(D \cap C) \times \dots \times I_{v_k}(D \cap C),
@@ -424,7 +424,7 @@ class UnionConstraint(Constraint):
         intersection ``D ∩ iota`` kept as a union (pairs in row-major order, empty ones
         dropped). ``distributive=False``: per box ``I`` of ``D`` the single box
         ``d_minc(I, iota) = I_{v_1}(I ∩ iota) x ... x I_{v_k}(I ∩ iota)`` (Def. 3.4.1,
-        Satz 3.4.1).
+        Theorem 3.4.1).
 
         Parameters
         ----------

@@ -217,9 +217,11 @@ def ground_intersection(omega: ArrayLike, rotation: ArrayLike, p_tilde: ArrayLik
     length = np.linalg.norm(d, axis=-1)
     bad = dz >= -HORIZON_EPS * length
     if np.any(bad):
+        n, share = int(np.count_nonzero(bad)), np.round(dz[bad] / length[bad], 4) + 0.0
+        rays = "the ray lies" if n == 1 else f"{n} rays lie"
+        shown = f"{float(share[0]):.4g}" if n == 1 else v.show(share)
         raise HorizonError(
-            f"{int(np.count_nonzero(bad))} ray(s) lie on or above the horizon "
-            f"((R p~)_z = {v.show(np.round(dz[bad] / length[bad], 9) + 0.0)} of the ray's length, "
+            f"{rays} on or above the horizon ((R p~)_z = {shown} of the ray's length, "
             f"not below -{HORIZON_EPS:g}): no ground point"
         )
     with np.errstate(over="ignore", invalid="ignore"):
