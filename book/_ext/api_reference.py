@@ -166,6 +166,14 @@ def link_thesis_items(app: Sphinx, what: str, name: str, obj: Any, options: Any,
 _LINK: list = []
 
 
+def always_reread(app: Sphinx, env: Any, added: set[str], changed: set[str],
+                  removed: set[str]) -> list[str]:
+    """The reference pages are read afresh by every build: what they hold depends on the
+    builder (HTML: the reference; LaTeX: one sentence), and the HTML and LaTeX builds share
+    one doctree cache, so a page read for one would otherwise be reused by the other."""
+    return [d for d in env.found_docs if d.startswith("book/api/") and d != "book/api/index"]
+
+
 def builder_inited(app: Sphinx) -> None:
     _LINK[:] = [_link(held_labels())]
 
@@ -236,6 +244,7 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("missing-reference", resolve_short_names)
     app.add_directive("api-modules", ApiModules)
     app.connect("builder-inited", builder_inited)
+    app.connect("env-get-outdated", always_reread)
     # after numpydoc (priority 500) has turned the sections into reST
     app.connect("autodoc-process-docstring", link_thesis_items, priority=600)
     return {"version": "1.0", "parallel_read_safe": True, "parallel_write_safe": True}
