@@ -163,6 +163,9 @@ PREAMBLE = r"""
    \colorlet{VerbatimColor}{CodeBlockOutputColor}%
    \begin{adjustwidth}{20pt}{}}
   {\end{adjustwidth}}
+% names in running text break after their underscores (the package page's thesis index lists
+% test functions such as test_bad_input_is_refused_by_name): no line runs into the margin
+\AtBeginDocument{\DeclareRobustCommand{\_}{\textunderscore\allowbreak}}
 % End of book/_ext/latex_numbers.py %
 """
 
