@@ -58,10 +58,10 @@ OVERFULL_PT = 20.0
 OVERFULL = re.compile(r"^Overfull \\hbox \((\d+(?:\.\d+)?)pt too wide\)([^\n]*)", re.M)
 
 
-#: the PDF still has overfull boxes wider than OVERFULL_PT (the package page's test lists and
-#: tables, long inline code in chapters 1 and 2.1): they are reported, and fail the check only
-#: with --strict, until they are fixed (issue 23)
-OVERFULL_KNOWN = True
+#: set to True while the PDF is known to have overfull boxes wider than OVERFULL_PT: they are
+#: then reported and fail the check only with --strict. The book has none (issue 23: 130 when
+#: the API reference was printed, 85 without it, 0 after the fixes), so they fail it.
+OVERFULL_KNOWN = False
 
 
 def overfull_boxes(log_text: str, limit: float = OVERFULL_PT) -> list[str]:

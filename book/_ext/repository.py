@@ -35,12 +35,14 @@ def configure(app: Sphinx, config: Config) -> None:
         options["use_repository_button"] = False
         options["launch_buttons"] = {}
         options.pop("repository_url", None)
-        # sphinx-thebe: no configuration in the pages, no Thebe script
+        # sphinx-thebe: no configuration in the pages, no Thebe script (its style sheet, which
+        # every page links, is still copied by its builder-inited handler)
         import sphinx_thebe
 
-        for event, listeners in app.events.listeners.items():
+        unwanted = {sphinx_thebe.init_thebe_core, sphinx_thebe.update_thebe_context}
+        for listeners in app.events.listeners.values():
             for listener in list(listeners):
-                if getattr(listener.handler, "__module__", "") == sphinx_thebe.__name__:
+                if listener.handler in unwanted:
                     app.disconnect(listener.id)
     config.html_theme_options = options
 
