@@ -19,18 +19,13 @@ export JUPYTER_PATH := $(CURDIR)/$(VENV)/share/jupyter
 # NB: never export MPLBACKEND here - the kernels inherit it and figures vanish.
 
 JB_FLAGS := -W -n --keep-going
-# CI and `make test` execute every chapter afresh (execute_notebooks: force, in a generated
-# _config.ci.yml beside _config.yml so that its relative paths still hold); a plain `make book`
-# lets jupyter-cache skip unchanged chapters.
-# `make test` sets FORCE=1 too: the chapters it checks (tests/book) must have been executed by
-# this very build, not restored from jupyter-cache (whose restored notebooks carry no outputs).
-ifeq ($(CI),true)
-FORCE := 1
-endif
-# SOLUTIONS=0 (`make book SOLUTIONS=0`, `make pdf SOLUTIONS=0`): the book without the exercises'
-# worked solutions, for handing out (sphinx-exercise's hide_solutions; book/_ext/solutions.py
-# makes it hide the gated solutions too). Their cells still run, so the answers are checked.
-CONFIG_OPTS := $(if $(filter 1,$(FORCE)),--force) $(if $(filter 0,$(SOLUTIONS)),--no-solutions)
+# Every chapter is executed once per change: tools/execute_chapters.py runs the notebooks the
+# build's jupyter-cache (_build/.jupyter_cache) does not hold yet, two at a time (one kernel per
+# core), and the build (`execute_notebooks: cache`) then takes them all from the cache, as the
+# PDF build after it does. FORCE=1 (`make test`) empties the cache, the doctrees and
+# _build/jupyter_execute first: every chapter is executed afresh by this build, and the
+# notebooks tests/book checks are this build's.
+CONFIG_OPTS := $(if $(filter 0,$(SOLUTIONS)),--no-solutions)
 ifneq ($(strip $(CONFIG_OPTS)),)
 JB_CONFIG := --config _config.ci.yml
 endif
@@ -82,30 +77,42 @@ vendor: $(STAMP)
 # jupyter-cache keys on the notebooks only: when the package changed, execute afresh
 define FRESH_CACHE
 	@mkdir -p _build
-	@if [ -f _build/.src-stamp ] && [ -n "$$(find src book/_ext -name '*.py' -newer _build/.src-stamp | head -1)" ]; then \
+	@if [ "$(FORCE)" = 1 ]; then echo "FORCE=1: executing every chapter afresh"; \
+		rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute; \
+	elif [ -f _build/.src-stamp ] && [ -n "$$(find src book/_ext -name '*.py' -newer _build/.src-stamp | head -1)" ]; then \
 		echo "src/ changed since the last build: re-executing every chapter"; \
 		rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute; fi
 	$(if $(JB_CONFIG),$(BIN)/python tools/book_config.py $(CONFIG_OPTS) > _config.ci.yml)
+	$(BUILD_ENV) $(BIN)/python tools/execute_chapters.py
+endef
+
+# the build, its log in _build/<name>.log, and how many notebooks it executed itself (after
+# tools/execute_chapters.py, none: a chapter that failed there is executed and reported here)
+define JB_BUILD
+	set -o pipefail; $(BUILD_ENV) $(BIN)/jupyter-book build . $(1) $(JB_FLAGS) $(JB_CONFIG) \
+		2>&1 | tee _build/$(2).log
+	@echo "$(2): the build executed $$(grep -c 'Executed notebook' _build/$(2).log) notebooks," \
+		"took $$(grep -c 'Using cached notebook' _build/$(2).log) from jupyter-cache"
 endef
 
 book: install vendor
 	$(FRESH_CACHE)
-	$(BUILD_ENV) $(BIN)/jupyter-book build . $(JB_FLAGS) $(JB_CONFIG)
+	$(call JB_BUILD,,book-build)
 	@touch _build/.src-stamp
 	@echo
 	@echo "The book is at: file://$(CURDIR)/_build/html/index.html"
 
 # The PDF edition: the whole book through LaTeX with xelatex (jupyter-book's pdflatex builder;
 # book/_ext/latex_numbers.py writes the thesis' numbers into the LaTeX), then its check
-# (tools/check_pdf.py). After `make book` it reuses the executed notebooks from jupyter-cache
-# (about 2 minutes: Sphinx's LaTeX writer and three xelatex runs); from scratch, or with
-# FORCE=1 (CI), it executes every chapter as `make book` does (about 3 minutes more).
+# (tools/check_pdf.py). After `make book` or `make test` it reuses the executed notebooks from
+# jupyter-cache (about 2 minutes: Sphinx's LaTeX writer and three xelatex runs); from scratch it
+# executes every chapter first as `make book` does.
 # html_extra_path's _build/vendor only matters for HTML; an empty one keeps -W quiet.
 pdf: install
 	$(FRESH_CACHE)
 	@mkdir -p _build/vendor
 	@date +%s > _build/.pdf-start
-	$(BUILD_ENV) $(BIN)/jupyter-book build . --builder pdflatex $(JB_FLAGS) $(JB_CONFIG)
+	$(call JB_BUILD,--builder pdflatex,pdf-build)
 	@touch _build/.src-stamp
 	@echo "make pdf took $$(( $$(date +%s) - $$(cat _build/.pdf-start) )) s"; rm -f _build/.pdf-start
 	$(MAKE) pdf-check
@@ -125,16 +132,23 @@ bench-record: $(STAMP)
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/unit -q
 
-# nbval executes the chapters itself (no book build needed): for a chapter just edited
+# nbval reruns every chapter of the last build once, cell by cell in a fresh kernel, and compares
+# each cell's text outputs -- printed results, glued numbers -- with the build's
+# (tools/nbval_notebooks.py copies _build/jupyter_execute to _build/nbval; cells tagged `timing`
+# run unchecked; tools/nbval_sanitize.cfg masks memory addresses). Two notebooks at a time.
+NBVAL = $(BUILD_ENV) $(BIN)/python -m pytest --nbval _build/nbval -n 2 --dist loadfile \
+	--nbval-sanitize-with tools/nbval_sanitize.cfg --nbval-cell-timeout 300 -p no:cacheprovider -q
 nbval: install
-	$(BIN)/python -m pytest --nbval-lax -p no:cacheprovider book exercises -q
+	$(BIN)/python tools/nbval_notebooks.py
+	$(NBVAL)
 
 site: $(STAMP)
 	bash tools/ensure_chromium.sh
 	$(BIN)/python -m pytest tests/site -q
 
-# Everything: the book build (-W, zero warnings; it executes every chapter once), then one pytest
-# run over the unit and property tests, the build's executed chapters cell by cell
+# Everything: the book build (-W, zero warnings; it executes every chapter once), then the unit
+# and property tests and the installed package on both cores (pytest-xdist, -n 2), then one
+# pytest run in order over the build's executed chapters cell by cell
 # (tests/book: no cell raised, so every assert held), JupyterLab on two chapters (tests/lab)
 # and the built site. Prints its time.
 test: install
@@ -142,8 +156,12 @@ test: install
 	$(MAKE) book FORCE=1
 	bash tools/ensure_chromium.sh
 	@if [ -x ../shared/tools/thesis-coverage ]; then ../shared/tools/thesis-coverage . ; fi
-	$(BIN)/python -m pytest tests -p no:cacheprovider
-	@echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start
+	@rc=0; \
+	$(BIN)/python -m pytest tests/unit tests/package -p no:cacheprovider -n 2 --durations=25 || rc=1; \
+	$(BIN)/python -m pytest tests/book tests/notebooks tests/site tests/lab -p no:cacheprovider \
+		--durations=15 || rc=1; \
+	$(BIN)/python tools/nbval_notebooks.py && $(NBVAL) || rc=1; \
+	echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start; exit $$rc
 
 # JupyterLab on the chapters (the settings in lab/; tests/lab starts it the same way): it
 # serves the working copy notebooks/ (ignored by git), brought up to date from the book first;

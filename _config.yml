@@ -27,7 +27,8 @@ exclude_patterns:
   - _config.ci.yml
 
 execute:
-  # `make book` passes --config with `force` on CI (CI=true); a cache is fine locally.
+  # tools/execute_chapters.py fills the cache first (two notebooks at a time); the build and the
+  # PDF build take every notebook from it (`make test` empties it first: see the Makefile)
   execute_notebooks: cache
   # per cell (s): the slowest cell takes ~40 s; a lost kernel message fails the build here,
   # naming the chapter and the cell, instead of waiting 15 minutes

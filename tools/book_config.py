@@ -1,8 +1,7 @@
 """Write the build configuration _config.ci.yml from _config.yml (used by the Makefile).
 
-    python tools/book_config.py [--force] [--no-solutions] > _config.ci.yml
+    python tools/book_config.py [--no-solutions] > _config.ci.yml
 
---force         execute every notebook afresh (``execute_notebooks: force``; `make test`, CI)
 --no-solutions  the book without the exercises' worked solutions (sphinx-exercise's
                 ``hide_solutions: true``; `make book SOLUTIONS=0`, `make pdf SOLUTIONS=0`)
 
@@ -32,12 +31,9 @@ def edit(text: str, anchor: str, replacement: str) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--force", action="store_true")
     ap.add_argument("--no-solutions", action="store_true")
     args = ap.parse_args(argv)
     text = (ROOT / "_config.yml").read_text(encoding="utf-8")
-    if args.force:
-        text = edit(text, "  execute_notebooks: cache", "  execute_notebooks: force")
     if args.no_solutions:
         # the sphinx: config: block (the only "  config:" line of _config.yml)
         text = edit(text, "  config:", "  config:\n    hide_solutions: true")

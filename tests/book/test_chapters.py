@@ -11,9 +11,9 @@ itself, for a chapter edited without a build):
 * the executed notebook belongs to the current source: the same code cells, in order;
 * every code cell was executed (an execution count) and produced no error output.
 
-If ``_build/jupyter_execute`` is missing, the tests fail and say to build first. The build must
-have executed the chapters (``make test``, ``make book FORCE=1`` or CI): notebooks that a plain
-``make book`` restored from jupyter-cache are written without their outputs.
+If ``_build/jupyter_execute`` is missing, the tests fail and say to build first. ``make test``
+(``make book FORCE=1``) empties jupyter-cache first, so every notebook checked here was
+executed for this build.
 """
 
 from __future__ import annotations
@@ -82,8 +82,7 @@ def test_cell_ran_without_error(path: pathlib.Path, index: int) -> None:
     assert executed_source.strip() == source[index].strip(), (
         f"{rel} cell {index}: the executed source differs from the chapter -- run `make book`")
     assert cell.get("execution_count") is not None, (
-        f"{rel} cell {index} was not executed in the last build (a plain `make book` restores "
-        "unchanged chapters from its cache without outputs): run `make book FORCE=1`")
+        f"{rel} cell {index} was not executed in the last build: run `make book FORCE=1`")
     errors = [o for o in cell.get("outputs", []) if o.get("output_type") == "error"]
     assert not errors, (f"{rel} cell {index} raised {errors[0].get('ename')}: "
                         f"{errors[0].get('evalue')}")

@@ -1,0 +1,55 @@
+"""Every notebook is executed once per build: by tools/execute_chapters.py, two at a time.
+
+The Makefile runs ``tools/execute_chapters.py`` before ``jupyter-book build`` and keeps the
+build's log in ``_build/book-build.log``. If the pre-execution and the build computed different
+cache keys for a chapter (another reader, other metadata), the build would execute that chapter
+a second time ("Executed notebook" in its log) and the PDF build a third; these tests fail then.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import pathlib
+import re
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+LOG = ROOT / "_build" / "book-build.log"
+
+_spec = importlib.util.spec_from_file_location("execute_chapters",
+                                               ROOT / "tools" / "execute_chapters.py")
+execute_chapters = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(execute_chapters)
+
+
+def _log() -> str:
+    if not LOG.exists():
+        pytest.fail(f"no build log at {LOG}: run `make book` first")
+    return re.sub(r"\x1b\[[0-9;]*m", "", LOG.read_text(encoding="utf-8", errors="replace"))
+
+
+def test_the_toc_notebooks_are_the_chapters_and_exercises():
+    """The pre-execution registers every page with code: each chapter, appendix and exercise
+    page of the table of contents (those tests/book/test_chapters.py checks cell by cell)."""
+    names = {p.relative_to(ROOT).as_posix() for p in execute_chapters.toc_notebooks()}
+    for must in ("book/ch3_constraints.md", "book/ch5_further_work.md", "book/errata.md",
+                 "exercises/ex_a_foundations.md", "book/quickstart.md"):
+        assert must in names, must
+    assert not any(n.startswith(("book/api/", "tests/", "src/")) for n in names)
+
+
+def test_the_build_executed_no_notebook_itself():
+    """The build took every notebook from jupyter-cache: none was executed twice."""
+    log = _log()
+    executed = re.findall(r"^.*Executed notebook.*$", log, flags=re.M)
+    assert not executed, ("the build executed notebooks the pre-execution had run: "
+                          + "; ".join(executed[:3]))
+
+
+def test_the_build_took_what_it_read_from_the_cache():
+    """Every notebook the build read came from jupyter-cache (after `make test`, all of them;
+    after a plain `make book` that re-read one edited chapter, that one)."""
+    log = _log()
+    cached = len(re.findall(r"Using cached notebook", log))
+    assert 1 <= cached <= len(execute_chapters.toc_notebooks()), cached
