@@ -9,8 +9,19 @@ heading) and, where the package has it, the boundary-refining solver ``"refined"
 400/200/100/50 -- it prints per problem: truth contained (%), the median over the truths of
 the volume against the exact set, connected components (those holding exact points in
 parentheses), boxes and the median time per solve; then, per problem and equal resolution,
-which solver is tighter and which faster. The chapter prints the same table for a reduced
-set of truths and resolutions.
+which solver is tighter and which faster, and Codac's finest paving against the package's
+finest cells (:func:`worldmodel.further.solver_comparison.verdicts`). The chapter prints the
+same table for a reduced set of truths and resolutions.
+
+Two more solvers (chapter 5.4): ``"locator"``, the package's covers run through chapter 4's
+``ConstraintLocator`` with its box budget and running-intersection cap
+(:func:`~worldmodel.further.solver_comparison.locator_solve`, cells 400/200/100/50 mm), and
+``"separator"``, Codac's separators paved as one paving per candidate line
+(:func:`~worldmodel.further.solver_comparison.codac_separator_solve`, widths 400/200/100; on
+problem (b) only, the problem the single paving over the union of all lines did not finish).
+``--separator-truths N`` runs the separators on the first N truths only (they take
+seconds per truth at width 100). ``--single SECONDS`` also times that single paving on the first truth of (b) at width 400,
+stopped after SECONDS, and records whether it finished.
 
 Every truth has its own generator, seeded by ``(SEED, problem, index)``, which draws the
 problem and then the dense sample of the exact set. The exact set is sampled inside the
@@ -23,9 +34,13 @@ of the other two).
 Soundness is asserted: every result must contain its truth and every exact sample point.
 
 Run on demand (``make bench``, or ``.venv/bin/python benchmarks/bench_codac.py [N] [kinds]
-[--jobs J] [--solvers package,codac,refined] [--resume]``, e.g. ``bench_codac.py 50 ad``).
+[--jobs J | --scheduler ADDRESS] [--solvers package,codac,refined] [--resume]``, e.g.
+``bench_codac.py 50 ad``; ``--scheduler`` runs the truths on a dask cluster, see
+benchmarks/README.md -- the same rows, as every truth has its own seed).
 The full run takes about 50 minutes on 2 cores: Codac's paving of (b) at width 100 and the
-package's fixed 50 mm cells in (d) take seconds per truth.
+package's fixed 50 mm cells in (d) take seconds per truth. ``--solvers locator,separator
+--record`` adds the two newer solvers' rows to the record without recomputing the
+others (their summary lines are kept from the record).
 """
 
 from __future__ import annotations
@@ -35,11 +50,12 @@ import json
 import os
 import pathlib
 import time
-from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 import numpy as np
 
+import _executor
+from worldmodel.core.parallel import map_tasks
 from worldmodel.further import solver_comparison as sc
 
 SEED = 20110516
@@ -49,14 +65,18 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 OUT = ROOT / "_build" / "bench" / "codac.json"
 RECORD = ROOT / "benchmarks" / "results" / "codac.json"
 REFINED_WIDTHS = (400.0, 200.0, 100.0, 50.0)
+#: the problems the separator solver runs on (the split formulation of problem (b))
+SEPARATOR_KINDS = ("b",)
+ALL_SOLVERS = ("package", "codac", "refined", "locator", "separator")
 
 
 def _truth_rng(kind: str, i: int) -> np.random.Generator:
     return np.random.default_rng([SEED, ord(kind), i])
 
 
-def _solvers(names: list[str]) -> list[tuple[str, float, Any]]:
-    """(solver, resolution, solve(problem)) for every requested solver and resolution."""
+def _solvers(names: list[str], kind: str = "a") -> list[tuple[str, float, Any]]:
+    """(solver, resolution, solve(problem)) for every requested solver and resolution of
+    problem ``kind``."""
     out: list[tuple[str, float, Any]] = []
     if "package" in names:
         for lv in sc.PACKAGE_LEVELS:
@@ -72,19 +92,38 @@ def _solvers(names: list[str]) -> list[tuple[str, float, Any]]:
                              "(solver_comparison.refined_solve)")
         for w in REFINED_WIDTHS:
             out.append(("refined", w, lambda pr, w=w, s=solve: s(pr, w)))
+    if "locator" in names:
+        for lv in sc.PACKAGE_LEVELS:
+            out.append(("locator", sc.package_resolution(lv)[0],
+                        lambda pr, lv=lv: sc.locator_solve(pr, lv)))
+    if "separator" in names and kind in SEPARATOR_KINDS:
+        for e in sc.CODAC_EPS:
+            out.append(("separator", float(e),
+                        lambda pr, e=e: sc.codac_separator_solve(pr, e)))
     return out
+
+
+_WARM: set = set()
+
+
+def _warm_up(names: list[str]) -> None:
+    """Compile (or load) the locator's kernels once per process, outside the timing."""
+    if "locator" in names and "locator" not in _WARM:
+        sc.locator_solve(sc.make_problem("d", np.random.default_rng(0)), 0)
+        _WARM.add("locator")
 
 
 def one_truth(args: tuple[str, int, list[str], set]) -> list[dict[str, Any]]:
     """All requested solves of truth ``i`` of problem ``kind`` (rows already present in
     ``done`` as (solver, resolution) are skipped)."""
     kind, i, names, done = args
+    _warm_up(names)
     rng = _truth_rng(kind, i)
     pr = sc.make_problem(kind, rng)
     coarse = sc.package_solve(pr, 0)
     exact = sc.exact_samples(pr, coarse, N_SAMPLES, rng)
     rows = []
-    for solver, res, solve in _solvers(names):
+    for solver, res, solve in _solvers(names, kind):
         if (solver, res) in done:
             continue
         t0 = time.perf_counter()
@@ -99,35 +138,51 @@ def one_truth(args: tuple[str, int, list[str], set]) -> list[dict[str, Any]]:
     return rows
 
 
-def verdicts(summary: list[dict[str, Any]]) -> list[str]:
-    """Per problem and resolution held by two or more solvers: which is tighter (a
-    difference of the median volume ratios below 5 % is not called one) and which faster."""
-    by: dict[tuple[str, float], list[dict[str, Any]]] = {}
-    for s in summary:
-        by.setdefault((s["kind"], s["resolution"]), []).append(s)
-    lines = []
-    for (k, res), g in sorted(by.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
-        if len(g) < 2:
-            continue
-        best = min(g, key=lambda s: s["volume_ratio"])
-        close = [s["solver"] for s in g
-                 if s["volume_ratio"] <= 1.05 * best["volume_ratio"]]
-        tight = best["solver"] if len(close) == 1 else " and ".join(close) + " (within 5 %)"
-        fast = sorted(g, key=lambda s: s["time_ms"])
-        f = fast[1]["time_ms"] / max(fast[0]["time_ms"], 1e-9)
-        by_f = f"{f:.1f}x" if f < 10 else f"{f:.0f}x"
-        lines.append(f"({k}) at {res:.0f}: tighter {tight}; fastest {fast[0]['solver']}, "
-                     f"{by_f} faster than {fast[1]['solver']}")
-    return lines
+#: the verdicts in words, computed from the summary (the package's function)
+verdicts = sc.verdicts
+
+
+def single_attempt(seconds: float, eps: float = 400.0) -> dict[str, Any]:
+    """Time the single separator paving (one over the union of all lines) on truth 0 of (b),
+    in a child process stopped after ``seconds``."""
+    import multiprocessing as mp
+
+    def run(q: Any) -> None:
+        pr = sc.make_problem("b", _truth_rng("b", 0))
+        t0 = time.perf_counter()
+        out = sc.codac_separator_solve(pr, eps, split=False)
+        q.put((time.perf_counter() - t0, out.n))
+
+    ctx = mp.get_context("fork")
+    q = ctx.Queue()
+    p = ctx.Process(target=run, args=(q,))
+    t0 = time.perf_counter()
+    p.start()
+    p.join(seconds)
+    if p.is_alive():
+        p.terminate()
+        p.join()
+        return {"eps": eps, "finished": False, "limit_s": seconds,
+                "seconds": round(time.perf_counter() - t0, 1)}
+    sec, n = q.get()
+    return {"eps": eps, "finished": True, "limit_s": seconds, "seconds": round(sec, 2),
+            "boxes": n}
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("n", nargs="?", type=int, default=200, help="truths per problem")
     ap.add_argument("kinds", nargs="?", default="abcd")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1)
+    _executor.add_options(ap)
     ap.add_argument("--solvers", default=None,
-                    help="comma-separated: package, codac, refined (default: all there are)")
+                    help="comma-separated: package, codac, refined, locator, separator "
+                         "(default: all)")
+    ap.add_argument("--separator-truths", type=int, default=None, metavar="N",
+                    help="run the separator solver on the first N truths only (default: "
+                         "all)")
+    ap.add_argument("--single", type=float, default=0.0, metavar="SECONDS",
+                    help="also time the single separator paving of (b) at width 400, "
+                         "stopped after SECONDS (default: not run)")
     ap.add_argument("--resume", action="store_true",
                     help="keep the rows of _build/bench/codac.json, compute the missing ones")
     ap.add_argument("--record", action="store_true",
@@ -135,8 +190,7 @@ def main() -> None:
                          "full study the chapter shows)")
     a = ap.parse_args()
     t_start = time.perf_counter()
-    names = (a.solvers.split(",") if a.solvers else
-             ["package", "codac"] + (["refined"] if hasattr(sc, "refined_solve") else []))
+    names = a.solvers.split(",") if a.solvers else list(ALL_SOLVERS)
     old: list[dict[str, Any]] = []
     if a.resume and OUT.exists():
         old = json.loads(OUT.read_text())["rows"]
@@ -147,44 +201,75 @@ def main() -> None:
     rows = list(old)
     for k in a.kinds:
         t0 = time.perf_counter()
-        tasks = [(k, i, names, done.get((k, i), set())) for i in range(a.n)]
-        with ProcessPoolExecutor(max_workers=max(1, a.jobs)) as pool:
-            for part in pool.map(one_truth, tasks, chunksize=4):
+        n_sep = a.n if a.separator_truths is None else a.separator_truths
+        tasks = [(k, i, [s for s in names if s != "separator" or i < n_sep],
+                  done.get((k, i), set())) for i in range(a.n)]
+        with _executor.executor(a) as ex:
+            for part in map_tasks(one_truth, tasks, ex, chunksize=4):
                 rows.extend(part)
         kr = [r for r in rows if r["kind"] == k and r["truth_index"] < a.n]
         bad = [r for r in kr if r["truth"] != 1.0 or r["exact_inside"] != 1.0]
         assert not bad, f"a solver lost the truth or an exact point: {bad[:3]}"
         summ = sc.summarize_study(kr)
         print(f"== problem ({k}) {sc.PROBLEM_NAMES[k]}: {a.n} truths, "
-              f"{time.perf_counter() - t0:.0f} s on {a.jobs} processes")
+              f"{time.perf_counter() - t0:.0f} s on {_executor.where(a)}")
         print(sc.format_table(summ))
         for line in verdicts(summ):
             print("  " + line)
         print(flush=True)
         OUT.parent.mkdir(parents=True, exist_ok=True)
         OUT.write_text(json.dumps({"seed": SEED, "n_samples": N_SAMPLES, "rows": rows}))
+    single = None
+    if a.single > 0:
+        single = single_attempt(a.single)
+        print(f"single separator paving of (b), truth 0, width 400: {single}", flush=True)
     if a.record:
-        record(rows, a, time.perf_counter() - t_start)
+        record(rows, a, time.perf_counter() - t_start, names, single)
 
 
-def record(rows: list[dict[str, Any]], a: argparse.Namespace, seconds: float) -> None:
-    """Write the full study's summary, with where and when it was run, to RECORD."""
+def record(rows: list[dict[str, Any]], a: argparse.Namespace, seconds: float,
+           names: list[str] | None = None, single: dict[str, Any] | None = None) -> None:
+    """Write the full study's summary, with where and when it was run, to RECORD.
+
+    The summary lines of solvers this run did not compute are kept from the record (same
+    truths and exact estimates: one seeded generator per truth), and so are its notes on
+    earlier runs; a line on this run is added."""
     import platform
     import subprocess
 
     kr = [r for r in rows if r["kind"] in a.kinds and r["truth_index"] < a.n]
     summ = sc.summarize_study(kr)
+    old = json.loads(RECORD.read_text()) if RECORD.exists() else {}
+    ran = {s["solver"] for s in summ}
+    kept = [s for s in old.get("summary", []) if s["solver"] not in ran]
+    order = {s: i for i, s in enumerate(ALL_SOLVERS)}
+    summ = sorted(kept + summ, key=lambda s: (s["kind"], order.get(s["solver"], 9),
+                                              -s["resolution"]))
     commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
                             capture_output=True, text=True).stdout.strip()
-    RECORD.parent.mkdir(parents=True, exist_ok=True)
-    RECORD.write_text(json.dumps({
+    runs = list(old.get("runs", [])) if kept else []
+    import sys
+
+    runs.append(f"{','.join(sorted(ran))} rows: bench_codac.py {' '.join(sys.argv[1:])} "
+                f"at commit {commit}, "
+                f"{round(seconds)} s on {time.strftime('%Y-%m-%d')}, load average "
+                f"{os.getloadavg()[0]:.1f} at its end")
+    out = {
         "what": "benchmarks/bench_codac.py: the full study of chapter 5.4",
         "date": time.strftime("%Y-%m-%d"), "commit": commit, "truths": a.n,
         "kinds": a.kinds, "seed": SEED, "n_samples": N_SAMPLES,
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, {a.jobs} processes",
-        "seconds_last_run": round(seconds), "rows": len(kr),
-        "sound": all(r["truth"] == 1.0 and r["exact_inside"] == 1.0 for r in kr),
-        "summary": summ, "verdicts": verdicts(summ)}, indent=1) + "\n")
+        "seconds_last_run": round(seconds),
+        "rows": len(kr) + (old.get("rows", 0) if kept else 0),
+        "sound": all(r["truth"] == 1.0 and r["exact_inside"] == 1.0 for r in kr)
+        and (old.get("sound", True) if kept else True),
+        "summary": summ, "verdicts": verdicts(summ), "runs": runs}
+    if single is not None:
+        out["separator_single"] = single
+    elif "separator_single" in old:
+        out["separator_single"] = old["separator_single"]
+    RECORD.parent.mkdir(parents=True, exist_ok=True)
+    RECORD.write_text(json.dumps(out, indent=1) + "\n")
     print(f"recorded in {RECORD.relative_to(ROOT)}")
 
 

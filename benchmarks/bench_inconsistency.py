@@ -13,38 +13,43 @@ time. Results are also written as JSON to ``_build/bench/inconsistency.json``. N
 asserted.
 
 Run on demand: ``make bench`` or ``.venv/bin/python benchmarks/bench_inconsistency.py
-[n_seeds] [--record]`` (default 40; ``--record`` also writes
-``benchmarks/results/inconsistency.json``, the full study chapter 5.3 shows).
+[n_seeds] [--jobs J | --scheduler ADDRESS] [--record]`` (default 40; ``--record`` also writes
+``benchmarks/results/inconsistency.json``, the full study chapter 5.3 shows). The logs are
+drawn in order from the setting's generator, as always; the runs
+(``inconsistency.inconsistency_runs``) go to a process pool of ``--jobs`` workers (default: the
+number of cores) or to the dask cluster of ``--scheduler`` (benchmarks/README.md) while the
+next logs are drawn -- the same numbers on every executor (a run draws no random numbers).
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import pathlib
-import sys
 import time
+from typing import Any
 
 import numpy as np
 
+import _executor
 from worldmodel.simulation import harness as ex
-from worldmodel.further import inconsistency, tuning
+from worldmodel.further import inconsistency
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "inconsistency.json"
 FRAMES = 300
 
 
-def main(n_seeds: int = 40, record: bool = False) -> dict:
+def main(n_seeds: int = 40, record: bool = False, executor: Any = None) -> dict:
     t_start = time.perf_counter()
     ex.warm_up()
     out: dict = {}
     for target in ("mirror", "random"):
         for noise in ("uniform", "gaussian"):
             rng = np.random.default_rng(16_000 + 2 * (target == "random") + (noise == "gaussian"))
-            rows = []
             t0 = time.perf_counter()
-            for _ in range(n_seeds):
-                log = inconsistency.inconsistency_log(rng, FRAMES, noise=noise, target=target)
-                rows.extend(inconsistency.inconsistency_run(log, m) for m in inconsistency.METHODS)
+            logs = (inconsistency.inconsistency_log(rng, FRAMES, noise=noise, target=target)
+                    for _ in range(n_seeds))
+            rows = inconsistency.inconsistency_runs(logs, executor=executor)
             summ = inconsistency.summarize_inconsistency(rows)
             key = f"target={target}, noise={noise}"
             out[key] = summ
@@ -69,5 +74,11 @@ def main(n_seeds: int = 40, record: bool = False) -> dict:
 
 
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if a != "--record"]
-    main(int(args[0]) if args else 40, record="--record" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("n_seeds", nargs="?", type=int, default=40, help="logs per setting")
+    ap.add_argument("--record", action="store_true",
+                    help="also write benchmarks/results/inconsistency.json")
+    _executor.add_options(ap)
+    a = ap.parse_args()
+    with _executor.executor(a, serial_if_one=True) as pool:
+        main(a.n_seeds, record=a.record, executor=pool)

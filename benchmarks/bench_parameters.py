@@ -10,28 +10,38 @@ after 30 frames, truth coverage (constraint locator), median step time. Results 
 written as JSON to ``_build/bench/parameters.json``. Nothing is asserted.
 
 Run on demand: ``make bench`` or ``.venv/bin/python benchmarks/bench_parameters.py
-[maxiter] [popsize] [--record]`` (default 20 and 8; about 700 evaluations per locator;
-``--record`` also writes ``benchmarks/results/parameters.json``, the search chapter 5.2
-shows).
+[maxiter] [popsize] [--jobs J | --scheduler ADDRESS] [--record]`` (default 20 and 8; about
+700 evaluations per locator; ``--record`` also writes ``benchmarks/results/parameters.json``,
+the search chapter 5.2 shows).
+
+``--jobs 1`` (the default) is the recorded search: one evaluation after the other, the
+population updated member by member. ``--jobs J`` (J > 1, a process pool) or ``--scheduler
+ADDRESS`` (a dask cluster, benchmarks/README.md) evaluates each generation's members at once
+on it (``tuning.tune(..., executor=...)``: differential evolution's ``workers``, the
+population updated per generation) -- another search than the serial one, the same on every
+executor -- and replays the held-out logs there too.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import pathlib
-import sys
 import time
+from typing import Any
 
 import numpy as np
 
+import _executor
 from worldmodel.simulation import harness as ex
-from worldmodel.further import inconsistency, tuning
+from worldmodel.further import tuning
 
 OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "parameters.json"
 N_TRAIN, N_TEST, FRAMES = 8, 20, 300
 
 
-def main(maxiter: int = 20, popsize: int = 8, record: bool = False) -> dict:
+def main(maxiter: int = 20, popsize: int = 8, record: bool = False,
+         executor: Any = None) -> dict:
     t_start = time.perf_counter()
     ex.warm_up()
     rng = np.random.default_rng(16_002)
@@ -41,9 +51,10 @@ def main(maxiter: int = 20, popsize: int = 8, record: bool = False) -> dict:
     out: dict = {}
     for kind in ("constraint", "particle"):
         t0 = time.perf_counter()
-        res = tuning.tune(kind, train, rng, maxiter=maxiter, popsize=popsize)
+        res = tuning.tune(kind, train, rng, maxiter=maxiter, popsize=popsize,
+                          executor=executor)
         dt = time.perf_counter() - t0
-        ev = {w: tuning.evaluate(kind, x, test, test_seeds)
+        ev = {w: tuning.evaluate(kind, x, test, test_seeds, executor=executor)
               for w, x in (("default", res.x0), ("found", res.x))}
         out[kind] = {"names": res.space.names, "x0": res.x0, "x": res.x, "fun0": res.fun0,
                      "fun": res.fun, "nfev": res.nfev, "seconds": dt, "held_out": ev}
@@ -61,10 +72,19 @@ def main(maxiter: int = 20, popsize: int = 8, record: bool = False) -> dict:
         from _record import record as write
         write("parameters", "benchmarks/bench_parameters.py: the full search of chapter 5.2",
               out, time.perf_counter() - t_start, maxiter=maxiter, popsize=popsize,
-              train_logs=N_TRAIN, test_logs=N_TEST, frames=FRAMES)
+              train_logs=N_TRAIN, test_logs=N_TEST, frames=FRAMES,
+              **({} if executor is None else {"updating": "deferred (per generation)"}))
     return out
 
 
 if __name__ == "__main__":
-    args = [int(a) for a in sys.argv[1:] if a != "--record"][:2]
-    main(*args, record="--record" in sys.argv)
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("maxiter", nargs="?", type=int, default=20, help="generations")
+    ap.add_argument("popsize", nargs="?", type=int, default=8,
+                    help="population factor (popsize * 4 members)")
+    ap.add_argument("--record", action="store_true",
+                    help="also write benchmarks/results/parameters.json")
+    _executor.add_options(ap, default_jobs=1)
+    a = ap.parse_args()
+    with _executor.executor(a, serial_if_one=True) as pool:
+        main(a.maxiter, a.popsize, record=a.record, executor=pool)

@@ -287,7 +287,8 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
     p = np.asarray(point, dtype=float)
     p_img = pinhole_project(p, f)
     w, h = size
-    fig = plt.figure(figsize=(7.0, 3.3))
+    # 3.6 in high: a 3-D panel is square, as wide as it is high, and at least 300 px wide
+    fig = plt.figure(figsize=(7.0, 3.6))
     grid = fig.add_gridspec(1, 2, width_ratios=[1.0, 1.1])
     ax0 = fig.add_subplot(grid[0, 0])
     # image as seen from behind the camera: camera y (left) -> image left, z up -> image up.
@@ -340,10 +341,11 @@ def draw_pinhole_model(point: ArrayLike = (1.0, 0.35, 0.25), f: float = 0.45,
 
 
 def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.Figure:
-    """Figure 2.3: robot and camera frames with the horizon plane (left), and the image (right).
+    """Figure 2.3: robot and camera frames with the horizon plane (top), and the image (below).
 
     Drawn for the book's column: the 3-D panel has at most three ticks per axis, two on y (no
-    colliding tick labels, the y label clear of them), and gets the wider share of the figure.
+    colliding tick labels, the y label clear of them); the panels are stacked, each over 300 px
+    wide (side by side, the square 3-D panel and the image would each be narrower).
 
     Parameters
     ----------
@@ -358,8 +360,8 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
     fig : matplotlib.figure.Figure
         A new figure with the 3-D panel and the camera image.
     """
-    fig = plt.figure(figsize=(7.0, 3.6))
-    grid = fig.add_gridspec(1, 2, width_ratios=[1.2, 1.0])
+    fig = plt.figure(figsize=(6.0, 7.0))
+    grid = fig.add_gridspec(2, 1, height_ratios=[1.2, 1.0])
     ax = fig.add_subplot(grid[0, 0], projection="3d")
     o = cam.pose.omega
     # the robot frame's arrows shorter: z_R's label stays below the camera frame's origin
@@ -395,7 +397,7 @@ def draw_frames_and_horizon(cam: Camera, *, axis_length: float = 150.0) -> plt.F
     ax.set_ylabel("y (mm)", labelpad=6)
     ax.set_zlabel("z (mm)", labelpad=-2)
     ax.set_title("frames R and C, horizon plane")
-    ax2 = fig.add_subplot(grid[0, 1])
+    ax2 = fig.add_subplot(grid[1, 0])
     draw_camera_view(ax2, cam, title="camera image")
     fig.tight_layout()
     return fig
@@ -405,8 +407,8 @@ def camera_explorer_figure(cam: Camera, pixel: tuple[float, float], *,
                            fig: plt.Figure | None = None) -> plt.Figure:
     """The explorer of §2.1: the image of a ground grid and horizon, and a pixel's ground point.
 
-    Draws into ``fig`` when given (e.g. by :func:`explorer`), else into a new 7 x 3.6 in figure
-    (the book's column width).
+    Draws into ``fig`` when given (e.g. by :func:`explorer`), else into a new 5.5 x 7.4 in
+    figure; the two panels are stacked, each over 300 px wide in the book's column.
 
     Parameters
     ----------
@@ -420,11 +422,11 @@ def camera_explorer_figure(cam: Camera, pixel: tuple[float, float], *,
     Returns
     -------
     fig : matplotlib.figure.Figure
-        ``fig`` or the new figure, with the camera image (left) and the ground view (right).
+        ``fig`` or the new figure, with the camera image (top) and the ground view (below).
     """
     if fig is None:
-        fig = plt.figure(figsize=(7.0, 3.6))
-    ax0, ax1 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.1, 1.0]})
+        fig = plt.figure(figsize=(5.5, 7.4))
+    ax0, ax1 = fig.subplots(2, 1, gridspec_kw={"height_ratios": [0.85, 1.0]})
     draw_camera_view(ax0, cam, pixel=pixel,
                      title=(f"h = {cam.pose.height:.0f} mm, tilt {math.degrees(cam.pose.tilt):.0f}°, "
                             f"roll {math.degrees(cam.pose.roll):.0f}°"))
@@ -600,11 +602,13 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     """Figure 2.5: a field-line corner and its image; point numbering; the decomposition of v.
 
     ``corner`` is the corner point on the ground (mm), ``directions`` the two leg directions
-    (radians, CCW from the robot's x axis). Top left: the image with the points projected by
-    ``cam``. Top right: the corner on the ground with the bisector; p2 lies counter-clockwise
+    (radians, CCW from the robot's x axis). Top: the image with the points projected by
+    ``cam``. Middle: the corner on the ground with the bisector; p2 lies counter-clockwise
     of it. Bottom: v decomposed into b along w and a along Rz(pi/2) w, (2.23)-(2.25), for the
     image points projected back onto the ground with the tilt ``wrong_tilt`` (default: the
-    camera's own tilt + 5 degrees), so that the projected corner is no longer right-angled.
+    camera's own tilt + 5 degrees), so that the projected corner is no longer right-angled;
+    beside it, its numbers. Three rows: side by side, the panels would be under 300 px wide in
+    the book's column.
 
     Parameters
     ----------
@@ -632,9 +636,9 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     # p2: the end counter-clockwise of the bisector
     ccw = [math.sin(a - bis) > 0 for a in d]
     p2, p3 = (ends[0], ends[1]) if ccw[0] else (ends[1], ends[0])
-    fig = plt.figure(figsize=(7.0, 7.0))
-    grid = fig.add_gridspec(2, 2, height_ratios=[1.0, 1.3], width_ratios=[1.0, 1.0])
-    ax0 = fig.add_subplot(grid[0, 0])
+    fig = plt.figure(figsize=(7.0, 10.0))
+    grid = fig.add_gridspec(3, 1, height_ratios=[1.05, 0.75, 1.35])
+    ax0 = fig.add_subplot(grid[0])
     draw_image_frame(ax0, cam)
     for e in (p2, p3):
         seg = np.array([cam.project(p1 + t * (e - p1)) for t in np.linspace(0, 1, 30)])
@@ -645,7 +649,7 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
         ax0.annotate(name, (u, v), textcoords="offset points", xytext=(0, 6), ha="center",
                      va="bottom")
     ax0.set_title("the corner in the image")
-    ax1 = fig.add_subplot(grid[0, 1])
+    ax1 = fig.add_subplot(grid[1])
     ax1.set_aspect("equal")
     for e in (p2, p3):
         ax1.plot([p1[0], e[0]], [p1[1], e[1]], color="0.2", lw=3)
@@ -667,8 +671,9 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     ax1.set_ylabel("y (mm)")
     ax1.legend(loc="upper left")
     ax1.set_title("on the ground: $P_2$ is\ncounter-clockwise of the bisector")
-    ax2 = fig.add_subplot(grid[1, 0])
+    ax2 = fig.add_subplot(grid[2])
     ax2.set_aspect("equal")
+    ax2.set_anchor("W")
     wrong = cam.with_pose(tilt=cam.pose.tilt + math.radians(5) if wrong_tilt is None else wrong_tilt)
     q1, q2, q3 = wrong.ground_point(cam.project(np.array([p1, p2, p3])))
     vv, ww = (q2 - q1)[:2], (q3 - q1)[:2]
@@ -700,24 +705,24 @@ def draw_corner_geometry(cam: Camera, corner: ArrayLike, directions: ArrayLike,
     ax2.annotate("$P_1$", (0, 0), textcoords="offset points", xytext=tuple(12 * away),
                  ha="center", va="center")
     lo, hi = corners.min(axis=0), corners.max(axis=0)
-    pad = 0.15 * float(np.max(hi - lo))
-    ax2.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax2.set_ylim(lo[1] - pad, hi[1] + pad)
+    half = 0.65 * float(np.max(hi - lo))        # a square panel, wide enough for the column
+    mid = (lo + hi) / 2
+    ax2.set_xlim(mid[0] - half, mid[0] + half)
+    ax2.set_ylim(mid[1] - half, mid[1] + half)
     ax2.grid(alpha=0.3)
     ax2.set_xlabel("x from $P_1$ (mm)")
     ax2.set_ylabel("y from $P_1$ (mm)")
     ax2.set_title("v decomposed along w")
-    ax3 = fig.add_subplot(grid[1, 1])
-    ax3.set_axis_off()
     phi = math.degrees(math.pi - math.atan2(a, b))
-    ax3.text(0.02, 0.92,
+    # the numbers beside the panel, outside it (tight_layout leaves room for them)
+    ax2.text(1.06, 1.0,
              f"projected back with tilt {math.degrees(wrong.pose.tilt):.0f}°\n"
              f"instead of {math.degrees(cam.pose.tilt):.0f}°:\n\n"
              "$v = b\\,w/|w| + a\\,R_z(\\pi/2)\\,w/|w|$ (2.25)\n\n"
              f"b = {b:.0f} mm (2.23)\na = {a:.0f} mm (2.24)\n\n".replace("-", "−")
              + f"φ = π − atan2(a, b) = {phi:.1f}° (2.26)",
-             transform=ax3.transAxes, va="top", ha="left", fontsize="large", linespacing=1.5)
-    fig.tight_layout()
+             transform=ax2.transAxes, va="top", ha="left", linespacing=1.5)
+    fig.tight_layout(h_pad=0.5)
     return fig
 
 
@@ -794,9 +799,10 @@ def draw_corner_residuals(fig: plt.Figure, tilts: ArrayLike, cosine: ArrayLike,
                           height: float = 150.0) -> plt.Figure:
     r"""Figure 2.6: the two residuals of a projected corner as functions of the camera tilt.
 
-    Left, the unoriented residual :math:`\cos\varphi(\beta)` (2.21); right, the oriented
+    Top, the unoriented residual :math:`\cos\varphi(\beta)` (2.21); below, the oriented
     residual :math:`\pi/2 - \mathrm{atan2}(a, b)` (2.27); both with the true tilt marked.
-    NaN values are drawn as gaps.
+    NaN values are drawn as gaps. The panels are stacked and share the tilt axis (side by
+    side, each would be under 300 px wide in the book's column).
 
     Parameters
     ----------
@@ -821,7 +827,7 @@ def draw_corner_residuals(fig: plt.Figure, tilts: ArrayLike, cosine: ArrayLike,
     matplotlib.figure.Figure
         ``fig``, with two axes.
     """
-    ax0, ax1 = fig.subplots(1, 2)
+    ax0, ax1 = fig.subplots(2, 1, sharex=True)
     for ax, y, title, ylabel in (
             (ax0, cosine, "unoriented (2.21)", r"$\cos\varphi(\beta)$ [–]"),
             (ax1, np.degrees(oriented), "oriented (2.27)",
@@ -829,10 +835,10 @@ def draw_corner_residuals(fig: plt.Figure, tilts: ArrayLike, cosine: ArrayLike,
         ax.plot(np.degrees(tilts), y)
         ax.axhline(0, color="k", lw=0.8)
         ax.axvline(true_tilt_deg, color="C3", ls=":", label=f"true tilt {true_tilt_deg:.0f}°")
-        ax.set_xlabel("tilt β [°]")
         ax.set_ylabel(ylabel)
         ax.set_title(title)
         ax.legend(loc="best")
+    ax1.set_xlabel("tilt β [°]")
     fig.suptitle(f"corner {distance:.0f} mm ahead, camera {height:.0f} mm high")
     fig.tight_layout()
     return fig
@@ -844,9 +850,11 @@ def draw_implicit_residuals(fig: plt.Figure, tilts: ArrayLike, f_values: ArrayLi
                             landmark_height: float, height: float) -> plt.Figure:
     r"""Figure 2.9: the residuals f (2.36) and g (2.37) of the implicit tilt, with their roots.
 
-    The tilt from a landmark is a root of :math:`f(\beta)` or :math:`g(\beta)`. The right
-    panel's vertical range is cut at the 75th percentile of :math:`g`, which grows steeply
-    towards the poles of tan; the roots are marked on the zero line.
+    The tilt from a landmark is a root of :math:`f(\beta)` or :math:`g(\beta)`, drawn one
+    above the other on a shared tilt axis (side by side, each panel would be under 300 px wide
+    in the book's column). The lower panel's vertical range is cut at the 75th percentile of
+    :math:`g`, which grows steeply towards the poles of tan; the roots are marked on the zero
+    line.
 
     Parameters
     ----------
@@ -871,15 +879,15 @@ def draw_implicit_residuals(fig: plt.Figure, tilts: ArrayLike, f_values: ArrayLi
     matplotlib.figure.Figure
         ``fig``, with two axes.
     """
-    ax0, ax1 = fig.subplots(1, 2)
+    ax0, ax1 = fig.subplots(2, 1, sharex=True)
     ax0.plot(np.degrees(tilts), f_values)
     ax1.plot(np.degrees(tilts), g_values)
     for ax, name, ylabel in ((ax0, "f (2.36)", "f(β) [rad²]"), (ax1, "g (2.37)", "g(β) [mm²]")):
         ax.axvline(true_tilt_deg, color="C3", ls=":", label=f"true tilt {true_tilt_deg:.0f}°")
-        ax.set_xlabel("tilt β [°]")
         ax.set_ylabel(ylabel)
         ax.set_title(name)
         ax.legend()
+    ax1.set_xlabel("tilt β [°]")
     ax1.set_ylim(0, float(np.nanpercentile(g_values, 75)))
     for ax, roots in ((ax0, f_roots), (ax1, g_roots)):
         for r in roots:
@@ -1283,6 +1291,8 @@ def draw_soft_cuts(fig: plt.Figure, a: BoxUnion, b: BoxUnion, cuts: Sequence[Box
     matplotlib.figure.Figure
         ``fig``, with one axes per :math:`\lambda` and a common legend below them.
     """
+    # constrained, the panels close together: side by side they are just 300 px wide
+    fig.set_layout_engine("constrained", w_pad=0.01, wspace=0.0)
     axes = np.atleast_1d(fig.subplots(1, len(lams), sharey=True))
     for ax, lam, cut in zip(axes, lams, cuts):
         draw_boxes(ax, a, facecolor="0.6", alpha=0.5, label="A")
@@ -1296,8 +1306,7 @@ def draw_soft_cuts(fig: plt.Figure, a: BoxUnion, b: BoxUnion, cuts: Sequence[Box
         ax.set_xlabel("$p_x$ [–]")
     axes[0].set_ylabel("$p_y$ [–]")
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=4)
-    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    fig.legend(handles, labels, loc="outside lower center", ncol=4)
     return fig
 
 
@@ -1328,9 +1337,14 @@ def draw_interval_hulls(fig: plt.Figure, pairs: Mapping[str, tuple[BoxUnion, Box
     Returns
     -------
     matplotlib.figure.Figure
-        ``fig``, with one axes per pair.
+        ``fig``, with one axes per pair, two a row.
     """
-    axes = fig.subplots(1, len(pairs), squeeze=False)[0]
+    # two panels a row: four in a row would each be far narrower than the book's 300 px
+    cols = min(2, len(pairs))
+    fig.set_layout_engine("constrained", w_pad=0.01, wspace=0.0, hspace=0.0)
+    axes = fig.subplots(-(-len(pairs) // cols), cols, squeeze=False).ravel()
+    for ax in axes[len(pairs):]:
+        ax.set_visible(False)
     for ax, (name, (a, b)) in zip(axes, pairs.items()):
         merged = merges[name]
         draw_boxes(ax, a, facecolor="C0", alpha=0.4)
@@ -1344,7 +1358,6 @@ def draw_interval_hulls(fig: plt.Figure, pairs: Mapping[str, tuple[BoxUnion, Box
         ax.set_title(f"{name} ratio {ratios[name]:.2f}:\n"
                      + ("merged" if merged else "kept apart"))
     fig.suptitle(f"merged where the ratio Amb(H)/Amb(A∪B) ≤ δ = {delta:g}")
-    fig.tight_layout()
     return fig
 
 
@@ -1545,7 +1558,8 @@ def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
     fig : matplotlib.figure.Figure
         A new figure with the two panels.
     """
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.4))
+    # stacked: side by side the panels would be narrower than the book's 300 px
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(5.6, 8.0), layout="constrained")
     draw_field(ax1, field)
     draw_robot(ax1, pose)
     for lm, p in zip(posts, percepts):
@@ -1574,7 +1588,6 @@ def draw_post_measurement(field, pose, posts, percepts) -> plt.Figure:
     ax2.set_title("b) distance d and bearing β")
     ax2.set_xlabel("x (mm)")
     ax2.set_ylabel("y (mm)")
-    fig.tight_layout()
     return fig
 
 
@@ -1635,7 +1648,7 @@ def draw_line_landmark_geometry(landmark, pose) -> plt.Figure:
 def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figure:
     """Figure 4.3: a line landmark seen from the robot.
 
-    Left: the field with the seen part q1-q2 of the segment; right: the percept
+    Top: the field with the seen part q1-q2 of the segment; bottom: the percept
     ``(d', beta', t'_min, t'_max)`` in robot coordinates. ``seen`` = (t0, t1), the seen part
     as parameters of the landmark.
 
@@ -1651,12 +1664,13 @@ def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figur
     Returns
     -------
     fig : matplotlib.figure.Figure
-        A new figure with the field (left) and the robot's view (right).
+        A new figure with the field (top) and the robot's view (bottom).
     """
     from worldmodel.core.field import local_line_points
     from worldmodel.localization.percepts import LinePercept
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(7.0, 3.8))
+    # stacked: side by side the panels would be narrower than the book's 300 px
+    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(5.6, 8.0), layout="constrained")
     p1, p2 = landmark.endpoints
     ax1.plot([p1[0], p2[0]], [p1[1], p2[1]], color="0.6", lw=4, solid_capstyle="butt")
     q12 = landmark.point(np.array(seen))
@@ -1688,7 +1702,6 @@ def draw_line_local_view(landmark, pose, seen: tuple[float, float]) -> plt.Figur
     ax2.set_aspect("equal")
     ax2.set_xlabel("$x_R$ (mm)")
     ax2.set_ylabel("$y_R$ (mm)")
-    fig.tight_layout()
     return fig
 
 
@@ -1711,7 +1724,8 @@ def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.F
     fig : matplotlib.figure.Figure
         A new figure with the two panels.
     """
-    fig, axes = plt.subplots(1, 2, figsize=(7.0, 2.9), sharey=True)
+    # stacked: side by side the panels would be narrower than the book's 300 px
+    fig, axes = plt.subplots(2, 1, figsize=(4.8, 6.8), sharex=True, layout="constrained")
     for ax, boxes, title, fc in ((axes[0], boxes_one, "a) one seen segment", "0.55"),
                                  (axes[1], boxes_two, "b) two segments propagated", "k")):
         draw_field(ax, field)
@@ -1719,8 +1733,7 @@ def draw_line_boxes_figure(field, pose, percepts, boxes_one, boxes_two) -> plt.F
         draw_percepts(ax, pose, percepts[:1] if ax is axes[0] else percepts)
         draw_robot(ax, pose, color="C3")
         ax.set_title(title)
-    axes[1].set_ylabel("")
-    fig.tight_layout()
+    axes[0].set_xlabel("")
     return fig
 
 
@@ -1748,7 +1761,9 @@ def draw_odometry_figure(box, moved, grown, step) -> plt.Figure:
     """
     from worldmodel.core.geometry import Pose2D
 
-    fig, axes = plt.subplots(1, 2, figsize=(7.0, 3.4), sharex=True, sharey=True)
+    # stacked: side by side the panels would be narrower than the book's 300 px
+    fig, axes = plt.subplots(2, 1, figsize=(4.8, 6.4), sharex=True, sharey=True,
+                             layout="constrained")
     c = box.centres[0]
     end = Pose2D(*c) @ step
     for ax, new, title in ((axes[0], moved, "a) moved"), (axes[1], grown, "b) enlarged")):
@@ -1762,10 +1777,9 @@ def draw_odometry_figure(box, moved, grown, step) -> plt.Figure:
                     arrowprops=dict(arrowstyle="-|>", color="C3", lw=1.5))
         ax.set_aspect("equal")
         ax.set_title(title)
-        ax.set_xlabel("x (mm)")
-    axes[0].set_ylabel("y (mm)")
+        ax.set_ylabel("y (mm)")
+    axes[1].set_xlabel("x (mm)")
     axes[0].autoscale_view()
-    fig.tight_layout()
     return fig
 
 
@@ -2043,12 +2057,10 @@ def draw_traces(field, runs: dict, truth: ArrayLike) -> plt.Figure:
     """
     t = np.asarray(truth, dtype=float)
     n = len(runs)
-    cols = min(n, 2)
-    rows = -(-n // cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(7.0, 2.6 * rows + 0.3), squeeze=False)
-    for ax in axes.ravel()[n:]:
-        ax.set_visible(False)
-    axes = axes.ravel()[:n]
+    # stacked: two maps a row would each be narrower than the book's 300 px
+    fig, axes = plt.subplots(n, 1, figsize=(4.6, 2.85 * n + 0.5), sharex=True, squeeze=False,
+                             layout="constrained")
+    axes = axes.ravel()
     letters = "abcdefgh"
     for i, (ax, (label, run)) in enumerate(zip(axes, runs.items())):
         draw_field(ax, field)
@@ -2056,9 +2068,10 @@ def draw_traces(field, runs: dict, truth: ArrayLike) -> plt.Figure:
         e = np.asarray(run.estimates)
         ax.plot(e[:, 0], e[:, 1], color="k", lw=0.9, label=label)
         ax.set_title(f"{letters[i]}) {label}", loc="left")
+    for ax in axes[:-1]:
+        ax.set_xlabel("")       # the x axis is shared: labelled once, below
     handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles[:1], labels[:1], loc="lower right", bbox_to_anchor=(0.98, 0.02))
-    fig.tight_layout()
+    fig.legend(handles[:1], labels[:1], loc="outside lower right")
     return fig
 
 
@@ -2091,9 +2104,8 @@ def draw_aibo_figure(field, pose, percepts, locator, pf, *,
     """
     from worldmodel.localization.constraint_locator import components
 
-    fig, grid = plt.subplots(2, 2, figsize=(7.0, 5.5))
-    grid[1, 1].set_visible(False)
-    axes = [grid[0, 0], grid[0, 1], grid[1, 0]]
+    # stacked: two maps a row would each be narrower than the book's 300 px
+    fig, axes = plt.subplots(3, 1, figsize=(4.6, 9.2), sharex=True, layout="constrained")
     cons = [locator.percept_constraint(p) for p in percepts]
     ax = axes[0]
     draw_field(ax, field)
@@ -2116,7 +2128,8 @@ def draw_aibo_figure(field, pose, percepts, locator, pf, *,
     draw_particles(ax, pf.particles, pf.weights)
     draw_robot(ax, pose, color="C3")
     ax.set_title(pf_title, loc="left")
-    fig.tight_layout()
+    for ax in axes[:-1]:
+        ax.set_xlabel("")       # the x axis is shared: labelled once, below
     return fig
 
 

@@ -131,3 +131,57 @@ def test_explorer_default_image_is_checked():
 def test_check_figure_rejects_other_objects():
     with pytest.raises(ValueError, match="not a matplotlib figure"):
         book.check_figure("figure.png", "name")
+
+
+def _row(n, width=7.0, **kw):
+    fig, axes = plt.subplots(1, n, figsize=(width, 3.0), dpi=100, **kw)
+    for ax in np.atleast_1d(axes):
+        ax.plot([0, 1000], [0, 2])
+        ax.set_xlabel("d (mm)")
+        ax.set_ylabel("tilt [°]")
+    fig.tight_layout()
+    return fig, np.atleast_1d(axes)
+
+
+def test_a_row_of_three_panels_is_too_narrow():
+    """Rule 5: three panels in the 672 px column are each well under 300 px."""
+    fig, _ = _row(3)
+    problems = [p for p in book.readability(fig).problems if "px wide" in p]
+    assert len(problems) == 3 and all("stack the panels" in p for p in problems)
+
+
+def test_stacked_panels_are_wide_enough():
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 5.0), dpi=100)
+    for ax in axes:
+        ax.plot([0, 1000], [0, 2])
+        ax.set_xlabel("d (mm)")
+        ax.set_ylabel("tilt [°]")
+    fig.tight_layout()
+    assert book.readability(fig).ok
+
+
+def test_two_panels_side_by_side_are_too_narrow():
+    """Rule 5 at the column's width: two panels in a row of a 7-inch figure get about 290 px
+    each, measured independently from the PNG matplotlib writes (its width gives the display
+    scale, the axes' share of the figure their width)."""
+    fig, axes = _row(2)
+    r = book.readability(fig)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", bbox_inches="tight")
+    png_px = Image.open(io.BytesIO(buf.getvalue())).size[0]
+    scale = min(1.0, book.COLUMN_PX / png_px)
+    widths = [ax.get_position().width * fig.get_figwidth() * fig.dpi * scale for ax in axes]
+    assert all(250 < w < book.MIN_PANEL_PX for w in widths), widths
+    assert sum("px wide" in p for p in r.problems) == 2
+
+
+def test_colour_bars_and_insets_are_not_panels():
+    fig, ax = plt.subplots(figsize=(7.0, 4.0), dpi=100)
+    im = ax.imshow(np.arange(12.0).reshape(3, 4))
+    ax.set_xlabel("column (px)")
+    ax.set_ylabel("row (px)")
+    fig.colorbar(im, ax=ax, label="value [–]")
+    inset = ax.inset_axes([0.6, 0.6, 0.3, 0.3])
+    inset.set_axis_off()
+    fig.tight_layout()
+    assert not [p for p in book.readability(fig).problems if "px wide" in p]

@@ -665,13 +665,28 @@ def test_literal_reading_of_eq_2_46_has_the_derived_centre_and_width_theta():
         assert cam.project(np.array([d, 0.0, H_GOAL]))[1] < 0       # the top is cut off
 
 
+def test_literal_reading_of_eq_2_46_at_the_tilt_itself_is_self_consistent():
+    """eq-2-46 read literally with γ, δ of (2.43)/(2.44) at β* itself: at both ends the printed
+    inequality holds with equality, the centre is half the derived range's, the width θ/2."""
+    for d in (700.0, 1000.0, 2500.0):
+        lo, hi = E.visible_tilt_range_literal_at_tilt(d, H_AIBO, H_GOAL, AIBO_FOV_V)
+        dlo, dhi = E.visible_tilt_range(d, H_AIBO, H_GOAL, AIBO_FOV_V)
+        assert hi - lo == pytest.approx(AIBO_FOV_V / 2, abs=1e-12)
+        assert (lo + hi) / 2 == pytest.approx((dlo + dhi) / 4, abs=1e-12)
+        for b, sign in ((lo, -1.0), (hi, 1.0)):
+            gamma, delta = ref.landmark_angles_from_tilt(b, d, H_AIBO, H_GOAL)
+            assert b == pytest.approx((sign * AIBO_FOV_V - gamma + delta) / 2, abs=1e-12)
+
+
 def test_readings_of_eq_2_46_give_the_issue_numbers():
-    """eq-2-46, fig-2-12: the literal reading's largest deviation is about 4.04°, the symmetric
-    reading's 0.501° (a hair above the thesis' 0.5°), the derived range's 0.67°."""
+    """eq-2-46, fig-2-12: the literal reading's largest deviation is about 4.04° (γ, δ at
+    β* = 0) or 1.98° (at β* itself), the symmetric reading's 0.501° (a hair above the thesis'
+    0.5°), the derived range's 0.67°."""
     d = np.linspace(E.landmark_fit_distance(H_AIBO, H_GOAL, AIBO_FOV_V), 6000.0, 561)
     peak = {r: float(np.degrees(E.max_intercept_deviation(d, H_AIBO, H_GOAL, AIBO_FOV_V,
                                                           tilt_range=r).maximum.max()))
-            for r in ("literal", "printed", "derived")}
+            for r in ("literal", "literal_at_tilt", "printed", "derived")}
     assert peak["literal"] == pytest.approx(4.04, abs=0.01)
+    assert peak["literal_at_tilt"] == pytest.approx(1.98, abs=0.01)
     assert 0.5 < peak["printed"] < 0.502
     assert peak["derived"] == pytest.approx(0.67, abs=0.01)

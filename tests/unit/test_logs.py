@@ -427,7 +427,9 @@ def test_write_log_is_atomic_when_the_log_cannot_be_written(tmp_path):
     (lambda fs: fs.__setitem__(1, dataclasses.replace(
         fs[1], percepts=(LinePercept(2e6, 0.0, 0.0, 1.0),))), r"line 3: percept 0 field 'd'"),
     (lambda fs: fs.__setitem__(1, dataclasses.replace(
-        fs[1], percepts=(LandmarkPercept("x\ud800", 1.0, 0.0),))),
+        # (the percept refuses such a colour since issue 25: set it behind its back)
+        fs[1], percepts=((lambda p: (object.__setattr__(p, "colour", "x\ud800"), p)[1])(
+            LandmarkPercept("yellow", 1.0, 0.0)),))),
      r"line 3: percept 0 field 'colour' is not valid Unicode"),
 ])
 def test_write_log_refuses_what_read_log_would_refuse(tmp_path, change, pattern):

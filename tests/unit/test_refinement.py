@@ -7,7 +7,7 @@ satisfying point (dense point sampling of the exact predicates); the contraction
 satisfying point; the refined result holds the truth and every exact point of the coarse
 result, lies inside the coarse level-0 result and shrinks as the width falls; the pull-back
 through the odometry holds every true pre-image; the heading-sliced prediction (4.31)-(4.34)
-holds every moved pose and lies inside the thesis' prediction; bad input is a ValueError
+holds every moved pose and lies inside the corrected prediction; bad input is a ValueError
 naming the argument.
 """
 
@@ -248,7 +248,7 @@ def test_pull_back_holds_every_pre_image(k):
 def test_coupled_prediction_holds_the_moved_poses_eq_4_31_to_4_34(lam):
     """eq-4-31, eq-4-32, eq-4-33, eq-4-34 with heading slices: every moved pose of a box plus
     an error within the enlargement lies in the sliced prediction; the sliced prediction lies
-    inside the thesis' prediction (heading_pieces = 1) and its union is smaller."""
+    inside the corrected prediction (heading_pieces = 1) and its union is smaller."""
     rng = np.random.default_rng(17)
     o = Pose2D(350.0, 40.0, -0.2)
     margin = np.array([40.0, 40.0, 0.05])
@@ -282,7 +282,7 @@ def test_coupled_prediction_default_is_the_thesis_prediction():
 
 def test_package_solve_with_the_coupled_prediction_is_sound_and_tighter():
     """eq-4-31 .. eq-4-34 (problem d): the package's result with sliced headings holds the
-    truth and the exact points and is no larger than with the thesis' prediction."""
+    truth and the exact points and is no larger than with the corrected prediction."""
     rng = np.random.default_rng(18)
     for seed in range(2):
         pr = _problem("d", 260 + seed)

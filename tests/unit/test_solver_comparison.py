@@ -135,3 +135,107 @@ def test_codac_leaves_the_rounding_mode_as_it_found_it():
     # round to nearest: 1 + 2**-53 is 1 (upward rounding would give the next float)
     one = np.float64(1.0) + np.float64(2.0**-53)
     assert one == 1.0
+
+
+@pytest.mark.parametrize("kind", sc.KINDS)
+def test_locator_is_sound_and_covers_the_raw_covers(kind):
+    """alg-5 (the constraint locator of chapter 4 with its box budget), eq-4-31 .. eq-4-34
+    (the prediction of problem d): the locator's set holds the truth and every exact point,
+    and it covers the package's raw covers at the same resolution (the box budget and the
+    running-intersection cap only ever add volume)."""
+    rng = np.random.default_rng(41)
+    for seed in range(3):
+        pr = _problem(kind, 200 + seed)
+        for level in (0, 1):
+            raw = sc.package_solve(pr, level)
+            loc = sc.locator_solve(pr, level)
+            assert loc.contains(np.array([pr.truth.as_tuple()]))[0]
+            ex = sc.exact_samples(pr, raw, 1500, rng)
+            assert loc.contains(ex.points).all()
+            pts, _ = sc._sample_boxes(raw, 1500, rng)
+            assert loc.contains(pts).all()
+
+
+@pytest.mark.parametrize("kind", sc.SEPARATOR_KINDS)
+def test_separator_pavings_are_sound(kind):
+    """eq-4-12, eq-4-13 (a), eq-4-28 .. eq-4-30 (b, c): Codac's separators, one paving per
+    candidate (split) and one over the union, hold the truth and every exact point."""
+    rng = np.random.default_rng(42)
+    for seed in range(3):
+        pr = _problem(kind, 300 + seed)
+        ex = sc.exact_samples(pr, sc.package_solve(pr, 0), 1500, rng)
+        assert len(ex.points) > 0
+        for split in (True, False):
+            out = sc.codac_separator_solve(pr, 400.0, split=split)
+            assert out.contains(np.array([pr.truth.as_tuple()]))[0]
+            assert out.contains(ex.points).all()
+            assert out.lower[:, 2].min() >= -math.pi and out.upper[:, 2].max() <= math.pi
+
+
+def test_split_and_single_separator_pavings_agree():
+    """eq-4-28 .. eq-4-30 (problem b, a line percept and every field line): where both
+    formulations finish, each holds every exact point sampled inside the other and both
+    give the same exact volume up to sampling; the split pavings are not looser than the
+    single one (their volume at most 10 % above it). The union of the split pavings is not
+    contained in the single paving box by box -- the pavings bisect different boxes."""
+    rng = np.random.default_rng(43)
+    for seed in range(3):
+        pr = _problem("b", 400 + seed)
+        split = sc.codac_separator_solve(pr, 400.0)
+        single = sc.codac_separator_solve(pr, 400.0, split=False)
+        ex_split = sc.exact_samples(pr, split, 3000, rng)
+        ex_single = sc.exact_samples(pr, single, 3000, rng)
+        assert single.contains(ex_split.points).all()
+        assert split.contains(ex_single.points).all()
+        assert ex_split.volume == pytest.approx(ex_single.volume, rel=0.15)
+        assert split.volume("sum") <= 1.1 * single.volume("sum")
+
+
+def test_centred_form_separators_lose_true_poses():
+    """eq-4-28 .. eq-4-30: with Codac 2.1.2's centred form the line separators prove true
+    poses outside (why codac_separator_solve does not use it by default); the same problem
+    without it holds its truth."""
+    pr = sc.make_problem("b", np.random.default_rng(5))
+    t = np.array([pr.truth.as_tuple()])
+    assert not sc.codac_separator_solve(pr, 400.0, centered_form=True).contains(t)[0]
+    assert sc.codac_separator_solve(pr, 400.0).contains(t)[0]
+
+
+def test_compare_solvers_adds_locator_and_separator_rows():
+    """alg-5, eq-4-28 .. eq-4-30: the new rows are measured like the others and sound;
+    separators are refused for problem d (two frames)."""
+    pr = _problem("b", 8)
+    rows = sc.compare_solvers(pr, np.random.default_rng(2), package_levels=(0,),
+                              codac_eps=(), locator_levels=(0,), separator_eps=(400.0,),
+                              separator_union_eps=(400.0,), n_samples=1500)
+    assert [r["solver"] for r in rows] == ["package", "locator", "separator", "sep-union"]
+    assert all(r["truth"] == 1.0 and r["exact_inside"] == 1.0 for r in rows)
+    summ = sc.summarize_study(rows)
+    assert [s["solver"] for s in summ] == ["package", "locator", "separator", "sep-union"]
+    with pytest.raises(ValueError, match="separator_eps"):
+        sc.compare_solvers(_problem("d", 0), np.random.default_rng(0), package_levels=(),
+                           codac_eps=(), separator_eps=(400.0,))
+    with pytest.raises(ValueError, match="problem"):
+        sc.codac_separator_solve(_problem("d", 0), 400.0)
+
+
+def test_verdicts_are_computed_from_the_numbers():
+    """Codac's finest paving against the package's finest cells: the word follows the
+    volume ratios (5 % rule), whatever the widths."""
+    line = {"n": 1, "truth_pct": 100.0, "exact_inside_pct": 100.0, "components": 1.0,
+            "components_exact": 1.0, "boxes": 1.0}
+    summ = [dict(line, kind="d", solver="package", resolution=50.0, volume_ratio=1.29,
+                 time_ms=3000.0),
+            dict(line, kind="d", solver="package", resolution=100.0, volume_ratio=1.6,
+                 time_ms=50.0),
+            dict(line, kind="d", solver="codac", resolution=200.0, volume_ratio=1.15,
+                 time_ms=500.0),
+            dict(line, kind="a", solver="package", resolution=50.0, volume_ratio=1.18,
+                 time_ms=1.0),
+            dict(line, kind="a", solver="codac", resolution=100.0, volume_ratio=1.20,
+                 time_ms=700.0)]
+    fv = {f["kind"]: f for f in sc.finest_verdicts(summ)}
+    assert fv["d"]["tighter"] == "codac" and fv["d"]["against_resolution"] == 50.0
+    assert fv["a"]["tighter"] == "neither"
+    text = sc.verdicts(summ)
+    assert any("(d) finest: codac at 200 (1.15) is tighter than" in t for t in text)

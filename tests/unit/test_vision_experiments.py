@@ -379,6 +379,42 @@ def test_robot_distances_goal_best_joints_worst_fig_2_17_eq_2_18_eq_2_40():
     assert abs(ball - neck) < 0.15 * ball
 
 
+def test_neck_play_of_appendix_b1_breaks_the_joints_not_the_corrections_fig_2_17_app_B_1():
+    """fig-2-17 with appendix B.1's neck play ("teilweise bis zu 10°", THESIS_NECK_PLAY):
+    1 s at 10 Hz. With -10° the joint matrix's distance is off by far more than any
+    correction's (RMS); with +10° the joints report so little tilt that the other robot's foot
+    lies above the joint matrix's horizon (NaN), while every correction still gives a distance
+    within 15 % of the truth."""
+    assert vx.THESIS_NECK_PLAY == pytest.approx(rad(10.0))
+    runs = {sign: vx.neck_play_distances(sign * vx.THESIS_NECK_PLAY,
+                                         np.random.default_rng([2172, 1]), duration=1.0,
+                                         fps=10.0, step=1, **RD_ARGS_NO_NECK)
+            for sign in (-1, 1)}
+    for sign, r in runs.items():
+        assert r.shape == (10, 6)
+        corrected = r[:, 3:] - r[:, 1:2]
+        assert np.all(np.isfinite(corrected))
+        assert np.all(np.abs(corrected) < 0.15 * r[:, 1:2])
+    minus = runs[-1]
+    assert rms(minus[:, 2] - minus[:, 1]) > 5 * max(rms(minus[:, 3 + m] - minus[:, 1])
+                                                    for m in range(3))
+    assert np.all(np.isnan(runs[1][:, 2]))
+
+
+def test_neck_play_distances_is_robot_distances_on_the_replayed_walk():
+    """neck_play_distances walks with the gait's neck_offset replaced and then runs
+    robot_distances with the same generator: the same rows."""
+    play = rad(4.0)
+    got = vx.neck_play_distances(play, np.random.default_rng(9), duration=0.5, fps=10.0,
+                                 step=1, **RD_ARGS_NO_NECK)
+    rng = np.random.default_rng(9)
+    trace = walk.walk(dataclasses.replace(walk.AIBO, head_tilt=rad(5.0)),
+                      dataclasses.replace(walk.AIBO_WALKING, neck_offset=play),
+                      duration=0.5, fps=10.0, rng=rng)
+    want = vx.robot_distances(trace, rng, step=1, neck_search=play + rad(15), **RD_ARGS)
+    np.testing.assert_array_equal(got, want)
+
+
 # ----------------------------------------------------------- fig-2-18: the approach
 
 
@@ -461,6 +497,7 @@ BALL_ARGS = dict(noise=NOISE, rho=RHO)
 HZ_ARGS = dict(noise=NOISE, goal_height=GOAL_H)
 RD_ARGS = dict(intrinsics=K_AIBO, scene=SCENE_DIST, pose=CENTRE, noise=NOISE, rho=RHO,
                goal_height=GOAL_H, neck=walk.AIBO.neck)
+RD_ARGS_NO_NECK = {k: val for k, val in RD_ARGS.items() if k != "neck"}
 CORNER_ARGS = (True, walk.AIBO_STANDING, 0.0, 0.0, 400.0)
 RNG = np.random.default_rng
 
@@ -525,6 +562,14 @@ BAD_CALLS = {
         _trace(), RNG(0), **{**RD_ARGS, "rho": math.nan}), "rho"),
     "robot_distances rng": (lambda: vx.robot_distances(_trace(), np.random.RandomState(0),
                                                        **RD_ARGS), "rng"),
+    "robot_distances neck_search": (lambda: vx.robot_distances(
+        _trace(), RNG(0), neck_search=0.0, **RD_ARGS), "neck_search"),
+    "robot_distances above_horizon": (lambda: vx.robot_distances(
+        _trace(), RNG(0), above_horizon="inf", **RD_ARGS), "above_horizon"),
+    "neck_play_distances play": (lambda: vx.neck_play_distances(
+        1.0, RNG(0), **RD_ARGS_NO_NECK), "play"),
+    "neck_play_distances body": (lambda: vx.neck_play_distances(
+        0.1, RNG(0), body="aibo", **RD_ARGS_NO_NECK), "body"),
     "approach n": (lambda: vx.approach(RNG(0), K_HUM, n=1, **BALL_ARGS), "n"),
     "approach fps": (lambda: vx.approach(RNG(0), K_HUM, fps=0.0, **BALL_ARGS), "fps"),
     "approach distances": (lambda: vx.approach(

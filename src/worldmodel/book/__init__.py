@@ -21,11 +21,11 @@ Modules: :mod:`.glue` (glue_figure, glue_text, glued, repository_root), :mod:`.i
 """
 
 from worldmodel.book.figure_check import (
-    COLUMN_PX, MIN_TEXT_PX, UNITS, Readability, check_figure, readability)
+    COLUMN_PX, MIN_PANEL_PX, MIN_TEXT_PX, UNITS, Readability, check_figure, readability)
 from worldmodel.book.glue import glue_figure, glue_text, glued, repository_root
 from worldmodel.book.interactive import MAX_POSITIONS, WIDGET_VIEW_MIME, Explorer, Slider, explorer
 from worldmodel.book.progress import progress
 
 __all__ = ["glue_figure", "glue_text", "glued", "progress", "repository_root", "Slider",
            "Explorer", "explorer", "MAX_POSITIONS", "WIDGET_VIEW_MIME", "Readability",
-           "readability", "check_figure", "COLUMN_PX", "MIN_TEXT_PX", "UNITS"]
+           "readability", "check_figure", "COLUMN_PX", "MIN_TEXT_PX", "MIN_PANEL_PX", "UNITS"]

@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt
 from worldmodel.book.interactive import Explorer
 from worldmodel.plotting import is_diagram
 
-__all__ = ["COLUMN_PX", "MIN_TEXT_PX", "UNITS", "Readability", "readability", "check_figure"]
+__all__ = ["COLUMN_PX", "MIN_TEXT_PX", "MIN_PANEL_PX", "UNITS", "Readability", "readability", "check_figure"]
 
 
 # --------------------------------------------------------------------------- readability check
@@ -38,6 +38,11 @@ COLUMN_PX = 672.0
 MIN_TEXT_PX = 12.8
 #: Two texts whose boxes overlap by more than this (display px) collide.
 OVERLAP_TOLERANCE_PX = 1.0
+#: The narrowest a plot panel may be at display size (px, the axes' box without its tick
+#: labels): two panels side by side in the 672 px column leave each about 290 px, so a row of
+#: panels that narrow is stacked instead. Colour bars and insets (axes placed inside another
+#: axes, :meth:`matplotlib.axes.Axes.inset_axes`) are parts of a panel and exempt.
+MIN_PANEL_PX = 300.0
 
 #: The units an axis label may end with, in brackets or parentheses: ``x (mm)``,
 #: ``tilt β [°]``, ``time per step (ms)``, ``area (m²)``, ``speed (mm/s)``; a dimensionless
@@ -211,8 +216,17 @@ def _short(text: str, n: int = 40) -> str:
     return s if len(s) <= n else s[: n - 1] + "…"
 
 
+def _is_part_of_a_panel(ax) -> bool:
+    """A colour bar or an inset: drawn inside or beside a panel, not a panel of its own."""
+    if ax.get_label() == "<colorbar>" or getattr(ax, "_colorbar", None) is not None:
+        return True
+    locator = ax.get_axes_locator()
+    return locator is not None and type(locator).__name__ == "_TransformedBoundsLocator"
+
+
 def readability(fig: plt.Figure, *, png_width: float | None = None,
-                column_px: float = COLUMN_PX, min_text_px: float = MIN_TEXT_PX) -> Readability:
+                column_px: float = COLUMN_PX, min_text_px: float = MIN_TEXT_PX,
+                min_panel_px: float = MIN_PANEL_PX) -> Readability:
     """Check that ``fig`` is readable when the book shows it in its content column.
 
     The figure is drawn once (Agg). Its PNG is as wide as the book saves it -- the tight
@@ -234,6 +248,9 @@ def readability(fig: plt.Figure, *, png_width: float | None = None,
        An axis whose tick labels are words (categories) needs a label but no unit.
     4. **Collisions.** No two drawn texts overlap by more than
        :data:`OVERLAP_TOLERANCE_PX` display px (rotated boxes; e.g. crowded tick labels).
+    5. **Panel width.** Every visible axes -- a plot, an image, a drawing -- is at least
+       ``min_panel_px`` (:data:`MIN_PANEL_PX`) wide at display size; colour bars and insets
+       are exempt. Panels that would be narrower are stacked.
 
     Returns a :class:`Readability`; :func:`check_figure` raises on its problems.
 
@@ -249,6 +266,8 @@ def readability(fig: plt.Figure, *, png_width: float | None = None,
         Width of the content column (display px), default :data:`COLUMN_PX`.
     min_text_px : float, optional
         The smallest text allowed at display size (px), default :data:`MIN_TEXT_PX`.
+    min_panel_px : float, optional
+        The narrowest panel allowed at display size (px), default :data:`MIN_PANEL_PX`.
 
     Returns
     -------
@@ -308,6 +327,16 @@ def readability(fig: plt.Figure, *, png_width: float | None = None,
         if depth > OVERLAP_TOLERANCE_PX:
             problems.append(f"{kind(a[0])} {_short(a[0].get_text(), 24)!r} and {kind(b[0])} "
                             f"{_short(b[0].get_text(), 24)!r} overlap ({depth:.0f} px)")
+    # 5. panel width
+    for i, ax in enumerate(fig.axes):
+        if not ax.get_visible() or _is_part_of_a_panel(ax):
+            continue
+        width = ax.get_window_extent(renderer).width * scale
+        if width < min_panel_px - 0.5:
+            where = f"axes {i + 1}" + (f" ({_short(ax.get_title(), 30)!r})"
+                                       if ax.get_title() else "")
+            problems.append(f"{where} is {width:.0f} px wide at display size "
+                            f"(< {min_panel_px:g} px): stack the panels")
     return Readability(png_width=float(png_width), scale=scale, min_text_px=min_px,
                        smallest=smallest, problems=problems)
 

@@ -1033,7 +1033,9 @@ def _pair_amb(c_lo: Array, c_hi: Array, d_lo: Array, d_hi: Array,
 def _merge_ok(c_lo: Array, c_hi: Array, d_lo: Array, d_hi: Array, delta: float,
               measure: str, rtol: float) -> NDArray[np.bool_]:
     amb_h, amb_u = _pair_amb(c_lo, c_hi, d_lo, d_hi, measure)
-    return amb_h <= delta * amb_u * (1.0 + rtol)
+    # a huge delta (or rtol) may overflow the bound to inf: then every hull passes, rightly
+    with np.errstate(over="ignore"):
+        return amb_h <= delta * amb_u * (1.0 + rtol)
 
 
 # ---------------------------------------------------------------------- free functions

@@ -10,13 +10,16 @@
   on or above the horizon, a point behind the camera), no root, nothing detected;
 * :mod:`~worldmodel.core.validation` -- the argument checks of the public API (a
   ``ValueError`` that names the argument, its value and the allowed range);
-* :mod:`~worldmodel.core.jit` -- the numba options of the compiled kernels.
+* :mod:`~worldmodel.core.jit` -- the numba options of the compiled kernels;
+* :mod:`~worldmodel.core.parallel` -- the studies' tasks in order on any executor (a process
+  pool, a dask cluster), the results independent of the worker.
 
 Nothing in the core imports another part of the package.
 """
 
 from worldmodel.core.lazy import lazy_modules
 
-__all__ = ["exceptions", "field", "geometry", "jit", "roots", "sequences", "validation", "lazy"]
+__all__ = ["exceptions", "field", "geometry", "jit", "roots", "sequences", "validation", "lazy",
+           "parallel"]
 
 __getattr__, __dir__ = lazy_modules(__name__, __all__)

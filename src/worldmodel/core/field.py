@@ -31,7 +31,8 @@ landmark as a robot at ``(x, y, alpha)`` sees it, (4.18)-(4.27), with two correc
 * (4.20) is printed as :math:`\pi/2 + \alpha - \alpha_L`. In the thesis' own
   parametrisation (4.14)/(4.15) the seen line has the direction angle
   :math:`\beta_L - \alpha` (plus pi on the far side, ``s = sign(g_0) = -1``, so that
-  ``d' >= 0``): both angles enter with the opposite sign. This package's *convention* is the
+  ``d' >= 0``): both angles enter with the opposite sign, and the printed form adds a further
+  pi/2 (it is :math:`\pi/2 - (\beta_L - \alpha)`). This package's *convention* is the
   bearing of the foot ``q`` of the robot's perpendicular on the line,
   :math:`\beta_L + s\,\pi/2 - \alpha` -- the direction angle plus pi/2;
 * (4.22)/(4.23) multiply by ``sign(g^d_t)``, but ``g^d_t = |g_0| >= 0`` (4.19), so the
@@ -56,7 +57,7 @@ from worldmodel.core.geometry import normalize_angle
 
 __all__ = [
     "eta", "nu", "LineLandmark", "PointLandmark", "Field", "SPL_2010", "AIBO_2005", "FIELDS",
-    "get_field", "local_line_points", "MAX_FIELD_SIZE",
+    "get_field", "local_line_points", "MAX_FIELD_SIZE", "COLOUR_NAMES",
 ]
 
 Array = NDArray[np.float64]
@@ -65,6 +66,22 @@ Array = NDArray[np.float64]
 #: landmarks may lie): 1 km. A field is a few metres across; the bound keeps the poses, boxes
 #: and particles of the locators far from floating-point overflow.
 MAX_FIELD_SIZE = 1e6
+
+#: The colour words a landmark's colour is made of: one of them (``"yellow"``, a goal post)
+#: or several joined by ``"-"`` (``"pink-blue"``, a pylon's colour pair, top first). A colour
+#: that is none of these (``"bogus"``, ``"1.5"``) is refused where a landmark or a landmark
+#: percept is made, not only when a field is asked for it.
+COLOUR_NAMES = ("yellow", "blue", "pink", "green", "orange", "white", "red", "black", "grey",
+                "gray", "purple", "cyan", "magenta", "brown", "sky")
+
+
+def _landmark_colour(name: str, value: object) -> str:
+    """A landmark colour: a non-empty string of :data:`COLOUR_NAMES` joined by ``"-"``."""
+    colour = v.text(name, value, nonempty=True)
+    if not all(part in COLOUR_NAMES for part in colour.split("-")):
+        raise ValueError(f"{name} must be a colour of COLOUR_NAMES ({', '.join(COLOUR_NAMES)}) "
+                         f"or several joined by '-' (e.g. 'pink-blue'), got {v.show(colour)}")
+    return colour
 
 
 def eta(beta: ArrayLike) -> Array:
@@ -357,7 +374,8 @@ class LineLandmark:
               ) -> tuple[Array, Array, Array, Array]:
         r"""The landmark seen from pose ``(x, y, alpha)``: ``(d', beta', t'_min, t'_max)``.
 
-        (4.24)-(4.27) with (4.19), the corrected (4.20) and the corrected (4.22)/(4.23):
+        (4.24)-(4.27) with (4.19), this package's convention for (4.20) (the bearing of the
+        foot of the perpendicular) and the corrected (4.22)/(4.23):
 
         .. math::
             d' = |g_0|,\quad \beta' = \beta_L + s\frac{\pi}{2} - \alpha,
@@ -465,7 +483,8 @@ class PointLandmark:
     kind : {"pylon", "post"}
         A pylon (Aibo field) or a goal post (SPL field).
     colour : str
-        The colour (or colour pair) a robot sees, non-empty.
+        The colour (or colour pair) a robot sees: one of :data:`COLOUR_NAMES` or several
+        joined by ``"-"`` (``"pink-blue"``).
     height : float
         The top of the object above the ground, mm, > 0.
 
@@ -487,7 +506,7 @@ class PointLandmark:
         object.__setattr__(self, "x", v.finite_scalar("x", self.x))
         object.__setattr__(self, "y", v.finite_scalar("y", self.y))
         v.choice("kind", self.kind, ("pylon", "post"))
-        v.text("colour", self.colour, nonempty=True)
+        _landmark_colour("colour", self.colour)
         object.__setattr__(self, "height", v.positive_scalar("height", self.height))
 
     @property

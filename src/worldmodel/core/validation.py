@@ -30,6 +30,8 @@ The checks
 * :func:`instance`, :func:`function`, :func:`sequence`, :func:`pair` -- an object of a given
   type, a callable, the items of a sequence (not of a string), a pair such as
   ``(lower, upper)``;
+* :func:`executor` -- ``None`` or an executor (``submit``/``map``: a process pool, a dask
+  client) for :func:`worldmodel.core.parallel.map_tasks`;
 * :func:`finite_result` and the decorator :func:`returns_finite` -- the result of a
   computation: a ``ValueError`` naming the arguments if finite input overflowed to
   ``inf``/``NaN`` (``1.7e308`` squared, a division by ``5e-324``);
@@ -53,6 +55,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 __all__ = [
+    "executor",
     "pose_domain",
     "show",
     "real_array",
@@ -471,6 +474,37 @@ def function(name: str, value: Any) -> Any:
     """
     if not callable(value):
         raise ValueError(f"{name} must be callable, got {type(value).__name__} {show(value)}")
+    return value
+
+
+def executor(name: str, value: Any) -> Any:
+    """``value`` if it is ``None`` or an executor (with callable ``submit`` and ``map``).
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The value to check: ``None`` (run in this process) or an executor: a
+        :class:`concurrent.futures.Executor`, a ``dask.distributed.Client`` or its
+        ``get_executor()``.
+
+    Returns
+    -------
+    object
+        ``value``, unchanged.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is neither ``None`` nor an object with callable ``submit`` and
+        ``map`` methods.
+    """
+    if value is not None and not (callable(getattr(value, "submit", None))
+                                  and callable(getattr(value, "map", None))):
+        raise ValueError(f"{name} must be None or an executor (with submit and map, e.g. a "
+                         f"concurrent.futures.ProcessPoolExecutor or a dask Client), got "
+                         f"{type(value).__name__} {show(value)}")
     return value
 
 

@@ -28,12 +28,13 @@ until the estimate recovers after a kidnapping
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
 
+from worldmodel.core import parallel
 from worldmodel.core import validation as v
 from worldmodel.localization import constraint_kernels as bk
 from worldmodel.simulation import harness as ex
@@ -49,7 +50,7 @@ from worldmodel.localization.percepts import Percept, Tolerances
 
 __all__ = [
     "METHODS", "NO_SWITCH", "soft_cut_circular", "SoftCutLocator", "inconsistency_locator",
-    "inconsistency_log", "inconsistency_run", "summarize_inconsistency",
+    "inconsistency_log", "inconsistency_run", "inconsistency_runs", "summarize_inconsistency",
 ]
 
 Array = NDArray[np.float64]
@@ -410,6 +411,72 @@ def inconsistency_run(log: Log, method: str, **kwargs: Any) -> dict[str, Any]:
             "switched": int(sum(switched)),
             "error_after": float(np.median(run.position_errors[k:])) if kid else math.nan,
             "median_step_ms": 1000.0 * float(np.median(run.step_times))}
+
+
+def _run_task(task: tuple[Log, str]) -> dict[str, Any]:
+    # one (log, method) task of inconsistency_runs: module level, so that it pickles
+    return inconsistency_run(*task)
+
+
+def inconsistency_runs(logs: Iterable[Log], methods: Sequence[str] = METHODS, *,
+                       executor: Any = None, chunksize: int = 1) -> list[dict[str, Any]]:
+    """:func:`inconsistency_run` of every log with every method, on ``executor`` if given.
+
+    The rows come in the order ``for log in logs for method in methods`` -- the order of the
+    loops of chapter 5.3 and of ``benchmarks/bench_inconsistency.py`` -- and equal those of
+    the serial loop whatever the executor or worker (a run draws no random numbers; only the
+    measured ``median_step_ms`` differs). ``logs`` may be a generator: with a process pool
+    the next log is drawn while the earlier ones run
+    (:func:`worldmodel.core.parallel.map_tasks`).
+
+    Parameters
+    ----------
+    logs : iterable of Log
+        The recorded runs (e.g. of :func:`inconsistency_log`), a list or generator, at least
+        one.
+    methods : sequence of str, optional
+        Methods of :data:`METHODS`, at least one (default: all, in :data:`METHODS` order).
+    executor : object or None, optional
+        ``None`` (default: one after the other in this process) or an executor with
+        ``submit`` and ``map``: a :class:`concurrent.futures.ProcessPoolExecutor`, a
+        ``dask.distributed.Client`` or its ``get_executor()``.
+    chunksize : int, optional
+        Runs sent to a process-pool worker at once, 1 to 100000 (default 1).
+
+    Returns
+    -------
+    list of dict
+        The rows of :func:`inconsistency_run`, ``len(logs) * len(methods)`` of them.
+
+    Raises
+    ------
+    ValueError
+        If ``logs`` is empty or holds something other than a
+        :class:`~worldmodel.simulation.logs.Log`, ``methods`` is empty or holds a method not
+        in :data:`METHODS`, ``executor`` is not ``None`` or an executor, or ``chunksize`` is
+        out of range.
+    """
+    from collections.abc import Iterable as _Iterable, Mapping
+    ms = [v.choice("methods", m, METHODS) for m in v.sequence("methods", methods)]
+    if not ms:
+        raise ValueError("methods must hold at least one of METHODS, got none")
+    executor = v.executor("executor", executor)
+    chunksize = v.integer("chunksize", chunksize, minimum=1, maximum=100_000)
+    if isinstance(logs, (str, bytes, Mapping)) or not isinstance(logs, _Iterable):
+        raise ValueError(f"logs must be an iterable of Log, got {type(logs).__name__} "
+                         f"{v.show(logs)}")
+
+    def tasks() -> Iterator[tuple[Log, str]]:
+        n = 0
+        for lg in logs:
+            v.instance("logs", lg, Log)
+            n += 1
+            for m in ms:
+                yield lg, m
+        if n == 0:
+            raise ValueError("logs must hold at least one Log, got none")
+
+    return parallel.map_tasks(_run_task, tasks(), executor, chunksize=chunksize)
 
 
 def summarize_inconsistency(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:

@@ -35,7 +35,7 @@ with the package's own constraints, starting from the package's coarse covers:
 * **two frames and the odometry** (:func:`pull_back`, :func:`refine_odometry`): a box ``Q``
   of poses at the second frame can hold a solution only if some pose ``p`` of the first
   frame's set reaches it, ``q = p @ o + e`` with the error ``|e| <= bound`` (world frame, the
-  margin of (4.33)). :func:`pull_back` gives boxes holding every such ``p`` -- the heading
+  package's additive margin; (4.33) only scales). :func:`pull_back` gives boxes holding every such ``p`` -- the heading
   interval of the pulled-back poses cut into ``heading_pieces`` slices, each with its own
   position box, which keeps the coupling of heading and position that a single bounding box
   loses. ``Q`` is contracted to the forward image (moved by the step, widened by the error
@@ -44,10 +44,10 @@ with the package's own constraints, starting from the package's coarse covers:
   the inclusion test, is reached from every pose of ``Q`` with an error in the bound.
 
 By default the heading is contracted, never bisected (``alpha_scale = 0``): the contraction
-already keeps, per box, only the headings its positions need, which is what the thesis' cells
-do; ``alpha_scale = ALPHA_SCALE`` bisects it as Codac does (chapter 5.4 measures both).
+already keeps, per box, only the headings its positions need, which is what the package's
+cells do; ``alpha_scale = ALPHA_SCALE`` bisects it as Codac does (chapter 5.4 measures both).
 
-The forward counterpart, the thesis' prediction (4.31)-(4.34) with heading slices, is
+The forward counterpart, the corrected prediction (4.31)-(4.34) with heading slices, is
 :func:`worldmodel.localization.constraint_locator.predict` with ``heading_pieces > 1``.
 """
 
@@ -678,7 +678,7 @@ def refine_frame(boxes: BoxUnion, percepts: Sequence[Percept], field: Field,
         The heading's weight in the widths (0 .. 1e4): :data:`ALPHA_SCALE` (1000) bisects
         the heading as Codac does (width in mrad); the default 0 never bisects it -- the
         contraction already cuts each box's headings to the hull that its positions allow,
-        which is what the thesis' cells do (chapter 5.4 measures both).
+        which is what the package's cells do (chapter 5.4 measures both).
     max_boxes : int, optional
         The box budget (1 .. 1e8, default :data:`MAX_BOXES`): when bisecting would exceed
         it, the undecided boxes are kept as they are (the result stays an outer cover).

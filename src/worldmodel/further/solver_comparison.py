@@ -12,7 +12,8 @@ This module poses four problems identically for both and measures the results:
   have been seen, so the set has many parts;
 * ``"c"`` -- a goal post and two line percepts in one frame (the intersection);
 * ``"d"`` -- frame, odometry, frame: a goal post seen before and after a step whose error is
-  bounded by a box in world coordinates (the margin of (4.33)); the result is the set at the
+  bounded by a box in world coordinates (the package's additive margin: (4.33) itself only
+  scales by λ); the result is the set at the
   second frame.
 
 Both solvers get the same pose domain (the carpet times [-pi, pi]), the same tolerances
@@ -49,8 +50,20 @@ back through the odometry and cuts it to what the refined first frame's set allo
 :func:`compare_solvers` and :func:`study` add its rows (solver ``"refined"``) for the widths
 ``refined_widths``.
 
-Codac is imported only when :func:`codac_solve` runs, so the rest of the package does not
-need it.
+:func:`package_solve` is the raw covers; :func:`locator_solve` runs the same covers through
+chapter 4's :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`, whose box
+budget and running-intersection cap add volume (``locator_levels`` of :func:`compare_solvers`,
+solver ``"locator"``). :func:`codac_separator_solve` paves Codac's separators instead of its
+contractors, as one paving per candidate landmark or line (the default) or one over their
+union (``separator_eps``, solver ``"separator"``). :func:`verdicts` and
+:func:`finest_verdicts` put a study's comparisons into words computed from its numbers.
+
+Codac is imported only when :func:`codac_solve` or :func:`codac_separator_solve` runs, so the
+rest of the package does not need it. Importing Codac switches the whole process to upward
+rounding (its interval library sets the FPU so and leaves it); the package's import
+(``_codac``) restores the caller's rounding mode at once and sets Codac's only while Codac
+computes. A bare ``import codac`` -- in a notebook, say -- changes every float operation after
+it.
 """
 
 from __future__ import annotations
@@ -64,13 +77,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from worldmodel.core import parallel
 from worldmodel.core import validation as v
 from worldmodel.localization import constraint_kernels as bk
 from worldmodel.core.jit import njit
 from worldmodel.core.field import AIBO_2005, SPL_2010, Field, LineLandmark
 from worldmodel.core.geometry import Pose2D, wrap_angle
 from worldmodel.constraints.intervals import BoxUnion
-from worldmodel.localization.constraint_locator import predict
+from worldmodel.localization.constraint_locator import ConstraintLocator, predict
 from worldmodel.localization.percept_constraints import (
     in_landmark_constraint, in_line_constraint, percept_boxes,
 )
@@ -83,7 +97,8 @@ __all__ = [
     "KINDS", "PROBLEM_NAMES", "PACKAGE_LEVELS", "CODAC_EPS", "Problem", "make_problem",
     "exact_member", "package_solve", "codac_solve", "exact_samples", "measure",
     "compare_solvers", "study", "summarize_study", "format_table", "package_resolution",
-    "ExactEstimate", "plot_summary", "REFINED_WIDTHS", "refined_solve",
+    "ExactEstimate", "plot_summary", "REFINED_WIDTHS", "refined_solve", "locator_solve",
+    "codac_separator_solve", "SEPARATOR_KINDS", "verdicts", "finest_verdicts",
 ]
 
 Array = NDArray[np.float64]
@@ -111,6 +126,8 @@ ODOMETRY_BOUND = (40.0, 40.0, 0.05)
 NOISE_SHARE = 0.9
 #: grid points per axis of the odometry error in the exact test of problem "d"
 ERROR_GRID = 5
+#: the problems :func:`codac_separator_solve` poses (one frame; no odometry)
+SEPARATOR_KINDS = ("a", "b", "c")
 
 
 @dataclass(frozen=True)
@@ -462,7 +479,7 @@ def package_solve(problem: Problem, level: int, *, heading_pieces: int = 1) -> B
     with the second frame's covers.
     ``heading_pieces > 1`` (beyond the thesis) moves each box in that many heading slices
     (the coupled prediction of :func:`~worldmodel.localization.constraint_locator.predict`);
-    the default 1 is the thesis' prediction.
+    the default 1 is the corrected prediction of (4.32)/(4.33) (the errata).
 
     Parameters
     ----------
@@ -554,6 +571,65 @@ def refined_solve(problem: Problem, width: float, *,
     return refine_frame(start, pr.percepts, pr.field, pr.tol, w, alpha_scale=alpha_scale)
 
 
+def locator_solve(problem: Problem, level: int, *, max_boxes: int | None = None,
+                  chain_cap: int | None = None) -> BoxUnion:
+    """The set chapter 4's :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`
+    keeps for the problem: the raw covers of :func:`package_solve` as the locator runs them.
+
+    A locator with the problem's tolerances and the covers of :func:`package_resolution`
+    (``cell``, ``line_pieces``) starts from the whole field and takes one step with zero
+    odometry and the (first) frame's percepts; for ``"d"`` a second step with the measured
+    odometry and the second frame's percepts, the odometry bound as its additive margin
+    (``lam = 1``). Unlike :func:`package_solve` it keeps its box budget (``max_boxes``,
+    :func:`~worldmodel.localization.constraint_locator.reduce_boxes`) and the cap on the
+    running intersection (``chain_cap``), both conservative: the result covers the
+    package's, with the volume they add. Its integration is the locator's default
+    (Algorithm 5 with the maximal consistent subset), which for these consistent percepts
+    intersects all of them.
+
+    Parameters
+    ----------
+    problem : Problem
+        The :class:`Problem`.
+    level : int
+        The resolution level of the covers (0 .. 6, :func:`package_resolution`).
+    max_boxes : int or None, optional
+        The locator's box budget (default None: the locator's default, 60).
+    chain_cap : int or None, optional
+        The cap of its running intersection (default None: the locator's default,
+        ``4 max_boxes``).
+
+    Returns
+    -------
+    boxes : BoxUnion
+        ``k = 3``, the locator's belief after the last step.
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of its range.
+    """
+    pr = _problem(problem)
+    cell, pieces = package_resolution(level)
+    kw: dict[str, Any] = {}
+    if max_boxes is not None:
+        kw["max_boxes"] = max_boxes
+    if chain_cap is not None:
+        kw["chain_cap"] = chain_cap
+    two = pr.kind == "d" and pr.odometry is not None
+    margin = pr.odometry_bound if two else (0.0, 0.0, 0.0)
+    loc = ConstraintLocator(pr.field, pr.tol, lam=1.0, margin=margin, line_pieces=pieces,
+                            cell=cell, **kw)
+    zero = Pose2D(0.0, 0.0, 0.0)
+    if two:
+        assert pr.odometry is not None
+        loc.step(zero, list(pr.previous))
+        loc.step(pr.odometry, list(pr.percepts))
+    else:
+        loc.step(zero, list(pr.percepts))
+    return loc.boxes
+
+
 # ---------------------------------------------------------------- Codac
 
 #: heading scale of the Codac variables: alpha is paved in mrad, so that one width ``eps``
@@ -618,11 +694,13 @@ def _union(c: Any, ctcs: list[Any]) -> Any:
     return u
 
 
-def _codac_percept(c: Any, pr: Problem, pc: Percept, var: Any, px: Any, py: Any, pa: Any
-                   ) -> Any | None:
-    """A contractor for one percept on the pose expression ``(px, py, pa)`` (pa in rad)."""
+def _codac_alternatives(c: Any, pr: Problem, pc: Percept, var: Any, px: Any, py: Any,
+                        pa: Any, make: Any) -> list[list[Any]]:
+    """One list per landmark of the percept's colour or per field line, of ``make(f, y)`` for
+    the relation ``f(pose) in y`` of each side of it (pose expression ``(px, py, pa)``, pa in
+    rad); lines no side of which fits are left out."""
     tol = pr.tol
-    ctcs = []
+    out: list[list[Any]] = []
     if isinstance(pc, LandmarkPercept):
         e_d = tol.landmark_distance(pc.distance)
         for lm in pr.field.landmarks_of_colour(pc.colour):
@@ -633,7 +711,7 @@ def _codac_percept(c: Any, pr: Problem, pc: Percept, var: Any, px: Any, py: Any,
                 c.atan2(-dx * c.sin(th) + dy * c.cos(th), dx * c.cos(th) + dy * c.sin(th))))
             y = c.IntervalVector([[max(0.0, pc.distance - e_d), pc.distance + e_d],
                                   [-tol.landmark_beta, tol.landmark_beta]])
-            ctcs.append(c.CtcInverse(f, y))
+            out.append([make(f, y)])
     else:
         e_d = tol.line_distance(pc.d)
         e_t = tol.line_t
@@ -641,6 +719,7 @@ def _codac_percept(c: Any, pr: Problem, pc: Percept, var: Any, px: Any, py: Any,
             sb, cb = math.sin(ln.beta), math.cos(ln.beta)
             g0 = ln.d + sb * px - cb * py
             u = cb * px + sb * py
+            sides = []
             for s in (1, -1):
                 ang0 = ln.beta + s * math.pi / 2 - pc.beta
                 if s > 0:
@@ -653,7 +732,17 @@ def _codac_percept(c: Any, pr: Problem, pc: Percept, var: Any, px: Any, py: Any,
                     s * g0, u, c.atan2(c.sin(ang0 - pa), c.cos(ang0 - pa))))
                 y = c.IntervalVector([[max(0.0, pc.d - e_d), pc.d + e_d], list(ur),
                                       [-tol.line_beta, tol.line_beta]])
-                ctcs.append(c.CtcInverse(f, y))
+                sides.append(make(f, y))
+            if sides:
+                out.append(sides)
+    return out
+
+
+def _codac_percept(c: Any, pr: Problem, pc: Percept, var: Any, px: Any, py: Any, pa: Any
+                   ) -> Any | None:
+    """A contractor for one percept on the pose expression ``(px, py, pa)`` (pa in rad)."""
+    groups = _codac_alternatives(c, pr, pc, var, px, py, pa, c.CtcInverse)
+    ctcs = [k for g in groups for k in g]
     return _union(c, ctcs) if ctcs else None
 
 
@@ -734,11 +823,108 @@ def codac_solve(problem: Problem, eps: float) -> BoxUnion:
         if not boxes:
             return BoxUnion.empty(3)
         arr = np.array([[[bx[j].lb(), bx[j].ub()] for j in range(3)] for bx in boxes])
+    return _from_codac(arr)
+
+
+def _from_codac(arr: Array) -> BoxUnion:
+    """Codac's boxes ``(m, 3, 2)`` (alpha in mrad) as a BoxUnion, alpha in rad."""
+    arr = np.array(arr, dtype=float)
     arr[:, 2, :] /= ALPHA_SCALE
     # outward by the rounding of the division (a few ulps of pi)
     arr[:, 2, 0] = np.maximum(arr[:, 2, 0] - 8 * bk.EPS * math.pi, -math.pi)
     arr[:, 2, 1] = np.minimum(arr[:, 2, 1] + 8 * bk.EPS * math.pi, math.pi)
     return BoxUnion(arr)
+
+
+def _chain(ctor: Any, parts: list[Any]) -> Any:
+    out = parts[0]
+    for k in parts[1:]:
+        out = ctor(out, k)
+    return out
+
+
+def codac_separator_solve(problem: Problem, eps: float, *, split: bool = True,
+                          centered_form: bool = False) -> BoxUnion:
+    """Codac's separators paved into inner and outer boxes (problems a, b, c).
+
+    Each relation of :func:`codac_solve` becomes a :class:`codac.SepInverse` (``f(pose) in
+    y`` and its complement), joined by :class:`codac.SepUnion` (which landmark, which line
+    and side) and :class:`codac.SepInter` (the percepts of the frame), and :func:`codac.pave`
+    with a separator stops bisecting boxes proven inside the set. Two formulations:
+
+    * ``split=True`` (the default): one paving per candidate of the frame's first percept
+      (each landmark of its colour, each field line with its sides), intersected with the
+      other percepts; the result is the union of the pavings' outer boxes;
+    * ``split=False``: one paving of the union over all candidates.
+
+    ``centered_form`` is passed to every :class:`codac.SepInverse` (Codac's default is
+    True). With the centred form Codac 2.1.2's separators of these relations prove poses
+    *inside* the complement of a line's constraint that are not (their inner contraction
+    cuts the heading wrongly near the branch of ``atan2``), and the union then drops true
+    poses; the default here is therefore False, which is sound on every problem tried
+    (tests/unit/test_solver_comparison.py).
+
+    Parameters
+    ----------
+    problem : Problem
+        The :class:`Problem`, of kind ``"a"``, ``"b"`` or ``"c"`` (:data:`SEPARATOR_KINDS`).
+    eps : float
+        Paving width (at least 1): mm in x and y, mrad in the heading.
+    split : bool, optional
+        One paving per candidate (default True) or one over their union.
+    centered_form : bool, optional
+        Codac's centred form in the separators (default False; see above).
+
+    Returns
+    -------
+    boxes : BoxUnion
+        ``k = 3``, the outer boxes of the paving(s) (inner and boundary boxes; alpha in rad,
+        widened outward by a few ulps); possibly empty.
+
+    Raises
+    ------
+    ValueError
+        If ``problem`` is not a :class:`Problem` of kind a, b or c, or ``eps`` is not a
+        number >= 1.
+    ImportError
+        If Codac is not installed.
+    """
+    pr = _problem(problem)
+    if pr.kind not in SEPARATOR_KINDS:
+        raise ValueError(f"problem must be of kind {SEPARATOR_KINDS} (one frame), "
+                         f"got kind {pr.kind!r}")
+    e = v.positive_scalar("eps", eps)
+    if e < 1.0:
+        raise ValueError(f"eps must be >= 1 (mm / mrad; finer pavings do not finish), "
+                         f"got {e!r}")
+    split = v.flag("split", split)
+    cf = v.flag("centered_form", centered_form)
+    c = _codac()
+    with _codac_rounding():
+        var = c.VectorVar(3)
+        qa = var[2] / ALPHA_SCALE
+
+        def make(f: Any, y: Any) -> Any:
+            return c.SepInverse(f, y, cf)
+
+        groups = [_codac_alternatives(c, pr, pc, var, var[0], var[1], qa, make)
+                  for pc in pr.percepts]
+        if not groups or any(not g for g in groups):
+            return BoxUnion.empty(3)
+        rest = [_chain(c.SepUnion, [k for g in gs for k in g]) for gs in groups[1:]]
+        firsts = ([_chain(c.SepUnion, g) for g in groups[0]] if split
+                  else [_chain(c.SepUnion, [k for g in groups[0] for k in g])])
+        lo, hi = pr.field.domain
+        x0 = c.IntervalVector([[lo[0], hi[0]], [lo[1], hi[1]],
+                               [lo[2] * ALPHA_SCALE, hi[2] * ALPHA_SCALE]])
+        rows = []
+        for first in firsts:
+            paving = c.pave(x0, _chain(c.SepInter, [first, *rest]), e)
+            rows += [[[bx[j].lb(), bx[j].ub()] for j in range(3)]
+                     for bx in paving.boxes(c.PavingInOut.outer) if not bx.is_empty()]
+    if not rows:
+        return BoxUnion.empty(3)
+    return _from_codac(np.array(rows))
 
 
 # ---------------------------------------------------------------- measures
@@ -923,15 +1109,24 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
                     package_levels: Sequence[int] = PACKAGE_LEVELS,
                     codac_eps: Sequence[float] = CODAC_EPS,
                     n_samples: int = 4000,
-                    refined_widths: Sequence[float] = ()) -> list[dict[str, Any]]:
+                    refined_widths: Sequence[float] = (),
+                    locator_levels: Sequence[int] = (),
+                    separator_eps: Sequence[float] = (),
+                    separator_union_eps: Sequence[float] = (),
+                    separator_centred_eps: Sequence[float] = ()) -> list[dict[str, Any]]:
     """The solvers on one problem at every resolution, measured against one exact estimate.
 
     Each solve is timed (:func:`time.perf_counter`, building the covers or contractors
     included). The exact set is sampled (``n_samples`` points) inside the result with the
     smallest summed box volume. Returns one row per solver and resolution: ``solver``
-    (``"package"``, ``"codac"`` or, for each of ``refined_widths``, ``"refined"``:
-    :func:`refined_solve`), ``resolution`` (mm: the package's landmark cell, Codac's and the
-    refined solver's width), ``time_ms`` and the entries of :func:`measure`, plus ``kind``.
+    (``"package"``, ``"codac"``, for each of ``refined_widths`` ``"refined"``
+    (:func:`refined_solve`), for each of ``locator_levels`` ``"locator"``
+    (:func:`locator_solve`) and for each of ``separator_eps`` ``"separator"``
+    (:func:`codac_separator_solve`, split; problems a, b, c only; ``"sep-union"`` for
+    ``separator_union_eps``: one paving over the union, ``"sep-centred"`` for
+    ``separator_centred_eps``: split, with Codac's centred form)), ``resolution`` (mm: the
+    package's and the locator's landmark cell, Codac's and the refined solver's width),
+    ``time_ms`` and the entries of :func:`measure`, plus ``kind``.
 
     Parameters
     ----------
@@ -948,6 +1143,14 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
         Sample points of the exact estimate (1 .. 10**7, default 4000).
     refined_widths : sequence of float, optional
         Widths of :func:`refined_solve`, each >= 1 (default none).
+    locator_levels : sequence of int, optional
+        Resolution levels of :func:`locator_solve`, each 0 .. 6 (default none).
+    separator_eps : sequence of float, optional
+        Widths of :func:`codac_separator_solve`, each >= 1 (default none; not for problem
+        "d").
+    separator_union_eps, separator_centred_eps : sequence of float, optional
+        Widths of :func:`codac_separator_solve` with ``split=False``, and with
+        ``centered_form=True`` (default none; not for problem "d").
 
     Returns
     -------
@@ -972,9 +1175,23 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
     for i, x in enumerate(widths):
         if x < 1.0:
             raise ValueError(f"refined_widths[{i}] must be >= 1 (mm / mrad), got {x!r}")
-    if not levels and not epss and not widths:
-        raise ValueError("package_levels, codac_eps and refined_widths must not all be "
-                         "empty")
+    loc_levels = [v.integer(f"locator_levels[{i}]", x, minimum=0, maximum=6)
+                  for i, x in enumerate(v.sequence("locator_levels", locator_levels))]
+    sep_runs: list[tuple[str, float, dict[str, bool]]] = []
+    for name, solver, arg, kw in (
+            ("separator_eps", "separator", separator_eps, {}),
+            ("separator_union_eps", "sep-union", separator_union_eps, {"split": False}),
+            ("separator_centred_eps", "sep-centred", separator_centred_eps,
+             {"centered_form": True})):
+        xs = [v.positive_scalar(f"{name}[{i}]", x)
+              for i, x in enumerate(v.sequence(name, arg))]
+        if xs and pr.kind not in SEPARATOR_KINDS:
+            raise ValueError(f"{name} must be empty for problem {pr.kind!r} (separators "
+                             f"are posed for {SEPARATOR_KINDS})")
+        sep_runs += [(solver, x, kw) for x in xs]
+    if not levels and not epss and not widths and not loc_levels and not sep_runs:
+        raise ValueError("package_levels, codac_eps, refined_widths, locator_levels and "
+                         "separator_eps must not all be empty")
     results: list[tuple[str, float, BoxUnion, float]] = []
     for lv in levels:
         t0 = time.perf_counter()
@@ -989,7 +1206,18 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
         t0 = time.perf_counter()
         out = refined_solve(pr, w)
         results.append(("refined", float(w), out, 1000.0 * (time.perf_counter() - t0)))
-    nonempty = [r for r in results if not r[2].is_empty]
+    for lv in loc_levels:
+        t0 = time.perf_counter()
+        out = locator_solve(pr, lv)
+        results.append(("locator", package_resolution(lv)[0], out,
+                        1000.0 * (time.perf_counter() - t0)))
+    for solver, e, kw in sep_runs:
+        t0 = time.perf_counter()
+        out = codac_separator_solve(pr, e, **kw)
+        results.append((solver, float(e), out, 1000.0 * (time.perf_counter() - t0)))
+    # the exact set is sampled inside the tightest sound result (the centred-form
+    # separators can lose true poses)
+    nonempty = [r for r in results if not r[2].is_empty and r[0] != "sep-centred"]
     tight = min(nonempty, key=lambda r: r[2].volume("sum"))[2] if nonempty else (
         BoxUnion.empty(3))
     exact = exact_samples(pr, tight, n_samples, rng)
@@ -1004,10 +1232,23 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
     return rows
 
 
+def _study_truth(task: tuple[str, int, np.random.Generator, dict[str, Any]]
+                 ) -> list[dict[str, Any]]:
+    # one truth of study() on an executor: its kind, index, own generator and solver options
+    k, i, g, kw = task
+    rows = compare_solvers(make_problem(k, g), g, **kw)
+    for row in rows:
+        row["truth_index"] = i
+    return rows
+
+
 def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
           package_levels: Sequence[int] = PACKAGE_LEVELS,
           codac_eps: Sequence[float] = CODAC_EPS, n_samples: int = 4000,
-          refined_widths: Sequence[float] = ()) -> list[dict[str, Any]]:
+          refined_widths: Sequence[float] = (), locator_levels: Sequence[int] = (),
+          separator_eps: Sequence[float] = (), separator_union_eps: Sequence[float] = (),
+          separator_centred_eps: Sequence[float] = (), executor: Any = None
+          ) -> list[dict[str, Any]]:
     """:func:`compare_solvers` on ``n_truths`` random problems of each of ``kinds``.
 
     The problems are drawn by :func:`make_problem`; the rows of all, each with its
@@ -1021,14 +1262,24 @@ def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
         Random problems per kind (1 .. 100000).
     rng : numpy.random.Generator
         The random generator.
-    package_levels, codac_eps, n_samples, refined_widths : optional
+    package_levels, codac_eps, n_samples, refined_widths, locator_levels : optional
         As :func:`compare_solvers`.
+    separator_eps, separator_union_eps, separator_centred_eps : optional
+        As :func:`compare_solvers`.
+    executor : object or None, optional
+        ``None`` (default): the truths one after the other, all drawn from ``rng`` in turn
+        (the chapter's study). An executor with ``submit`` and ``map`` (a
+        :class:`concurrent.futures.ProcessPoolExecutor`, a ``dask.distributed.Client`` or its
+        ``get_executor()``): each truth is a task with its own generator,
+        ``rng.spawn(len(kinds) * n_truths)`` in the order of the rows -- other draws than
+        without an executor, but the same rows on every executor and worker (only
+        ``time_ms`` is measured where a truth runs; :func:`worldmodel.core.parallel.map_tasks`).
 
     Returns
     -------
     rows : list of dict
         The rows of :func:`compare_solvers` for every problem, each with ``truth_index``
-        (the problem's number within its kind).
+        (the problem's number within its kind), in the order of ``kinds`` and truths.
 
     Raises
     ------
@@ -1038,13 +1289,26 @@ def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
     ks = [_kind(k) for k in v.sequence("kinds", kinds)]
     n_truths = v.integer("n_truths", n_truths, minimum=1, maximum=100_000)
     rng = v.generator("rng", rng)
+    if v.executor("executor", executor) is not None:
+        kw = {"package_levels": package_levels, "codac_eps": codac_eps, "n_samples": n_samples,
+              "refined_widths": refined_widths, "locator_levels": locator_levels,
+              "separator_eps": separator_eps, "separator_union_eps": separator_union_eps,
+              "separator_centred_eps": separator_centred_eps}
+        keys = [(k, i) for k in ks for i in range(n_truths)]
+        tasks = [(k, i, g, kw) for (k, i), g in zip(keys, rng.spawn(len(keys)))]
+        return [row for part in parallel.map_tasks(_study_truth, tasks, executor)
+                for row in part]
     rows: list[dict[str, Any]] = []
     for k in ks:
         for i in range(n_truths):
             pr = make_problem(k, rng)
             for row in compare_solvers(pr, rng, package_levels=package_levels,
                                        codac_eps=codac_eps, n_samples=n_samples,
-                                       refined_widths=refined_widths):
+                                       refined_widths=refined_widths,
+                                       locator_levels=locator_levels,
+                                       separator_eps=separator_eps,
+                                       separator_union_eps=separator_union_eps,
+                                       separator_centred_eps=separator_centred_eps):
                 row["truth_index"] = i
                 rows.append(row)
     return rows
@@ -1065,8 +1329,8 @@ def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     Returns
     -------
     summary : list of dict
-        One line per ``(kind, solver, resolution)``, by problem, then package, Codac and
-        refined, finest resolution last; with ``kind``, ``solver``, ``resolution``, ``n``,
+        One line per ``(kind, solver, resolution)``, by problem, then package, locator,
+        Codac, separator and refined, finest resolution last; with ``kind``, ``solver``, ``resolution``, ``n``,
         the entries named above and ``boxes`` (median). ``volume_ratio`` is the median of
         the finite ratios (inf if none is finite).
 
@@ -1084,9 +1348,10 @@ def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
             raise ValueError(f"rows must be rows of compare_solvers, got {v.show(r)}")
         groups.setdefault((r["kind"], r["solver"], float(r["resolution"])), []).append(r)
     out = []
-    order = {"package": 0, "codac": 1, "refined": 2}
+    order = {"package": 0, "locator": 1, "codac": 2, "separator": 3, "sep-union": 4,
+             "sep-centred": 5, "refined": 6}
     for (k, s, res), g in sorted(groups.items(),
-                                 key=lambda kv: (kv[0][0], order.get(kv[0][1], 2),
+                                 key=lambda kv: (kv[0][0], order.get(kv[0][1], 7),
                                                  -kv[0][2])):
         ratio = [r["volume_ratio"] for r in g if math.isfinite(r["volume_ratio"])]
         out.append({
@@ -1121,30 +1386,134 @@ def format_table(summary: Sequence[dict[str, Any]]) -> str:
         If ``summary`` is not a sequence.
     """
     rs = v.sequence("summary", summary, "rows of summarize_study")
-    head = (f"{'problem':<8}{'solver':<8}{'res mm':>7}{'n':>5}{'truth %':>8}"
+    head = (f"{'problem':<8}{'solver':<12}{'res mm':>7}{'n':>5}{'truth %':>8}"
             f"{'vol/exact':>10}{'comp (exact)':>13}{'boxes':>8}{'ms':>9}")
     lines = [head, "-" * len(head)]
     for r in rs:
         comp = f"{r['components']:.1f} ({r['components_exact']:.1f})"
-        lines.append(f"{r['kind']:<8}{r['solver']:<8}{r['resolution']:>7.0f}{r['n']:>5d}"
+        lines.append(f"{r['kind']:<8}{r['solver']:<12}{r['resolution']:>7.0f}{r['n']:>5d}"
                      f"{r['truth_pct']:>8.1f}{r['volume_ratio']:>10.2f}{comp:>13}"
                      f"{r['boxes']:>8.0f}{r['time_ms']:>9.1f}")
     return "\n".join(lines)
 
 
+def _within(a: float, b: float, share: float) -> bool:
+    return abs(a - b) <= share * min(a, b)
+
+
+def finest_verdicts(summary: Sequence[dict[str, Any]], solver: str = "codac",
+                    against: str = "package") -> list[dict[str, Any]]:
+    """Per problem: ``solver`` at its finest resolution against ``against`` at its finest.
+
+    The finest resolution of a solver is its smallest ``resolution`` in ``summary`` for that
+    problem (the package's finest cells, Codac's finest paving width). A verdict at equal
+    width (:func:`verdicts`) can hide that one solver's finest result is tighter than the
+    other's finest, which may be finer still: this names it.
+
+    Parameters
+    ----------
+    summary : sequence of dict
+        The lines of :func:`summarize_study`.
+    solver, against : str
+        The two solvers (default ``"codac"`` against ``"package"``).
+
+    Returns
+    -------
+    verdicts : list of dict
+        One per problem that both solvers have, in the order of :data:`KINDS`: ``kind``,
+        ``resolution`` and ``volume_ratio`` of ``solver``'s finest line,
+        ``against_resolution`` and ``against_ratio`` of ``against``'s, ``time_ms`` and
+        ``against_time_ms``, and ``tighter``: ``solver``, ``against`` or ``"neither"``
+        (median volume ratios within 5 % of each other, the rule of :func:`verdicts`).
+
+    Raises
+    ------
+    ValueError
+        If ``summary`` is not a sequence of lines of :func:`summarize_study`.
+    """
+    rs = v.sequence("summary", summary, "rows of summarize_study")
+    out = []
+    for k in KINDS:
+        a = [r for r in rs if r.get("kind") == k and r.get("solver") == solver]
+        b = [r for r in rs if r.get("kind") == k and r.get("solver") == against]
+        if not a or not b:
+            continue
+        fa = min(a, key=lambda r: r["resolution"])
+        fb = min(b, key=lambda r: r["resolution"])
+        ra, rb = fa["volume_ratio"], fb["volume_ratio"]
+        tighter = ("neither" if _within(ra, rb, 0.05) else solver if ra < rb else against)
+        out.append({"kind": k, "resolution": fa["resolution"], "volume_ratio": ra,
+                    "against_resolution": fb["resolution"], "against_ratio": rb,
+                    "time_ms": fa["time_ms"], "against_time_ms": fb["time_ms"],
+                    "tighter": tighter})
+    return out
+
+
+def verdicts(summary: Sequence[dict[str, Any]]) -> list[str]:
+    """The verdicts of a study, in words computed from its numbers.
+
+    Per problem and resolution held by two or more solvers: which is tighter (a difference
+    of the median volume ratios below 5 % is not called one) and which faster; then per
+    problem, Codac's finest paving against the package's finest cells
+    (:func:`finest_verdicts`).
+
+    Parameters
+    ----------
+    summary : sequence of dict
+        The lines of :func:`summarize_study`.
+
+    Returns
+    -------
+    lines : list of str
+        One sentence per verdict.
+
+    Raises
+    ------
+    ValueError
+        If ``summary`` is not a sequence of lines of :func:`summarize_study`.
+    """
+    rs = v.sequence("summary", summary, "rows of summarize_study")
+    by: dict[tuple[str, float], list[dict[str, Any]]] = {}
+    for r in rs:
+        by.setdefault((r["kind"], r["resolution"]), []).append(r)
+    lines = []
+    for (k, res), g in sorted(by.items(), key=lambda kv: (kv[0][0], -kv[0][1])):
+        if len(g) < 2:
+            continue
+        best = min(g, key=lambda r: r["volume_ratio"])
+        close = [r["solver"] for r in g
+                 if r["volume_ratio"] <= 1.05 * best["volume_ratio"]]
+        tight = best["solver"] if len(close) == 1 else " and ".join(close) + " (within 5 %)"
+        fast = sorted(g, key=lambda r: r["time_ms"])
+        f = fast[1]["time_ms"] / max(fast[0]["time_ms"], 1e-9)
+        by_f = f"{f:.1f}x" if f < 10 else f"{f:.0f}x"
+        lines.append(f"({k}) at {res:.0f}: tighter {tight}; fastest {fast[0]['solver']}, "
+                     f"{by_f} faster than {fast[1]['solver']}")
+    for fv in finest_verdicts(rs):
+        word = {"codac": "tighter than", "package": "looser than"}.get(
+            fv["tighter"], "as tight as (within 5 %)")
+        lines.append(f"({fv['kind']}) finest: codac at {fv['resolution']:.0f} "
+                     f"({fv['volume_ratio']:.2f}) is {word} the package's finest cells, "
+                     f"{fv['against_resolution']:.0f} mm ({fv['against_ratio']:.2f})")
+    return lines
+
+
 # ---------------------------------------------------------------- plotting
 
 _PROBLEM_COLOURS = {"a": "C0", "b": "C1", "c": "C2", "d": "C3"}
-_SOLVER_MARKERS = {"package": "o", "codac": "s", "refined": "^"}
-_SOLVER_LINES = {"package": "-", "codac": "--", "refined": ":"}
+_SOLVER_MARKERS = {"package": "o", "codac": "s", "refined": "^", "locator": "D",
+                   "separator": "v"}
+_SOLVER_LINES = {"package": "-", "codac": "--", "refined": ":", "locator": "-.",
+                 "separator": (0, (1, 1))}
 
 
 def plot_summary(summary: Sequence[dict[str, Any]]) -> Any:
     """Figure of chapter 5.4: volume against the exact set over the time per solve.
 
     One line per problem and solver through its resolutions (circles and solid lines: the
-    package, squares and dashed lines: Codac, triangles and dotted lines: the refined
-    solver). A new 7 x 4.2 inch figure; the caller closes it.
+    package, diamonds and dash-dotted lines: the locator, squares and dashed lines: Codac,
+    downward triangles and densely dotted lines: Codac's separators, triangles and dotted
+    lines: the refined solver). A new 7 x 4.2 inch figure; the caller closes it.
 
     Parameters
     ----------

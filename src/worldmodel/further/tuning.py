@@ -4,10 +4,16 @@ The thesis' §5.1 ("Weitere Arbeit") suggests "evolutionary methods in simulatio
 the tolerances ε and the enlargement factor δ of the interval hull (3.41). This module runs
 such a search, used by chapter 5.2 of the book and by ``benchmarks/bench_parameters.py``:
 :func:`tune` runs :func:`scipy.optimize.differential_evolution` over a :class:`SearchSpace` --
-the constraint locator's ε scale, the prediction's enlargement λ of (4.33) and its margins,
-or the particle filter's motion and sensor noise -- with the mean position error over
-training logs as the objective; :func:`evaluate` measures a parameter vector on other
-(held-out) logs.
+the constraint locator's ε scale, the prediction's enlargement λ of (4.33) and the package's
+additive margins, or the particle filter's motion and sensor noise -- with the mean position
+error over training logs as the objective; :func:`evaluate` measures a parameter vector on
+other (held-out) logs.
+
+δ itself is not searched: the constraint locator has none. It keeps its belief within a box
+budget by merging the pairs whose hull adds the least volume
+(:func:`worldmodel.localization.constraint_locator.reduce_boxes`) instead of Algorithm 3's
+test (3.41), whose merges cascade. λ, the factor by which the prediction grows a set, is
+tuned in its place; the thesis leaves it to experiment too (§4.2.1).
 """
 
 from __future__ import annotations
@@ -20,6 +26,7 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from worldmodel.core import parallel
 from worldmodel.core import validation as v
 from worldmodel.core.field import SPL_2010
 from worldmodel.further.inconsistency import MAX_STUDY_FRAMES
@@ -56,8 +63,9 @@ class SearchSpace:
     Raises
     ------
     ValueError
-        If ``kind`` is neither kind, the tuples are empty or of different lengths, a name is
-        empty, a lower bound exceeds its upper one or a default lies outside its bounds.
+        If ``kind`` is neither kind, ``names`` is not a sequence or ``lower``, ``upper``,
+        ``default`` not finite numbers, the tuples are empty or of different lengths, a name
+        is empty, a lower bound exceeds its upper one or a default lies outside its bounds.
     """
 
     kind: str
@@ -68,10 +76,15 @@ class SearchSpace:
 
     def __post_init__(self) -> None:
         v.choice("kind", self.kind, ("constraint", "particle"))
-        n = len(self.names)
-        if n == 0 or not (len(self.lower) == len(self.upper) == len(self.default) == n):
-            raise ValueError("names, lower, upper and default must have the same length > 0")
-        for name, lo, hi, d in zip(self.names, self.lower, self.upper, self.default):
+        names = tuple(v.sequence("names", self.names, "a sequence of parameter names"))
+        cols = {f: v.finite_array(f, getattr(self, f), ndim=(1,))
+                for f in ("lower", "upper", "default")}
+        n = len(names)
+        if n == 0 or any(len(c) != n for c in cols.values()):
+            raise ValueError("names, lower, upper and default must have the same length > 0, "
+                             f"got {n}, {len(cols['lower'])}, {len(cols['upper'])} and "
+                             f"{len(cols['default'])}")
+        for name, lo, hi, d in zip(names, cols["lower"], cols["upper"], cols["default"]):
             v.text("names", name, nonempty=True)
             lo, hi = v.ordered_pair(f"lower of {name}", lo, f"upper of {name}", hi)
             if not lo <= v.finite_scalar(f"default of {name}", d) <= hi:
@@ -100,8 +113,10 @@ class SearchSpace:
         Raises
         ------
         ValueError
-            If ``x`` is not a finite vector of the space's length or lies outside the bounds.
+            If ``name`` is not a non-empty string, or ``x`` is not a finite vector of the
+            space's length or lies outside the bounds.
         """
+        name = v.text("name", name, nonempty=True)
         arr = v.finite_array(name, x, ndim=(1,), last=len(self.names))
         if np.any(arr < self.lower) or np.any(arr > self.upper):
             raise ValueError(f"{name} must lie within the bounds {self.bounds} of "
@@ -110,7 +125,8 @@ class SearchSpace:
 
 
 #: the constraint locator's parameters: a factor on all tolerances ε, the enlargement λ of
-#: the prediction (4.33) (the thesis' δ), the additive margins per step (mm, rad)
+#: the prediction (4.33) (tuned in place of the hull's δ of (3.41), which the locator does not
+#: use), the package's additive margins per step (mm, rad)
 CONSTRAINT_SPACE = SearchSpace("constraint", ("eps_scale", "lam", "margin_xy", "margin_alpha"),
                                (0.5, 1.0, 0.0, 0.0), (2.0, 1.3, 60.0, 0.08),
                                (1.0, 1.0, 15.0, 0.02))
@@ -231,9 +247,19 @@ def _seeds(name: str, seeds: Sequence[int], n: int) -> list[int]:
             for i, s in enumerate(out)]
 
 
+def _replay_task(task: tuple[str, tuple[float, ...], Log, int, int]
+                 ) -> tuple[float, float, Array]:
+    # one log of evaluate: (error, coverage, step times after skip); module level to pickle
+    kind, x, lg, seed, skip = task
+    run = ex.replay(lg, make_locator(kind, x, seed=seed))  # type: ignore[arg-type]
+    summ = run.summary(skip)
+    return (summ["mean_position_error_mm"], summ.get("coverage", math.nan),
+            run.step_times[skip:])
+
+
 def evaluate(kind: Literal["constraint", "particle"], x: Sequence[float] | Array,
              logs: Sequence[Log], seeds: Sequence[int] | None = None, *,
-             skip: int = 30) -> dict[str, float]:
+             skip: int = 30, executor: Any = None) -> dict[str, float]:
     """Replay each of ``logs`` into :func:`make_locator` ``(kind, x, seed=seeds[i])`` and pool.
 
     Returns the mean over the logs of each run's mean position error after ``skip`` frames
@@ -255,6 +281,12 @@ def evaluate(kind: Literal["constraint", "particle"], x: Sequence[float] | Array
     skip : int, optional
         Frames left out at the start of each run, ``>= 0`` and smaller than every log's
         number of frames (default 30).
+    executor : object or None, optional
+        Where the logs are replayed: ``None`` (default, one after the other in this process)
+        or an executor with ``submit`` and ``map`` (a
+        :class:`concurrent.futures.ProcessPoolExecutor`, a ``dask.distributed.Client`` or its
+        ``get_executor()``; :func:`worldmodel.core.parallel.map_tasks`). The ``error`` and
+        ``coverage`` are the same on every executor; ``step_ms`` is measured where a log runs.
 
     Returns
     -------
@@ -266,8 +298,9 @@ def evaluate(kind: Literal["constraint", "particle"], x: Sequence[float] | Array
     ------
     ValueError
         If ``kind`` is neither kind, ``x`` lies outside the space's bounds, ``logs`` is empty
-        or holds something other than a :class:`Log`, ``seeds`` has not one seed per log, or
-        ``skip`` is negative or not smaller than a log's number of frames.
+        or holds something other than a :class:`Log`, ``seeds`` has not one seed per log,
+        ``skip`` is negative or not smaller than a log's number of frames, or ``executor`` is
+        not ``None`` or an executor.
     """
     kind = v.choice("kind", kind, tuple(_SPACES))  # type: ignore[assignment]
     x = _SPACES[kind].check("x", x)
@@ -276,13 +309,13 @@ def evaluate(kind: Literal["constraint", "particle"], x: Sequence[float] | Array
     skip = v.integer("skip", skip, minimum=0)
     if any(len(lg.frames) <= skip for lg in logs):
         raise ValueError(f"skip must be smaller than every log's number of frames, got {skip}")
-    errs, covs, times = [], [], []
-    for lg, s in zip(logs, seeds):
-        run = ex.replay(lg, make_locator(kind, x, seed=s))
-        summ = run.summary(skip)
-        errs.append(summ["mean_position_error_mm"])
-        covs.append(summ.get("coverage", math.nan))
-        times.append(run.step_times[skip:])
+    executor = v.executor("executor", executor)
+    xs = tuple(float(t) for t in x)
+    out = parallel.map_tasks(_replay_task, [(kind, xs, lg, s, skip)
+                                            for lg, s in zip(logs, seeds)], executor)
+    errs = [o[0] for o in out]
+    covs = [o[1] for o in out]
+    times = [o[2] for o in out]
     return {"error": float(np.mean(errs)),
             "coverage": 100.0 * float(np.mean(covs)) if kind == "constraint" else math.nan,
             "step_ms": 1000.0 * float(np.median(np.concatenate(times)))}
@@ -326,6 +359,13 @@ def objective(kind: Literal["constraint", "particle"], x: Sequence[float] | Arra
     return evaluate(kind, x, logs, seeds, skip=skip)["error"]
 
 
+def _objective_task(task: tuple[str, tuple[float, ...], list[Log], tuple[int, ...], int]
+                    ) -> float:
+    # one member of a generation of tune (with an executor); module level, so that it pickles
+    kind, x, logs, seeds, skip = task
+    return objective(kind, x, logs, seeds, skip=skip)  # type: ignore[arg-type]
+
+
 @dataclass(frozen=True)
 class TuneResult:
     """The outcome of :func:`tune`.
@@ -364,7 +404,7 @@ class TuneResult:
 
 def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
          rng: np.random.Generator, *, maxiter: int = 2, popsize: int = 2,
-         skip: int = 30) -> TuneResult:
+         skip: int = 30, executor: Any = None) -> TuneResult:
     """Differential evolution of the parameters of ``kind`` on the training ``logs``.
 
     :func:`scipy.optimize.differential_evolution`: minimise :func:`objective`.
@@ -375,6 +415,14 @@ def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
     same budget. Because DE keeps the best member, ``fun <= fun0`` on the training logs.
     ``rng`` seeds the search and draws the particle filter's seeds, one per log, fixed for
     the whole search.
+
+    Without an ``executor`` the search updates the population member by member
+    (``updating="immediate"``, the search chapter 5.2 shows). With one, each generation's
+    members are evaluated together on it -- ``differential_evolution``'s ``workers``, a map
+    over :func:`worldmodel.core.parallel.map_tasks` -- and the population is updated per
+    generation (``updating="deferred"``, which ``workers`` requires): another search than
+    without an executor, but the same one on every executor and worker (an evaluation draws
+    no random numbers).
 
     Parameters
     ----------
@@ -391,6 +439,10 @@ def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
     skip : int, optional
         Frames left out at the start of each run, ``>= 0`` and smaller than every log's
         number of frames (default 30).
+    executor : object or None, optional
+        ``None`` (default: the serial search) or an executor with ``submit`` and ``map`` (a
+        :class:`concurrent.futures.ProcessPoolExecutor`, a ``dask.distributed.Client`` or its
+        ``get_executor()``) that evaluates each generation (see above).
 
     Returns
     -------
@@ -402,8 +454,9 @@ def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
     ------
     ValueError
         If ``kind`` is neither kind, ``logs`` is empty or holds something other than a
-        :class:`Log`, ``rng`` is not a :class:`numpy.random.Generator`, or ``maxiter``,
-        ``popsize`` or ``skip`` is out of range.
+        :class:`Log`, ``rng`` is not a :class:`numpy.random.Generator`, ``maxiter``,
+        ``popsize`` or ``skip`` is out of range, or ``executor`` is not ``None`` or an
+        executor.
     """
     from scipy.optimize import differential_evolution
     kind = v.choice("kind", kind, tuple(_SPACES))  # type: ignore[assignment]
@@ -414,24 +467,39 @@ def tune(kind: Literal["constraint", "particle"], logs: Sequence[Log],
     skip = v.integer("skip", skip, minimum=0)
     if any(len(lg.frames) <= skip for lg in logs):
         raise ValueError(f"skip must be smaller than every log's number of frames, got {skip}")
+    executor = v.executor("executor", executor)
     space = _SPACES[kind]
     seeds = tuple(int(s) for s in rng.integers(0, 2 ** 31, size=len(logs)))
     x0 = np.array(space.default)
     cache: dict[tuple[float, ...], float] = {}
     calls = {"n": 0}
 
+    def key_of(x: Array) -> tuple[float, ...]:
+        return tuple(float(t) for t in np.clip(x, space.lower, space.upper))
+
     def f(x: Array) -> float:
         calls["n"] += 1
-        key = tuple(float(t) for t in np.clip(x, space.lower, space.upper))
+        key = key_of(x)
         if key not in cache:
             cache[key] = objective(kind, key, logs, seeds, skip=skip)
         return cache[key]
+
+    def generation(_func: Any, population: Any) -> list[float]:
+        # differential_evolution's ``workers``: the members not yet seen, on the executor
+        keys = [key_of(x) for x in population]
+        calls["n"] += len(keys)
+        todo = list(dict.fromkeys(k for k in keys if k not in cache))
+        cache.update(zip(todo, parallel.map_tasks(
+            _objective_task, [(kind, k, logs, seeds, skip) for k in todo], executor)))
+        return [cache[k] for k in keys]
 
     fun0 = f(x0)
     calls["n"] = 0
     res = differential_evolution(f, space.bounds, maxiter=maxiter, popsize=popsize,
                                  rng=rng, polish=False, tol=0.0, atol=0.0, x0=x0,
-                                 init="latinhypercube", updating="immediate")
+                                 init="latinhypercube",
+                                 **({"updating": "immediate"} if executor is None else
+                                    {"updating": "deferred", "workers": generation}))
     x = tuple(float(t) for t in np.clip(res.x, space.lower, space.upper))
     return TuneResult(space, x, float(res.fun), tuple(space.default), float(fun0),
                       int(calls["n"]), seeds)

@@ -73,7 +73,7 @@ __all__ = [
     "clip_to_domain", "predict", "greedy_integration", "consistent_integration",
     "increase_boundaries", "idr", "IntegrationResult", "components", "estimate_pose",
     "xy_area", "reduce_boxes", "point_filter_reference", "ConstraintLocator", "StepInfo",
-    "MAX_HEADING_PIECES",
+    "MAX_HEADING_PIECES", "MAX_INTEGRATION_BOXES",
 ]
 
 Array = NDArray[np.float64]
@@ -82,6 +82,11 @@ TWO_PI = 2.0 * math.pi
 #: The largest count (box budget, window, pieces) the locator takes: 2**40. The compiled
 #: kernels read the counts as int64 and multiply some by a few; "no budget" is 10**9.
 MAX_COUNT = 2 ** 40
+
+#: The largest ``chain_cap`` of :func:`consistent_integration` (and its default): a running
+#: intersection of more boxes is reduced, so that the pairwise intersections of the next
+#: percept (boxes times the percept's boxes) stay within memory.
+MAX_INTEGRATION_BOXES = 4096
 #: The longest IDR window (frames) of the locator (its history is an array of that length).
 MAX_WINDOW = 1_000_000
 
@@ -205,8 +210,9 @@ def move_boxes_printed_world(boxes: BoxUnion, p: Pose2D, q: Pose2D) -> BoxUnion:
     ``o`` acts from the left: a pose ``c`` moves to ``o c``, which turns its position about
     the world origin by ``alpha_q - alpha_p``. The two corners are moved this way and span
     the result. Even for a box with a single heading this loses poses: the moved xy rectangle
-    is rotated, and the box spanned by its two moved corners does not contain it. Kept for
-    the errata page.
+    is rotated, and the box spanned by its two moved corners does not contain it -- unless the
+    turn is a multiple of pi/2 (a pure translation among them), which keeps the rectangle
+    axis-parallel and loses nothing. Kept for the errata page.
 
     Parameters
     ----------
@@ -409,7 +415,7 @@ def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
     as a thin heading slice turns the step by little), enlarged by the *same* amount as the
     whole moved box ((4.33) with ``lam`` about the whole box's centre, plus ``margin``) and
     clipped to the whole box's prediction. The union of the pieces contains every moved and
-    enlarged pose of the box and lies inside the thesis' prediction (``k = 1``, the default).
+    enlarged pose of the box and lies inside the corrected prediction (``k = 1``, the default).
 
     Parameters
     ----------
@@ -525,7 +531,8 @@ class IntegrationResult:
 
     ``boxes`` is the new belief; ``used`` marks the percept constraints that were intersected;
     ``consistent`` marks those that meet the prediction on their own (the counts of (4.35));
-    ``accepted`` is False if the data were rejected and the boundaries increased.
+    ``accepted`` is False if the data were rejected and the boundaries increased; ``capped``
+    says whether a running intersection was reduced to stay within the box cap.
 
     Parameters
     ----------
@@ -537,12 +544,16 @@ class IntegrationResult:
         Per percept constraint, whether it meets the prediction on its own.
     accepted : bool
         False if the data were rejected and the boundaries increased.
+    capped : bool, optional
+        True if a running intersection outgrew ``chain_cap`` boxes and was reduced
+        (conservatively, :func:`reduce_boxes`); default False.
     """
 
     boxes: BoxUnion
     used: tuple[bool, ...]
     consistent: tuple[bool, ...]
     accepted: bool
+    capped: bool = False
 
     @property
     def n_consistent(self) -> int:
@@ -593,8 +604,24 @@ def increase_boundaries(boxes: BoxUnion, factor: ArrayLike = 1.2, margin: ArrayL
                          "beyond the float range") from None
 
 
+class _Chain:
+    """The running intersection of :func:`consistent_integration`, capped as the compiled
+    step caps it: an intersection of more than ``cap`` boxes is reduced to ``keep`` boxes
+    (:func:`reduce_boxes`, conservative); ``capped`` records that it happened."""
+
+    def __init__(self, cap: int, keep: int) -> None:
+        self.cap, self.keep, self.capped = cap, keep, False
+
+    def __call__(self, s: BoxUnion, c: BoxUnion) -> BoxUnion:
+        t = s.intersect(c)
+        if t.n > self.cap:
+            t, _ = reduce_boxes(t, self.keep)
+            self.capped = True
+        return t
+
+
 def _max_consistent_subset(prediction: BoxUnion, constraints: Sequence[BoxUnion],
-                           consistent: Sequence[bool], budget: int
+                           consistent: Sequence[bool], budget: int, chain: _Chain
                            ) -> tuple[BoxUnion, tuple[bool, ...]] | None:
     """Largest subset M (of the individually consistent constraints) with
     ``prediction n (n M) != empty``; ties broken by the smallest resulting volume. Exhaustive
@@ -607,7 +634,7 @@ def _max_consistent_subset(prediction: BoxUnion, constraints: Sequence[BoxUnion]
         for subset in itertools.combinations(idx, size):
             s = prediction
             for i in subset:
-                s = s.intersect(constraints[i])
+                s = chain(s, constraints[i])
                 calls += 1
                 if s.is_empty:
                     break
@@ -623,7 +650,12 @@ def _max_consistent_subset(prediction: BoxUnion, constraints: Sequence[BoxUnion]
         if calls > budget:
             break
     # greedy fallback (Algorithm 4 over the consistent constraints)
-    s, used_c = greedy_integration(prediction, [constraints[i] for i in idx])
+    s, used_c = prediction, []
+    for i in idx:
+        t = chain(s, constraints[i])
+        used_c.append(not t.is_empty)
+        if not t.is_empty:
+            s = t
     if not any(used_c):
         return None
     used_set = {i for i, u in zip(idx, used_c) if u}
@@ -634,7 +666,8 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
                            subset: Literal["all", "maximal"] = "maximal",
                            factor: ArrayLike = 1.2, margin: ArrayLike = 0.0,
                            domain: tuple[ArrayLike, ArrayLike] | None = None,
-                           budget: int = 256) -> IntegrationResult:
+                           budget: int = 256, max_boxes: int = 60,
+                           chain_cap: int = MAX_INTEGRATION_BOXES) -> IntegrationResult:
     r"""Algorithm 5 (consistent integration / "Sensor Constraints Propagation").
 
     ``subset="all"`` is the algorithm as printed: ``S = C_z1 n ... n C_zn``; if
@@ -646,7 +679,13 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
     intersections, then greedily); only if no percept fits are the boundaries increased.
 
     The intersection ``C^_t n S`` is computed from the prediction outwards (the same set as
-    ``S`` first, but the box counts stay small).
+    ``S`` first, but the box counts stay small). As in the compiled step of
+    :class:`ConstraintLocator`, a running intersection of more than
+    ``max(chain_cap, 2 n_prediction)`` boxes is reduced (conservatively, :func:`reduce_boxes`)
+    to ``max(max_boxes, chain_cap // 2, n_prediction)`` boxes, and the result says so
+    (``capped``): the intersections of many ambiguous percepts (each line constraint of
+    the symmetric field doubles the count) then cannot multiply beyond memory.
+    ``max_boxes=60, chain_cap=240`` are the locator's defaults.
 
     Parameters
     ----------
@@ -666,23 +705,33 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
     budget : int, optional
         Intersections the exhaustive search may try before it turns greedy, >= 0
         (default 256).
+    max_boxes : int, optional
+        The least number of boxes a capped intersection is reduced to, in ``[1, MAX_COUNT]``
+        (default 60, the locator's).
+    chain_cap : int, optional
+        The box count beyond which a running intersection is reduced, in
+        ``[2, MAX_INTEGRATION_BOXES]`` (default ``MAX_INTEGRATION_BOXES`` = 4096).
 
     Returns
     -------
     IntegrationResult
         The new belief and, per constraint, whether it was used and whether it is
-        consistent with the prediction.
+        consistent with the prediction; ``capped`` if an intersection was reduced.
 
     Raises
     ------
     ValueError
-        If an argument has the wrong type or is out of range.
+        If an argument has the wrong type or is out of range (``chain_cap`` above
+        ``MAX_INTEGRATION_BOXES`` included).
     """
     pred = as_box_union("prediction", prediction, k=3)
     v.choice("subset", subset, ("all", "maximal"))
     cons = [as_box_union(f"constraints[{i}]", c, k=3)
             for i, c in enumerate(v.sequence("constraints", constraints, "a sequence of BoxUnion"))]
     budget = v.integer("budget", budget, minimum=0)
+    keep_min = v.integer("max_boxes", max_boxes, minimum=1, maximum=MAX_COUNT)
+    cap = v.integer("chain_cap", chain_cap, minimum=2, maximum=MAX_INTEGRATION_BOXES)
+    chain = _Chain(max(cap, 2 * pred.n), max(keep_min, cap // 2, pred.n))
     _lam("factor", factor)
     _margin("margin", margin)
     if domain is not None:
@@ -694,20 +743,20 @@ def consistent_integration(prediction: BoxUnion, constraints: Sequence[BoxUnion]
     if subset == "all":
         s = pred
         for c in cons:
-            s = s.intersect(c)
+            s = chain(s, c)
             if s.is_empty:
                 break
         if not s.is_empty:
-            return IntegrationResult(s, (True,) * n, consistent, True)
+            return IntegrationResult(s, (True,) * n, consistent, True, chain.capped)
     else:
-        found = _max_consistent_subset(pred, cons, consistent, budget)
+        found = _max_consistent_subset(pred, cons, consistent, budget, chain)
         if found is not None:
-            return IntegrationResult(found[0], found[1], consistent, True)
+            return IntegrationResult(found[0], found[1], consistent, True, chain.capped)
     try:
         grown = increase_boundaries(pred, factor, margin, domain)
     except ValueError as exc:
         raise ValueError(f"factor and margin: {exc}") from None
-    return IntegrationResult(grown, (False,) * n, consistent, False)
+    return IntegrationResult(grown, (False,) * n, consistent, False, chain.capped)
 
 
 def idr(n_inconsistent: int, n_consistent: int) -> float:

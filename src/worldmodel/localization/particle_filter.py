@@ -141,7 +141,8 @@ def _fold(a: Array, period: float) -> Array:
 def circular_mean(angles: ArrayLike, weights: ArrayLike | None = None) -> float:
     """The weighted circular mean ``atan2(sum w sin a, sum w cos a)`` of ``angles``.
 
-    Raises ``ValueError`` if the weights are negative or the resultant vanishes (no mean).
+    Raises ``ValueError`` naming the argument at fault if the weights are negative or all 0,
+    or the resultant of the angles vanishes (no mean).
 
     Parameters
     ----------
@@ -158,14 +159,27 @@ def circular_mean(angles: ArrayLike, weights: ArrayLike | None = None) -> float:
     Raises
     ------
     ValueError
-        If ``angles`` or ``weights`` are not finite 1-d arrays of the same shape, a weight
-        is negative, or the resultant vanishes.
+        Naming ``angles`` if they are not a finite non-empty 1-d array, or their resultant
+        vanishes (no mean); naming ``weights`` if they are not a finite 1-d array of the shape
+        of ``angles``, a weight is negative, or all are 0.
     """
     a = v.finite_array("angles", angles, ndim=(1,))
-    w = np.ones_like(a) if weights is None else v.finite_array("weights", weights,
-                                                                 shape=a.shape)
+    if a.size == 0:
+        raise ValueError("angles must hold at least one angle (no mean of none), got an empty "
+                         "array")
+    if weights is None:
+        w = np.ones_like(a)
+    else:
+        w = v.finite_array("weights", weights, ndim=(1,))
+        if w.shape != a.shape:
+            raise ValueError(f"weights must have one weight per angle (shape {a.shape}, as "
+                             f"angles), got shape {w.shape}")
     if np.any(w < 0):
         raise ValueError(f"weights must be >= 0, got {v.show(w)}")
+    if not np.any(w > 0):
+        raise ValueError(f"weights must not all be 0 (no mean without weight), got {v.show(w)}")
+    if float(w.max()) > 1e150:                   # huge weights: scale, so the sums do not overflow
+        w = w / float(w.max())
     s, c = float(w @ np.sin(a)), float(w @ np.cos(a))
     if math.hypot(s, c) <= 1e-12 * max(float(w.sum()), 1e-300):
         raise ValueError(f"angles have no circular mean (the resultant vanishes), got {v.show(a)}")

@@ -46,8 +46,9 @@ position part of ``C_L`` is, on each side ``s = sign(g_0) = ±1`` of the line, a
   - ``s = +1``: ``u in [t^L_min - t^_min - eps_t, t^L_max - t^_max + eps_t]``,
   - ``s = -1``: ``u in [t^_max + t^L_min - eps_t, t^_min + t^L_max + eps_t]``;
 
-* (4.29): with the corrected (4.20), ``beta' = beta_L + s pi/2 - alpha``, the angle condition
-  is ``alpha in beta_L + s pi/2 - beta^ ± eps_beta`` (modulo 2 pi), independent of the position.
+* (4.29): with this package's convention for (4.20), ``beta' = beta_L + s pi/2 - alpha``, the
+  angle condition is ``alpha in beta_L + s pi/2 - beta^ ± eps_beta`` (modulo 2 pi),
+  independent of the position.
 
 :func:`line_boxes` turns each rectangle into boxes: for axis-parallel lines the rectangle *is*
 a box (the result is exact up to an outward rounding of a few ulps); for oblique lines (the
@@ -1156,10 +1157,13 @@ def wrap_alpha_boxes(bounds: ArrayLike) -> BoxUnion:
         raise ValueError(f"bounds: box {i} has lower > upper on axis {j} "
                          f"({arr[i, j, 0]!r} > {arr[i, j, 1]!r})")
     lo, hi = arr[:, 2, 0], arr[:, 2, 1]
-    full = hi - lo >= _TWO_PI
-    shift = _TWO_PI * np.floor((lo + math.pi) / _TWO_PI)
-    lo1 = lo - shift
-    hi1 = hi - shift
+    # a width beyond the float range is >= 2 pi (full); only a full interval's shifted upper
+    # end can overflow, and it is not used
+    with np.errstate(over="ignore", invalid="ignore"):
+        full = hi - lo >= _TWO_PI
+        shift = _TWO_PI * np.floor((lo + math.pi) / _TWO_PI)
+        lo1 = lo - shift
+        hi1 = hi - shift
     lo1c = np.clip(lo1, -math.pi, math.pi)
     a_lo = np.where(full, -math.pi, lo1c)
     a_hi = np.where(full, math.pi, np.maximum(np.minimum(hi1, math.pi), lo1c))

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
-from worldmodel.core.field import local_line_points
+from worldmodel.core.field import _landmark_colour, local_line_points
 from worldmodel.core.geometry import normalize_angle
 
 __all__ = ["LinePercept", "LandmarkPercept", "Percept", "Tolerances", "pack_percepts",
@@ -170,7 +170,9 @@ class LandmarkPercept:
     Parameters
     ----------
     colour : str
-        The landmark's colour, a non-empty string.
+        The landmark's colour: one of :data:`~worldmodel.core.field.COLOUR_NAMES` or several
+        joined by ``"-"`` (``"pink-blue"``); whether the field has such a landmark is checked
+        where the percept is used.
     distance : float
         Distance from the robot to the landmark (4.10), mm, in
         ``(0, MAX_PERCEPT_DISTANCE]``.
@@ -185,8 +187,8 @@ class LandmarkPercept:
     Raises
     ------
     ValueError
-        If ``colour`` is empty or not a string, ``kind`` is not one of the two, or a number
-        is not finite or out of its range.
+        If ``colour`` is not a string of colour names (``"bogus"``), ``kind`` is not one of
+        the two, or a number is not finite or out of its range.
     """
 
     colour: str
@@ -196,7 +198,7 @@ class LandmarkPercept:
     false_positive: bool = False
 
     def __post_init__(self) -> None:
-        v.text("colour", self.colour, nonempty=True)
+        _landmark_colour("colour", self.colour)
         v.choice("kind", self.kind, ("pylon", "post"))
         object.__setattr__(self, "distance", _length(
             "distance", v.positive_scalar("distance", self.distance), lo=0.0))

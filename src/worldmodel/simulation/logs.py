@@ -92,6 +92,7 @@ from worldmodel.localization.percepts import (
 
 __all__ = [
     "LOG_FORMAT", "LOG_VERSION", "MAX_COORDINATE", "MAX_ANGLE", "MAX_TIME", "MAX_METADATA_DEPTH",
+    "MAX_FRAME_INDEX",
     "Frame", "Log", "write_log", "read_log", "log_to_lines", "log_from_lines",
 ]
 
@@ -109,6 +110,9 @@ MAX_ANGLE = 1e3
 MAX_TIME = 1e9
 #: How deeply the metadata of a log file may nest (objects and lists).
 MAX_METADATA_DEPTH = 100
+#: The largest frame number of a :class:`Frame`: 2**53, the integers every JSON reader keeps
+#: exactly (a log at 30 fps reaches it after 9.5 million years).
+MAX_FRAME_INDEX = 2 ** 53
 
 
 def _pose(name: str, p: Any) -> Pose2D:
@@ -124,7 +128,7 @@ class Frame:
     Parameters
     ----------
     index : int
-        Frame number, 0, 1, ... (an integer >= 0).
+        Frame number, 0, 1, ... (an integer in [0, ``MAX_FRAME_INDEX``] = [0, 2**53]).
     time : float
         Seconds since the start (finite).
     odometry : Pose2D
@@ -145,9 +149,9 @@ class Frame:
     Raises
     ------
     ValueError
-        If ``index`` is not an integer >= 0, ``time`` or ``pan`` not finite, ``odometry`` or
-        ``truth`` not a :class:`Pose2D`, a percept of another type, or ``kidnapped`` not a
-        bool.
+        If ``index`` is not an integer in [0, ``MAX_FRAME_INDEX``], ``time`` or ``pan`` not
+        finite, ``odometry`` or ``truth`` not a :class:`Pose2D`, ``percepts`` not a sequence
+        (``None``) or holding a percept of another type, or ``kidnapped`` not a bool.
     """
 
     index: int
@@ -159,14 +163,13 @@ class Frame:
     kidnapped: bool = False
 
     def __post_init__(self) -> None:
-        if isinstance(self.index, bool) or not isinstance(self.index, (int, np.integer)) \
-                or self.index < 0:
-            raise ValueError(f"index must be an integer >= 0, got {self.index!r}")
-        object.__setattr__(self, "index", int(self.index))
+        object.__setattr__(self, "index", v.integer("index", self.index, minimum=0,
+                                                    maximum=MAX_FRAME_INDEX))
         object.__setattr__(self, "time", v.finite_scalar("time", self.time))
         _pose("odometry", self.odometry)
         _pose("truth", self.truth)
-        ps = tuple(self.percepts)
+        ps = tuple(v.sequence("percepts", self.percepts,
+                              "a sequence of LinePercept and LandmarkPercept"))
         for i, p in enumerate(ps):
             if not isinstance(p, (LinePercept, LandmarkPercept)):
                 raise ValueError(f"percepts[{i}] must be a LinePercept or LandmarkPercept, got "

@@ -109,6 +109,13 @@ MAX_FRAMES = 1_000_000
 #: The most false percepts a frame may expect (:class:`Perception`'s rates).
 MAX_RATE = 1000.0
 
+#: The largest relative noise of :class:`SensorNoise` (``line_d_relative``,
+#: ``landmark_d_relative``): 10, a sigma ten times the distance.
+MAX_RELATIVE_NOISE = 10.0
+
+#: The finest sampling of the field lines (:class:`Perception`'s ``sample_step``), mm.
+MIN_SAMPLE_STEP = 1.0
+
 #: The highest camera of a simulated robot, mm (10 m; a Nao's is 460 mm).
 MAX_CAMERA_HEIGHT = 1e4
 #: Relative round-off allowed at the border of the view sector (:meth:`ViewModel.visible`).
@@ -845,7 +852,9 @@ class SensorNoise:
     Raises
     ------
     ValueError
-        If ``model`` is not one of the three or a number is negative or not finite.
+        If ``model`` is not one of the three or a number is not finite or out of its range:
+        the lengths ``line_d``, ``line_t``, ``landmark_d`` in [0, ``MAX_FIELD_SIZE``] (1e6
+        mm), the relative ones in [0, ``MAX_RELATIVE_NOISE``] (10), the angles in [0, 2 pi].
     """
 
     model: Literal["none", "gaussian", "uniform"] = "gaussian"
@@ -859,10 +868,16 @@ class SensorNoise:
 
     def __post_init__(self) -> None:
         v.choice("model", self.model, ("none", "gaussian", "uniform"))
-        for name in ("line_d", "line_d_relative", "line_beta", "line_t", "landmark_d",
-                     "landmark_d_relative", "landmark_beta"):
-            object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name),
-                                                             allow_zero=True))
+        for names, hi, unit in ((("line_d", "line_t", "landmark_d"), MAX_FIELD_SIZE,
+                                 " mm (MAX_FIELD_SIZE)"),
+                                (("line_d_relative", "landmark_d_relative"), MAX_RELATIVE_NOISE,
+                                 " (MAX_RELATIVE_NOISE)"),
+                                (("line_beta", "landmark_beta"), 2 * math.pi, " rad (2 pi)")):
+            for name in names:
+                x = v.positive_scalar(name, getattr(self, name), allow_zero=True)
+                if x > hi:
+                    raise ValueError(f"{name} must lie in [0, {hi:g}]{unit}, got {x!r}")
+                object.__setattr__(self, name, x)
 
     def line_d_scale(self, d: float) -> float:
         """The sigma (or bound) of the distance of a line at distance ``d``.
@@ -985,8 +1000,10 @@ class Perception:
     noise : SensorNoise, optional
         The :class:`SensorNoise` (default: gaussian with its default sigmas).
     sample_step : float, optional
-        Field lines are sampled every ``sample_step`` mm (> 0, default 20); the longest
-        contiguous run of visible, unoccluded samples is the seen part.
+        Field lines are sampled every ``sample_step`` mm (in [``MIN_SAMPLE_STEP``,
+        ``MAX_FIELD_SIZE``] = [1, 1e6], default 20); the longest contiguous run of visible,
+        unoccluded samples is the seen part. The samples of all lines must not exceed
+        ``MAX_FRAMES``.
     min_line_length : float, optional
         Seen parts shorter than this (mm, >= 0, default 150) are not reported.
     include_circle : bool, optional
@@ -1027,7 +1044,11 @@ class Perception:
     def __post_init__(self) -> None:
         if not isinstance(self.noise, SensorNoise):
             raise ValueError(f"noise must be a SensorNoise, got {type(self.noise).__name__}")
-        object.__setattr__(self, "sample_step", v.positive_scalar("sample_step", self.sample_step))
+        step = v.positive_scalar("sample_step", self.sample_step)
+        if not MIN_SAMPLE_STEP <= step <= MAX_FIELD_SIZE:
+            raise ValueError(f"sample_step must lie in [{MIN_SAMPLE_STEP:g}, {MAX_FIELD_SIZE:g}] "
+                             f"mm (MIN_SAMPLE_STEP, MAX_FIELD_SIZE), got {step!r}")
+        object.__setattr__(self, "sample_step", step)
         object.__setattr__(self, "min_line_length",
                            v.positive_scalar("min_line_length", self.min_line_length, allow_zero=True))
         object.__setattr__(self, "include_circle", v.flag("include_circle", self.include_circle))
@@ -1085,6 +1106,10 @@ class _LineSamples:
         self.lines: list[LineLandmark] = [ln for ln in fld.lines
                                           if include_circle or ln.kind != "circle"]
         pts, ts, bounds = [], [], [0]
+        total = sum(max(2, math.ceil(ln.length / step) + 1) for ln in self.lines)
+        if total > MAX_FRAMES:
+            raise ValueError(f"sample_step = {step!r} mm samples the field's lines at {total} "
+                             f"points, more than MAX_FRAMES = {MAX_FRAMES}: take a larger step")
         for ln in self.lines:
             n = max(2, math.ceil(ln.length / step) + 1)
             t = np.linspace(ln.t_min, ln.t_max, n)

@@ -31,6 +31,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
 from worldmodel.core.exceptions import BehindCameraError, HorizonError
+from worldmodel.core.field import MAX_FIELD_SIZE
 from worldmodel.core.geometry import (
     camera_transform, rot_x, rot_y_righthanded, rot_z, rotation_xyz,
 )
@@ -38,13 +39,21 @@ from worldmodel.core.geometry import (
 __all__ = [
     "CameraIntrinsics", "CameraPose", "Camera",
     "pinhole_project", "pixel_to_camera", "pixel_to_camera_printed", "ground_intersection",
-    "horizon_plane",
+    "horizon_plane", "MAX_PIXELS", "MIN_FOCAL_PIXELS", "MAX_FOCAL_PIXELS",
 ]
 
 Array = NDArray[np.float64]
 
 #: The largest image side, in pixels, of :class:`CameraIntrinsics` (a gigapixel row).
 MAX_PIXELS = 1 << 30
+
+#: The range of the focal lengths ``fx``, ``fy`` of :class:`CameraIntrinsics`, in pixels:
+#: [1e-3, 1e9]. A 170 degree fisheye of 640 px has ``fx`` = 28, a 0.1 degree telescope of
+#: 4000 px ``fx`` = 2.3e6; the bounds keep ``1/fx`` and ``fx`` times any pixel offset or ray
+#: slope the renderer and the ground projection meet far from floating-point overflow.
+MIN_FOCAL_PIXELS = 1e-3
+MAX_FOCAL_PIXELS = 1e9
+
 
 #: Rays whose downward z component is smaller than this (relative to the ray length) count
 #: as lying in the horizon plane: they meet the ground, if at all, farther than ~1e10 camera
@@ -262,6 +271,24 @@ def horizon_plane(origin: ArrayLike) -> tuple[Array, Array, Array]:
 # --------------------------------------------------------------------------- the camera
 
 
+def _below_horizon(d: Array) -> NDArray[np.bool_]:
+    """Whether rays ``d`` (robot frame, ``(..., 3)``, finite) point below the horizon plane by
+    more than ``HORIZON_EPS`` of their length; each ray is scaled to its largest component
+    first, so that the length of a huge ray does not overflow."""
+    scale = np.max(np.abs(d), axis=-1, keepdims=True)
+    u = d / np.where(scale > 0, scale, 1.0)
+    return u[..., 2] < -HORIZON_EPS * np.linalg.norm(u, axis=-1)
+
+
+def _focal(name: str, value: object) -> float:
+    """A focal length in pixels, in [MIN_FOCAL_PIXELS, MAX_FOCAL_PIXELS]."""
+    f = v.positive_scalar(name, value)
+    if not MIN_FOCAL_PIXELS <= f <= MAX_FOCAL_PIXELS:
+        raise ValueError(f"{name} must lie in [{MIN_FOCAL_PIXELS:g}, {MAX_FOCAL_PIXELS:g}] px "
+                         f"(MIN_FOCAL_PIXELS, MAX_FOCAL_PIXELS), got {f!r}")
+    return f
+
+
 @dataclass(frozen=True)
 class CameraIntrinsics:
     """Internal camera parameters in pixels.
@@ -274,14 +301,16 @@ class CameraIntrinsics:
     width, height : int
         Image size in pixels, in [1, ``MAX_PIXELS``] (2**30).
     fx, fy : float
-        Focal length in pixel widths and pixel heights, > 0.
+        Focal length in pixel widths and pixel heights, in [``MIN_FOCAL_PIXELS``,
+        ``MAX_FOCAL_PIXELS``] (1e-3 to 1e9).
     cx, cy : float
-        The principal point in pixels (finite).
+        The principal point in pixels, within ``MAX_PIXELS`` of the image (``|cx| <=
+        2 MAX_PIXELS``).
 
     Raises
     ------
     ValueError
-        If a field is out of range or not finite.
+        If a field is out of range or not finite (the message names it and its range).
     """
 
     width: int
@@ -296,9 +325,10 @@ class CameraIntrinsics:
             object.__setattr__(self, name, v.integer(name, getattr(self, name), minimum=1,
                                                      maximum=MAX_PIXELS))
         for name in ("fx", "fy"):
-            object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name)))
+            object.__setattr__(self, name, _focal(name, getattr(self, name)))
         for name in ("cx", "cy"):
-            object.__setattr__(self, name, v.finite_scalar(name, getattr(self, name)))
+            object.__setattr__(self, name, v.in_range(name, getattr(self, name),
+                                                      -2.0 * MAX_PIXELS, 2.0 * MAX_PIXELS))
 
     @classmethod
     def from_fov(cls, width: int, height: int, fov_h: float, fov_v: float) -> "CameraIntrinsics":
@@ -324,8 +354,8 @@ class CameraIntrinsics:
         Raises
         ------
         ValueError
-            For arguments out of range, or an opening angle so small that the focal length is not a
-            finite number of pixels.
+            For arguments out of range, or an opening angle so small (or so close to pi) that the
+            focal length lies outside [``MIN_FOCAL_PIXELS``, ``MAX_FOCAL_PIXELS``].
         """
         w = v.integer("width", width, minimum=1, maximum=MAX_PIXELS)
         h = v.integer("height", height, minimum=1, maximum=MAX_PIXELS)
@@ -334,9 +364,12 @@ class CameraIntrinsics:
         # tan(fov/2) of a subnormal angle rounds to 0, a focal length of inf: refuse by name
         for name, fov, size in (("fov_h", fh, w), ("fov_v", fv, h)):
             t = math.tan(fov / 2)
-            if not (t > 0 and math.isfinite((size / 2) / t)):
-                raise ValueError(f"{name} = {fov!r} is too small: the focal length "
-                                 f"({size}/2)/tan({name}/2) is not a finite number of pixels")
+            f = (size / 2) / t if t > 0 else math.inf
+            if not MIN_FOCAL_PIXELS <= f <= MAX_FOCAL_PIXELS:
+                raise ValueError(f"{name} = {fov!r} is too {'small' if f > 1 else 'large'}: the "
+                                 f"focal length ({size}/2)/tan({name}/2) = {f:g} px lies outside "
+                                 f"[MIN_FOCAL_PIXELS, MAX_FOCAL_PIXELS] = [{MIN_FOCAL_PIXELS:g}, "
+                                 f"{MAX_FOCAL_PIXELS:g}]")
         return cls(w, h, (w / 2) / math.tan(fh / 2), (h / 2) / math.tan(fv / 2), w / 2, h / 2)
 
     @property
@@ -367,12 +400,15 @@ class CameraPose:
     Parameters
     ----------
     height : float
-        Height of the optical centre above the ground (mm, > 0).
+        Height of the optical centre above the ground (mm), in (0, ``MAX_FIELD_SIZE``]
+        (1e6 mm, :data:`worldmodel.core.field.MAX_FIELD_SIZE`: a robot's camera sits below 1 m;
+        the bound keeps the ground points and the rendered pixels finite).
     tilt, roll, pan : float, optional
         Orientation angles in radians (default 0); ``tilt`` > 0 looks down. ``|tilt| < pi/2``;
         ``roll`` and ``pan`` in [-pi, pi].
     x, y : float, optional
-        Horizontal offset of the optical centre in the robot frame (mm, finite; default 0).
+        Horizontal offset of the optical centre in the robot frame (mm, in
+        [-``MAX_FIELD_SIZE``, ``MAX_FIELD_SIZE``]; default 0).
 
     Raises
     ------
@@ -388,13 +424,18 @@ class CameraPose:
     y: float = 0.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "height", v.positive_scalar("height", self.height))
+        height = v.positive_scalar("height", self.height)
+        if height > MAX_FIELD_SIZE:
+            raise ValueError(f"height must lie in (0, {MAX_FIELD_SIZE:g}] mm "
+                             f"(MAX_FIELD_SIZE), got {height!r}")
+        object.__setattr__(self, "height", height)
         object.__setattr__(self, "tilt", v.in_range("tilt", self.tilt, -math.pi / 2, math.pi / 2,
                                                     closed=False))
         object.__setattr__(self, "roll", v.in_range("roll", self.roll, -math.pi, math.pi))
         object.__setattr__(self, "pan", v.in_range("pan", self.pan, -math.pi, math.pi))
-        object.__setattr__(self, "x", v.finite_scalar("x", self.x))
-        object.__setattr__(self, "y", v.finite_scalar("y", self.y))
+        for name in ("x", "y"):
+            object.__setattr__(self, name, v.in_range(name, getattr(self, name),
+                                                      -MAX_FIELD_SIZE, MAX_FIELD_SIZE))
 
     @property
     def omega(self) -> Array:
@@ -675,8 +716,7 @@ class Camera:
             If ``pixels`` is not a finite array of shape ``(n, 2)``, or a ground point overflows.
         """
         p = v.finite_array("pixels", pixels, ndim=(2,), last=2)
-        d = self.pixel_to_camera(p) @ self._r.T
-        below = d[:, 2] < -HORIZON_EPS * np.linalg.norm(d, axis=1)
+        below = _below_horizon(self.pixel_to_camera(p) @ self._r.T)
         if not np.any(below):
             return np.empty((0, 3)), below
         return self.ground_point(p[below]), below
@@ -763,8 +803,7 @@ class Camera:
         ValueError
             If ``pixels`` is not a finite array of shape ``(2,)`` or ``(n, 2)``.
         """
-        d = self.pixel_to_camera(pixels) @ self._r.T
-        return d[..., 2] < -HORIZON_EPS * np.linalg.norm(d, axis=-1)
+        return _below_horizon(self.pixel_to_camera(pixels) @ self._r.T)
 
     def with_pose(self, **changes: float) -> "Camera":
         """A copy with some pose fields replaced, e.g. ``cam.with_pose(tilt=0.3)``.

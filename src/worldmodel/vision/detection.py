@@ -54,9 +54,14 @@ __all__ = [
     "COLOUR_CLASSES", "colour_mask", "BallDetection", "detect_ball", "DetectedLine",
     "detect_lines", "DetectedCorner", "detect_corners", "GridDetection", "detect_grid",
     "PostDetection", "detect_posts", "RobotDetection", "detect_robot", "ground_image",
+    "MAX_LINE_WIDTH",
 ]
 
 Array = NDArray[np.float64]
+
+#: The widest line :func:`detect_lines` looks for by default, px (its ``max_width``): a 5 cm
+#: line half a metre before a Nao looking down is about 90 px wide in its 640 x 480 image.
+MAX_LINE_WIDTH = 160.0
 
 #: The colour classes of the segmentation, in OpenCV's HSV (hue 0-179, saturation and value
 #: 0-255): ``(hue ranges, minimum saturation, maximum saturation, minimum value, maximum
@@ -428,11 +433,14 @@ def _fit_band(pu: Array, pw: Array, pwt: Array, c: Array, d: Array, half: float,
     return c, d, thick, sel
 
 
-def _pieces(img: NDArray[np.uint8], wmap: NDArray[np.float32]) -> list[tuple]:
+def _pieces(img: NDArray[np.uint8], wmap: NDArray[np.float32],
+            max_width: float = 40.0) -> list[tuple]:
     """Strip pieces from the edges of white regions: ``(centre, direction, thickness,
     half_length)``. The edges come from OpenCV's line segment detector on the whiteness map;
-    two edges facing each other across white pixels are the two sides of one strip, an edge
-    without a partner is measured across to where the white ends."""
+    two edges facing each other across white pixels (at most 40 px apart) are the two sides
+    of one strip, an edge without a partner is measured across to where the white ends (12 px
+    at most). The edges left over then pair across up to ``max_width`` px: the two sides of a
+    wide strip (a line close before the camera)."""
     cv2 = _cv2()
     segs = cv2.createLineSegmentDetector().detect((wmap * 255).astype(np.uint8))[0]
     if segs is None:
@@ -460,9 +468,42 @@ def _pieces(img: NDArray[np.uint8], wmap: NDArray[np.float32]) -> list[tuple]:
     along = np.einsum("ijk,ik->ij", rel, d)
     overlap = np.minimum(along + length[None, :] / 2, length[:, None] / 2) - \
         np.maximum(along - length[None, :] / 2, -length[:, None] / 2)
-    cand = (cosn < -math.cos(math.radians(12))) & (dist > 0.3) & (dist.T > 0.3) & \
-        (dist < 40.0) & (overlap >= 0.3 * np.minimum(length[:, None], length[None, :]))
-    ii, jj = np.nonzero(np.triu(cand, 1))
+    facing = (cosn < -math.cos(math.radians(12))) & (dist > 0.3) & (dist.T > 0.3) & \
+        (overlap >= 0.3 * np.minimum(length[:, None], length[None, :]))
+    _pair_edges(wmap, np.triu(facing & (dist < 40.0), 1), mid, d, n, length, dist, along,
+                overlap, used, pieces)
+    left = np.zeros(m, bool)
+    # unpaired edges: walk across the white to its far edge, at three places along the edge
+    # (at a crossing with another line the white goes on: the three widths then disagree)
+    t = np.arange(0.25, 12.0, 0.25)
+    for i in np.flatnonzero(~used):
+        widths = []
+        for f in (-0.25, 0.0, 0.25):
+            p0 = mid[i] + f * length[i] * d[i]
+            prof = _sample(wmap, p0[0] + t * n[i, 0], p0[1] + t * n[i, 1])
+            widths.append(_crossing(t, prof, 0.5, rising=False))
+        if any(x is None for x in widths):
+            left[i] = True                        # the white goes on: a wide strip's side?
+            continue
+        if max(widths) - min(widths) > 1.0:
+            continue
+        x = float(np.median(widths))
+        if x < 0.5:
+            continue
+        pieces.append((mid[i] + n[i] * x / 2, d[i], x, float(length[i] / 2)))
+    if max_width > 40.0 and left.sum() >= 2:
+        wide = facing & (dist < max_width) & left[:, None] & left[None, :]
+        _pair_edges(wmap, np.triu(wide, 1), mid, d, n, length, dist, along, overlap,
+                    np.zeros(m, bool), pieces)
+    return pieces
+
+
+def _pair_edges(wmap: NDArray[np.float32], cand: NDArray[np.bool_], mid: Array, d: Array,
+                n: Array, length: Array, dist: Array, along: Array, overlap: Array,
+                used: NDArray[np.bool_], pieces: list[tuple]) -> None:
+    """Pair the candidate edges ``cand[i, j]`` (i < j) with white between them, the longest
+    common stretch first, each edge once (``used``); append the strip pieces."""
+    ii, jj = np.nonzero(cand)
     if len(ii):
         # white between the two edges: at the middle and a quarter of the overlap either side
         cen = (mid[ii] + mid[jj]) / 2
@@ -482,22 +523,6 @@ def _pieces(img: NDArray[np.uint8], wmap: NDArray[np.float32]) -> list[tuple]:
             hi = min(length[i] / 2, along[i, j] + length[j] / 2)
             c = mid[i] + n[i] * th / 2 + d[i] * (lo + hi) / 2
             pieces.append((c, dc, float(th), float(max(hi - lo, 1.0) / 2)))
-    # unpaired edges: walk across the white to its far edge, at three places along the edge
-    # (at a crossing with another line the white goes on: the three widths then disagree)
-    t = np.arange(0.25, 12.0, 0.25)
-    for i in np.flatnonzero(~used):
-        widths = []
-        for f in (-0.25, 0.0, 0.25):
-            p0 = mid[i] + f * length[i] * d[i]
-            prof = _sample(wmap, p0[0] + t * n[i, 0], p0[1] + t * n[i, 1])
-            widths.append(_crossing(t, prof, 0.5, rising=False))
-        if any(x is None for x in widths) or max(widths) - min(widths) > 1.0:
-            continue
-        x = float(np.median(widths))
-        if x < 0.5:
-            continue
-        pieces.append((mid[i] + n[i] * x / 2, d[i], x, float(length[i] / 2)))
-    return pieces
 
 
 def _edge_centreline(wmap: NDArray[np.float32], c: Array, d: Array, thick: float,
@@ -568,7 +593,8 @@ def _edge_centreline(wmap: NDArray[np.float32], c: Array, d: Array, thick: float
     return m, dc, width
 
 
-def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple[DetectedLine, ...]:
+def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0,
+                 max_width: float = MAX_LINE_WIDTH) -> tuple[DetectedLine, ...]:
     """Find the white lines: edge segments, paired into strips, merged into lines.
 
     Each line is fitted to its strip's pixels. The whiteness of the pixels near white ones
@@ -578,7 +604,9 @@ def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple
     piece; collinear pieces are merged into a line, longest first; each line is then fitted by
     weighted total least squares to the white pixels of its band (its thickness estimated from
     their spread), and its extent is that of its white pixels. Lines shorter than
-    ``min_length`` px are dropped. Longest first.
+    ``min_length`` px are dropped. Longest first. Edges up to 40 px apart pair first; the
+    edges left over then pair across up to ``max_width`` px (a line close before the camera
+    is wide: a Nao looking down sees a 5 cm line 50 to 90 px wide).
 
     Parameters
     ----------
@@ -586,6 +614,9 @@ def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple
         RGB image, 8 to 10000 pixels high and wide.
     min_length : float, optional
         The shortest line kept, px, in [2, 1e5]; 10 by default.
+    max_width : float, optional
+        The widest line looked for, px, in [40, 1e4]; :data:`MAX_LINE_WIDTH` (160) by
+        default. A wider line is not found (the message names this limit).
 
     Returns
     -------
@@ -596,21 +627,23 @@ def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple
     ------
     ValueError
         If ``image`` is not an RGB uint8 array of 8 to 10000 pixels high and wide,
-        or ``min_length`` is out of range.
+        or ``min_length`` or ``max_width`` is out of range.
     NotDetectedError
-        No white line of ``min_length`` px.
+        No white line of ``min_length`` px (and at most ``max_width`` px wide).
     """
     img = _image(image)
     ml = v.in_range("min_length", min_length, 2.0, 1e5)
+    mw = v.in_range("max_width", max_width, 40.0, 1e4)
     cv2 = _cv2()
     mask = colour_mask(img, "white")
     if mask.sum() < 4:
         raise NotDetectedError("no lines: the image has no white pixels")
     near = cv2.dilate(mask.astype(np.uint8), np.ones((3, 3), np.uint8)) > 0
     wmap = (_white_weights(img) * near).astype(np.float32)
-    pieces = _pieces(img, wmap)
+    pieces = _pieces(img, wmap, mw)
     if not pieces:
-        raise NotDetectedError("no lines: the white pixels have no straight edges")
+        raise NotDetectedError(f"no lines: the white pixels have no straight edges that pair "
+                               f"into a line at most max_width = {mw:g} px wide")
     rows, cols = np.nonzero(near)
     pu, pw = cols + 0.5, rows + 0.5
     pwt = wmap[rows, cols].astype(float)
@@ -694,7 +727,8 @@ def detect_lines(image: NDArray[np.uint8], *, min_length: float = 10.0) -> tuple
                    for m in merged):
             merged.append(ln)
     if not merged:
-        raise NotDetectedError(f"no lines: no white line of at least {ml:g} px")
+        raise NotDetectedError(f"no lines: no white line of at least min_length = {ml:g} px "
+                               f"(and at most max_width = {mw:g} px wide)")
     return tuple(merged)
 
 

@@ -76,6 +76,7 @@ __all__ = [
     "intercept_deviation", "intercept_deviation_printed",
     "landmark_angular_size", "landmark_fit_distance",
     "visible_tilt_range", "visible_tilt_range_printed", "visible_tilt_range_literal",
+    "visible_tilt_range_literal_at_tilt",
     "MaxDeviation", "max_intercept_deviation",
     "roll_tilt_error",
     "BALL_RADIUS", "LANDMARK_HEIGHT", "CORNER_ARM", "PixelSensitivity",
@@ -497,6 +498,51 @@ def visible_tilt_range_literal(d: ArrayLike, h: float, H: float,
     return v.float_or_array((-th - a_top + a_foot) / 2), v.float_or_array((th - a_top + a_foot) / 2)
 
 
+@v.returns_finite
+def visible_tilt_range_literal_at_tilt(d: ArrayLike, h: float, H: float,
+                                       fov_v: float) -> tuple[FloatOrArray, FloatOrArray]:
+    r"""(2.46) read literally, with :math:`\gamma, \delta` taken at the tilt :math:`\beta^*` itself.
+
+    :math:`\frac{-\theta - \gamma + \delta}{2} \le \beta^* \le \frac{\theta - \gamma + \delta}{2}`
+    with the corrected (2.43)/(2.44), :math:`\gamma = \arctan\frac{H-h}d + \beta^*`,
+    :math:`\delta = \arctan\frac hd - \beta^*`: :math:`\delta - \gamma` falls by
+    :math:`2\beta^*`, so the condition is :math:`2\beta^* \le \frac{\pm\theta + \arctan\frac hd
+    - \arctan\frac{H-h}d}{2}`, the range
+
+    .. math:: \frac{-\theta + \arctan\frac hd - \arctan\frac{H-h}d}{4} \le \beta^* \le
+              \frac{\theta + \arctan\frac hd - \arctan\frac{H-h}d}{4},
+
+    centred on half the derived range's centre, of the width :math:`\theta/2`. (:func:`visible_tilt_range_literal`
+    takes :math:`\gamma, \delta` of the level camera, :math:`\beta^* = 0`.) Same arguments and
+    errors as :func:`visible_tilt_range`.
+
+    Parameters
+    ----------
+    d : array_like
+        Ground distance (mm, > 0); every entry >= :func:`landmark_fit_distance`.
+    h, H : float
+        Camera and landmark height (mm), :math:`0 < h < H`.
+    fov_v : float
+        Vertical opening angle :math:`\theta` (rad, in (0, pi)).
+
+    Returns
+    -------
+    lo, hi : float or numpy.ndarray
+        The bounds (rad), floats for scalar ``d``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`visible_tilt_range`.
+    """
+    hh, HH = _landmark_heights(h, H)
+    th = _fov("fov_v", fov_v)
+    dd = v.positive_array("d", unit="mm", value=d)
+    a_top, a_foot = _check_fits(dd, hh, HH, th)
+    return (v.float_or_array((-th - a_top + a_foot) / 4),
+            v.float_or_array((th - a_top + a_foot) / 4))
+
+
 @dataclass(frozen=True)
 class MaxDeviation:
     r"""Result of :func:`max_intercept_deviation` (arrays of the shape of ``d``; angles in rad).
@@ -576,7 +622,9 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
     tilt_range : str, optional
         ``"derived"`` (default, :func:`visible_tilt_range`), ``"printed"``
         (:func:`visible_tilt_range_printed`, the symmetric reading of the printed (2.46)) or
-        ``"literal"`` (:func:`visible_tilt_range_literal`, the printed grouping as it stands).
+        ``"literal"`` (:func:`visible_tilt_range_literal`, the printed grouping as it stands, with
+        the level camera's angles) or ``"literal_at_tilt"``
+        (:func:`visible_tilt_range_literal_at_tilt`, the same with the angles at the tilt itself).
     formula : str, optional
         ``"corrected"`` (default, :func:`intercept_deviation`) or ``"printed"``
         (:func:`intercept_deviation_printed`).
@@ -593,7 +641,8 @@ def max_intercept_deviation(d: ArrayLike, h: float, H: float, fov_v: float, *,
     """
     samples = v.integer("samples", samples, minimum=3, maximum=100_000)
     ranges = {"derived": visible_tilt_range, "printed": visible_tilt_range_printed,
-              "literal": visible_tilt_range_literal}
+              "literal": visible_tilt_range_literal,
+              "literal_at_tilt": visible_tilt_range_literal_at_tilt}
     formulas = {"corrected": intercept_deviation, "printed": intercept_deviation_printed}
     v.choice("tilt_range", tilt_range, sorted(ranges))
     v.choice("formula", formula, sorted(formulas))

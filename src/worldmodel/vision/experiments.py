@@ -19,7 +19,8 @@ matrix the joints report. This module holds those experiments, one function per 
   :func:`corner_views` (one frame, for the figure);
 * §2.4.2 on the Aibo (fig. 2.17): :func:`robot_distances` -- another robot's distance with the
   joint matrix and corrected by the ball (2.18), by the ball and the neck chain (2.40) and by
-  the goal (§2.2.3);
+  the goal (§2.2.3); :func:`neck_play_distances` -- the same with the neck's play of appendix
+  B.1 ("partly up to 10°") instead of the preset's;
 * §2.4.2 on a humanoid (fig. 2.18): :func:`approach` -- the ball's distance by size and by
   bearing while the robot walks towards it;
 * §2.4.2, the field line (fig. 2.19): :func:`nearest_crossing_line` and
@@ -43,7 +44,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
 from worldmodel.core.exceptions import AmbiguousRootError, HorizonError, NotDetectedError
-from worldmodel.core.field import SPL_2010, Field
+from worldmodel.core.field import MAX_FIELD_SIZE, SPL_2010, Field
 from worldmodel.core.geometry import Pose2D
 from worldmodel.vision import detection, measurements, reference, render, walk
 from worldmodel.vision.camera import Camera, CameraIntrinsics
@@ -51,8 +52,9 @@ from worldmodel.vision.reference import BallObservation
 
 __all__ = [
     "ball_pixel", "size_and_bearing", "horizon_frames", "grid_cells", "corner_pose",
-    "corner_tilt", "corner_run", "corner_views", "robot_distances", "approach",
-    "nearest_crossing_line", "line_point_distance",
+    "corner_tilt", "corner_run", "corner_views", "robot_distances", "neck_play_distances",
+    "THESIS_NECK_PLAY", "approach",
+    "nearest_crossing_line", "line_point_distance", "MAX_TARGET",
 ]
 
 Array = NDArray[np.float64]
@@ -93,8 +95,30 @@ def _rho(rho: Any) -> float:
     return v.in_range("rho", rho, 0.0, 1e3, closed=False)
 
 
-def _goal_height(goal_height: Any) -> float:
-    return v.in_range("goal_height", goal_height, 0.0, 1e4, closed=False)
+def _goal_height(goal_height: Any, trace: walk.WalkTrace | None = None) -> float:
+    """The posts' height, in (0, 1e4) mm and above every joint camera of ``trace`` (the
+    intercept theorem (2.28) needs the goal to reach above the camera)."""
+    h = v.in_range("goal_height", goal_height, 0.0, 1e4, closed=False)
+    if trace is not None and len(trace):
+        top = max(float(c.height) for c in trace.joint)
+        if not h > top:
+            raise ValueError(f"goal_height must exceed the joint camera's height ({top:.6g} mm "
+                             f"at most in this trace): the goal must reach above the camera, "
+                             f"got {h!r}")
+    return h
+
+
+#: How far from the origin a corner or a ball of the experiments may lie, mm: within
+#: ``MAX_FIELD_SIZE`` less the 10 m the robot may stand from it.
+MAX_TARGET = MAX_FIELD_SIZE - 1e4
+
+
+def _target(name: str, value: Any) -> NDArray[np.float64]:
+    p = v.finite_array(name, value, shape=(2,))
+    if np.any(np.abs(p) > MAX_TARGET):
+        raise ValueError(f"{name} must lie within MAX_FIELD_SIZE - 10000 = {MAX_TARGET:g} mm of "
+                         f"the origin (the robot stands up to 10 m from it), got {v.show(p)}")
+    return p
 
 
 def _step(step: Any) -> int:
@@ -228,7 +252,8 @@ def horizon_frames(trace: walk.WalkTrace, intrinsics: CameraIntrinsics, scene: r
     noise
         The sensor noise, grey levels, in [0, 100].
     goal_height
-        The posts' height :math:`h_R` (mm), in (0, 10000).
+        The posts' height :math:`h_R` (mm), in (0, 10000), above every joint camera of
+        ``trace``.
     colour
         The goal's colour, ``"blue"`` or ``"yellow"``.
     step
@@ -249,7 +274,7 @@ def horizon_frames(trace: walk.WalkTrace, intrinsics: CameraIntrinsics, scene: r
     """
     trace, k, scene = _trace(trace), _intrinsics(intrinsics), _scene(scene)
     pose, rng, noise = _pose(pose), v.generator("rng", rng), _noise(noise)
-    goal_h, step = _goal_height(goal_height), _step(step)
+    goal_h, step = _goal_height(goal_height, trace), _step(step)
     colour = v.choice("colour", colour, ("blue", "yellow"))
     out = []
     for i in range(0, len(trace), step):
@@ -337,7 +362,8 @@ def corner_pose(corner: ArrayLike, inside: bool, distance: float) -> Pose2D:
     ----------
     corner
         The corner ``(x, y)`` (mm, field coordinates) of two lines along the field's axes
-        whose inside lies towards ``(+x, -y)`` (the blue goal's left corner of the field).
+        whose inside lies towards ``(+x, -y)`` (the blue goal's left corner of the field),
+        within :data:`MAX_TARGET` of the origin.
     inside
         True: on the field's side of the corner (seen from inside); False: outside.
     distance
@@ -352,7 +378,7 @@ def corner_pose(corner: ArrayLike, inside: bool, distance: float) -> Pose2D:
     ValueError
         If an argument is invalid (the message names it).
     """
-    c = v.finite_array("corner", corner, shape=(2,))
+    c = _target("corner", corner)
     side = v.flag("inside", inside)
     dist = v.in_range("distance", distance, 0.0, 1e4, closed=False)
     bis = np.array([1.0, -1.0]) / math.sqrt(2) * (1 if side else -1)
@@ -574,14 +600,15 @@ def corner_views(rng: np.random.Generator, inside: bool, gait: walk.Gait, lift: 
 
 def _corrected_cameras(joint: Camera, obs: BallObservation, posts: Sequence[Any],
                        neck_height: float, neck: walk.NeckChain, k: CameraIntrinsics,
-                       rho: float, goal_h: float) -> tuple[Camera, Camera, Camera, Camera]:
+                       rho: float, goal_h: float, search: float = math.radians(10)
+                       ) -> tuple[Camera, Camera, Camera, Camera]:
     """The joint camera and its corrections by the ball (2.18), by the ball and the neck chain
-    (2.40) and by the goal (§2.2.3)."""
+    (2.40), its root searched within ``search`` of the joint tilt, and by the goal (§2.2.3)."""
     jt, h = joint.pose.tilt, joint.pose.height
     ball = reference.tilt_from_ball(obs.alpha, obs.gamma, h, rho)
     sol = reference.tilt_from_neck(obs.alpha, obs.gamma, neck_height, neck.l1, neck.l2,
                                    neck.theta, rho,
-                                   bracket=(jt - math.radians(10), jt + math.radians(10)),
+                                   bracket=(jt - search, jt + search),
                                    samples=41)
     h_neck = neck.camera(sol.phi, H=neck_height)[0]
     hz = measurements.horizon_from_posts(k, posts, h, goal_h)
@@ -593,7 +620,8 @@ def _corrected_cameras(joint: Camera, obs: BallObservation, posts: Sequence[Any]
 def robot_distances(trace: walk.WalkTrace, rng: np.random.Generator, *,
                     intrinsics: CameraIntrinsics, scene: render.Scene, pose: Pose2D,
                     noise: float, rho: float, goal_height: float, neck: walk.NeckChain,
-                    colour: str = "blue", step: int = 6) -> Array:
+                    colour: str = "blue", step: int = 6,
+                    neck_search: float = math.radians(10), above_horizon: str = "raise") -> Array:
     """Another robot's distance with the joint matrix and corrected three ways (§2.4.2,
     fig. 2.17).
 
@@ -620,13 +648,19 @@ def robot_distances(trace: walk.WalkTrace, rng: np.random.Generator, *,
     rho
         The ball's radius (mm), in (0, 1000).
     goal_height
-        The posts' height (mm), in (0, 10000).
+        The posts' height (mm), in (0, 10000), above every joint camera of ``trace``.
     neck
         The neck chain (2.38)/(2.39) of the walking body.
     colour
         The goal's colour, ``"blue"`` or ``"yellow"``.
     step
         Process every ``step``-th frame, >= 1.
+    neck_search
+        How far either side of the joint tilt the root of (2.40) is searched (rad, in
+        [1e-6, 0.7)); 10° by default, more for a neck with more play.
+    above_horizon
+        ``"raise"`` (default): a foot point on or above a matrix's horizon raises
+        :class:`~worldmodel.core.exceptions.HorizonError`; ``"nan"``: that distance is NaN.
 
     Returns
     -------
@@ -641,15 +675,20 @@ def robot_distances(trace: walk.WalkTrace, rng: np.random.Generator, *,
     NotDetectedError
         If a frame does not show the robot, the ball or the posts.
     NoRootError
-        If (2.40) has no root within 10° of the joint tilt.
+        If (2.40) has no root within ``neck_search`` of the joint tilt.
     HorizonError
-        If the foot point lies above a corrected matrix's horizon.
+        If the foot point lies above a matrix's horizon (and ``above_horizon="raise"``).
     """
     trace, rng, k = _trace(trace), v.generator("rng", rng), _intrinsics(intrinsics)
     scene, pose, noise, rho = _scene(scene), _pose(pose), _noise(noise), _rho(rho)
-    goal_h, step = _goal_height(goal_height), _step(step)
+    goal_h, step = _goal_height(goal_height, trace), _step(step)
     neck = v.instance("neck", neck, walk.NeckChain)
     colour = v.choice("colour", colour, ("blue", "yellow"))
+    search = v.in_range("neck_search", neck_search, 0.0, 0.7, closed=False)
+    if search < 1e-6:                   # the bracket tilt -+ search would collapse to a point
+        raise ValueError(f"neck_search must lie in [1e-06, 0.7) rad (a bracket around the "
+                         f"joint tilt), got {search!r}")
+    nan_above = v.choice("above_horizon", above_horizon, ("raise", "nan")) == "nan"
     rows = []
     for i in range(0, len(trace), step):
         cam = trace.true_camera(i, k)
@@ -659,10 +698,85 @@ def robot_distances(trace: walk.WalkTrace, rng: np.random.Generator, *,
         obs = measurements.ball_measurement(k, detection.detect_ball(shot.image))
         posts = detection.detect_posts(shot.image, colour)
         cams = _corrected_cameras(joint, obs, posts, trace.joint_neck_height[i], neck, k,
-                                  rho, goal_h)
+                                  rho, goal_h, search)
         rows.append((trace.t[i], shot.truth.robots[0].distance,
-                     *(measurements.bearing_distance(c, foot) for c in cams)))
+                     *(_bearing_or_nan(c, foot, nan_above) for c in cams)))
     return np.array(rows)
+
+
+def _bearing_or_nan(cam: Camera, foot: Any, nan_above: bool) -> float:
+    """The bearing distance; NaN instead of a HorizonError if ``nan_above``."""
+    try:
+        return measurements.bearing_distance(cam, foot)
+    except HorizonError:
+        if nan_above:
+            return math.nan
+        raise
+
+
+#: the neck's play the thesis reports for worn Aibos, appendix B.1: "teilweise bis zu 10°"
+THESIS_NECK_PLAY = math.radians(10)
+
+
+def neck_play_distances(play: float, rng: np.random.Generator, *,
+                        intrinsics: CameraIntrinsics, scene: render.Scene, pose: Pose2D,
+                        noise: float, rho: float, goal_height: float,
+                        body: walk.Body | None = None, gait: walk.Gait | None = None,
+                        head_tilt: float = math.radians(5), duration: float = 10.0,
+                        fps: float = 30.0, step: int = 6) -> Array:
+    """Fig. 2.17's experiment (§2.4.2 on the Aibo) with the neck's play set to ``play``.
+
+    Appendix B.1 reports that the Aibo's joints, the neck above all, develop a play of "partly
+    up to 10°" (:data:`THESIS_NECK_PLAY`); the walk presets use 1.5°. This walks ``body``
+    on the spot with ``gait``'s ``neck_offset`` replaced by ``play`` and runs
+    :func:`robot_distances` on it, searching the root of (2.40) within ``|play| + 15°`` of the
+    joint tilt; a distance whose ray lies on or above its matrix's horizon is NaN (a positive
+    play makes the joints report too little tilt, which can lift the other robot's foot above
+    the joint matrix's horizon).
+
+    Parameters
+    ----------
+    play : float
+        The neck's play (true minus commanded angle), rad, in [-0.5, 0.5].
+    rng : numpy.random.Generator
+        First the walk, then the sensor noise of each processed frame.
+    intrinsics, scene, pose, noise, rho, goal_height
+        As :func:`robot_distances`.
+    body, gait : optional
+        The walking body and its gait (None: :data:`worldmodel.vision.walk.AIBO` and
+        :data:`worldmodel.vision.walk.AIBO_WALKING`, the Aibo walking on the spot).
+    head_tilt : float, optional
+        The commanded head tilt (rad), 5° by default (as fig. 2.17).
+    duration, fps : float, optional
+        The walk's length (s, in (0, 3600]) and frame rate (Hz, in (0, 1000)); 10 s at 30 Hz.
+    step : int, optional
+        Process every ``step``-th frame (6: 5 Hz).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(n, 6)`` as :func:`robot_distances`, NaN where a ray misses the ground.
+
+    Raises
+    ------
+    ValueError
+        If an argument is invalid (the message names it).
+    NotDetectedError, NoRootError
+        As :func:`robot_distances`.
+    """
+    play = v.in_range("play", play, -0.5, 0.5)
+    body = walk.AIBO if body is None else v.instance("body", body, walk.Body)
+    gait = walk.AIBO_WALKING if gait is None else v.instance("gait", gait, walk.Gait)
+    head = v.in_range("head_tilt", head_tilt, -1.4, 1.4)
+    duration = v.in_range("duration", duration, 0.0, 3600.0, closed=False)
+    rng = v.generator("rng", rng)
+    trace = walk.walk(dataclasses.replace(body, head_tilt=head),
+                      dataclasses.replace(gait, neck_offset=play),
+                      duration=duration, fps=fps, rng=rng)
+    return robot_distances(trace, rng, intrinsics=intrinsics, scene=scene, pose=pose,
+                           noise=noise, rho=rho, goal_height=goal_height, neck=body.neck,
+                           step=step, neck_search=min(abs(play) + math.radians(15), 0.69),
+                           above_horizon="nan")
 
 
 def approach(rng: np.random.Generator, intrinsics: CameraIntrinsics, *, noise: float,
@@ -690,11 +804,13 @@ def approach(rng: np.random.Generator, intrinsics: CameraIntrinsics, *, noise: f
     n
         Frames, in [2, 100000].
     fps
-        Frames per second, in (0, 1000) (5 for the A-series, appendix B).
+        Frames per second, in (0, 1000) (5 for the A-series, appendix B), and at least
+        ``n / 1e5`` (the walk lasts at most 1e5 s).
     field
         The field to render (its lines and goals).
     ball
-        The ball's position ``(x, y)`` on the field (mm).
+        The ball's position ``(x, y)`` on the field (mm), within :data:`MAX_TARGET` of the
+        origin.
     distances
         The robot's first and last distance from the ball (mm), each in (0, 10000).
     body, gait
@@ -718,8 +834,11 @@ def approach(rng: np.random.Generator, intrinsics: CameraIntrinsics, *, noise: f
     noise, rho = _noise(noise), _rho(rho)
     n = v.integer("n", n, minimum=2, maximum=100_000)
     fps = v.in_range("fps", fps, 0.0, 1e3, closed=False)
+    if n / fps > 1e5:
+        raise ValueError(f"fps must be at least n / 1e5 s (the walk lasts at most 1e5 s): "
+                         f"{n} frames at fps = {fps!r} take {n / fps:.3g} s")
     field = v.instance("field", field, Field)
-    bx, by = (float(x) for x in v.finite_array("ball", ball, shape=(2,)))
+    bx, by = (float(x) for x in _target("ball", ball))
     d_first, d_last = (float(x) for x in v.finite_array("distances", distances, shape=(2,)))
     for d_end in (d_first, d_last):
         v.in_range("distances", d_end, 0.0, 1e4, closed=False)

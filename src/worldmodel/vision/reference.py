@@ -51,6 +51,7 @@ from worldmodel.vision.camera import (
 from worldmodel.core.exceptions import (
     AmbiguousRootError, DegenerateCornerError,
 )
+from worldmodel.core.field import MAX_FIELD_SIZE
 from worldmodel.core.geometry import rot_2d
 from worldmodel.core.roots import find_root
 from worldmodel.core.exceptions import NoRootError
@@ -613,7 +614,8 @@ def corner_vectors(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilt: float,
     pixels : array_like, shape (3, 2)
         Pixel coordinates ``(u, v)`` of p1, p2, p3 (three distinct points).
     tilt, height, roll : float
-        The camera pose to project with (tilt in (-pi/2, pi/2) rad, height > 0 mm, roll in
+        The camera pose to project with (tilt in (-pi/2, pi/2) rad, height in
+        (0, ``MAX_FIELD_SIZE``] mm, roll in
         [-pi, pi] rad, default 0).
     allow_behind : bool, optional
         Apply (2.14) literally also to rays on the sky side of the horizon: the ray's backward
@@ -1040,9 +1042,10 @@ def corner_profile(intrinsics: CameraIntrinsics, pixels: ArrayLike, tilts: Array
 
 def _scale_free_height(h: float) -> float:
     """The height to evaluate the scale-free (2.21)/(2.27) with: ``h`` itself, or 1 mm where
-    an extreme ``h`` would overflow or underflow the ground points (the angle of the
-    projected corner does not depend on the height: the ground points scale with it)."""
-    return h if 1e-100 <= h <= 1e100 else 1.0
+    an extreme ``h`` would overflow or underflow the ground points, or lies beyond the
+    camera's ``MAX_FIELD_SIZE`` (the angle of the projected corner does not depend on the
+    height: the ground points scale with it)."""
+    return h if 1e-100 <= h <= MAX_FIELD_SIZE else 1.0
 
 
 @v.returns_finite

@@ -549,7 +549,8 @@ def walk(body: Body, gait: Gait, *, duration: float, fps: float, rng: np.random.
         if g.contact_noise > 0 else np.zeros(n)
     neck_read = rng.normal(0.0, g.neck_noise, n) if g.neck_noise > 0 else np.zeros(n)
     if tr > 0:
-        x = np.clip((t - t0) / tr, 0.0, 1.0)
+        with np.errstate(over="ignore"):         # a tiny ramp: +-inf, clipped to the step
+            x = np.clip((t - t0) / tr, 0.0, 1.0)
         ramp = x * x * (3 - 2 * x)
     else:
         ramp = (t >= t0).astype(float)
