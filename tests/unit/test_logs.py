@@ -231,7 +231,10 @@ def _listing(directory) -> list[str]:
 
 
 @pytest.mark.parametrize("bad", [3, 0, True, False, None, 3.5, b"run.jsonl", ["run.jsonl"],
-                                 object()], ids=repr)
+                                 object()],
+                         # an object's repr holds its address: the ids must be the same in
+                         # every pytest-xdist worker
+                         ids=lambda v: type(v).__name__ if type(v) is object else repr(v))
 def test_write_log_refuses_what_is_not_a_path_or_text_file(tmp_path, monkeypatch, bad):
     """§4.3.1 (log player): write_log takes a file name or an open text file; ints (file
     descriptors), bools, None, bytes and other objects are refused, naming ``path``."""
