@@ -418,6 +418,7 @@ def ref_net_in(items, p):
     return ok
 
 
+@pytest.mark.slow
 @MANY
 @given(items=disc_box_nets(1, 5, halfplanes=True), p=pts2, s=st.floats(0, 5))
 def test_net_solutions_distance_and_P_def_3_1_2_eq_3_9_eq_3_10_def_3_2_1(items, p, s):
@@ -548,6 +549,7 @@ def test_ambiguity_large_sets_hull_path_eq_3_14():
 # =========================================================================== §3.2.3 monotonicity
 
 
+@pytest.mark.slow
 @FEW
 @given(items=disc_box_nets(3, 4), p=pts2, s=st.floats(0, 3))
 def test_more_constraints_thm_3_2_1_eq_3_15_to_eq_3_18(items, p, s):

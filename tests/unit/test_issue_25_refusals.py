@@ -172,6 +172,7 @@ def _slabs(axis: int, k: int, shift: float) -> BoxUnion:
     return BoxUnion(boxes)
 
 
+@pytest.mark.slow
 def test_issue_25_consistent_integration_caps_its_box_count():
     """Issue 25 (consistent_integration(..., subset="all") on a frame of 17 percepts needed
     more than 4 GB): each percept of the symmetric field can multiply the running

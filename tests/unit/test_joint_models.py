@@ -205,6 +205,7 @@ def test_invalid_arguments_name_the_range(call, pattern):
 # ---------------------------------------------------------------- the tilt on the walk model
 
 
+@pytest.mark.slow
 @CHEAP
 @given(st.integers(0, 2**32 - 1))
 def test_walk_error_bounds_hold_exactly_without_noise(seed):
