@@ -158,7 +158,7 @@ test: install
 	@if [ -x ../shared/tools/thesis-coverage ]; then ../shared/tools/thesis-coverage . ; fi
 	@rc=0; \
 	$(BIN)/python -m pytest tests/unit tests/package -p no:cacheprovider -n 2 --durations=25 || rc=1; \
-	$(BIN)/python -m pytest tests/book tests/notebooks tests/site tests/lab -p no:cacheprovider \
+	$(BIN)/python -m pytest tests/book tests/lab tests/notebooks tests/site -p no:cacheprovider \
 		--durations=15 || rc=1; \
 	$(BIN)/python tools/nbval_notebooks.py && $(NBVAL) || rc=1; \
 	echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start; exit $$rc

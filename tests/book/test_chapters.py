@@ -9,7 +9,7 @@ notebooks of the build instead, one test item per code cell (``make nbval`` stil
 itself, for a chapter edited without a build):
 
 * the executed notebook belongs to the current source: the same code cells, in order;
-* every code cell was executed (an execution count) and produced no error output.
+* every code cell of the notebook the build executed whole produced no error output.
 
 If ``_build/jupyter_execute`` is missing, the tests fail and say to build first. ``make test``
 (``make book FORCE=1``) empties jupyter-cache first, so every notebook checked here was
@@ -81,8 +81,9 @@ def test_cell_ran_without_error(path: pathlib.Path, index: int) -> None:
     executed_source = "".join(cell["source"]) if isinstance(cell["source"], list) else cell["source"]
     assert executed_source.strip() == source[index].strip(), (
         f"{rel} cell {index}: the executed source differs from the chapter -- run `make book`")
-    assert cell.get("execution_count") is not None, (
-        f"{rel} cell {index} was not executed in the last build: run `make book FORCE=1`")
+    # jupyter-cache stores executed notebooks without execution counts, so a count cannot show
+    # that the cell ran: the build ran every notebook whole (allow_errors: false -- a notebook
+    # that stops is neither cached nor built), and nbval reruns every cell after it
     errors = [o for o in cell.get("outputs", []) if o.get("output_type") == "error"]
     assert not errors, (f"{rel} cell {index} raised {errors[0].get('ename')}: "
                         f"{errors[0].get('evalue')}")

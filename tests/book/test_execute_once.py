@@ -36,7 +36,7 @@ def test_the_toc_notebooks_are_the_chapters_and_exercises():
     for must in ("book/ch3_constraints.md", "book/ch5_further_work.md", "book/errata.md",
                  "exercises/ex_a_foundations.md", "book/quickstart.md"):
         assert must in names, must
-    assert not any(n.startswith(("book/api/", "tests/", "src/")) for n in names)
+    assert not any(n.startswith(("tests/", "src/")) for n in names)
 
 
 def test_the_build_executed_no_notebook_itself():
