@@ -2,7 +2,17 @@
 
 from __future__ import annotations
 
+import os
+
 import pytest
+from hypothesis import settings
+
+# The property tests draw their examples from a fixed seed (derandomize): a run on two workers,
+# in CI or on a student's machine draws the same examples, and a failure is reproducible by
+# rerunning. HYPOTHESIS_PROFILE=explore draws fresh random examples, to hunt for new failures.
+settings.register_profile("worldmodel", derandomize=True, database=None, deadline=None)
+settings.register_profile("explore", derandomize=False, database=None, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "worldmodel"))
 
 from worldmodel.vision import robots
 from worldmodel.vision.camera import Camera, CameraIntrinsics, CameraPose

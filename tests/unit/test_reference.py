@@ -530,6 +530,28 @@ def test_tilt_from_corner_recovers_tilt_or_reports_ambiguity_eq_2_27(scene, dt0)
         assert got == pytest.approx(t, abs=1e-8)
 
 
+def test_tilt_from_corner_finds_two_roots_within_one_grid_step_eq_2_27():
+    """eq-2-27: the residual can cross zero twice between two of the 400 grid tilts (here
+    1.5 mrad apart, the grid step is 3.2 mrad): the sign test sees no root there. A CI run's
+    random example (tilt 0.65625, roll 0.2676, 150 mm) once returned the other root and missed
+    the truth by 1.5 mrad; both roots must be found and reported as ambiguous."""
+    cam = Camera(NAO, CameraPose(height=150.0, tilt=0.65625, roll=0.267578125))
+    ground = np.array([[315.36694616, -51.1000268], [323.37439704, 48.57886129],
+                       [415.04583425, -59.10747768]])
+    px = project_corner(cam, ground)
+    with pytest.raises(ref.AmbiguousRootError) as exc:
+        ref.tilt_from_corner(NAO, px, 150.0, tilt0=0.65625 - 0.125, roll=0.267578125)
+    roots = exc.value.roots
+    assert len(roots) == 2 and 1e-4 < roots[1] - roots[0] < 3.2e-3
+    # the ground points are rounded to 1e-8 mm, so the truth is a root to about 1e-7 rad
+    assert min(abs(x - 0.65625) for x in roots) < 1e-6
+    for x in roots:                                   # both are roots of the residual (2.27)
+        assert abs(ref.corner_residual_oriented(NAO, px, x, 150.0, roll=0.267578125)) < 1e-9
+    got = ref.tilt_from_corner(NAO, px, 150.0, tilt0=0.65625, roll=0.267578125,
+                               bracket=(0.6555, 0.66))
+    assert got == pytest.approx(0.65625, abs=1e-6)
+
+
 def test_tilt_from_corner_ambiguous_example_eq_2_27():
     """eq-2-27: a real second root. Nao camera 460 mm, tilt 0.5, a right corner 1 m ahead and
     0.3 m left, its legs turned in 5 deg steps: for some direction a second tilt also projects a

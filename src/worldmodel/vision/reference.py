@@ -39,10 +39,12 @@ says -theta (the formula (2.50) itself matches the camera, with theta = roll).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+from scipy.optimize import minimize_scalar
 
 from worldmodel.core import validation as v
 from worldmodel.vision.camera import (
@@ -1106,6 +1108,37 @@ def corner_admissible_tilts(intrinsics: CameraIntrinsics, pixels: ArrayLike, *, 
     return lo, hi
 
 
+def _close_root_pairs(f: Callable[[float], float], grid: Array, res: Array) -> list[float]:
+    """Roots of (2.27) that the grid's sign test cannot see: two within one grid step.
+
+    Where the residual comes close to zero at a local extremum of ``|res|`` without changing
+    sign between the neighbouring samples, it may cross zero twice between them (or touch it).
+    The extremum is located by a bounded scalar minimisation of the signed residual (of its
+    negative on the negative side); if it passes zero, each side is a bracket for Brent's
+    method, if it only touches zero (``|f| < 1e-12``) the touching point is the root.
+    """
+    out: list[float] = []
+    a = np.abs(res)
+    for i in range(1, len(grid) - 1):
+        if not (a[i] <= a[i - 1] and a[i] <= a[i + 1]):
+            continue
+        if np.sign(res[i - 1]) != np.sign(res[i]) or np.sign(res[i]) != np.sign(res[i + 1]):
+            continue                                   # a sign change: the main loop has it
+        if res[i] == 0.0:
+            continue
+        sgn = float(np.sign(res[i]))
+        lo, hi = float(grid[i - 1]), float(grid[i + 1])
+        opt = minimize_scalar(lambda x: sgn * f(x), bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-13})
+        xm, fm = float(opt.x), sgn * float(opt.fun)
+        if np.sign(fm) != sgn:                         # it crosses zero twice
+            for br in ((lo, xm), (xm, hi)):
+                out.append(find_root(f, bracket=br))
+        elif abs(fm) < 1e-12:                          # it touches zero
+            out.append(xm)
+    return out
+
+
 @v.returns_finite
 def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: float, *,
                      tilt0: float, roll: float = 0.0,
@@ -1218,6 +1251,7 @@ def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: fl
             roots.append(find_root(f, bracket=(float(grid[i]), float(grid[i + 1]))))
     if res[-1] == 0.0:
         roots.append(float(grid[-1]))
+    roots += _close_root_pairs(f, grid, res)
     if not roots:
         try:
             roots.append(find_root(f, x0=min(max(t0, lo), hi), bracket=(lo, hi)))
@@ -1226,7 +1260,10 @@ def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: fl
                 f"the corner residual (2.27) has no root for tilts in [{lo:.4f}, {hi:.4f}] "
                 f"(it ranges over [{float(np.min(res)):.3g}, {float(np.max(res)):.3g}] rad)"
             ) from exc
-    good = sorted(r for r in roots if abs(f(r)) < 1e-9)
+    good: list[float] = []
+    for r in sorted(r for r in roots if abs(f(r)) < 1e-9):
+        if not good or r - good[-1] > 1e-9:               # one root found twice is one root
+            good.append(r)
     if not good:
         raise NoRootError(f"no verified root of (2.27) in [{lo:.4f}, {hi:.4f}] "
                           f"(candidates {roots!r})")
