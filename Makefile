@@ -48,7 +48,13 @@ help:
 $(STAMP): requirements.txt pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet -r requirements.txt
+	$(KERNELS)
 	touch $(STAMP)
+
+# both locators' numba kernels compiled into numba's cache (next to the modules) before any
+# notebook or test runs, so that no chapter pays, or prints, the compile (about 110 s, once per
+# machine and whenever a kernel module changed; a few seconds to load when cached)
+KERNELS = $(BIN)/python -m worldmodel.simulation.harness
 
 # The chapters' kernel: kernelspec "python3" in .venv under this name, which the chapters'
 # headers carry too (so JupyterLab changes nothing in a chapter when its kernel starts).
@@ -83,6 +89,7 @@ define FRESH_CACHE
 		echo "src/ changed since the last build: re-executing every chapter"; \
 		rm -rf _build/.jupyter_cache _build/.doctrees _build/jupyter_execute; fi
 	$(if $(JB_CONFIG),$(BIN)/python tools/book_config.py $(CONFIG_OPTS) > _config.ci.yml)
+	$(BUILD_ENV) $(KERNELS)
 	$(BUILD_ENV) $(BIN)/python tools/execute_chapters.py
 endef
 
@@ -150,7 +157,8 @@ site: $(STAMP)
 # and property tests and the installed package on both cores (pytest-xdist, -n 2), then one
 # pytest run in order over the build's executed chapters cell by cell
 # (tests/book: no cell raised, so every assert held), JupyterLab on two chapters (tests/lab)
-# and the built site. Prints its time.
+# and the built site; then every chapter's Lab notebook run as a student does (tests/notebooks,
+# two pages at a time), and nbval. Prints its time.
 test: install
 	@date +%s > .test-start
 	$(MAKE) book FORCE=1
@@ -158,8 +166,10 @@ test: install
 	@if [ -x ../shared/tools/thesis-coverage ]; then ../shared/tools/thesis-coverage . ; fi
 	@rc=0; \
 	$(BIN)/python -m pytest tests/unit tests/package -p no:cacheprovider -n 2 --durations=25 || rc=1; \
-	$(BIN)/python -m pytest tests/book tests/lab tests/notebooks tests/site -p no:cacheprovider \
+	$(BIN)/python -m pytest tests/book tests/lab tests/site -p no:cacheprovider \
 		--durations=15 || rc=1; \
+	$(BIN)/python -m pytest tests/notebooks -p no:cacheprovider -n 2 --dist loadgroup \
+		--durations=10 || rc=1; \
 	$(BIN)/python tools/nbval_notebooks.py && $(NBVAL) || rc=1; \
 	echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start; exit $$rc
 

@@ -34,6 +34,7 @@ __all__ = [
     "draw_line_local_view", "draw_line_boxes_figure", "draw_line_constraint_region",
     "draw_odometry_figure", "draw_error_traces", "draw_simulator_view", "draw_step_times",
     "draw_traces", "draw_aibo_figure", "draw_area_timeline", "draw_coverage_vs_tolerance",
+    "draw_speed_coverage",
     "draw_scaling", "mark_diagram", "is_diagram", "DETECTION_STYLE", "draw_camera_image",
     "draw_image_line", "draw_detections", "draw_ground_image", "draw_distance_traces",
     "draw_corner_residuals", "draw_implicit_residuals", "draw_intercept_deviation",
@@ -1948,6 +1949,48 @@ def draw_step_times(example: dict, pooled: dict | None = None) -> plt.Figure:
         ax.set_title("b) all logs (marks: median, p90, p99)")
         ax.grid(alpha=0.3)
         ax.legend(loc="lower right", framealpha=0.85)
+    fig.tight_layout()
+    return fig
+
+
+def draw_speed_coverage(runs: Mapping[str, tuple[Array, Array, Array, str]], *,
+                        target: float = 0.99) -> plt.Figure:
+    """The share of frames that keep the truth against the translation and the turn per frame.
+
+    Two stacked panels: the share against the translation per frame (mean over the turns,
+    the range over them shaded) and against the turn (mean over the translations).
+
+    Parameters
+    ----------
+    runs : mapping
+        Label -> ``(speeds, turns, kept, style)``: the grid's translations (mm per frame) and
+        turns (rad per frame), the shares kept ``(len(speeds), len(turns))`` (0 to 1) and a
+        matplotlib format string.
+    target : float, optional
+        The wanted share (0 to 1), marked by a dashed line.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+        A new figure with the two panels.
+    """
+    fig, axes = plt.subplots(2, 1, figsize=(7.0, 6.0))
+    for label, (speeds, turns, kept, style) in runs.items():
+        k = 100 * np.asarray(kept, dtype=float)
+        sp, tn = np.asarray(speeds, dtype=float), np.asarray(turns, dtype=float)
+        for ax, x, axis in ((axes[0], sp / 1000.0, 1), (axes[1], tn, 0)):
+            line, = ax.plot(x, k.mean(axis=axis), style, label=label)
+            ax.fill_between(x, k.min(axis=axis), k.max(axis=axis), color=line.get_color(),
+                            alpha=0.15, lw=0)
+    for ax in axes:
+        ax.axhline(100 * target, color="C3", ls="--", lw=1)
+        ax.set_ylabel("frames keeping the truth (%)")
+        ax.set_ylim(top=101)
+    axes[0].set_xlabel("translation per frame (m)")
+    axes[0].set_title("a) against the translation (mean over the turns, range shaded)")
+    axes[1].set_xlabel("turn per frame (rad)")
+    axes[1].set_title("b) against the turn (mean over the translations, range shaded)")
+    axes[0].legend(loc="lower left")
     fig.tight_layout()
     return fig
 

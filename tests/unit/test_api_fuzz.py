@@ -114,21 +114,11 @@ EXEMPT = {
     "further.joint_models.WindowResult": "result record of window_models",
     "further.joint_models.JointRun": "result record of joint_run",
     "further.tuning.TuneResult": "result record of tune",
-    # chapter 5.5's solver comparison is being extended (verdicts, separators) while issue 25
-    # brings it into the walk: the walk found these refusals missing -- left to that work
-    **{f"further.solver_comparison.{n}": f"the walk finds: {why} (issue 25, open)" for n, why in (
-        ("Problem", "its fields are not checked (kind=nan, field=1.0 are accepted)"),
-        ("compare_solvers", "codac_eps=[] gives an infinite volume_ratio"),
-        ("study", "a bad item of kinds is named 'kind', not 'kinds'"),
-        ("format_table", "a summary that is no sequence of dicts raises TypeError/IndexError"),
-        ("verdicts", "a summary that is no sequence of dicts raises TypeError/IndexError"),
-        ("finest_verdicts", "summary and solver are not checked (solver=nan is accepted)"),
-        ("refined_solve", "width = 1 mm pavings outrun the walk's 20 s timer (in a compiled "
-                          "kernel: SystemError)"))},
     "further.solver_comparison.ExactEstimate": "result record of exact_samples",
     "further.solver_comparison.plot_summary": "draws a matplotlib figure of a study's summary "
                                               "(as worldmodel.plotting); not a computational API",
     "simulation.harness.Summary": "result record of summarize",
+    "simulation.harness.SpeedCoverage": "result record of speed_coverage",
     "localization.constraint_locator.IntegrationResult": "result record of consistent_integration",
     "localization.constraint_locator.StepInfo": "result record of ConstraintLocator.step (locator.info)",
     "localization.percept_constraints.LineRegionSide": "result record of line_position_region",
@@ -738,6 +728,10 @@ OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
     "simulation.harness.Replay.summary": {"skip": lambda: 1},
     "simulation.harness.step_cost_scaling": {"percepts": lambda: (1,), "boxes": lambda: (2,),
                                       "frames": lambda: 1, "reps": lambda: 1},
+    "simulation.harness.speed_coverage": {"speeds": lambda: (300.0,), "turns": lambda: (0.1,),
+                                          "n_frames": lambda: 2, "runs": lambda: 1},
+    "simulation.harness.speed_path": {"speed": lambda: 300.0, "turn": lambda: 0.1,
+                                      "n_frames": lambda: 3},
     # roots
     "core.roots.newton_iterates": {"f": lambda: (lambda x: x * x - 2.0),
                               "fprime": lambda: (lambda x: 2.0 * x), "x0": lambda: 1.0,
@@ -816,6 +810,8 @@ INSTANCES: dict[str, Callable[[], Any]] = {
         [1500.0, 2500.0], 150.0, 350.0, 0.77, samples=21),
     "vision.error_analysis.PixelSensitivity": lambda: ea.pixel_sensitivity("ball", "nao", 2000.0)[0],
     "simulation.harness.Replay": _replay,
+    "simulation.harness.SpeedCoverage": lambda: ex.speed_coverage(
+        np.random.default_rng(0), speeds=(300.0,), turns=(0.1,), n_frames=2, runs=1),
     "simulation.harness.Summary": lambda: ex.summarize([_replay(), _replay()], skip=1),
     "localization.constraint_locator.IntegrationResult": lambda: loc.consistent_integration(
         _box3(), [BoxUnion.box([-100.0, -100.0, -0.2], [100.0, 100.0, 0.2])]),

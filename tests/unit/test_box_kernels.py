@@ -247,7 +247,7 @@ def test_contains_honours_the_heading_wrap():
 
 def _reference_step(lc: loc.ConstraintLocator, odo: Pose2D, percepts) -> BoxUnion:
     """One step without budget and switch, from the reference functions."""
-    pred = loc.predict(lc.boxes, odo, lc.lam, lc.margin, lc.domain)
+    pred = loc.predict(lc.boxes, odo, lc.lam, lc.step_margin(odo), lc.domain)
     cons = [lc.percept_constraint(p) for p in percepts]
     cons = [c for c in cons if not c.is_empty]
     res = loc.consistent_integration(pred, cons, subset="maximal", factor=lc.grow,

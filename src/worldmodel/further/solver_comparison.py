@@ -94,10 +94,11 @@ from worldmodel.localization.percepts import (
 from worldmodel.further.refinement import refine_frame, refine_odometry
 
 __all__ = [
-    "KINDS", "PROBLEM_NAMES", "PACKAGE_LEVELS", "CODAC_EPS", "Problem", "make_problem",
+    "KINDS", "PROBLEM_NAMES", "PACKAGE_LEVELS", "CODAC_EPS", "MIN_CODAC_EPS", "Problem", "make_problem",
     "exact_member", "package_solve", "codac_solve", "exact_samples", "measure",
     "compare_solvers", "study", "summarize_study", "format_table", "package_resolution",
-    "ExactEstimate", "plot_summary", "REFINED_WIDTHS", "refined_solve", "locator_solve",
+    "ExactEstimate", "plot_summary", "REFINED_WIDTHS", "MIN_REFINED_WIDTH", "refined_solve",
+    "locator_solve",
     "codac_separator_solve", "SEPARATOR_KINDS", "verdicts", "finest_verdicts",
 ]
 
@@ -116,8 +117,18 @@ PROBLEM_NAMES = {
 PACKAGE_LEVELS = (0, 1, 2, 3)
 #: Codac's paving widths (mm in x and y, mrad in the heading)
 CODAC_EPS = (400.0, 200.0, 100.0)
+#: the finest paving width :func:`codac_solve` and :func:`codac_separator_solve` accept (mm,
+#: mrad); measured on a one-frame problem: 2,800 boxes in 1 s at 100, 14,000 in 3 s at 50,
+#: 58,000 in 11 s at 25
+MIN_CODAC_EPS = 50.0
 #: widths of the package's boundary-refining solver (:func:`refined_solve`; same units)
 REFINED_WIDTHS = (200.0, 100.0, 50.0)
+#: the finest width :func:`refined_solve` accepts (mm, mrad), the finest the chapter uses;
+#: measured on ``make_problem("d", np.random.default_rng(7))``: 0.1 s at 50, 2 s at 20 and
+#: 9 s at 10 with the default ``alpha_scale = 0``, and with the heading bisected
+#: (``alpha_scale = ALPHA_SCALE``) 0.8 s at 50, 3 s at 40, 16 s at 25; other truths of
+#: problem "d" take 16-33 s at 20 (0.3-0.6 s at 50)
+MIN_REFINED_WIDTH = 50.0
 #: heading slices of the refined solver's coupled prediction and pull-back (problem "d")
 HEADING_PIECES = 4
 #: the odometry error bound of problem "d" (world frame: mm, mm, rad)
@@ -128,6 +139,10 @@ NOISE_SHARE = 0.9
 ERROR_GRID = 5
 #: the problems :func:`codac_separator_solve` poses (one frame; no odometry)
 SEPARATOR_KINDS = ("a", "b", "c")
+#: the solvers of :func:`compare_solvers` (the ``solver`` of its rows)
+_SOLVERS = ("package", "locator", "codac", "separator", "sep-union", "sep-centred", "refined")
+#: the largest odometry step and error bound of a :class:`Problem` in x and y (mm)
+_MAX_STEP = 1e6
 
 
 @dataclass(frozen=True)
@@ -155,6 +170,22 @@ class Problem:
         default zeros.
     previous_truth : Pose2D or None, optional
         For ``"d"``: the true pose at the first frame; default None.
+
+    Raises
+    ------
+    ValueError
+        Naming the field: if ``kind`` is not one of :data:`KINDS`, ``field`` is not a
+        :class:`~worldmodel.core.field.Field`, ``tol`` not a
+        :class:`~worldmodel.localization.percepts.Tolerances`, ``truth`` not a
+        :class:`~worldmodel.core.geometry.Pose2D`, ``percepts`` not a non-empty sequence of
+        :class:`~worldmodel.localization.percepts.LandmarkPercept` or
+        :class:`~worldmodel.localization.percepts.LinePercept` (nor ``previous`` a sequence
+        of them), ``odometry`` and ``previous_truth`` neither None nor a Pose2D (the step at
+        most 1e6 mm), ``odometry_bound`` not three finite numbers >= 0 (at most 1e6 mm in x
+        and y and 2 pi rad in the heading); for ``"d"`` if ``previous`` is empty or
+        ``odometry`` is None, for the one-frame problems ``"a"``, ``"b"``, ``"c"`` if
+        ``previous``, ``odometry``, ``odometry_bound`` or ``previous_truth`` is not its
+        default.
 
     Attributes
     ----------
@@ -189,6 +220,49 @@ class Problem:
     odometry_bound: tuple[float, float, float] = (0.0, 0.0, 0.0)
     previous_truth: Pose2D | None = None
 
+    def __post_init__(self) -> None:
+        kind = _kind(self.kind)
+        v.instance("field", self.field, Field)
+        v.instance("tol", self.tol, Tolerances)
+        v.instance("truth", self.truth, Pose2D)
+        percepts = _percepts("percepts", self.percepts)
+        if not percepts:
+            raise ValueError("percepts must hold the (last) frame's percepts, got none")
+        previous = _percepts("previous", self.previous)
+        odometry = None if self.odometry is None else v.instance(
+            "odometry", self.odometry, Pose2D, "None or a Pose2D")
+        if odometry is not None and not math.hypot(odometry.x, odometry.y) <= _MAX_STEP:
+            raise ValueError(f"odometry must be a step of at most {_MAX_STEP:g} mm, got "
+                             f"{odometry!r}")
+        b = v.finite_array("odometry_bound", self.odometry_bound, shape=(3,))
+        if not (np.all(b >= 0.0) and b[0] <= _MAX_STEP and b[1] <= _MAX_STEP
+                and b[2] <= 2 * math.pi):
+            raise ValueError("odometry_bound must be (e_x, e_y, e_alpha) >= 0, at most "
+                             f"{_MAX_STEP:g} mm in x and y and 2 pi rad in the heading, got "
+                             f"{v.show(b)}")
+        bound = (float(b[0]), float(b[1]), float(b[2]))
+        if self.previous_truth is not None:
+            v.instance("previous_truth", self.previous_truth, Pose2D, "None or a Pose2D")
+        if kind == "d":
+            if not previous:
+                raise ValueError("previous must hold the first frame's percepts for problem "
+                                 "'d', got none")
+            if odometry is None:
+                raise ValueError("odometry must be the measured step (a Pose2D) for problem "
+                                 "'d', got None")
+        else:
+            for name, value, default in (("previous", previous, []),
+                                         ("odometry", odometry, None),
+                                         ("odometry_bound", bound, (0.0, 0.0, 0.0)),
+                                         ("previous_truth", self.previous_truth, None)):
+                if value != default:
+                    raise ValueError(f"{name} is for problem 'd' (two frames) only: it must "
+                                     f"keep its default for problem {kind!r}, got "
+                                     f"{v.show(value)}")
+        object.__setattr__(self, "percepts", tuple(percepts))
+        object.__setattr__(self, "previous", tuple(previous))
+        object.__setattr__(self, "odometry_bound", bound)
+
 
 def _kind(kind: Any) -> str:
     return v.choice("kind", kind, KINDS)
@@ -196,6 +270,15 @@ def _kind(kind: Any) -> str:
 
 def _problem(problem: Any) -> Problem:
     return v.instance("problem", problem, Problem)
+
+
+def _percepts(name: str, percepts: Any) -> list[Percept]:
+    """The items of ``percepts``, each a LandmarkPercept or LinePercept (ValueError naming
+    ``name[i]`` otherwise)."""
+    return [v.instance(f"{name}[{i}]", pc, (LandmarkPercept, LinePercept),
+                       "a LandmarkPercept or LinePercept")
+            for i, pc in enumerate(v.sequence(name, percepts,
+                                              "a sequence of LandmarkPercept or LinePercept"))]
 
 
 # ---------------------------------------------------------------- random problems
@@ -511,6 +594,15 @@ def package_solve(problem: Problem, level: int, *, heading_pieces: int = 1) -> B
     return _package_frame(pr, pr.percepts, cell, pieces, None)
 
 
+def _refined_width(name: str, width: Any) -> float:
+    w = v.positive_scalar(name, width)
+    if w < MIN_REFINED_WIDTH:
+        raise ValueError(f"{name} must be >= MIN_REFINED_WIDTH = {MIN_REFINED_WIDTH:g} "
+                         "(mm / mrad): the boxes and the time grow fast below it (a problem "
+                         f"'d' takes 2-30 s at 20, minutes below); got {w!r}")
+    return w
+
+
 def refined_solve(problem: Problem, width: float, *,
                   heading_pieces: int = HEADING_PIECES, alpha_scale: float = 0.0
                   ) -> BoxUnion:
@@ -531,14 +623,17 @@ def refined_solve(problem: Problem, width: float, *,
     problem : Problem
         The :class:`Problem`.
     width : float
-        The resolution (>= 1): mm in x and y, mrad in the heading.
+        The resolution, at least :data:`MIN_REFINED_WIDTH` (50): mm in x and y, mrad in the
+        heading. The boxes and the time grow fast below it (a problem "d" takes 2-30 s at
+        20, minutes below).
     heading_pieces : int, optional
         Heading slices of the pull-back (problem "d"; 1 .. 1024, default
         :data:`HEADING_PIECES`).
     alpha_scale : float, optional
         The heading's weight in the widths (:func:`~worldmodel.further.refinement.refine_frame`):
         0 (the default) contracts the headings and bisects the positions only,
-        :data:`ALPHA_SCALE` bisects the heading too, in mrad, as Codac.
+        :data:`ALPHA_SCALE` bisects the heading too, in mrad, as Codac (slower: up to about
+        10 s per solve at the minimum width on problem "d").
 
     Returns
     -------
@@ -548,12 +643,11 @@ def refined_solve(problem: Problem, width: float, *,
     Raises
     ------
     ValueError
-        If an argument has the wrong type or is out of its range (``width < 1``).
+        If an argument has the wrong type or is out of its range (``width`` below
+        :data:`MIN_REFINED_WIDTH`).
     """
     pr = _problem(problem)
-    w = v.positive_scalar("width", width)
-    if w < 1.0:
-        raise ValueError(f"width must be >= 1 (mm / mrad), got {w!r}")
+    w = _refined_width("width", width)
     k = v.integer("heading_pieces", heading_pieces, minimum=1, maximum=1024)
     start = package_solve(pr, 0)
     if start.is_empty:
@@ -618,7 +712,9 @@ def locator_solve(problem: Problem, level: int, *, max_boxes: int | None = None,
         kw["chain_cap"] = chain_cap
     two = pr.kind == "d" and pr.odometry is not None
     margin = pr.odometry_bound if two else (0.0, 0.0, 0.0)
-    loc = ConstraintLocator(pr.field, pr.tol, lam=1.0, margin=margin, line_pieces=pieces,
+    # the problem states its own odometry bound: the locator adds no enlargement of its own
+    loc = ConstraintLocator(pr.field, pr.tol, lam=1.0, margin=margin, odometry_k=0.0,
+                            line_pieces=pieces,
                             cell=cell, **kw)
     zero = Pose2D(0.0, 0.0, 0.0)
     if two:
@@ -775,6 +871,16 @@ def _codac_contractor(c: Any, pr: Problem) -> Any | None:
     return out
 
 
+def _codac_eps(name: str, eps: Any) -> float:
+    e = v.positive_scalar(name, eps)
+    if e < MIN_CODAC_EPS:
+        raise ValueError(f"{name} must be >= MIN_CODAC_EPS = {MIN_CODAC_EPS:g} (mm / mrad): a "
+                         f"paving's box count grows fourfold with each halving of {name} "
+                         "(about 14,000 boxes at 50 for one frame), finer ones take minutes to "
+                         f"hours; got {e!r}")
+    return e
+
+
 def codac_solve(problem: Problem, eps: float) -> BoxUnion:
     """Codac's outer approximation of the problem's set, as boxes in ``(x, y, alpha)``.
 
@@ -790,7 +896,7 @@ def codac_solve(problem: Problem, eps: float) -> BoxUnion:
     problem : Problem
         The :class:`Problem`.
     eps : float
-        Paving width (> 0, at least 1): mm in x and y, mrad in the heading.
+        Paving width (at least :data:`MIN_CODAC_EPS`, 50): mm in x and y, mrad in the heading.
 
     Returns
     -------
@@ -801,15 +907,12 @@ def codac_solve(problem: Problem, eps: float) -> BoxUnion:
     Raises
     ------
     ValueError
-        If ``problem`` is not a :class:`Problem` or ``eps`` is not a number >= 1.
+        If ``problem`` is not a :class:`Problem` or ``eps`` is not a number >= MIN_CODAC_EPS.
     ImportError
         If Codac is not installed.
     """
     pr = _problem(problem)
-    e = v.positive_scalar("eps", eps)
-    if e < 1.0:
-        raise ValueError(f"eps must be >= 1 (mm / mrad; finer pavings do not finish), "
-                         f"got {e!r}")
+    e = _codac_eps("eps", eps)
     c = _codac()
     with _codac_rounding():
         ctc = _codac_contractor(c, pr)
@@ -869,7 +972,7 @@ def codac_separator_solve(problem: Problem, eps: float, *, split: bool = True,
     problem : Problem
         The :class:`Problem`, of kind ``"a"``, ``"b"`` or ``"c"`` (:data:`SEPARATOR_KINDS`).
     eps : float
-        Paving width (at least 1): mm in x and y, mrad in the heading.
+        Paving width (at least :data:`MIN_CODAC_EPS`, 50): mm in x and y, mrad in the heading.
     split : bool, optional
         One paving per candidate (default True) or one over their union.
     centered_form : bool, optional
@@ -885,7 +988,7 @@ def codac_separator_solve(problem: Problem, eps: float, *, split: bool = True,
     ------
     ValueError
         If ``problem`` is not a :class:`Problem` of kind a, b or c, or ``eps`` is not a
-        number >= 1.
+        number >= MIN_CODAC_EPS.
     ImportError
         If Codac is not installed.
     """
@@ -893,10 +996,7 @@ def codac_separator_solve(problem: Problem, eps: float, *, split: bool = True,
     if pr.kind not in SEPARATOR_KINDS:
         raise ValueError(f"problem must be of kind {SEPARATOR_KINDS} (one frame), "
                          f"got kind {pr.kind!r}")
-    e = v.positive_scalar("eps", eps)
-    if e < 1.0:
-        raise ValueError(f"eps must be >= 1 (mm / mrad; finer pavings do not finish), "
-                         f"got {e!r}")
+    e = _codac_eps("eps", eps)
     split = v.flag("split", split)
     cf = v.flag("centered_form", centered_form)
     c = _codac()
@@ -1137,20 +1237,20 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
     package_levels : sequence of int, optional
         The package's resolution levels, each 0 .. 6 (default :data:`PACKAGE_LEVELS`).
     codac_eps : sequence of float, optional
-        Codac's paving widths, each positive (default :data:`CODAC_EPS`; :func:`codac_solve`
-        needs at least 1).
+        Codac's paving widths, each >= :data:`MIN_CODAC_EPS` (default :data:`CODAC_EPS`).
     n_samples : int, optional
         Sample points of the exact estimate (1 .. 10**7, default 4000).
     refined_widths : sequence of float, optional
-        Widths of :func:`refined_solve`, each >= 1 (default none).
+        Widths of :func:`refined_solve`, each >= :data:`MIN_REFINED_WIDTH` (default none).
     locator_levels : sequence of int, optional
         Resolution levels of :func:`locator_solve`, each 0 .. 6 (default none).
     separator_eps : sequence of float, optional
-        Widths of :func:`codac_separator_solve`, each >= 1 (default none; not for problem
-        "d").
+        Widths of :func:`codac_separator_solve`, each >= :data:`MIN_CODAC_EPS` (default
+        none; not for problem "d").
     separator_union_eps, separator_centred_eps : sequence of float, optional
         Widths of :func:`codac_separator_solve` with ``split=False``, and with
-        ``centered_form=True`` (default none; not for problem "d").
+        ``centered_form=True``, each >= :data:`MIN_CODAC_EPS` (default none; not for
+        problem "d").
 
     Returns
     -------
@@ -1161,20 +1261,20 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
     Raises
     ------
     ValueError
-        If an argument has the wrong type or is out of its range, or no resolution is given.
+        If an argument has the wrong type or is out of its range, or no resolution is given;
+        or if none of the ``n_samples`` points drawn in the tightest (non-empty) result lies
+        in the exact set: the exact volume is then unknown, and its ratios would be infinite
+        (raise ``n_samples`` or add a finer resolution).
     """
     pr = _problem(problem)
     rng = v.generator("rng", rng)
     levels = [v.integer(f"package_levels[{i}]", x, minimum=0, maximum=6)
               for i, x in enumerate(v.sequence("package_levels", package_levels))]
-    epss = [v.positive_scalar(f"codac_eps[{i}]", x)
+    epss = [_codac_eps(f"codac_eps[{i}]", x)
             for i, x in enumerate(v.sequence("codac_eps", codac_eps))]
     n_samples = v.integer("n_samples", n_samples, minimum=1, maximum=10**7)
-    widths = [v.positive_scalar(f"refined_widths[{i}]", x)
+    widths = [_refined_width(f"refined_widths[{i}]", x)
               for i, x in enumerate(v.sequence("refined_widths", refined_widths))]
-    for i, x in enumerate(widths):
-        if x < 1.0:
-            raise ValueError(f"refined_widths[{i}] must be >= 1 (mm / mrad), got {x!r}")
     loc_levels = [v.integer(f"locator_levels[{i}]", x, minimum=0, maximum=6)
                   for i, x in enumerate(v.sequence("locator_levels", locator_levels))]
     sep_runs: list[tuple[str, float, dict[str, bool]]] = []
@@ -1183,8 +1283,7 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
             ("separator_union_eps", "sep-union", separator_union_eps, {"split": False}),
             ("separator_centred_eps", "sep-centred", separator_centred_eps,
              {"centered_form": True})):
-        xs = [v.positive_scalar(f"{name}[{i}]", x)
-              for i, x in enumerate(v.sequence(name, arg))]
+        xs = [_codac_eps(f"{name}[{i}]", x) for i, x in enumerate(v.sequence(name, arg))]
         if xs and pr.kind not in SEPARATOR_KINDS:
             raise ValueError(f"{name} must be empty for problem {pr.kind!r} (separators "
                              f"are posed for {SEPARATOR_KINDS})")
@@ -1218,9 +1317,15 @@ def compare_solvers(problem: Problem, rng: np.random.Generator, *,
     # the exact set is sampled inside the tightest sound result (the centred-form
     # separators can lose true poses)
     nonempty = [r for r in results if not r[2].is_empty and r[0] != "sep-centred"]
-    tight = min(nonempty, key=lambda r: r[2].volume("sum"))[2] if nonempty else (
-        BoxUnion.empty(3))
+    best = min(nonempty, key=lambda r: r[2].volume("sum")) if nonempty else None
+    tight = best[2] if best is not None else BoxUnion.empty(3)
     exact = exact_samples(pr, tight, n_samples, rng)
+    if best is not None and exact.volume <= 0.0:
+        raise ValueError(f"n_samples = {n_samples}: no point drawn in the tightest result "
+                         f"({best[0]} at {best[1]:g}) lies in the exact set, so the volume "
+                         "ratios would be infinite; raise n_samples or add a finer resolution "
+                         "(package_levels, codac_eps, refined_widths, locator_levels, "
+                         "separator_eps)")
     rows = []
     for solver, res, out, ms in results:
         row: dict[str, Any] = {"kind": pr.kind, "solver": solver, "resolution": res,
@@ -1257,7 +1362,7 @@ def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
     Parameters
     ----------
     kinds : sequence of str
-        The problems, each ``"a"``, ``"b"``, ``"c"`` or ``"d"``.
+        The problems, each ``"a"``, ``"b"``, ``"c"`` or ``"d"``; at least one.
     n_truths : int
         Random problems per kind (1 .. 100000).
     rng : numpy.random.Generator
@@ -1284,9 +1389,13 @@ def study(kinds: Sequence[str], n_truths: int, rng: np.random.Generator, *,
     Raises
     ------
     ValueError
-        If an argument has the wrong type or is out of its range.
+        If an argument has the wrong type or is out of its range (a bad item of ``kinds`` is
+        named ``kinds[i]``).
     """
-    ks = [_kind(k) for k in v.sequence("kinds", kinds)]
+    ks = [v.choice(f"kinds[{i}]", k, KINDS)
+          for i, k in enumerate(v.sequence("kinds", kinds, "a sequence of problem kinds"))]
+    if not ks:
+        raise ValueError(f"kinds must name at least one problem of {KINDS}, got none")
     n_truths = v.integer("n_truths", n_truths, minimum=1, maximum=100_000)
     rng = v.generator("rng", rng)
     if v.executor("executor", executor) is not None:
@@ -1367,13 +1476,55 @@ def summarize_study(rows: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
     return out
 
 
+#: the entries of a line of :func:`summarize_study` that :func:`format_table` prints
+_TABLE_KEYS = ("kind", "solver", "resolution", "n", "truth_pct", "volume_ratio",
+               "components", "components_exact", "boxes", "time_ms")
+#: the entries :func:`verdicts` and :func:`finest_verdicts` compare
+_VERDICT_KEYS = ("kind", "solver", "resolution", "volume_ratio", "time_ms")
+
+
+def _summary(summary: Any, keys: Sequence[str]) -> list[dict[str, Any]]:
+    """The lines of ``summary``: a non-empty sequence of dicts of :func:`summarize_study`,
+    each with ``keys`` (``kind`` and ``solver`` strings, ``n`` a count, ``volume_ratio`` a
+    number >= 0 or inf, the others finite numbers); a ValueError naming ``summary``
+    otherwise."""
+    what = "a sequence of lines (dicts) of summarize_study"
+    rs = v.sequence("summary", summary, what)
+    if not rs:
+        raise ValueError(f"summary must be {what}, got none")
+    for i, r in enumerate(rs):
+        if not isinstance(r, dict):
+            raise ValueError(f"summary[{i}] must be a line (dict) of summarize_study, got "
+                             f"{type(r).__name__} {v.show(r)}")
+        missing = [k for k in keys if k not in r]
+        if missing:
+            raise ValueError(f"summary[{i}] must be a line of summarize_study with "
+                             f"{', '.join(keys)}; it has no {', '.join(missing)}")
+        for k in keys:
+            name = f"summary[{i}][{k!r}]"
+            if k in ("kind", "solver"):
+                v.text(name, r[k], nonempty=True)
+            elif k == "n":
+                v.integer(name, r[k], minimum=1)
+            elif k == "volume_ratio":
+                x = r[k]
+                if v.is_bool(x) or not isinstance(x, (int, float, np.integer, np.floating)) \
+                        or not x >= 0:
+                    raise ValueError(f"{name} must be a number >= 0 or inf, got {v.show(x)}")
+            else:
+                v.finite_scalar(name, r[k])
+    return rs
+
+
 def format_table(summary: Sequence[dict[str, Any]]) -> str:
     """The lines of :func:`summarize_study` as a fixed-width text table.
 
     Parameters
     ----------
     summary : sequence of dict
-        The lines of :func:`summarize_study`.
+        The lines of :func:`summarize_study`; not empty, each with ``kind``, ``solver``,
+        ``resolution``, ``n``, ``truth_pct``, ``volume_ratio``, ``components``,
+        ``components_exact``, ``boxes`` and ``time_ms``.
 
     Returns
     -------
@@ -1383,9 +1534,11 @@ def format_table(summary: Sequence[dict[str, Any]]) -> str:
     Raises
     ------
     ValueError
-        If ``summary`` is not a sequence.
+        If ``summary`` is not a non-empty sequence of such dicts (``kind`` and ``solver``
+        strings, ``n`` a positive count, ``volume_ratio`` a number >= 0 or inf, the other
+        entries finite numbers).
     """
-    rs = v.sequence("summary", summary, "rows of summarize_study")
+    rs = _summary(summary, _TABLE_KEYS)
     head = (f"{'problem':<8}{'solver':<12}{'res mm':>7}{'n':>5}{'truth %':>8}"
             f"{'vol/exact':>10}{'comp (exact)':>13}{'boxes':>8}{'ms':>9}")
     lines = [head, "-" * len(head)]
@@ -1413,9 +1566,12 @@ def finest_verdicts(summary: Sequence[dict[str, Any]], solver: str = "codac",
     Parameters
     ----------
     summary : sequence of dict
-        The lines of :func:`summarize_study`.
+        The lines of :func:`summarize_study`; not empty, each with ``kind``, ``solver``,
+        ``resolution``, ``volume_ratio`` and ``time_ms``.
     solver, against : str
-        The two solvers (default ``"codac"`` against ``"package"``).
+        The two solvers, different, each a solver of :func:`compare_solvers`
+        (``"package"``, ``"locator"``, ``"codac"``, ``"separator"``, ``"sep-union"``,
+        ``"sep-centred"`` or ``"refined"``; default ``"codac"`` against ``"package"``).
 
     Returns
     -------
@@ -1429,9 +1585,17 @@ def finest_verdicts(summary: Sequence[dict[str, Any]], solver: str = "codac",
     Raises
     ------
     ValueError
-        If ``summary`` is not a sequence of lines of :func:`summarize_study`.
+        If ``summary`` is not a non-empty sequence of lines of :func:`summarize_study` with
+        those entries (``kind`` and ``solver`` strings, ``volume_ratio`` a number >= 0 or
+        inf, ``resolution`` and ``time_ms`` finite numbers), or ``solver`` or ``against`` is
+        no solver of :func:`compare_solvers`, or they are the same.
     """
-    rs = v.sequence("summary", summary, "rows of summarize_study")
+    rs = _summary(summary, _VERDICT_KEYS)
+    solver = v.choice("solver", solver, _SOLVERS)
+    against = v.choice("against", against, _SOLVERS)
+    if solver == against:
+        raise ValueError(f"solver and against must be two different solvers, got {solver!r} "
+                         "for both")
     out = []
     for k in KINDS:
         a = [r for r in rs if r.get("kind") == k and r.get("solver") == solver]
@@ -1460,7 +1624,8 @@ def verdicts(summary: Sequence[dict[str, Any]]) -> list[str]:
     Parameters
     ----------
     summary : sequence of dict
-        The lines of :func:`summarize_study`.
+        The lines of :func:`summarize_study`; not empty, each with ``kind``, ``solver``,
+        ``resolution``, ``volume_ratio`` and ``time_ms``.
 
     Returns
     -------
@@ -1470,9 +1635,11 @@ def verdicts(summary: Sequence[dict[str, Any]]) -> list[str]:
     Raises
     ------
     ValueError
-        If ``summary`` is not a sequence of lines of :func:`summarize_study`.
+        If ``summary`` is not a non-empty sequence of lines of :func:`summarize_study` with
+        those entries (``kind`` and ``solver`` strings, ``volume_ratio`` a number >= 0 or
+        inf, ``resolution`` and ``time_ms`` finite numbers).
     """
-    rs = v.sequence("summary", summary, "rows of summarize_study")
+    rs = _summary(summary, _VERDICT_KEYS)
     by: dict[tuple[str, float], list[dict[str, Any]]] = {}
     for r in rs:
         by.setdefault((r["kind"], r["resolution"]), []).append(r)

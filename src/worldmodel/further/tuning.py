@@ -129,7 +129,7 @@ class SearchSpace:
 #: use), the package's additive margins per step (mm, rad)
 CONSTRAINT_SPACE = SearchSpace("constraint", ("eps_scale", "lam", "margin_xy", "margin_alpha"),
                                (0.5, 1.0, 0.0, 0.0), (2.0, 1.3, 60.0, 0.08),
-                               (1.0, 1.0, 15.0, 0.02))
+                               (1.0, 1.0, 5.0 * math.sqrt(2.0), 0.005))
 #: the particle filter's noise parameters: the uniform motion noise per step (mm, rad), the
 #: slip share (translation and rotation alike) and a factor on all sensor-model sigmas
 PARTICLE_SPACE = SearchSpace("particle", ("motion_xy", "motion_angle", "slip", "sensor_scale"),

@@ -44,7 +44,7 @@ from numpy.typing import NDArray
 from worldmodel.core.jit import cos_range_scalar, njit, wrap_scalar
 
 __all__ = [
-    "constraint_step", "predict_boxes", "enlarge_box_array", "line_table", "line_cover",
+    "constraint_step", "predict_boxes", "step_margin", "enlarge_box_array", "line_table", "line_cover",
     "landmark_cover", "intersect", "meets", "sum_volume", "remove_contained", "reduce_box_array",
     "component_labels", "centre_estimate", "contains_pose", "point_filter", "PAD_ULPS",
     "STEP_PARAMS", "step_params", "POINT_FILTER_GATE", "POINT_FILTER_RESTART_WIDTH", "MODE_GREEDY", "MODE_ALL",
@@ -56,6 +56,7 @@ Array = NDArray[np.float64]
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 HALF_PI = 0.5 * math.pi
+SQRT2 = math.sqrt(2.0)
 EPS = float(np.finfo(float).eps)
 #: outward rounding of every computed box, in units of eps * (problem scale)
 PAD_ULPS = 64.0
@@ -81,7 +82,9 @@ POINT_FILTER_RESTART_WIDTH = (2000.0, 2.0)
 #: own, validated, parameters. The fields:
 #:
 #: ``lam`` (3) the enlargement factor per axis of the prediction (4.33); ``margin`` (3) the
-#: additive enlargement per step (mm, mm, rad); ``grow``, ``grow_margin`` (3 each) the factor
+#: additive enlargement per step (mm, mm, rad); ``odometry_bound`` (3) the enlargement per
+#: unit of motion (per mm walked in x and y, per rad turned and per mm walked in the heading;
+#: :func:`step_margin`); ``grow``, ``grow_margin`` (3 each) the factor
 #: and margin of increaseBoundaries (Algorithms 4/5); ``domain_lo``, ``domain_hi`` (3 each)
 #: the domain (carpet x [-pi, pi]); ``idr_threshold`` the IDR (4.35) above which the belief is
 #: re-seeded; ``landmark_cell`` the cell size (mm) of the landmark covers (4.12)/(4.13);
@@ -94,7 +97,8 @@ POINT_FILTER_RESTART_WIDTH = (2000.0, 2.0)
 #: ``window`` frames of the IDR window; ``budget`` intersections the maximal-subset search
 #: may try; ``chain_cap`` boxes at which a running intersection is reduced.
 STEP_PARAMS = np.dtype([
-    ("lam", np.float64, (3,)), ("margin", np.float64, (3,)), ("grow", np.float64, (3,)),
+    ("lam", np.float64, (3,)), ("margin", np.float64, (3,)),
+    ("odometry_bound", np.float64, (3,)), ("grow", np.float64, (3,)),
     ("grow_margin", np.float64, (3,)), ("domain_lo", np.float64, (3,)),
     ("domain_hi", np.float64, (3,)), ("idr_threshold", np.float64),
     ("landmark_cell", np.float64), ("tolerances", np.float64, (7,)),
@@ -256,6 +260,24 @@ def predict_boxes(boxes: Array, n: int, dx: float, dy: float, da: float, lam: Ar
             continue
         out, m = _push_wrapped(out, m, nx0, nx1, ny0, ny1, na0, na1)
     return out, m
+
+
+@njit
+def step_margin(margin: Array, bound: Array, dx: float, dy: float, da: float) -> Array:
+    r"""The prediction's additive enlargement for one odometry step, per axis (mm, mm, rad).
+
+    ``margin`` plus a part that grows with the motion, as an odometry error does: with
+    ``L = |(dx, dy)|`` and ``bound = (b_t, b_r, b_d)``, a robot-frame translation error of
+    at most ``b_t L`` per axis is at most ``sqrt(2) b_t L`` per world axis whatever the
+    heading, and the heading error is at most ``b_r |da| + b_d L``. (The Python twin is
+    :func:`worldmodel.localization.constraint_locator.odometry_margin`.)
+    """
+    L = math.hypot(dx, dy)
+    out = np.empty(3)
+    out[0] = margin[0] + SQRT2 * bound[0] * L
+    out[1] = margin[1] + SQRT2 * bound[0] * L
+    out[2] = margin[2] + bound[1] * abs(da) + bound[2] * L
+    return out
 
 
 @njit
@@ -1430,7 +1452,8 @@ def constraint_step(boxes: Array, n: int, dx: float, dy: float, da: float, perce
     dlo, dhi = params.domain_lo, params.domain_hi
     info = np.zeros(N_INFO + 2 * percepts.shape[0])
     # ---- prediction (4.31)-(4.34); a belief that left the carpet restarts from all of it
-    pred, npred = predict_boxes(boxes, n, dx, dy, da, params.lam, params.margin, dlo, dhi)
+    margin = step_margin(params.margin, params.odometry_bound, dx, dy, da)
+    pred, npred = predict_boxes(boxes, n, dx, dy, da, params.lam, margin, dlo, dhi)
     if npred == 0:
         pred = np.empty((1, 3, 2))
         for ax in range(3):

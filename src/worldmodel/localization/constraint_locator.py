@@ -70,14 +70,16 @@ from worldmodel.localization.percepts import (
 __all__ = [
     "move_boxes", "move_boxes_printed", "move_boxes_printed_world", "enlarge_boxes",
     "enlarge_boxes_printed",
-    "clip_to_domain", "predict", "greedy_integration", "consistent_integration",
+    "clip_to_domain", "predict", "odometry_margin", "greedy_integration", "consistent_integration",
     "increase_boundaries", "idr", "IntegrationResult", "components", "estimate_pose",
     "xy_area", "reduce_boxes", "point_filter_reference", "ConstraintLocator", "StepInfo",
-    "MAX_HEADING_PIECES", "MAX_INTEGRATION_BOXES",
+    "MAX_HEADING_PIECES", "MAX_INTEGRATION_BOXES", "MAX_ODOMETRY_K",
 ]
 
 Array = NDArray[np.float64]
 TWO_PI = 2.0 * math.pi
+#: the largest ``odometry_k`` (standard deviations of the odometry's slip) a prediction takes
+MAX_ODOMETRY_K = 100.0
 
 #: The largest count (box budget, window, pieces) the locator takes: 2**40. The compiled
 #: kernels read the counts as int64 and multiply some by a few; "no budget" is 10**9.
@@ -397,6 +399,60 @@ def _heading_slices(boxes: BoxUnion, k: int) -> BoxUnion:
     out[:, 2, 0] = e[:, :-1].ravel()
     out[:, 2, 1] = e[:, 1:].ravel()
     return BoxUnion._trusted(out.reshape(n * k, 3, 2))
+
+
+def odometry_margin(odometry: Pose2D, margin: ArrayLike = 0.0,
+                    motion: MotionNoise | None = None, k: float = 3.0) -> Array:
+    r"""The prediction's additive enlargement for one odometry step (beyond the thesis).
+
+    The thesis enlarges the prediction by a factor ``lambda`` (4.33) and leaves its choice
+    open ("per variable or from the motion"). An odometry error grows with the motion: the
+    simulator's :class:`~worldmodel.simulation.simulator.OdometryNoise` and the particle
+    filter's :class:`~worldmodel.localization.particle_filter.MotionNoise` both draw a slip
+    proportional to the distance walked and the angle turned. A fixed margin is therefore too
+    wide for a robot that stands and too narrow for one that walks fast: at 620 mm and
+    0.63 rad per frame the heading error of one step reaches 0.1 rad, five times the default
+    0.02 rad. This margin follows the motion model, ``k`` standard deviations of its slip
+    per step, on top of the fixed ``margin``: with ``L = |(dx, dy)|``,
+
+    .. math:: m_x = m_y = m_{xy} + \sqrt{2}\, k\, s_t L, \qquad
+              m_lpha = m_{lpha} + k\,(s_r |dlpha| + s_d L),
+
+    where ``s_t, s_r, s_d`` are ``motion.slip_translation``, ``slip_rotation`` and
+    ``slip_drift`` (the robot-frame error of at most ``k s_t L`` per axis becomes at most
+    ``sqrt(2) k s_t L`` per world axis whatever the heading). The compiled step computes the
+    same (:func:`worldmodel.localization.constraint_kernels.step_margin`).
+
+    Parameters
+    ----------
+    odometry : Pose2D
+        The increment in the robot frame (mm, mm, rad), a step of at most ``MAX_STEP`` mm.
+    margin : float or array_like, shape (3,), optional
+        The fixed part (mm, mm, rad), each >= 0 (default 0).
+    motion : MotionNoise, optional
+        The odometry's noise model (default ``MotionNoise()``, the locators' shared model).
+    k : float, optional
+        Standard deviations of the slip the margin covers, in [0, ``MAX_ODOMETRY_K``] (100;
+        default 3; 0 gives the fixed margin alone).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (3,): the margin of :func:`predict` for this step (mm, mm, rad).
+
+    Raises
+    ------
+    ValueError
+        If an argument has the wrong type or is out of range.
+    """
+    o = _check_motion("odometry", odometry)
+    m = _margin("margin", margin)
+    mo = MotionNoise() if motion is None else motion
+    if not isinstance(mo, MotionNoise):
+        raise ValueError(f"motion must be a MotionNoise, got {type(motion).__name__}")
+    kk = v.in_range("k", k, 0.0, MAX_ODOMETRY_K)
+    bound = kk * np.array([mo.slip_translation, mo.slip_rotation, mo.slip_drift])
+    return np.asarray(bk.step_margin(m, bound, o.x, o.y, o.alpha))
 
 
 def predict(boxes: BoxUnion, odometry: Pose2D, lam: ArrayLike = 1.0,
@@ -987,6 +1043,12 @@ class StepInfo:
         restarted from the whole field (global localization) instead of failing.
     used, consistent
         Per percept: intersected into the belief; meets the prediction.
+    contradicted
+        True if the frame's data contradict the prediction: the data were rejected, or a
+        percept misses the prediction, or a percept that meets it on its own was left out
+        because it contradicts the others within it (the maximal consistent subset). When the
+        odometry errs beyond the prediction's enlargement, this is how the step says so --
+        as far as the data show it.
     n_boxes, n_boxes_before_budget
         Boxes of the belief after and before the box budget (:func:`reduce_boxes`).
     budget_added
@@ -1046,6 +1108,11 @@ class StepInfo:
         if self._percept_boxes is None:
             self._percept_boxes = [self._locator.percept_constraint(p) for p in self._percepts]
         return self._percept_boxes
+
+    @property
+    def contradicted(self) -> bool:
+        return (not self.accepted or self.n_inconsistent > 0
+                or any(c and not u for c, u in zip(self.consistent, self.used)))
 
     def __repr__(self) -> str:
         return (f"StepInfo(n_percepts={self.n_percepts}, n_consistent={self.n_consistent}, "
@@ -1230,8 +1297,18 @@ class ConstraintLocator:
         Enlargement factor(s) ``lambda >= 1`` of the prediction (4.33), scalar or per axis
         (default 1).
     margin : float or array_like, shape (3,), optional
-        Additive enlargement per step (mm, mm, rad; each >= 0, default (15, 15, 0.02)),
-        modelling the odometry's absolute error.
+        The fixed part of the additive enlargement per step (mm, mm, rad; each >= 0),
+        modelling the odometry's error that does not grow with the motion. Default: the
+        bound of the ``motion`` model's uniform part in the world frame,
+        ``(sqrt(2) xy, sqrt(2) xy, angle)`` -- (7.1 mm, 7.1 mm, 0.005 rad) for the default
+        model. (Before the enlargement grew with the motion the default was a fixed
+        (15, 15, 0.02).)
+    odometry_k : float, optional
+        The enlargement that grows with the motion (beyond the thesis,
+        :func:`odometry_margin`): each step adds ``odometry_k`` standard deviations of the
+        ``motion`` model's slip -- proportional to the distance walked and the angle turned --
+        to ``margin``; in [0, ``MAX_ODOMETRY_K``] (default 3; 0: the fixed margin alone, which
+        loses the truth of a robot walking 0.6 m and turning 0.6 rad per frame).
     integration : {"maximal", "all", "greedy"}, optional
         ``"maximal"`` (Algorithm 5 with the maximal consistent subset, default), ``"all"``
         (Algorithm 5 as printed) or ``"greedy"`` (Algorithm 4).
@@ -1285,7 +1362,8 @@ class ConstraintLocator:
     """
 
     def __init__(self, field: Field, tol: Tolerances | None = None, *,
-                 lam: ArrayLike = 1.0, margin: ArrayLike = (15.0, 15.0, 0.02),
+                 lam: ArrayLike = 1.0, margin: ArrayLike | None = None,
+                 odometry_k: float = 3.0,
                  integration: Literal["maximal", "all", "greedy"] = "maximal",
                  grow: ArrayLike = 1.25, grow_margin: ArrayLike = (50.0, 50.0, 0.05),
                  idr_threshold: float = 1.0, idr_window: int = 5,
@@ -1302,7 +1380,14 @@ class ConstraintLocator:
         if not isinstance(self.tol, Tolerances):
             raise ValueError(f"tol must be a Tolerances, got {type(tol).__name__}")
         self.lam = _lam("lam", lam)
+        self.motion = motion if motion is not None else MotionNoise()
+        if not isinstance(self.motion, MotionNoise):
+            raise ValueError(f"motion must be a particles.MotionNoise, got {type(motion).__name__}")
+        if margin is None:
+            xy = math.sqrt(2.0) * self.motion.xy
+            margin = (xy, xy, self.motion.angle)
         self.margin = _margin("margin", margin)
+        self.odometry_k = v.in_range("odometry_k", odometry_k, 0.0, MAX_ODOMETRY_K)
         self.integration = integration
         self.grow = _lam("grow", grow)
         self.grow_margin = _margin("grow_margin", grow_margin)
@@ -1315,9 +1400,6 @@ class ConstraintLocator:
         self.line_pieces = v.integer("line_pieces", line_pieces, minimum=1, maximum=MAX_PIECES)
         self.cell = v.positive_scalar("cell", cell)
         self.estimator = estimator
-        self.motion = motion if motion is not None else MotionNoise()
-        if not isinstance(self.motion, MotionNoise):
-            raise ValueError(f"motion must be a particles.MotionNoise, got {type(motion).__name__}")
         self.domain = field.domain
         # the arrays the compiled step reads
         self._colours = {c: i for i, c in enumerate(field.colours)}
@@ -1326,7 +1408,10 @@ class ConstraintLocator:
         mo = self.motion
         lo, hi = self.domain
         self._params = bk.step_params(
-            lam=_vec(self.lam), margin=_vec(self.margin), grow=_vec(self.grow),
+            lam=_vec(self.lam), margin=_vec(self.margin),
+            odometry_bound=_vec(self.odometry_k * np.array(
+                [mo.slip_translation, mo.slip_rotation, mo.slip_drift])),
+            grow=_vec(self.grow),
             grow_margin=_vec(self.grow_margin), domain_lo=_vec(lo), domain_hi=_vec(hi),
             idr_threshold=float(self.idr_threshold), landmark_cell=float(self.cell),
             tolerances=_vec(self.tol.as_array()), k_sigma=float(self.tol.k_sigma),
@@ -1468,6 +1553,29 @@ class ConstraintLocator:
         """
         return percept_boxes(percept, self.field, self.tol, pieces=self.line_pieces,
                              cell=self.cell)
+
+    def step_margin(self, odometry: Pose2D) -> Array:
+        """The prediction's additive enlargement for this odometry step (mm, mm, rad).
+
+        :func:`odometry_margin` with the locator's ``margin``, ``motion`` and ``odometry_k``
+        -- what :meth:`step` adds to each moved box.
+
+        Parameters
+        ----------
+        odometry : Pose2D
+            The increment in the robot frame (mm, mm, rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,).
+
+        Raises
+        ------
+        ValueError
+            If ``odometry`` is not a Pose2D of a step of at most ``MAX_STEP`` mm.
+        """
+        return odometry_margin(odometry, self.margin, self.motion, self.odometry_k)
 
     def step(self, odometry: Pose2D, percepts: Sequence[Percept]) -> Pose2D:
         """One prediction + correction step; returns the estimate.

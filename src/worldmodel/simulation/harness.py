@@ -16,7 +16,9 @@ errors, coverage and times the same way:
   errors after the first ``skip`` frames, the truth coverage, and step-time percentiles
   (:func:`time_stats`), the figures of §4.3.2;
 * :func:`step_cost_scaling` -- the constraint step's cost against percepts per frame and
-  boxes of the belief, with and without the box budget.
+  boxes of the belief, with and without the box budget;
+* :func:`speed_coverage` -- the share of frames whose belief keeps the true pose, against
+  the robot's speed and turn rate per frame (beyond the thesis).
 
 Timing: :func:`replay` times ``locator.step`` alone with :func:`time.perf_counter`. The
 compiled kernels of both locators are compiled (or loaded from numba's cache) by
@@ -27,13 +29,14 @@ Times depend on the machine; the book and the benchmark report them as measured.
 from __future__ import annotations
 
 import math
+import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
 from worldmodel.core.geometry import Pose2D, normalize_angle
@@ -43,6 +46,7 @@ from worldmodel.localization.percepts import Percept
 __all__ = [
     "Locator", "DeadReckoning", "Replay", "replay", "compare", "warm_up", "time_stats",
     "mean_ci", "summarize", "Summary", "step_cost_scaling", "recovery_time",
+    "speed_coverage", "SpeedCoverage", "speed_path", "kernels_cached", "COMPILE_SECONDS",
 ]
 
 Array = NDArray[np.float64]
@@ -221,14 +225,66 @@ class Replay:
 
 _WARM = {"done": False}
 
+#: about how long the first compile of both locators' kernels takes on a 2-core machine, s
+#: (measured with an empty numba cache; README "How long it takes")
+COMPILE_SECONDS = 110
 
-def warm_up() -> None:
+
+def _dispatchers() -> list[Any]:
+    """The numba dispatchers of both locators' kernel modules."""
+    from numba.core.registry import CPUDispatcher
+    from worldmodel.localization import constraint_kernels, particle_kernels
+    return [obj for mod in (constraint_kernels, particle_kernels) for obj in vars(mod).values()
+            if isinstance(obj, CPUDispatcher)]
+
+
+def kernels_cached() -> bool | None:
+    """Whether numba's cache holds machine code for every kernel of both locators.
+
+    Reads each dispatcher's cache index (numba rejects an index whose source stamp is older than
+    the module, so an edited module counts as not cached). None if the cache cannot be read
+    (a numba without these internals, or ``NUMBA_DISABLE_JIT=1``).
+
+    Returns
+    -------
+    bool or None
+    """
+    try:
+        disps = _dispatchers()
+        if not disps:
+            return None
+        return all(bool(d._cache._cache_file._load_index()) for d in disps)
+    except Exception:                                   # numba internals: say "unknown"
+        return None
+
+
+def warm_up(*, quiet: bool = False) -> None:
     """Compile (or load from numba's cache) the kernels of both chapter-4 locators.
 
-    Once per process, by running each on a small made-up frame. :func:`replay` calls it
-    before it times anything."""
+    Once per process, by running the constraint locator on a small made-up frame and the
+    particle filter through a short kidnapping (so that every kernel of both is compiled).
+    :func:`replay` calls it before it times anything. When the kernels are not in numba's cache yet (a fresh machine,
+    or a kernel module changed), it says so on standard error before it compiles -- about
+    :data:`COMPILE_SECONDS` s, once per machine -- and how long it took after.
+
+    Parameters
+    ----------
+    quiet : bool, optional
+        Say nothing (default False).
+
+    Raises
+    ------
+    ValueError
+        If ``quiet`` is not a bool.
+    """
+    quiet = v.flag("quiet", quiet)
     if _WARM["done"]:
         return
+    cold = not quiet and kernels_cached() is False
+    if cold:
+        print(f"compiling the localization kernels for this machine (numba, once; about "
+              f"{COMPILE_SECONDS} s) ...", file=sys.stderr, flush=True)
+        t0 = time.perf_counter()
     from worldmodel.core.field import SPL_2010
     from worldmodel.localization.constraint_locator import ConstraintLocator
     from worldmodel.localization.particle_filter import ParticleFilter
@@ -240,10 +296,17 @@ def warm_up() -> None:
         lc.step(step, frame)
         lc.step(step, frame)
         lc.contains(Pose2D(0.0, 0.0, 0.0))
-    pf = ParticleFilter(SPL_2010, 20, rng=np.random.default_rng(0))
-    pf.step(step, frame)
-    pf.step(step, [])
+    # a short kidnapping, so that the particle filter also resamples and resets from percepts
+    from worldmodel.simulation import simulator
+    log = simulator.kidnap_scenario(np.random.default_rng(0), n_frames=30, kidnap_frame=15)
+    pf = ParticleFilter(SPL_2010, 50, rng=np.random.default_rng(0))
+    for f in log.frames:
+        pf.step(f.odometry, f.percepts)
+    pf.resample(force=True)
     _WARM["done"] = True
+    if cold:
+        print(f"compiled in {time.perf_counter() - t0:.0f} s; later processes load them from "
+              "numba's cache", file=sys.stderr, flush=True)
 
 
 def replay(log: Log, locator: Locator, *,
@@ -608,6 +671,177 @@ def step_cost_scaling(rng: np.random.Generator, *, percepts: Sequence[int] = (1,
     return out
 
 
+#: the circle the robot of :func:`speed_path` walks on: centre (mm) and radius (mm)
+SPEED_PATH_CENTRE = (-1500.0, 0.0)
+SPEED_PATH_RADIUS = 1200.0
+#: the longest head-scan period of :func:`speed_path`, frames
+MAX_SPEED_PATH_PERIOD = 10 ** 9
+
+
+def speed_path(speed: float, turn: float, n_frames: int, *, pan_amplitude: float = 0.5,
+               pan_period: float = 60.0) -> tuple[Any, ...]:
+    """A path with a given translation and turn per frame, independent of each other.
+
+    The robot's positions lie on the circle of radius :data:`SPEED_PATH_RADIUS` about
+    :data:`SPEED_PATH_CENTRE` (inside the SPL field's lines), consecutive ones ``speed`` mm
+    apart (chords); its heading turns by ``turn`` rad per frame, whatever the direction it
+    walks (a robot that turns while it walks, so that the odometry's translation takes every
+    direction of the robot frame). The head scans as in the circle walk.
+
+    Parameters
+    ----------
+    speed : float
+        Translation per frame, mm, in (0, 2 ``SPEED_PATH_RADIUS``).
+    turn : float
+        Turn per frame, rad, in [0, pi].
+    n_frames : int
+        Frames, in [1, 100000].
+    pan_amplitude, pan_period : float, optional
+        The head scan (:func:`~worldmodel.simulation.simulator.head_scan`): amplitude in
+        [0, pi] rad (default 0.5), period in [1, 1e9] frames (default 60).
+
+    Returns
+    -------
+    tuple of PathFrame
+        The frames.
+
+    Raises
+    ------
+    ValueError
+        If an argument lies out of range.
+    """
+    from worldmodel.simulation import simulator
+    r = SPEED_PATH_RADIUS
+    sp = v.in_range("speed", speed, 0.0, 2.0 * r)
+    if not sp > 0.0 or not sp < 2.0 * r:
+        raise ValueError(f"speed must lie in (0, {2 * r:g}) mm, got {speed!r}")
+    tn = v.in_range("turn", turn, 0.0, math.pi)
+    n = v.integer("n_frames", n_frames, minimum=1, maximum=100_000)
+    amp = v.in_range("pan_amplitude", pan_amplitude, 0.0, math.pi)
+    period = v.in_range("pan_period", pan_period, 1.0, float(MAX_SPEED_PATH_PERIOD))
+    pans = simulator.head_scan(n, amp, period)
+    step = 2.0 * math.asin(0.5 * sp / r)                  # the arc whose chord is `speed`
+    cx, cy = SPEED_PATH_CENTRE
+    return tuple(simulator.PathFrame(
+        Pose2D(cx + r * math.cos(-0.5 * math.pi + i * step),
+               cy + r * math.sin(-0.5 * math.pi + i * step),
+               normalize_angle(i * tn)), float(pans[i])) for i in range(n))
+
+
+@dataclass(frozen=True)
+class SpeedCoverage:
+    """The result of :func:`speed_coverage`.
+
+    Parameters
+    ----------
+    speeds, turns : numpy.ndarray
+        The grid's translations (mm per frame) and turns (rad per frame).
+    kept : numpy.ndarray
+        Shape ``(len(speeds), len(turns))``: the share of frames whose belief contains the
+        true pose.
+    silent : numpy.ndarray
+        The same shape: the share of frames that lost the true pose while the step found no
+        contradiction in the data (:attr:`StepInfo.contradicted
+        <worldmodel.localization.constraint_locator.StepInfo>` False) -- a loss nothing
+        reported.
+    frames : int
+        Frames per grid cell (runs times frames per run).
+    """
+
+    speeds: Array
+    turns: Array
+    kept: Array
+    silent: Array
+    frames: int
+
+    @property
+    def worst(self) -> float:
+        """The smallest share of frames kept over the grid."""
+        return float(np.min(self.kept))
+
+
+def speed_coverage(rng: np.random.Generator, *,
+                   speeds: Sequence[float] = (100.0, 250.0, 500.0, 750.0, 1000.0),
+                   turns: Sequence[float] = (0.05, 0.2, 0.4, 0.7), n_frames: int = 40,
+                   runs: int = 2, noise: str = "gaussian",
+                   odometry_k: float = 3.0,
+                   margin: ArrayLike | None = None) -> SpeedCoverage:
+    """The share of frames that keep the true pose, against speed and turn (beyond §4.3).
+
+    For every pair of a translation and a turn per frame, ``runs`` walks of ``n_frames``
+    frames along :func:`speed_path` are simulated on the SPL field (a Nao, the default head
+    scan) and replayed into a :class:`~worldmodel.localization.constraint_locator.ConstraintLocator`
+    started from the whole field; a frame keeps the truth if the belief after its step
+    contains the true pose.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Source of the simulated noise.
+    speeds : sequence of float, optional
+        Translations per frame, mm (each as :func:`speed_path` allows).
+    turns : sequence of float, optional
+        Turns per frame, rad, each in [0, pi].
+    n_frames : int, optional
+        Frames per run, in [1, 100000] (default 40).
+    runs : int, optional
+        Runs per grid cell, in [1, 10000] (default 2).
+    noise : {"gaussian", "uniform"}, optional
+        ``"gaussian"``: the simulator's default sensor and odometry noise; ``"uniform"``:
+        both bounded (:class:`~worldmodel.simulation.simulator.SensorNoise` and
+        :class:`~worldmodel.simulation.simulator.OdometryNoise` with ``model="uniform"``).
+    odometry_k : float, optional
+        The locator's ``odometry_k`` (default 3; 0: the fixed margin alone).
+    margin : float or array_like, shape (3,), optional
+        The locator's fixed ``margin`` (mm, mm, rad; default: the locator's default).
+
+    Returns
+    -------
+    SpeedCoverage
+        The shares per grid cell.
+
+    Raises
+    ------
+    ValueError
+        If an argument lies out of range.
+    """
+    from worldmodel.simulation import simulator
+    from worldmodel.core.field import SPL_2010
+    from worldmodel.localization.constraint_locator import ConstraintLocator
+    rng = v.generator("rng", rng)
+    sp = v.finite_array("speeds", speeds, ndim=(1,), nonempty=True)
+    tn = v.finite_array("turns", turns, ndim=(1,), nonempty=True)
+    top = 2.0 * SPEED_PATH_RADIUS
+    if not np.all((sp > 0.0) & (sp < top)):
+        raise ValueError(f"speeds must lie in (0, {top:g}) mm per frame, got {v.show(sp)}")
+    if not np.all((tn >= 0.0) & (tn <= math.pi)):
+        raise ValueError(f"turns must lie in [0, pi] rad per frame, got {v.show(tn)}")
+    n = v.integer("n_frames", n_frames, minimum=1, maximum=100_000)
+    runs = v.integer("runs", runs, minimum=1, maximum=10_000)
+    v.choice("noise", noise, ("gaussian", "uniform"))
+    odometry_k = v.positive_scalar("odometry_k", odometry_k, allow_zero=True)
+    world = simulator.World(SPL_2010, simulator.NAO_V3)
+    per = simulator.Perception(noise=simulator.SensorNoise(model=noise))
+    odo = simulator.OdometryNoise(model=noise)
+    kept = np.zeros((len(sp), len(tn)))
+    silent = np.zeros_like(kept)
+    for i, x in enumerate(sp.tolist()):
+        for j, t in enumerate(tn.tolist()):
+            ok = quiet = 0
+            for _ in range(runs):
+                log = simulator.simulate(world, speed_path(x, t, n), per, odo, rng)
+                lc = ConstraintLocator(SPL_2010, odometry_k=odometry_k, margin=margin)
+                for f in log.frames:
+                    lc.step(f.odometry, f.percepts)
+                    if lc.contains(f.truth):
+                        ok += 1
+                    elif not lc.info.contradicted:
+                        quiet += 1
+            kept[i, j] = ok / (runs * n)
+            silent[i, j] = quiet / (runs * n)
+    return SpeedCoverage(sp.copy(), tn.copy(), kept, silent, runs * n)
+
+
 def recovery_time(position_errors: Sequence[float] | Array, start: int, *,
                   bound: float = 500.0, hold: int = 10) -> int | None:
     """Frames after ``start`` (a kidnapping) until the position error stays below ``bound``.
@@ -648,3 +882,7 @@ def recovery_time(position_errors: Sequence[float] | Array, start: int, *,
         if e[i:i + hold].all():
             return i
     return None
+
+
+if __name__ == "__main__":          # `python -m worldmodel.simulation.harness`: compile now
+    warm_up()

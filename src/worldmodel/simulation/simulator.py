@@ -120,6 +120,8 @@ MIN_SAMPLE_STEP = 1.0
 MAX_CAMERA_HEIGHT = 1e4
 #: Relative round-off allowed at the border of the view sector (:meth:`ViewModel.visible`).
 BORDER_RTOL = 1e-12
+#: the bound of a uniform draw with unit variance (OdometryNoise(model="uniform"))
+SQRT3 = math.sqrt(3.0)
 
 
 def _key_of(obj: object, table: Mapping[str, object]) -> str | None:
@@ -1284,7 +1286,10 @@ class OdometryNoise:
       ``da_m = da_s + drift_turn L``.
 
     The measured increment is ``Pose2D(t_m, da_m)``. Defaults: slip 5 % in translation and
-    rotation, ``slip_turn`` 1e-4 rad/mm, no drift; :meth:`exact` has everything 0.
+    rotation, ``slip_turn`` 1e-4 rad/mm, no drift; :meth:`exact` has everything 0. With
+    ``model="uniform"`` the draws ``n`` are uniform on ``[-sqrt(3), sqrt(3)]`` instead (the
+    same standard deviation, but bounded: the slip never exceeds ``sqrt(3)`` times the
+    parameters -- the odometry counterpart of bounded percept noise).
 
     Parameters
     ----------
@@ -1299,12 +1304,15 @@ class OdometryNoise:
         sideways; default 0).
     drift_turn : float, optional
         Heading bias per mm walked, rad/mm (the robot believes it curves; finite, default 0).
+    model : {"gaussian", "uniform"}, optional
+        The distribution of the draws ``n`` (default ``"gaussian"``, standard normal;
+        ``"uniform"``: uniform with unit variance, bounded by ``sqrt(3)``).
 
     Raises
     ------
     ValueError
         If a slip is negative, ``drift_scale <= -1``, ``drift_angle`` lies outside
-        [-pi, pi], or a value is not finite.
+        [-pi, pi], a value is not finite, or ``model`` is not one of the two.
     """
 
     slip_translation: float = 0.05
@@ -1313,8 +1321,10 @@ class OdometryNoise:
     drift_scale: float = 0.0
     drift_angle: float = 0.0
     drift_turn: float = 0.0
+    model: Literal["gaussian", "uniform"] = "gaussian"
 
     def __post_init__(self) -> None:
+        v.choice("model", self.model, ("gaussian", "uniform"))
         for name in ("slip_translation", "slip_rotation", "slip_turn"):
             object.__setattr__(self, name, v.positive_scalar(name, getattr(self, name),
                                                              allow_zero=True))
@@ -1362,7 +1372,7 @@ class OdometryNoise:
         Returns
         -------
         dict
-            The six fields by name.
+            The seven fields by name.
         """
         return _jsonable(asdict(self))
 
@@ -1406,7 +1416,10 @@ def measure_odometry(true_increment: Pose2D, noise: OdometryNoise,
     dx, dy, da = true_increment.x, true_increment.y, true_increment.alpha
     length = math.hypot(dx, dy)
     if noise.slip_translation or noise.slip_rotation or noise.slip_turn:
-        nx, ny, na, nb = _rng(rng).standard_normal(4)
+        if noise.model == "uniform":
+            nx, ny, na, nb = _rng(rng).uniform(-SQRT3, SQRT3, 4)
+        else:
+            nx, ny, na, nb = _rng(rng).standard_normal(4)
         dx *= 1.0 + noise.slip_translation * nx
         dy *= 1.0 + noise.slip_translation * ny
         da = da * (1.0 + noise.slip_rotation * na) + noise.slip_turn * length * nb
