@@ -157,8 +157,9 @@ site: $(STAMP)
 # and property tests and the installed package on both cores (pytest-xdist, -n 2), then one
 # pytest run in order over the build's executed chapters cell by cell
 # (tests/book: no cell raised, so every assert held), JupyterLab on two chapters (tests/lab)
-# and the built site; then every chapter's Lab notebook run as a student does (tests/notebooks,
-# two pages at a time), and nbval. Prints its time.
+# and the built site, every chapter's Lab notebook run as a student does (tests/notebooks; on
+# two xdist workers its module-scoped page fixture ran each page several times, so it stays in
+# order), and nbval. Prints its time.
 test: install
 	@date +%s > .test-start
 	$(MAKE) book FORCE=1
@@ -166,10 +167,8 @@ test: install
 	@if [ -x ../shared/tools/thesis-coverage ]; then ../shared/tools/thesis-coverage . ; fi
 	@rc=0; \
 	$(BIN)/python -m pytest tests/unit tests/package -p no:cacheprovider -n 2 --durations=25 || rc=1; \
-	$(BIN)/python -m pytest tests/book tests/lab tests/site -p no:cacheprovider \
+	$(BIN)/python -m pytest tests/book tests/lab tests/notebooks tests/site -p no:cacheprovider \
 		--durations=15 || rc=1; \
-	$(BIN)/python -m pytest tests/notebooks -p no:cacheprovider -n 2 --dist loadgroup \
-		--durations=10 || rc=1; \
 	$(BIN)/python tools/nbval_notebooks.py && $(NBVAL) || rc=1; \
 	echo "make test took $$(( $$(date +%s) - $$(cat .test-start) )) s"; rm -f .test-start; exit $$rc
 

@@ -25,9 +25,7 @@ import pytest
 
 from _notebooks import FIGURE_DIRECTIVE, TIMING_TAG, pages, run_all, shown, text_of
 
-# each page is one xdist group: `pytest -n 2 --dist loadgroup` runs two pages at a time, every
-# test of a page on the worker that ran it (the module-scoped fixture runs it once)
-PAGES = [pytest.param(p, marks=pytest.mark.xdist_group(p), id=p) for p in pages()]
+PAGES = pages()
 
 
 @pytest.fixture(scope="module", params=PAGES)

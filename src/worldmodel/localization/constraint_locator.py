@@ -411,12 +411,12 @@ def odometry_margin(odometry: Pose2D, margin: ArrayLike = 0.0,
     filter's :class:`~worldmodel.localization.particle_filter.MotionNoise` both draw a slip
     proportional to the distance walked and the angle turned. A fixed margin is therefore too
     wide for a robot that stands and too narrow for one that walks fast: at 620 mm and
-    0.63 rad per frame the heading error of one step reaches 0.1 rad, five times the default
-    0.02 rad. This margin follows the motion model, ``k`` standard deviations of its slip
-    per step, on top of the fixed ``margin``: with ``L = |(dx, dy)|``,
+    0.63 rad per frame the heading error of one step reaches 0.1 rad, five times the former
+    default 0.02 rad. This margin follows the motion model, ``k`` standard deviations of its
+    slip per step, on top of the fixed ``margin``: with ``L = |(dx, dy)|``,
 
     .. math:: m_x = m_y = m_{xy} + \sqrt{2}\, k\, s_t L, \qquad
-              m_lpha = m_{lpha} + k\,(s_r |dlpha| + s_d L),
+              m_\alpha = m_{\alpha} + k\,(s_r |d\alpha| + s_d L),
 
     where ``s_t, s_r, s_d`` are ``motion.slip_translation``, ``slip_rotation`` and
     ``slip_drift`` (the robot-frame error of at most ``k s_t L`` per axis becomes at most
