@@ -94,12 +94,15 @@ define FRESH_CACHE
 endef
 
 # the build, its log in _build/<name>.log, and how many notebooks it executed itself (after
-# tools/execute_chapters.py, none: a chapter that failed there is executed and reported here)
+# tools/execute_chapters.py, none: a chapter that failed there is executed and reported here);
+# then the executed notebooks from the cache into _build/jupyter_execute (myst-nb writes them
+# there without the outputs it took from the cache)
 define JB_BUILD
 	set -o pipefail; $(BUILD_ENV) $(BIN)/jupyter-book build . $(1) $(JB_FLAGS) $(JB_CONFIG) \
 		2>&1 | tee _build/$(2).log
 	@echo "$(2): the build executed $$(grep -c 'Executed notebook' _build/$(2).log) notebooks," \
 		"took $$(grep -c 'Using cached notebook' _build/$(2).log) from jupyter-cache"
+	$(BIN)/python tools/execute_chapters.py --export
 endef
 
 book: install vendor
@@ -139,10 +142,13 @@ bench-record: $(STAMP)
 unit: $(STAMP)
 	$(BIN)/python -m pytest tests/unit -q
 
-# nbval reruns every chapter of the last build once, cell by cell in a fresh kernel, and compares
-# each cell's text outputs -- printed results, glued numbers -- with the build's
-# (tools/nbval_notebooks.py copies _build/jupyter_execute to _build/nbval; cells tagged `timing`
-# run unchecked; tools/nbval_sanitize.cfg masks memory addresses). Two notebooks at a time.
+# nbval reruns every chapter once, as a student does in JupyterLab: each page's working-copy
+# notebook (the one `make lab` opens) with the last build's outputs stored in it, cell by cell in
+# a fresh kernel, and compares each cell's text outputs -- printed results, glued numbers -- with
+# the build's. tools/nbval_notebooks.py writes them to _build/nbval, with a check cell after
+# every Markdown cell with inline values (JupyterLab's text against the site's) and every figure
+# cell once more at the end (the same outputs after Run All); cells tagged `timing` run
+# unchecked; tools/nbval_sanitize.cfg masks memory addresses. Two notebooks at a time.
 NBVAL = $(BUILD_ENV) $(BIN)/python -m pytest --nbval _build/nbval -n 2 --dist loadfile \
 	--nbval-sanitize-with tools/nbval_sanitize.cfg --nbval-cell-timeout 300 -p no:cacheprovider -q
 nbval: install
@@ -155,11 +161,10 @@ site: $(STAMP)
 
 # Everything: the book build (-W, zero warnings; it executes every chapter once), then the unit
 # and property tests and the installed package on both cores (pytest-xdist, -n 2), then one
-# pytest run in order over the build's executed chapters cell by cell
-# (tests/book: no cell raised, so every assert held), JupyterLab on two chapters (tests/lab)
-# and the built site, every chapter's Lab notebook run as a student does (tests/notebooks; on
-# two xdist workers its module-scoped page fixture ran each page several times, so it stays in
-# order), and nbval. Prints its time.
+# pytest run in order over the build's executed chapters (tests/book: no cell raised, so every
+# assert held), JupyterLab on two chapters (tests/lab), the chapters' working-copy notebooks
+# without a kernel (tests/notebooks: every figure in its cell, every check cell in place) and
+# the built site, and last nbval: the one rerun of every chapter. Prints its time.
 test: install
 	@date +%s > .test-start
 	$(MAKE) book FORCE=1

@@ -53,3 +53,24 @@ def test_the_build_took_what_it_read_from_the_cache():
     log = _log()
     cached = len(re.findall(r"Using cached notebook", log))
     assert 1 <= cached <= len(execute_chapters.toc_notebooks()), cached
+
+
+def test_the_executed_notebooks_hold_the_outputs():
+    """``_build/jupyter_execute`` holds what the site shows: every page with code has its
+    cells' outputs there and every code cell an execution count (``execute_chapters.py
+    --export``; myst-nb's own copy there, in cache mode, has neither, and tests/book and
+    nbval's rerun, which read it, would compare nothing)."""
+    import nbformat
+
+    empty = []
+    for path in execute_chapters.toc_notebooks():
+        if "```{code-cell}" not in path.read_text(encoding="utf-8"):
+            continue
+        rel = path.relative_to(ROOT).with_suffix(".ipynb")
+        target = ROOT / "_build" / "jupyter_execute" / rel
+        if not target.exists():
+            pytest.fail(f"no executed notebook {target}: run `make book` first")
+        code = [c for c in nbformat.read(target, 4).cells if c.cell_type == "code"]
+        if not any(c.outputs for c in code) or any(c.execution_count is None for c in code):
+            empty.append(rel.as_posix())
+    assert not empty, f"executed notebooks without outputs or counts: {empty}"

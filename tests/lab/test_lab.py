@@ -76,6 +76,9 @@ WATCHED = ["book", "exercises"]
 #: seconds JupyterLab waits before it autosaves (lab/settings/overrides.json)
 AUTOSAVE = json.loads((ROOT / "lab" / "settings" / "overrides.json").read_text())[
     "@jupyterlab/docmanager-extension:plugin"]["autosaveInterval"]
+#: the longest wait for an autosave: JupyterLab stretches the interval to 10 x the duration of
+#: the last save (docmanager's SaveHandler), so a save of 20 s on a loaded machine waits 200 s
+AUTOSAVE_WAIT = 240
 
 # generous timeouts (ms); on 2 cores the server starts in ~5 s, a kernel in ~2 s
 START_TIMEOUT = 90
@@ -607,8 +610,18 @@ def _edit_and_rerun(page, path: str, lab) -> None:
                         f"{errors[0]['ename']}: {errors[0]['evalue']}")
     kinds = {k for o in outputs for k in o.get("data", {})}
     assert "image/png" in kinds, f"{path}: the rerun figure cell shows {sorted(kinds)}"
-    page.wait_for_timeout((AUTOSAVE + 10) * 1000)
-    saved = (lab.notebooks / path).read_text(encoding="utf-8")
+    # JupyterLab's save handler waits max(autosaveInterval, 10 x the last save's duration)
+    # between autosaves: after Run All saved a notebook of several MB on a busy machine (a
+    # save of 4 s), the next autosave comes 40 s or more later. So wait for the save, up to
+    # AUTOSAVE_WAIT, and say how long it took.
+    waited, saved = 0, ""
+    while waited <= AUTOSAVE_WAIT:
+        page.wait_for_timeout(2000)
+        waited += 2
+        saved = (lab.notebooks / path).read_text(encoding="utf-8")
+        if "# edited by a student" in saved:
+            break
+    print(f"\n{path}: autosaved the edit {waited} s after the rerun")
     assert "# edited by a student" in saved, (
-        f"{path}: {AUTOSAVE + 10} s after the edit the working copy does not hold it "
-        "(autosave)")
+        f"{path}: {waited} s after the edit the working copy does not hold it (autosave every "
+        f"{AUTOSAVE} s, or 10 x the last save's duration)")

@@ -1,124 +1,154 @@
-"""Every chapter rerun as a notebook, as a student does it in JupyterLab (no Sphinx).
+"""Every chapter as a student reruns it in JupyterLab: what the working-copy notebook shows,
+and the checks its rerun makes (no kernel here; nbval runs them).
 
-For each page of the book that has code, its working-copy notebook (tools/lab_notebooks.py, what
-``make lab`` opens) is run with Run All in one kernel (nbclient), and then:
+The notebook a student opens (``make lab``, tools/lab_notebooks.py) has the page's code cells,
+so its Run All gives the outputs the book build gave (``_build/jupyter_execute``); nbval's one
+rerun of every chapter (``make test``, ``make nbval``) runs exactly these notebooks with the
+build's outputs stored and compares (tools/nbval_notebooks.py). Checked here, on the copies
+nbval reruns:
 
 * **every numbered figure is in the notebook**: each ``{figure}`` the page defines was glued by
-  a cell whose own output shows it -- an image, a live widget, or (a table) Markdown/HTML -- so
-  that JupyterLab shows what the site shows;
-* **figure cells rerun**: each figure cell, executed once more after Run All, raises nothing and
-  prints and glues the same text as the first time (a later cell that rebinds a name the figure
-  cell reads, or a random generator shared with other cells, would change it;
-  tests/book/test_sources.py checks the names statically). A cell that measures times is
-  tagged ``timing``, and its numbers are not compared;
-* **inline values agree**: every ``{eval}`` expression of the text shows the same in the kernel
-  (what jupyterlab-myst displays) as on the site (what book/_ext/shared_forms.py makes of the
-  glued values), and the expression is defined above the Markdown cell that shows it (Run All
-  evaluates a Markdown cell when it reaches it).
-
-The run also reports the chapter's slowest cells.
+  a cell whose own output shows it -- an image, a live widget, or (a table) Markdown/HTML --,
+  and the caption follows its figure, so that JupyterLab shows what the site shows;
+* **the rerun checks what a student sees**: every figure cell is rerun once more after Run All
+  (same outputs: nothing later rebinds what it reads), and every Markdown cell with ``{eval}``
+  expressions is followed by a cell that compares what JupyterLab shows for them with what the
+  site shows, and those expressions are defined above the cell that shows them;
+* a cell tagged ``remove-output`` (a figure cell: the site shows its figure at the ``{figure}``
+  directive) prints nothing else, or the site would lose it.
 """
 
 from __future__ import annotations
 
+import importlib.util
+import pathlib
+import sys
+
+import nbformat
 import pytest
 
-from _notebooks import FIGURE_DIRECTIVE, TIMING_TAG, pages, run_all, shown, text_of
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+_spec = importlib.util.spec_from_file_location("nbval_notebooks",
+                                               ROOT / "tools" / "nbval_notebooks.py")
+nbval_notebooks = importlib.util.module_from_spec(_spec)
+sys.modules.setdefault("nbval_notebooks", nbval_notebooks)
+_spec.loader.exec_module(nbval_notebooks)
 
-PAGES = pages()
+CHECK = nbval_notebooks.CHECK_KEY
+PAGES = [path.relative_to(ROOT).with_suffix("").as_posix()
+         for path in nbval_notebooks._execute_chapters.toc_notebooks(ROOT)
+         if "```{code-cell}" in path.read_text(encoding="utf-8")]
+BOOK = nbval_notebooks.lab_notebooks.index_book(ROOT)
+SHOWN = {"image/png", "image/svg+xml", "application/vnd.jupyter.widget-view+json",
+         "text/markdown", "text/html"}
 
 
 @pytest.fixture(scope="module", params=PAGES)
-def run(request, tmp_path_factory):
-    with run_all(request.param, tmp_path_factory.mktemp("notebooks")) as r:
-        slow = sorted(((s, i) for i, s in enumerate(r.seconds) if s > 5), reverse=True)[:3]
-        if slow:
-            print(f"\n{r.page}: slowest cells " +
-                  ", ".join(f"{i} ({s:.0f} s)" for s, i in slow))
-        yield r
+def notebook(request):
+    executed = nbval_notebooks.EXECUTED / f"{request.param}.ipynb"
+    if not executed.exists():
+        pytest.fail(f"no executed notebook {executed}: run `make book` first", pytrace=False)
+    nb = nbval_notebooks.check_notebook(request.param, nbformat.read(executed, 4), BOOK)
+    nb.page = request.param
+    return nb
 
 
-def _no_error(run):
-    if run.error:
-        pytest.fail(f"{run.page}: Run All stopped: {run.error}", pytrace=False)
+def _code(nb) -> list[int]:
+    return [i for i, c in enumerate(nb.cells)
+            if c.cell_type == "code" and CHECK not in c.metadata]
 
 
-def test_every_figure_shows_in_the_notebook(run):
-    _no_error(run)
-    names = run.figure_names()
-    cells = run.figure_cells()
-    missing, hidden = [], []
+def test_every_figure_shows_in_the_notebook(notebook):
+    nb = notebook
+    names = nbval_notebooks.figure_names(nb)
+    cells = nbval_notebooks.figure_cells(nb)
+    missing = [n for n in names if n not in cells]
+    assert not missing, f"{nb.page}: no cell glued the figures {missing}"
+    hidden = []
     for name in names:
-        if name not in cells:
-            missing.append(name)
-            continue
-        kinds = {k for o in shown(run.outputs(cells[name])) for k in o.get("data", {})}
-        if not kinds & {"image/png", "image/svg+xml", "application/vnd.jupyter.widget-view+json",
-                        "text/markdown", "text/html"}:
+        kinds = {k for o in nbval_notebooks.shown(nb.cells[cells[name]].outputs)
+                 for k in o.get("data", {})}
+        if not kinds & SHOWN:
             hidden.append(f"{name} (cell {cells[name]} shows {sorted(kinds) or 'nothing'})")
-    assert not missing, f"{run.page}: no cell glued the figures {missing}"
+    assert not hidden, (f"{nb.page}: figures glued but not shown in the cell's output, "
+                        f"so JupyterLab shows nothing where the site has them: {hidden}")
     # in JupyterLab the caption follows the figure: the figure cell is the last code cell
     # before the Markdown cell that holds the {figure} directive
     apart = []
-    for i, cell in enumerate(run.cells):
+    for i, cell in enumerate(nb.cells):
         if cell.cell_type != "markdown":
             continue
-        for name in FIGURE_DIRECTIVE.findall(cell.source + "\n"):
-            before = [j for j in run.code_cells() if j < i]
-            if name in cells and before and before[-1] != cells[name]:
+        for name in nbval_notebooks.FIGURE_DIRECTIVE.findall(cell.source + "\n"):
+            before = [j for j in _code(nb) if j < i]
+            if before and before[-1] != cells[name]:
                 apart.append(f"{name} (glued in cell {cells[name]}, cell {before[-1]} "
                              "comes between)")
-    assert not apart, (f"{run.page}: a figure's caption does not follow its figure: "
+    assert not apart, (f"{nb.page}: a figure's caption does not follow its figure: "
                        + "; ".join(apart))
-    assert not hidden, (f"{run.page}: figures glued but not shown in the cell's output, "
-                        f"so JupyterLab shows nothing where the site has them: {hidden}")
 
 
-def test_figure_cells_rerun(run):
-    _no_error(run)
-    changed = []
-    cells: dict[int, list[str]] = {}
-    for name, index in run.figure_cells().items():
-        cells.setdefault(index, []).append(name)
-    for index, names in sorted(cells.items()):
-        timing = TIMING_TAG in run.cells[index].metadata.get("tags", [])
-        before = text_of(run.outputs(index), timing=timing)
-        after = text_of(run.rerun(index), timing=timing)
-        if after != before:
-            diff = [(a, b) for a, b in zip(before, after) if a != b] or [(before, after)]
-            changed.append(f"cell {index} ({', '.join(names)}): {str(diff[0][0])[:200]!r} "
-                           f"-> {str(diff[0][1])[:200]!r}")
-    assert not changed, (f"{run.page}: rerunning a figure cell after Run All changes its "
-                         "outputs: " + "; ".join(changed))
+def test_every_figure_cell_is_rerun(notebook):
+    nb = notebook
+    reruns = {c.metadata[CHECK]["cell"]: c for c in nb.cells
+              if c.metadata.get(CHECK, {}).get("check") == "figure cell rerun"}
+    cells = set(nbval_notebooks.figure_cells(nb).values())
+    assert set(reruns) == cells, (f"{nb.page}: figure cells {sorted(cells)}, reruns of "
+                                  f"{sorted(reruns)}")
+    last = max(_code(nb), default=-1)
+    for position, again in enumerate(nb.cells):
+        if again.metadata.get(CHECK, {}).get("check") != "figure cell rerun":
+            continue
+        first = nb.cells[again.metadata[CHECK]["cell"]]
+        assert position > last, f"{nb.page}: a rerun before the end of Run All"
+        assert again.source.endswith(first.source) and again.outputs == first.outputs
 
 
-def test_inline_values_agree(run):
-    _no_error(run)
-    if not run.lab_values:
-        pytest.skip(f"{run.page} shows no inline values")
-    expressions = sorted({e for values in run.lab_values.values() for e in values})
-    site = run.site_text(expressions)
-    differ = [f"cell {i}: {e}: JupyterLab {lab!r}, site {site[e]!r}"
-              for i, values in sorted(run.lab_values.items())
-              for e, lab in values.items() if lab != site[e]]
-    assert not differ, (f"{run.page}: {len(differ)} inline values differ (JupyterLab "
-                        "evaluates them when Run All reaches their cell): "
-                        + "; ".join(differ[:10]))
+def test_inline_values_are_checked_where_they_show(notebook):
+    """Each Markdown cell with ``{eval}`` expressions is followed by its check cell; each
+    expression's names are glued by a code cell above it (Run All evaluates a Markdown cell
+    when it reaches it), and the site shows a value for it."""
+    nb = notebook
+    expressions = [(i, e) for i, c in enumerate(nb.cells) if c.cell_type == "markdown"
+                   for e in nbval_notebooks.EVAL_ROLE.findall(c.source)]
+    if not expressions:
+        pytest.skip(f"{nb.page} shows no inline values")
+    problems = []
+    glued_above: set[str] = set()
+    for i, cell in enumerate(nb.cells):
+        if cell.cell_type == "code" and CHECK not in cell.metadata:
+            glued_above |= set(nbval_notebooks.glue_names(cell.outputs))
+        if cell.cell_type != "markdown":
+            continue
+        mine = sorted({e for j, e in expressions if j == i})
+        if not mine:
+            continue
+        probe = nb.cells[i + 1] if i + 1 < len(nb.cells) else None
+        if probe is None or probe.metadata.get(CHECK, {}).get("markdown_cell") != i:
+            problems.append(f"cell {i}: no inline-value check follows")
+            continue
+        stored = probe.outputs[0]["text"]
+        problems += [f"cell {i}: the site shows an error for {line}"
+                     for line in stored.splitlines() if " -> ERROR " in line]
+        for e in mine:
+            names = nbval_notebooks.shared_forms.expression_names(e)
+            late = sorted(n for n in names
+                          if n != nbval_notebooks.shared_forms.REGISTRY and n not in glued_above)
+            if late:
+                problems.append(f"cell {i}: {e!r} reads {late}, glued below it")
+    assert not problems, f"{nb.page}: " + "; ".join(problems[:10])
 
 
-def test_removed_outputs_are_only_figures(run):
+def test_removed_outputs_are_only_figures(notebook):
     """The site drops the outputs of a cell tagged ``remove-output`` (a figure cell: the site
     shows its figure where the ``{figure}`` directive is); so such a cell must print nothing
     else, or the site would lose it."""
-    _no_error(run)
+    nb = notebook
     lost = []
-    for i in run.code_cells():
-        if "remove-output" not in run.cells[i].metadata.get("tags", []):
+    for i in _code(nb):
+        if "remove-output" not in nb.cells[i].metadata.get("tags", []):
             continue
-        for o in shown(run.outputs(i)):
+        for o in nbval_notebooks.shown(nb.cells[i].outputs):
             kinds = set(o.get("data", {}))
-            if o.get("output_type") == "stream" or not kinds & {
-                    "image/png", "application/vnd.jupyter.widget-view+json",
-                    "text/markdown", "text/html"}:
-                lost.append(f"cell {i}: {text_of([o])}")
-    assert not lost, f"{run.page}: outputs the site removes: " + "; ".join(lost[:5])
+            if o.get("output_type") == "stream" or not kinds & SHOWN - {"image/svg+xml"}:
+                lost.append(f"cell {i}: {o.get('text') or sorted(kinds)}")
+    assert not lost, f"{nb.page}: outputs the site removes: " + "; ".join(lost[:5])
