@@ -3,11 +3,11 @@
 Part 1 replays the same simulated logs into three locators -- the constraint locator with the
 thesis' estimate (centre of the largest component), the same locator with the point filter
 (beyond the thesis) and the MCPF with 100 particles -- for several scenarios and seeds, and
-prints per scenario and locator: step-time percentiles (median, p90, p99, max), the ratio
-MCPF / constraints of the median step times (per log; the thesis: the constraint method was
-5-10 times faster), the mean position and heading errors after the first ``SKIP`` frames as
-mean and 95 % interval over the seeds, and the share of frames whose true pose lies inside the
-constraint.
+prints per scenario and locator: step-time mean and percentiles (median, p90, p99, max), the
+ratios MCPF / constraints of the median and of the mean step times (per log; the thesis: the
+constraint method was 5-10 times faster), the constraint step's p99 over the MCPF's median,
+the mean position and heading errors after the first ``SKIP`` frames as mean and 95 %
+interval over the seeds, and the share of frames whose true pose lies inside the constraint.
 
 Part 2 measures how the constraint step's cost grows with the number of percepts per frame
 and with the number of boxes of the belief, with the box budget and without it.
@@ -73,7 +73,7 @@ def locators(log, seed: int, tracking: bool) -> dict:
 def part1(n_seeds: int) -> dict:
     print(f"Part 1: the same logs into every locator ({n_seeds} seeds per scenario, errors "
           f"after frame {SKIP}, mean ± 95 % interval over the seeds)")
-    head = (f"{'locator':22s} {'median':>7s} {'p90':>7s} {'p99':>7s} {'max':>7s}  "
+    head = (f"{'locator':22s} {'mean':>7s} {'median':>7s} {'p90':>7s} {'p99':>7s} {'max':>7s}  "
             f"{'pos err mm':>14s} {'head err °':>12s} {'in set':>7s}")
     report = {}
     for scen, (make, tracking) in scenarios().items():
@@ -89,18 +89,29 @@ def part1(n_seeds: int) -> dict:
             s = ex.summarize(rs, SKIP)
             t = s.times_ms
             cov = f"{s.coverage[0]:7.1%}" if s.coverage else " " * 7
-            print(f"{name:22s} {t['median_ms']:7.3f} {t['p90_ms']:7.3f} {t['p99_ms']:7.3f} "
+            print(f"{name:22s} {t['mean_ms']:7.3f} {t['median_ms']:7.3f} {t['p90_ms']:7.3f} "
+                  f"{t['p99_ms']:7.3f} "
                   f"{t['max_ms']:7.2f}  {s.position_error_mm[0]:7.1f} ± {s.position_error_mm[1]:4.1f} "
                   f"{s.heading_error_deg[0]:6.2f} ± {s.heading_error_deg[1]:3.1f} {cov}")
+            if name == "MCPF 100":
+                t_m = t
+            elif name == "constraints (point)":
+                t_c = t
             rep[name] = {"times_ms": t, "position_error_mm": s.position_error_mm,
                          "heading_error_deg": s.heading_error_deg, "coverage": s.coverage}
-        ratios = [np.median(m.step_times) / np.median(c.step_times)
-                  for m, c in zip(runs["MCPF 100"], runs["constraints (point)"])]
+        pairs = list(zip(runs["MCPF 100"], runs["constraints (point)"]))
+        ratios = [np.median(m.step_times) / np.median(c.step_times) for m, c in pairs]
+        means = [np.mean(m.step_times) / np.mean(c.step_times) for m, c in pairs]
         print(f"ratio MCPF / constraints of the median step times, per log: median "
               f"{np.median(ratios):.1f}, range {min(ratios):.1f}-{max(ratios):.1f} "
               f"(thesis: 5-10)")
+        print(f"ratio MCPF / constraints of the mean step times, per log: median "
+              f"{np.median(means):.1f}, range {min(means):.1f}-{max(means):.1f}; constraint "
+              f"p99 / MCPF median: {t_c['p99_ms'] / t_m['median_ms']:.2f}")
         rep["ratio_median"] = float(np.median(ratios))
         rep["ratio_range"] = (float(min(ratios)), float(max(ratios)))
+        rep["ratio_mean"] = float(np.median(means))
+        rep["ratio_mean_range"] = (float(min(means)), float(max(means)))
         report[scen] = rep
     return report
 

@@ -623,3 +623,19 @@ def test_read_log_reads_an_open_file_as_write_log_writes_one(tmp_path):
         logs.read_log(closed)
     with pytest.raises(ValueError, match="line 1"):
         logs.read_log(io.StringIO("not json\n"))
+
+
+def test_time_stats_mean_and_percentiles_fig_4_8():
+    """fig-4-8: the step-time statistics the chapter and `make bench` print, worked by hand
+    for steps of 1, 2, 4 and 9 ms (the mean 4 ms, what a long run costs; the median 3 ms)."""
+    from worldmodel.simulation import harness
+
+    s = harness.time_stats(np.array([0.001, 0.002, 0.004, 0.009]))
+    assert s["mean_ms"] == pytest.approx(4.0)
+    assert s["median_ms"] == pytest.approx(3.0)
+    assert s["max_ms"] == pytest.approx(9.0)
+    # linear interpolation between order statistics: p90 at rank 2.7, p99 at rank 2.97
+    assert s["p90_ms"] == pytest.approx(4 + 0.7 * 5)
+    assert s["p99_ms"] == pytest.approx(4 + 0.97 * 5)
+    with pytest.raises(ValueError, match="step_times"):
+        harness.time_stats(np.array([-0.001]))

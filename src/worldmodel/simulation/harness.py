@@ -416,7 +416,7 @@ def compare(log: Log, locators: Mapping[str, Locator], *, warm: bool = True
 
 
 def time_stats(step_times: Sequence[float] | Array) -> dict[str, float]:
-    """Median, 90th and 99th percentile and maximum of step times, in milliseconds.
+    """Mean, median, 90th and 99th percentile and maximum of step times, in milliseconds.
 
     Parameters
     ----------
@@ -426,7 +426,8 @@ def time_stats(step_times: Sequence[float] | Array) -> dict[str, float]:
     Returns
     -------
     dict of str to float
-        ``median_ms``, ``p90_ms``, ``p99_ms`` and ``max_ms``, in ms.
+        ``mean_ms``, ``median_ms``, ``p90_ms``, ``p99_ms`` and ``max_ms``, in ms (the mean
+        is what a long run costs, the median a typical step).
 
     Raises
     ------
@@ -438,7 +439,8 @@ def time_stats(step_times: Sequence[float] | Array) -> dict[str, float]:
         raise ValueError(f"step_times must be durations in [0, {MAX_TIME:g}] s, got "
                          f"{v.show(t)}")
     t = 1000.0 * t
-    return {"median_ms": float(np.median(t)), "p90_ms": float(np.percentile(t, 90)),
+    return {"mean_ms": float(np.mean(t)), "median_ms": float(np.median(t)),
+            "p90_ms": float(np.percentile(t, 90)),
             "p99_ms": float(np.percentile(t, 99)), "max_ms": float(t.max())}
 
 
