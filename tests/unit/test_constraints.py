@@ -440,6 +440,7 @@ GRID = grid_in([-4.5, -4.5], [4.5, 4.5], 241)
 GRID_H = 9.0 / 240
 
 
+@pytest.mark.slow
 @FEW
 @given(items=disc_box_nets())
 def test_ik_is_min_of_sum_by_brute_force_eq_3_11_eq_3_12_def_3_2_2_cor_3_2_2(items):

@@ -178,6 +178,7 @@ def circle_runs():
     return {s: run_circle(s, FRAMES, kidnap_at=KIDNAP_AT, jump=40) for s in SEEDS}
 
 
+@pytest.mark.slow  # its fixture replays the circle logs (about 10 s on 2 cores)
 def test_circle_convergence(circle_runs):
     """fig-4-9, §4.3.2: from the uniform prior on the SPL field the MCPF with 100 particles
     localizes the robot walking the 1 m circle.
