@@ -57,11 +57,13 @@ CHECK_KEY = "worldmodel_check"
 
 
 def _load(name: str, path: pathlib.Path):
+    if name in sys.modules:             # loaded already (by a test, by another tool)
+        return sys.modules[name]
     spec = importlib.util.spec_from_file_location(name, path)
     module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault(name, module)
+    sys.modules[name] = module
     spec.loader.exec_module(module)
-    return sys.modules[name]
+    return module
 
 
 _execute_chapters = _load("execute_chapters", ROOT / "tools" / "execute_chapters.py")
@@ -69,29 +71,27 @@ lab_notebooks = _load("lab_notebooks", ROOT / "tools" / "lab_notebooks.py")
 shared_forms = _load("shared_forms", ROOT / "book" / "_ext" / "shared_forms.py")
 
 
+def _is_glue(output: dict) -> bool:
+    """Whether an output is a myst-nb ``glue`` record (mime types under GLUE_PREFIX)."""
+    return (output.get("output_type") == "display_data"
+            and "scrapbook" in (output.get("metadata") or {}))
+
+
 def glue_names(outputs: list[dict]) -> list[str]:
-    """The names a cell's outputs glue (myst-nb's ``glue`` records)."""
-    return [o["metadata"]["scrapbook"]["name"] for o in outputs
-            if o.get("output_type") == "display_data"
-            and "scrapbook" in (o.get("metadata") or {})]
+    """The names a cell's outputs glue."""
+    return [o["metadata"]["scrapbook"]["name"] for o in outputs if _is_glue(o)]
 
 
 def shown(outputs: list[dict]) -> list[dict]:
-    """The outputs JupyterLab shows (not the glue records, whose mime types are prefixed)."""
-    return [o for o in outputs if not (o.get("output_type") == "display_data"
-                                       and "scrapbook" in (o.get("metadata") or {}))]
+    """The outputs JupyterLab shows (not the glue records)."""
+    return [o for o in outputs if not _is_glue(o)]
 
 
 def glued_text(nb) -> dict[str, str]:
     """Every glued name of an executed notebook -> its ``text/plain``."""
-    out = {}
-    for cell in nb.cells:
-        for o in cell.get("outputs", []) if cell.cell_type == "code" else []:
-            if o.get("output_type") == "display_data" and "scrapbook" in (
-                    o.get("metadata") or {}):
-                out[o["metadata"]["scrapbook"]["name"]] = o["data"].get(
-                    GLUE_PREFIX + "text/plain", "")
-    return out
+    return {o["metadata"]["scrapbook"]["name"]: o["data"].get(GLUE_PREFIX + "text/plain", "")
+            for cell in nb.cells if cell.cell_type == "code"
+            for o in cell.get("outputs", []) if _is_glue(o)}
 
 
 def figure_names(nb) -> list[str]:
