@@ -148,7 +148,8 @@ unit: $(STAMP)
 # the build's. tools/nbval_notebooks.py writes them to _build/nbval, with a check cell after
 # every Markdown cell with inline values (JupyterLab's text against the site's) and every figure
 # cell once more at the end (the same outputs after Run All); cells tagged `timing` run
-# unchecked; tools/nbval_sanitize.cfg masks memory addresses. Two notebooks at a time.
+# unchecked; tools/nbval_sanitize.cfg masks memory addresses and reads a PNG as the word PNG
+# (a figure is compared by its presence, not its pixels). Two notebooks at a time.
 NBVAL = $(BUILD_ENV) $(BIN)/python -m pytest --nbval _build/nbval -n 2 --dist loadfile \
 	--nbval-sanitize-with tools/nbval_sanitize.cfg --nbval-cell-timeout 300 -p no:cacheprovider -q
 nbval: install

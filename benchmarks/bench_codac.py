@@ -18,10 +18,12 @@ Two more solvers (chapter 5.4): ``"locator"``, the package's covers run through 
 (:func:`~worldmodel.further.solver_comparison.locator_solve`, cells 400/200/100/50 mm), and
 ``"separator"``, Codac's separators paved as one paving per candidate line
 (:func:`~worldmodel.further.solver_comparison.codac_separator_solve`, widths 400/200/100; on
-problem (b) only, the problem the single paving over the union of all lines did not finish).
+problem (b) only, the problem with a union of candidate lines).
 ``--separator-truths N`` runs the separators on the first N truths only (they take
-seconds per truth at width 100). ``--single SECONDS`` also times that single paving on the first truth of (b) at width 400,
-stopped after SECONDS, and records whether it finished.
+seconds per truth at width 100). ``--single SECONDS`` also times the single paving over the
+union of all lines on the first truth of (b) at widths 400, 200 and 100, each stopped after
+SECONDS, and records whether it finished; with ``--single-only --record`` only that entry of
+the record is replaced.
 
 Every truth has its own generator, seeded by ``(SEED, problem, index)``, which draws the
 problem and then the dense sample of the exact set. The exact set is sampled inside the
@@ -169,6 +171,38 @@ def single_attempt(seconds: float, eps: float = 400.0) -> dict[str, Any]:
             "boxes": n}
 
 
+#: the widths at which the single separator paving of (b) is timed
+SINGLE_WIDTHS = (400.0, 200.0, 100.0)
+
+
+def single_widths(seconds: float) -> list[dict[str, Any]]:
+    """The single separator paving of (b), truth 0, timed at each of SINGLE_WIDTHS."""
+    out = []
+    for eps in SINGLE_WIDTHS:
+        one = single_attempt(seconds, eps)
+        print(f"single separator paving of (b), truth 0, width {eps:.0f}: {one}",
+              flush=True)
+        out.append(one)
+    return out
+
+
+def record_single(single: list[dict[str, Any]], seconds: float) -> None:
+    """Replace the record's single-paving entry, keeping the rest, with a line on the run."""
+    import subprocess
+    import sys
+
+    old = json.loads(RECORD.read_text())
+    commit = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"],
+                            capture_output=True, text=True).stdout.strip()
+    old["separator_single"] = single
+    old.setdefault("runs", []).append(
+        f"separator_single: bench_codac.py {' '.join(sys.argv[1:])} at commit {commit}, "
+        f"{round(seconds)} s on {time.strftime('%Y-%m-%d')}, load average "
+        f"{os.getloadavg()[0]:.1f} at its end")
+    RECORD.write_text(json.dumps(old, indent=1) + "\n")
+    print(f"recorded in {RECORD.relative_to(ROOT)}")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("n", nargs="?", type=int, default=200, help="truths per problem")
@@ -181,8 +215,12 @@ def main() -> None:
                     help="run the separator solver on the first N truths only (default: "
                          "all)")
     ap.add_argument("--single", type=float, default=0.0, metavar="SECONDS",
-                    help="also time the single separator paving of (b) at width 400, "
-                         "stopped after SECONDS (default: not run)")
+                    help="also time the single separator paving of (b) at widths "
+                         f"{', '.join(f'{w:.0f}' for w in SINGLE_WIDTHS)}, each stopped "
+                         "after SECONDS (default: not run)")
+    ap.add_argument("--single-only", action="store_true",
+                    help="with --single and --record: time the single paving only and "
+                         "replace just that entry of the record")
     ap.add_argument("--resume", action="store_true",
                     help="keep the rows of _build/bench/codac.json, compute the missing ones")
     ap.add_argument("--record", action="store_true",
@@ -190,6 +228,13 @@ def main() -> None:
                          "full study the chapter shows)")
     a = ap.parse_args()
     t_start = time.perf_counter()
+    if a.single_only:
+        if a.single <= 0:
+            ap.error("--single-only needs --single SECONDS")
+        single = single_widths(a.single)
+        if a.record:
+            record_single(single, time.perf_counter() - t_start)
+        return
     names = a.solvers.split(",") if a.solvers else list(ALL_SOLVERS)
     old: list[dict[str, Any]] = []
     if a.resume and OUT.exists():
@@ -219,16 +264,14 @@ def main() -> None:
         print(flush=True)
         OUT.parent.mkdir(parents=True, exist_ok=True)
         OUT.write_text(json.dumps({"seed": SEED, "n_samples": N_SAMPLES, "rows": rows}))
-    single = None
-    if a.single > 0:
-        single = single_attempt(a.single)
-        print(f"single separator paving of (b), truth 0, width 400: {single}", flush=True)
+    single = single_widths(a.single) if a.single > 0 else None
     if a.record:
         record(rows, a, time.perf_counter() - t_start, names, single)
 
 
 def record(rows: list[dict[str, Any]], a: argparse.Namespace, seconds: float,
-           names: list[str] | None = None, single: dict[str, Any] | None = None) -> None:
+           names: list[str] | None = None,
+           single: list[dict[str, Any]] | None = None) -> None:
     """Write the full study's summary, with where and when it was run, to RECORD.
 
     The summary lines of solvers this run did not compute are kept from the record (same

@@ -22,10 +22,13 @@ check of what a student sees in JupyterLab:
 * a cell tagged ``timing`` (it measures wall-clock times) also gets nbval's tag
   ``nbval-ignore-output``: it must run, its numbers may differ.
 
-Images are not compared (nbval's default, extended to glued figures by the copies'
-conftest.py, which also skips glued widgets' random model ids); every other glued value and
-every text output are. What else legitimately differs between two runs (memory addresses) is
-replaced by tools/nbval_sanitize.cfg's patterns before nbval compares. tests/notebooks checks
+Images are compared by their presence, not their pixels: nbval skips ``image/png`` by
+default, and the copies' conftest.py puts it back (the pattern ``png-image`` of
+tools/nbval_sanitize.cfg reads every PNG as the word PNG), so a cell, a glued figure or a
+figure-cell rerun that shows no figure, or one more, fails; the conftest skips glued
+widgets' random model ids. Every other glued value and every text output is compared. What
+else legitimately differs between two runs (memory addresses) is replaced by
+tools/nbval_sanitize.cfg's patterns before nbval compares. tests/notebooks checks
 the same copies without a kernel: every figure is in its cell's output, every figure and
 ``{eval}`` has its check cell.
 """
@@ -212,12 +215,14 @@ def check_notebook(page: str, executed, book) -> nbformat.NotebookNode:
 
 
 #: glued records nbval must not compare, written to the copies' conftest.py: a glued widget's
-#: model id is random (nbval skips it in a cell's own outputs, not under the glue prefix), and
-#: images are not compared (nbval's default, for glued figures too)
-SKIP_GLUED = (GLUE_PREFIX + "application/vnd.jupyter.widget-view+json",
-              GLUE_PREFIX + "image/png")
+#: model id is random (nbval skips it in a cell's own outputs, not under the glue prefix)
+SKIP_GLUED = (GLUE_PREFIX + "application/vnd.jupyter.widget-view+json",)
+#: what the conftest compares although nbval skips it by default: a PNG, as the word PNG
+#: (tools/nbval_sanitize.cfg), so that a figure that is not shown fails
+COMPARED = ("image/png",)
 
-_CONFTEST = f'''"""nbval in this folder (written by tools/nbval_notebooks.py): glued records it skips."""
+_CONFTEST = f'''"""nbval in this folder (written by tools/nbval_notebooks.py): glued records it
+skips, and images it compares (by presence: tools/nbval_sanitize.cfg reads a PNG as "PNG")."""
 import nbval.plugin
 
 _init = nbval.plugin.IPyNbFile.__init__
@@ -225,7 +230,8 @@ _init = nbval.plugin.IPyNbFile.__init__
 
 def _skip_glued(self, *args, **kwargs):
     _init(self, *args, **kwargs)
-    self.skip_compare = tuple(self.skip_compare) + {SKIP_GLUED!r}
+    self.skip_compare = tuple(k for k in self.skip_compare
+                              if k not in {COMPARED!r}) + {SKIP_GLUED!r}
 
 
 nbval.plugin.IPyNbFile.__init__ = _skip_glued

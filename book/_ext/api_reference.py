@@ -55,6 +55,28 @@ def public_modules(package: str) -> list[str]:
     return names
 
 
+#: the options of every documented module: its members by its ``__all__``, in source order
+MEMBER_OPTIONS = ["   :members:", "   :undoc-members:", "   :member-order: bysource"]
+
+
+def api_page_lines(package: str) -> list[str]:
+    """The MyST text of the API page of ``package``: what ``{api-modules}`` expands to.
+
+    A package gets its docstring (``:no-members:``: its names are its modules') and then one
+    section per public module with that module's members. A plain module (``worldmodel.plotting``,
+    no ``__path__``) is its own only module: its docstring and its members, in one block.
+    """
+    names = public_modules(package)
+    if len(names) == 1 and not hasattr(importlib.import_module(package), "__path__"):
+        return ["```{eval-rst}", ".. automodule:: " + package, *MEMBER_OPTIONS, "```", ""]
+    # MyST markdown (the pages are MyST): each module a section, its reference by autodoc
+    lines = ["```{eval-rst}", ".. automodule:: " + package, "   :no-members:", "```", ""]
+    for name in names[1:]:
+        lines += [f"## `{name}`", "", "```{eval-rst}", ".. automodule:: " + name,
+                  *MEMBER_OPTIONS, "```", ""]
+    return lines
+
+
 class ApiModules(SphinxDirective):
     """``{api-modules} worldmodel.core``: the part's docstring, then one section per module."""
 
@@ -67,12 +89,7 @@ class ApiModules(SphinxDirective):
             para = nodes.paragraph(text=f"The reference of {package}, generated from its "
                                         "docstrings, is part of the web edition of the book.")
             return [para]
-        # MyST markdown (the pages are MyST): each module a section, its reference by autodoc
-        lines = ["```{eval-rst}", ".. automodule:: " + package, "   :no-members:", "```", ""]
-        for name in public_modules(package)[1:]:
-            lines += [f"## `{name}`", "", "```{eval-rst}", ".. automodule:: " + name,
-                      "   :members:", "   :undoc-members:", "   :member-order: bysource",
-                      "```", ""]
+        lines = api_page_lines(package)
         node = nodes.section()
         node.document = self.state.document
         nested_parse_with_titles(self.state, StringList(lines, source=self.get_source_info()[0]),

@@ -79,6 +79,9 @@ EXEMPT_MODULES = {
 
 #: callables (``module.qualname`` without ``worldmodel.``) not called, and why
 EXEMPT = {
+    "core.field.landmark_colour": "an argument check like core.validation's (its first "
+                                  "argument is the name it reports); walked through the field's "
+                                  "landmarks and localization.percepts, which call it",
     # abstract or structural types
     "constraints.sets.Constraint": "abstract base class; its methods are walked on every "
                                    "concrete subclass",
@@ -437,6 +440,8 @@ EXAMPLES: dict[str, Callable[[], Any]] = {
 
 #: examples for one callable, by parameter (override EXAMPLES)
 OVERRIDES: dict[str, dict[str, Callable[[], Any]]] = {
+    # the helpers the modules share (public: no module imports another's private names)
+    "constraints.sets.net_bounds": {"bounds": lambda: [[-3.0, 3.0], [-3.0, 3.0]]},
     # camera
     "vision.camera.CameraIntrinsics": {"width": lambda: 640, "height": lambda: 480, "fx": lambda: 500.0,
                                 "fy": lambda: 500.0, "cx": lambda: 320.0, "cy": lambda: 240.0},

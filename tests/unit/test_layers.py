@@ -115,3 +115,80 @@ def test_no_import_closes_a_cycle():
 def test_every_module_says_what_it_holds(name):
     module = importlib.import_module(name)
     assert module.__doc__ and len(module.__doc__.split()) >= 8, f"{name} has no docstring"
+
+
+def private_imports(name: str, source: str, modules=None) -> list[str]:
+    """The underscore names module ``name`` takes from another worldmodel module.
+
+    Two forms count: ``from worldmodel.X import _name`` (relative forms resolved), and an
+    attribute ``m._name`` of a worldmodel module bound by ``import worldmodel.X [as m]`` or
+    ``from worldmodel.P import X [as m]``. Importing a public name under a private alias
+    (``import ... cv2_module as _cv2``) is fine, and so is a subpackage's own private module
+    (``constraints._common``): a module whose name starts with an underscore holds helpers
+    shared inside its subpackage, and its underscore names are that subpackage's own.
+    """
+    modules = MODULES if modules is None else modules
+    is_package = name in modules and modules[name].name == "__init__.py"
+    package = name.split(".") if is_package else name.split(".")[:-1]
+    tree = ast.parse(source)
+    found, bound = [], {}
+
+    def private_module(target: str) -> bool:
+        bits = target.split(".")
+        return bits[-1].startswith("_") and bits[:-1] == package
+
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            base = (".".join(package[:len(package) - node.level + 1] + [node.module or ""])
+                    .rstrip(".") if node.level else node.module or "")
+            if base.split(".")[0] != "worldmodel":
+                continue
+            for a in node.names:
+                full = f"{base}.{a.name}"
+                if full in modules:
+                    bound[a.asname or a.name] = full
+                elif a.name.startswith("_") and base != name and not private_module(base):
+                    found.append(f"{name}:{node.lineno} imports {a.name} from {base}")
+        elif isinstance(node, ast.Import):
+            for a in node.names:
+                if a.name.split(".")[0] == "worldmodel":
+                    bound[a.asname or "worldmodel"] = a.name if a.asname else "worldmodel"
+    for node in ast.walk(tree):
+        if not (isinstance(node, ast.Attribute) and node.attr.startswith("_")
+                and not node.attr.startswith("__")):
+            continue
+        chain, x = [], node.value
+        while isinstance(x, ast.Attribute):
+            chain.append(x.attr)
+            x = x.value
+        if isinstance(x, ast.Name) and x.id in bound:
+            target = ".".join([bound[x.id], *reversed(chain)])
+            if target in modules and target != name and not private_module(target):
+                found.append(f"{name}:{node.lineno} uses {target}.{node.attr}")
+    return found
+
+
+def test_private_import_detector_finds_one():
+    # the check itself can fail: each planted form is found, the allowed forms are not
+    mods = {"worldmodel.a.b": pathlib.Path("b.py"), "worldmodel.a.c": pathlib.Path("c.py"),
+            "worldmodel.a._common": pathlib.Path("_common.py")}
+    planted = ("from worldmodel.a.c import public, _hidden\n"
+               "from .c import _also\n"
+               "import worldmodel.a.c\n"
+               "from worldmodel.a import c as cc\n"
+               "x = worldmodel.a.c._secret + cc._other\n")
+    found = private_imports("worldmodel.a.b", planted, mods)
+    assert len(found) == 4 and all(s in "\n".join(found)
+                                   for s in ("_hidden", "_also", "_secret", "_other")), found
+    allowed = ("from worldmodel.a.c import public as _public\n"
+               "from worldmodel.a._common import _shared\n"
+               "from worldmodel.a.b import _own\n"
+               "import worldmodel.a.c as m\n"
+               "y = m.public + m.__name__\n")
+    assert private_imports("worldmodel.a.b", allowed, mods) == []
+
+
+def test_no_module_imports_another_modules_private_names():
+    found = [hit for name, path in sorted(MODULES.items())
+             for hit in private_imports(name, path.read_text(encoding="utf-8"))]
+    assert not found, "\n".join(found)

@@ -48,6 +48,11 @@ def plural(n: float, word: str, many: str | None = None) -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not finite.
     """
     if _finite("n", n) == 1:
         return word
@@ -97,6 +102,11 @@ def number(x: float, digits: int = 3) -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is not finite, or ``digits`` does not lie in [1, 6].
     """
     x = _finite("x", x)
     if not 1 <= int(digits) <= 6:
@@ -129,6 +139,12 @@ def percent(share: float, decimals: int = 1) -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``share`` is not finite or does not lie in [0, 1], or ``decimals`` does not lie
+        in [0, 3].
     """
     s = _finite("share", share)
     if not 0.0 <= s <= 1.0:
@@ -166,6 +182,11 @@ def ratio(a: float, b: float, more: str = "larger", less: str = "smaller",
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``a`` or ``b`` is not finite or not positive.
     """
     a, b = _finite("a", a), _finite("b", b)
     if a <= 0:
@@ -197,6 +218,12 @@ def span(lo: float, hi: float, unit: str = "", digits: int = 3) -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``lo`` or ``hi`` is not finite, or ``lo > hi``; as :func:`number` for ``digits``
+        outside [1, 6].
     """
     lo, hi = _finite("lo", lo), _finite("hi", hi)
     if lo > hi:
@@ -224,6 +251,12 @@ def at_most(x: float, unit: str = "", digits: int = 2) -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is not finite or is negative; as :func:`number` for ``digits`` outside
+        [1, 6] (when ``x`` is not zero).
     """
     x = _finite("x", x)
     if x < 0:
@@ -251,6 +284,11 @@ def compare(a: float, b: float, within: float = 0.05, better: str = "tighter tha
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``a`` or ``b`` is not finite, ``b <= 0``, or ``within`` does not lie in [0, 1).
     """
     a, b = _finite("a", a), _finite("b", b)
     if b <= 0:
@@ -275,6 +313,11 @@ def listing(items: Iterable[str], conjunction: str = "and") -> str:
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If ``items`` is empty.
     """
     xs = [str(i) for i in items]
     if not xs:

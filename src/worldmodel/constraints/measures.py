@@ -16,7 +16,8 @@ from worldmodel.constraints._common import (
     Array, MAX_SAMPLES, _CHUNK, _box_bounds, _grid_nodes, _pairwise_box_gap, _points, _rownorm,
 )
 from worldmodel.constraints.sets import (
-    Constraint, ConstraintNet, HalfPlaneConstraint, PointConstraint, RingConstraint, SegmentConstraint, UnionConstraint, _as_net, _net_bounds,
+    Constraint, ConstraintNet, HalfPlaneConstraint, PointConstraint, RingConstraint,
+    SegmentConstraint, UnionConstraint, as_net, net_bounds,
 )
 
 
@@ -356,11 +357,11 @@ def inconsistency(net: ConstraintNet | Sequence[Constraint], bounds: Any = None,
         unbounded constraint); if there is no start (``grid = 0``, ``starts = 0``, no ``x0``);
         if the result is not finite.
     """
-    net = _as_net(net)
+    net = as_net(net)
     rng = v.generator("rng", rng)
     starts = v.integer("starts", starts, minimum=0, maximum=MAX_STARTS)
     k = net.k
-    lo, hi = _net_bounds(net, bounds)
+    lo, hi = net_bounds(net, bounds)
     w = hi - lo
     size = float(w.max()) if w.max() > 0 else 1.0
     if grid is None:
@@ -596,7 +597,7 @@ def solution_sample(net: ConstraintNet | Sequence[Constraint], s: float, bounds:
         integer in ``[1, MAX_SAMPLES]``), ``rng`` (not a Generator), ``method`` or ``bounds``
         (invalid, empty, of the wrong dimension, or unbounded).
     """
-    net = _as_net(net)
+    net = as_net(net)
     s = v.finite_scalar("s", s)
     tol = v.positive_scalar("tol", tol, allow_zero=True)
     n = v.integer("n", n, minimum=1, maximum=MAX_SAMPLES)

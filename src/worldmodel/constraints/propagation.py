@@ -17,7 +17,7 @@ from worldmodel.constraints._common import (
     MAX_SAMPLES, _CHUNK, _check_box, _grid_nodes, _points,
 )
 from worldmodel.constraints.sets import (
-    Constraint, ConstraintNet, HyperplaneConstraint, PointConstraint, UnionConstraint, _as_net,
+    Constraint, ConstraintNet, HyperplaneConstraint, PointConstraint, UnionConstraint, as_net,
 )
 
 
@@ -74,7 +74,7 @@ def bscp(D0: Any, net: ConstraintNet | Sequence[Constraint], select: Select,
         ``stop`` (not callable), ``max_steps`` (out of range), or ``D0`` if the first
         propagation refuses it with a ValueError; ValueErrors of the later steps pass through.
     """
-    net = _as_net(net)
+    net = as_net(net)
     for name, fn in (("select", select), ("propagate", propagate), ("stop", stop)):
         v.function(name, fn)
     max_steps = v.integer("max_steps", max_steps, minimum=1, maximum=MAX_SAMPLES)
@@ -435,7 +435,7 @@ def mci(net: ConstraintNet | Sequence[Constraint], domain: BoxUnion, *,
         net's dimension), ``max_sweeps`` (out of range), ``time_limit`` (not ``> 0``) or
         ``prune`` (not True or False).
     """
-    net = _as_net(net)
+    net = as_net(net)
     domain = _check_box("domain", domain, net.k)
     max_sweeps = v.integer("max_sweeps", max_sweeps, minimum=1, maximum=MAX_SAMPLES)
     if time_limit is not None:

@@ -23,7 +23,7 @@ from worldmodel.constraints._common import (
 __all__ = [
     "Constraint", "UnionConstraint", "BoxConstraint", "RingConstraint", "DiscConstraint",
     "HalfPlaneConstraint", "HyperplaneConstraint", "SegmentConstraint", "PointConstraint",
-    "SetConstraint", "ConstraintNet",
+    "SetConstraint", "ConstraintNet", "as_net", "net_bounds",
 ]
 
 # ====================================================================== the base class
@@ -1688,7 +1688,26 @@ class ConstraintNet:
         return _out(self.distance_unchecked(pts) <= s + tol, single)
 
 
-def _as_net(net: Any) -> ConstraintNet:
+def as_net(net: Any) -> ConstraintNet:
+    """A :class:`ConstraintNet` from a net, a single constraint or a list of constraints.
+
+    Parameters
+    ----------
+    net : ConstraintNet, Constraint or sequence of Constraint
+        The constraints; a net is returned as it is, a single constraint becomes a net of
+        one.
+
+    Returns
+    -------
+    ConstraintNet
+        The net.
+
+    Raises
+    ------
+    ValueError
+        If ``net`` is neither a net nor a constraint and :class:`ConstraintNet` refuses it
+        (not iterable, empty, an item that is not a constraint, mixed dimensions).
+    """
     if isinstance(net, ConstraintNet):
         return net
     if isinstance(net, Constraint):
@@ -1699,7 +1718,31 @@ def _as_net(net: Any) -> ConstraintNet:
         raise ValueError(f"net must be a ConstraintNet or a list of constraints: {exc}") from None
 
 
-def _net_bounds(net: ConstraintNet, bounds: Any) -> tuple[Array, Array]:
+def net_bounds(net: ConstraintNet, bounds: Any) -> tuple[Array, Array]:
+    """The box a computation over ``net`` works in: ``bounds`` if given, else the net's hull.
+
+    Parameters
+    ----------
+    net : ConstraintNet or sequence of Constraint
+        The net (as :func:`as_net` takes it).
+    bounds : BoxUnion, array_like of shape (k, 2), or None
+        The box as ``(lower, upper)`` rows, or a box union whose hull is used; None takes the
+        smallest box that holds the bounding box of every constraint of the net.
+
+    Returns
+    -------
+    lo, hi : numpy.ndarray of shape (k,)
+        The lower and upper corner of the box.
+
+    Raises
+    ------
+    ValueError
+        If ``net`` is not a net (:func:`as_net`), if ``bounds`` is given but is not a finite box
+        of dimension ``net.k`` (wrong shape,
+        lower > upper, an empty union), or if ``bounds`` is None and a constraint of the net
+        is unbounded.
+    """
+    net = as_net(net)
     if bounds is not None:
         return _box_bounds("bounds", bounds, net.k)
     los, his = zip(*(c._bbox() for c in net))

@@ -25,8 +25,8 @@ A line landmark is the segment ``(d, beta, t_min, t_max)`` of (4.14)-(4.16):
           \eta(\beta) = (-\sin\beta, \cos\beta)^T,\quad \nu(\beta) = (\cos\beta, \sin\beta)^T,
 
 the segment being ``{g_L(t) | t in [t_min, t_max]}``. :meth:`LineLandmark.local` gives the
-landmark as a robot at ``(x, y, alpha)`` sees it, (4.18)-(4.27), with two corrections
-(see the book's errata page):
+landmark as a robot at ``(x, y, alpha)`` sees it, (4.18)-(4.27), with one convention and
+one correction (see the book's errata page):
 
 * (4.20) is printed as :math:`\pi/2 + \alpha - \alpha_L`. In the thesis' own
   parametrisation (4.14)/(4.15) the seen line has the direction angle
@@ -35,7 +35,7 @@ landmark as a robot at ``(x, y, alpha)`` sees it, (4.18)-(4.27), with two correc
   pi/2 (it is :math:`\pi/2 - (\beta_L - \alpha)`). This package's *convention* is the
   bearing of the foot ``q`` of the robot's perpendicular on the line,
   :math:`\beta_L + s\,\pi/2 - \alpha` -- the direction angle plus pi/2;
-* (4.22)/(4.23) multiply by ``sign(g^d_t)``, but ``g^d_t = |g_0| >= 0`` (4.19), so the
+* (4.22)/(4.23), the correction: they multiply by ``sign(g^d_t)``, but ``g^d_t = |g_0| >= 0`` (4.19), so the
   printed factor is always +1; the mirroring the text asks for needs ``sign(g_0)``.
 
 The robot-local percept ``(d', beta', t'_min, t'_max)`` is again a line in the form (4.14),
@@ -57,7 +57,7 @@ from worldmodel.core.geometry import normalize_angle
 
 __all__ = [
     "eta", "nu", "LineLandmark", "PointLandmark", "Field", "SPL_2010", "AIBO_2005", "FIELDS",
-    "get_field", "local_line_points", "MAX_FIELD_SIZE", "COLOUR_NAMES",
+    "get_field", "local_line_points", "MAX_FIELD_SIZE", "COLOUR_NAMES", "landmark_colour",
 ]
 
 Array = NDArray[np.float64]
@@ -75,8 +75,27 @@ COLOUR_NAMES = ("yellow", "blue", "pink", "green", "orange", "white", "red", "bl
                 "gray", "purple", "cyan", "magenta", "brown", "sky")
 
 
-def _landmark_colour(name: str, value: object) -> str:
-    """A landmark colour: a non-empty string of :data:`COLOUR_NAMES` joined by ``"-"``."""
+def landmark_colour(name: str, value: object) -> str:
+    """A landmark colour: a non-empty string of :data:`COLOUR_NAMES` joined by ``"-"``.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, used in the error message.
+    value : object
+        The colour to check, e.g. ``"yellow"`` or ``"pink-blue"``.
+
+    Returns
+    -------
+    str
+        ``value``, checked.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not a non-empty string, or one of its ``"-"``-separated parts is not
+        in :data:`COLOUR_NAMES`.
+    """
     colour = v.text(name, value, nonempty=True)
     if not all(part in COLOUR_NAMES for part in colour.split("-")):
         raise ValueError(f"{name} must be a colour of COLOUR_NAMES ({', '.join(COLOUR_NAMES)}) "
@@ -506,7 +525,7 @@ class PointLandmark:
         object.__setattr__(self, "x", v.finite_scalar("x", self.x))
         object.__setattr__(self, "y", v.finite_scalar("y", self.y))
         v.choice("kind", self.kind, ("pylon", "post"))
-        _landmark_colour("colour", self.colour)
+        landmark_colour("colour", self.colour)
         object.__setattr__(self, "height", v.positive_scalar("height", self.height))
 
     @property

@@ -27,7 +27,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
-from worldmodel.core.field import _landmark_colour, local_line_points
+from worldmodel.core.field import landmark_colour, local_line_points
 from worldmodel.core.geometry import normalize_angle
 
 __all__ = ["LinePercept", "LandmarkPercept", "Percept", "Tolerances", "pack_percepts",
@@ -198,7 +198,7 @@ class LandmarkPercept:
     false_positive: bool = False
 
     def __post_init__(self) -> None:
-        _landmark_colour("colour", self.colour)
+        landmark_colour("colour", self.colour)
         v.choice("kind", self.kind, ("pylon", "post"))
         object.__setattr__(self, "distance", _length(
             "distance", v.positive_scalar("distance", self.distance), lo=0.0))

@@ -40,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from worldmodel.core import validation as v
 from worldmodel.core.geometry import Pose2D, normalize_angle
-from worldmodel.simulation.logs import MAX_TIME, Frame, Log, _pose
+from worldmodel.simulation.logs import MAX_TIME, Frame, Log
 from worldmodel.localization.percepts import Percept
 
 __all__ = [
@@ -106,7 +106,7 @@ class DeadReckoning:
     """
 
     def __init__(self, start: Pose2D) -> None:
-        self.start = _pose("start", start)
+        self.start = v.instance("start", start, Pose2D)
         self.pose = start
 
     def reset(self) -> None:
@@ -133,7 +133,7 @@ class DeadReckoning:
         ValueError
             If ``odometry`` is not a :class:`Pose2D` or moves the pose beyond the float range.
         """
-        _pose("odometry", odometry)
+        v.instance("odometry", odometry, Pose2D)
         try:
             out = self.pose @ odometry
         except ValueError:

@@ -115,12 +115,6 @@ MAX_METADATA_DEPTH = 100
 MAX_FRAME_INDEX = 2 ** 53
 
 
-def _pose(name: str, p: Any) -> Pose2D:
-    if not isinstance(p, Pose2D):
-        raise ValueError(f"{name} must be a Pose2D, got {type(p).__name__}")
-    return p
-
-
 @dataclass(frozen=True)
 class Frame:
     """One frame of a log.
@@ -166,8 +160,8 @@ class Frame:
         object.__setattr__(self, "index", v.integer("index", self.index, minimum=0,
                                                     maximum=MAX_FRAME_INDEX))
         object.__setattr__(self, "time", v.finite_scalar("time", self.time))
-        _pose("odometry", self.odometry)
-        _pose("truth", self.truth)
+        v.instance("odometry", self.odometry, Pose2D)
+        v.instance("truth", self.truth, Pose2D)
         ps = tuple(v.sequence("percepts", self.percepts,
                               "a sequence of LinePercept and LandmarkPercept"))
         for i, p in enumerate(ps):

@@ -74,7 +74,7 @@ from worldmodel.core.field import (
     FIELDS, MAX_FIELD_SIZE, SPL_2010, AIBO_2005, Field, LineLandmark,
 )
 from worldmodel.core.geometry import (
-    MAX_STEP, Pose2D, normalize_angle, relative_motion, rot_2d,
+    MAX_STEP, Pose2D, normalize_angle, relative_motion, rot_2d, wrap_angle,
 )
 from worldmodel.simulation.logs import LOG_VERSION, MAX_TIME, Frame, Log
 from worldmodel.localization.percepts import (
@@ -520,7 +520,7 @@ class ViewModel:
         """
         p = v.finite_array("points", points, ndim=(1, 2), last=2)
         r = np.hypot(p[..., 0], p[..., 1])
-        rel = np.pi - np.mod(np.pi - (np.arctan2(p[..., 1], p[..., 0]) - self.pan), 2 * np.pi)
+        rel = wrap_angle(np.arctan2(p[..., 1], p[..., 0]) - self.pan)
         tol = BORDER_RTOL
         return ((np.abs(rel) <= self.fov_h / 2 * (1 + tol) + tol) & (r >= self.near * (1 - tol))
                 & (r <= self.far * (1 + tol)))

@@ -56,7 +56,6 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import optimize
 
 from worldmodel.core import validation as v
-from worldmodel.vision import reference as _reference
 from worldmodel.vision.camera import Camera
 from worldmodel.core.exceptions import (
     AmbiguousRootError, BehindCameraError, DegenerateCornerError, HorizonError, NoRootError, NotInViewError,
@@ -66,7 +65,7 @@ from worldmodel.core.exceptions import (
 DOMAIN_ERRORS = (AmbiguousRootError, BehindCameraError, DegenerateCornerError, HorizonError,
                  NoRootError, NotInViewError)
 from worldmodel.vision.reference import (
-    landmark_angles_from_tilt, measured_image_height, order_corner_points, tilt_from_ball, tilt_from_corner, tilt_implicit, tilt_intercept, tilt_intercept_printed,
+    landmark_angles_from_tilt, landmark_heights, measured_image_height, order_corner_points, tilt_from_ball, tilt_from_corner, tilt_implicit, tilt_intercept, tilt_intercept_printed,
 )
 from worldmodel.vision.robots import RobotSpec, get_robot
 
@@ -91,16 +90,8 @@ Scene = tuple[Array, Callable[[Array], float], dict[str, Array]]
 # --------------------------------------------------------------------------- helpers
 
 
-
-
-
-
 def _fov(name: str, value: Any) -> float:
     return v.in_range(name, value, 0.0, math.pi, closed=False)
-
-
-# the landmark must reach above the camera (§2.2.3): one check, shared with reference
-_landmark_heights = _reference._landmark_heights
 
 
 def _elementwise(func: Callable[..., float], *args: Any) -> Array:
@@ -204,7 +195,7 @@ def landmark_angles_from_tilt_printed(beta_true: ArrayLike, d: ArrayLike, h: flo
 
 def _deviation(estimator: Callable[..., float], beta_true: ArrayLike, d: ArrayLike, h: float,
                H: float) -> FloatOrArray:
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     b = v.finite_array("beta_true", beta_true)
     dd = v.positive_array("d", unit="mm", value=d)
     b, dd = v.broadcast(beta_true=b, d=dd)
@@ -346,7 +337,7 @@ def landmark_fit_distance(h: float, H: float, fov_v: float) -> float:
     ValueError
         If an argument is not finite, not ``0 < h < H``, or ``fov_v`` is not in (0, pi).
     """
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
     cot = math.cos(th) / math.sin(th)
     return 0.5 * (HH * cot + math.sqrt((HH * cot) ** 2 + 4.0 * hh * (HH - hh)))
@@ -406,7 +397,7 @@ def visible_tilt_range(d: ArrayLike, h: float, H: float,
         For bad arguments, or if at some ``d`` the landmark does not fit into the view (the
         range is empty).
     """
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
     dd = v.positive_array("d", unit="mm", value=d)
     a_top, a_foot = _check_fits(dd, hh, HH, th)
@@ -450,7 +441,7 @@ def visible_tilt_range_printed(d: ArrayLike, h: float, H: float,
     ValueError
         As :func:`visible_tilt_range`.
     """
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
     dd = v.positive_array("d", unit="mm", value=d)
     a_top, a_foot = _check_fits(dd, hh, HH, th)
@@ -491,7 +482,7 @@ def visible_tilt_range_literal(d: ArrayLike, h: float, H: float,
     ValueError
         As :func:`visible_tilt_range`.
     """
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
     dd = v.positive_array("d", unit="mm", value=d)
     a_top, a_foot = _check_fits(dd, hh, HH, th)
@@ -535,7 +526,7 @@ def visible_tilt_range_literal_at_tilt(d: ArrayLike, h: float, H: float,
     ValueError
         As :func:`visible_tilt_range`.
     """
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     th = _fov("fov_v", fov_v)
     dd = v.positive_array("d", unit="mm", value=d)
     a_top, a_foot = _check_fits(dd, hh, HH, th)
@@ -1013,7 +1004,7 @@ def _pixel_sensitivity(method: str, spec: RobotSpec, dd: float, hh: float, tilt:
     elif method == "corner":
         default_tilt = math.atan(hh / dd)
     else:
-        _landmark_heights(hh, obj)
+        landmark_heights(hh, obj)
         if tilt is None and landmark_angular_size(dd, hh, obj) > k.fov_v:
             raise NotInViewError(
                 f"d must be >= {landmark_fit_distance(hh, obj, k.fov_v):.6g} mm: nearer, the "

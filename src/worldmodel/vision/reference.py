@@ -69,7 +69,7 @@ __all__ = [
     "order_corner_points", "corner_angle_oriented", "corner_residual_oriented",
     "corner_profile", "corner_admissible_tilts", "tilt_from_corner",
     # §2.2.3
-    "horizon_height_intercept", "horizon_height_image", "landmark_height_image",
+    "horizon_height_intercept", "horizon_height_image", "landmark_height_image", "landmark_heights",
     "tilt_intercept_image", "tilt_intercept", "tilt_intercept_printed", "landmark_angles",
     "landmark_angles_from_tilt",
     "landmark_distance_from_foot", "landmark_distance_from_top", "implicit_relation",
@@ -1277,7 +1277,28 @@ def tilt_from_corner(intrinsics: CameraIntrinsics, pixels: ArrayLike, height: fl
 # =========================================================================== §2.2.3 landmarks
 
 
-def _landmark_heights(h: float, H: float) -> tuple[float, float]:
+def landmark_heights(h: float, H: float) -> tuple[float, float]:
+    """The camera height ``h`` and a landmark's height ``H``, checked: the landmark must reach
+    above the camera (§2.2.3).
+
+    Parameters
+    ----------
+    h : float
+        Camera height above the ground (> 0).
+    H : float
+        Height of the landmark's top above the ground (> ``h``), in the unit of ``h``.
+
+    Returns
+    -------
+    h, H : float
+        The two heights, as floats.
+
+    Raises
+    ------
+    ValueError
+        If ``h`` or ``H`` is not a finite positive number, or if ``H <= h`` (the landmark is
+        lower than the camera).
+    """
     hh = v.positive_scalar("h", h)
     HH = v.positive_scalar("H", H)
     if not HH > hh:
@@ -1317,7 +1338,7 @@ def horizon_height_intercept(h: float, h_image: float, H: float) -> float:
     ValueError
         For bad arguments; if ``H <= h``.
     """
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     return hh * v.finite_scalar("h_image", h_image) / HH
 
 
@@ -1410,7 +1431,7 @@ def tilt_intercept_image(h_image: float, f: float, delta: float, h: float, H: fl
     ValueError
         For bad arguments; if ``H <= h``.
     """
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     hi = v.finite_scalar("h_image", h_image)
     ff = v.positive_scalar("f", f)
     return math.atan(hh * hi / (ff * HH) - math.tan(_elevation("delta", delta)))
@@ -1462,7 +1483,7 @@ def tilt_intercept(gamma: float, delta: float, h: float, H: float) -> float:
         For bad arguments; if ``H <= h`` ("object lower than needed").
     """
     g, d = _landmark_measurement(gamma, delta)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     return math.atan((hh - HH) / HH * math.tan(d) + hh / HH * math.tan(g))
 
 
@@ -1497,7 +1518,7 @@ def tilt_intercept_printed(gamma: float, delta: float, h: float, H: float) -> fl
         For bad arguments; if ``H <= h``.
     """
     g, d = _landmark_measurement(gamma, delta)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     return math.atan((hh - HH) / HH * math.tan(d) - hh / HH * math.tan(g))
 
 
@@ -1666,7 +1687,7 @@ def landmark_distance_from_top(beta: float, gamma: float, h: float, H: float) ->
     """
     b = _elevation("beta", beta)
     g = _elevation("gamma", gamma)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     if not 0.0 < g - b < HALF_PI:
         raise ValueError(f"gamma - beta must lie in (0, pi/2) (the top above the horizon), "
                          f"got {g - b!r}")
@@ -1708,7 +1729,7 @@ def implicit_relation(beta: ArrayLike, gamma: float, delta: float, h: float, H: 
     """
     b, scalar = _scalar_or_array("beta", beta)
     g, d = _landmark_measurement(gamma, delta)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     return _out(np.tan(g - b) - (HH - hh) / hh * np.tan(b + d), scalar)
 
 
@@ -1749,7 +1770,7 @@ def implicit_residual_f_signed(beta: ArrayLike, gamma: float, delta: float, h: f
     """
     b, scalar = _scalar_or_array("beta", beta)
     g, d = _landmark_measurement(gamma, delta)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     return _out(g - b - np.arctan((HH - hh) / hh * np.tan(b + d)), scalar)
 
 
@@ -1787,7 +1808,7 @@ def implicit_residual_g_signed(beta: ArrayLike, gamma: float, delta: float, h: f
     """
     b, scalar = _scalar_or_array("beta", beta)
     g, d = _landmark_measurement(gamma, delta)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     return _out(hh * np.tan(g - b) - (HH - hh) * np.tan(b + d), scalar)
 
 
@@ -1912,7 +1933,7 @@ def tilt_implicit(gamma: float, delta: float, h: float, H: float, *, tilt0: floa
     """
     v.choice("residual", residual, ("f", "g"))
     g, d = _landmark_measurement(gamma, delta)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     x0 = None if tilt0 is None else v.in_range("tilt0", tilt0, -HALF_PI, HALF_PI)
     k = (HH - hh) / hh
     eps = 1e-12
@@ -1967,7 +1988,7 @@ def horizon_point_on_post(pixels_top: ArrayLike, pixels_foot: ArrayLike, h: floa
     """
     top = v.finite_array("pixels_top", pixels_top, ndim=(1,), last=2)
     foot = v.finite_array("pixels_foot", pixels_foot, ndim=(1,), last=2)
-    hh, HH = _landmark_heights(h, H)
+    hh, HH = landmark_heights(h, H)
     return foot + hh / HH * (top - foot)
 
 
