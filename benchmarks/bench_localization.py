@@ -44,7 +44,7 @@ OUT = pathlib.Path(__file__).resolve().parents[1] / "_build" / "bench" / "locali
 
 
 def scenarios() -> dict:
-    scan = simulator.Perception(line_detection=0.5, landmark_detection=0.7)
+    scan = simulator.SensorModel(line_detection=0.5, landmark_detection=0.7)
     return {
         "circle, global start": (lambda r: simulator.circle_scenario(r), False),
         "circle, tracking": (lambda r: simulator.circle_scenario(r), True),
@@ -132,7 +132,7 @@ def part3(n_seeds: int) -> dict:
     """The volume the box budget adds per step, relative to the belief before the budget."""
     print("\nPart 3: what the box budget adds (exact volumes of the belief before and after "
           "the budget of 60 boxes, in the steps where it had to merge)")
-    scan = simulator.Perception(line_detection=0.5, landmark_detection=0.7)
+    scan = simulator.SensorModel(line_detection=0.5, landmark_detection=0.7)
     out = {}
     for name, make in (("circle, global start", lambda r: simulator.circle_scenario(r)),
                        ("nao goal scan", lambda r: simulator.nao_goal_scan_scenario(

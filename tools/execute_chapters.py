@@ -73,24 +73,66 @@ def executed_notebook(cache, path: pathlib.Path):
     return merged
 
 
+#: the metadata key of an exported notebook: the SHA-256 of the source it was exported from
+EXPORT_KEY = "worldmodel_export"
+
+
+def _exported_already(target: pathlib.Path, source_sha: str, cache_dir: pathlib.Path) -> bool:
+    """True if ``target`` is this tool's export of the source with ``source_sha`` and nothing
+    was executed into the cache since (myst-nb overwrites the file, without outputs and
+    without the mark, whenever the build reads the page again)."""
+    import json
+
+    # a new execution adds a folder to executed/ (the database changes on every read)
+    executed = cache_dir / "executed"
+    if (not target.exists() or not executed.exists()
+            or executed.stat().st_mtime > target.stat().st_mtime):
+        return False
+    try:
+        meta = json.loads(target.read_text(encoding="utf-8")).get("metadata", {})
+    except (OSError, ValueError):
+        return False
+    return meta.get(EXPORT_KEY) == source_sha
+
+
+def not_exported(cache_dir: pathlib.Path, out: pathlib.Path
+                 ) -> list[tuple[pathlib.Path, pathlib.Path, str]]:
+    """The notebooks of the table of contents whose export in ``out`` is missing or stale:
+    ``(source, target, SHA-256 of the source)`` each (:func:`_exported_already`)."""
+    import hashlib
+
+    todo = []
+    for path in toc_notebooks():
+        target = out / path.relative_to(ROOT).with_suffix(".ipynb")
+        sha = hashlib.sha256(path.read_bytes()).hexdigest()
+        if not _exported_already(target, sha, cache_dir):
+            todo.append((path, target, sha))
+    return todo
+
+
 def export(cache_dir: pathlib.Path, out: pathlib.Path) -> int:
-    """Write every executed notebook of the table of contents to ``out``; return how many."""
-    import nbformat
+    """Write every executed notebook of the table of contents to ``out`` (those not exported
+    already, :func:`_exported_already`); return how many were written."""
+    todo = not_exported(cache_dir, out)
+    if not todo:
+        return 0
+    import nbformat  # (with jupyter-cache, about 4 s to import)
     from jupyter_cache import get_cache
 
     cache = get_cache(str(cache_dir))
-    notebooks = toc_notebooks()
-    for path in notebooks:
+    written = 0
+    for path, target, sha in todo:
         cache.add_nb_to_project(str(path), read_data=READER)
         try:
             nb = executed_notebook(cache, path)
         except KeyError:
             sys.exit(f"execute_chapters.py --export: {path.relative_to(ROOT)} is not in "
                      f"{cache_dir}: build first")
-        target = out / path.relative_to(ROOT).with_suffix(".ipynb")
+        nb.metadata[EXPORT_KEY] = sha
         target.parent.mkdir(parents=True, exist_ok=True)
         nbformat.write(nb, target)
-    return len(notebooks)
+        written += 1
+    return written
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -103,9 +145,17 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.export:
         n = export(pathlib.Path(args.cache), pathlib.Path(args.out))
-        print(f"execute_chapters: {n} executed notebooks, with their outputs, in {args.out}")
+        print(f"execute_chapters: {n} executed notebooks written, with their outputs, to "
+              f"{args.out} (the others were there already)")
         return 0
 
+    if not not_exported(pathlib.Path(args.cache), pathlib.Path(args.out)):
+        # every notebook's export is there, of its current source, with nothing executed
+        # since: the cache holds them all (and importing jupyter-cache takes about 4 s)
+        n = len(toc_notebooks())
+        print(f"execute_chapters: {n} notebooks, 0 to execute, {n} from the cache (each "
+              f"exported from it, of its current source)", flush=True)
+        return 0
     from jupyter_cache import get_cache
     from jupyter_cache.executors import load_executor
 

@@ -185,9 +185,15 @@ _LINK: list = []
 
 def always_reread(app: Sphinx, env: Any, added: set[str], changed: set[str],
                   removed: set[str]) -> list[str]:
-    """The reference pages are read afresh by every build: what they hold depends on the
-    builder (HTML: the reference; LaTeX: one sentence), and the HTML and LaTeX builds share
-    one doctree cache, so a page read for one would otherwise be reused by the other."""
+    """The reference pages are read afresh when the builder's format changed since they were
+    last read: what they hold depends on it (HTML: the reference; LaTeX: one sentence), and
+    the HTML and LaTeX builds share one doctree cache, so a page read for one would otherwise
+    be reused by the other. The format they were read for is kept in the environment (a
+    second HTML build reads none of them; the Makefile empties the cache when src/ changed)."""
+    fmt = app.builder.format
+    if getattr(env, "worldmodel_api_format", None) == fmt:
+        return []
+    env.worldmodel_api_format = fmt
     return [d for d in env.found_docs if d.startswith("book/api/") and d != "book/api/index"]
 
 

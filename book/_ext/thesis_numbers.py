@@ -46,6 +46,7 @@ assigned, so ``{eq}``, ``{numref}`` and the rendered numbers all agree.
 
 from __future__ import annotations
 
+import copy
 import re
 from typing import Any
 
@@ -157,9 +158,24 @@ def _section_title(node: nodes.Node) -> str | None:
     return n[0].astext()
 
 
+def restore_sphinx_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
+    """Before Sphinx numbers again: put back the numbers Sphinx gave last time.
+
+    Sphinx's toctree collector renumbers every build and marks a page outdated when its
+    numbers differ from the stored ones; the stored ones are the thesis' (put in by
+    :func:`override_numbers`), so without this every page with a thesis number was written
+    again by every build, changed or not. With Sphinx's own last numbers in place, only a page
+    whose numbering really changed is."""
+    native = getattr(env, "thesis_native_fignumbers", None)
+    if native is not None:
+        env.toc_fignumbers = copy.deepcopy(native)
+    return []
+
+
 def override_numbers(app: Sphinx, env: BuildEnvironment) -> list[str]:
     """After Sphinx numbered everything, put the thesis numbers in place, and give the book's
     own figures their section-and-letter numbers."""
+    env.thesis_native_fignumbers = copy.deepcopy(env.toc_fignumbers)
     tags = env.domaindata.get("thesis_numbers", {}).get("tags", {})
     for docname, by_type in env.toc_fignumbers.items():
         for figtype, numbers in list(by_type.items()):
@@ -231,6 +247,7 @@ def setup(app: Sphinx) -> dict[str, Any]:
     app.connect("config-inited", check_config)
     app.connect("doctree-read", take_tags)
     # after TocTreeCollector.assign_figure_numbers (connected at the default priority 500)
+    app.connect("env-get-updated", restore_sphinx_numbers, priority=100)
     app.connect("env-get-updated", override_numbers, priority=900)
     app.connect("doctree-resolved", tables_as_tables)
     return {"version": "1.0", "parallel_read_safe": False, "parallel_write_safe": True,

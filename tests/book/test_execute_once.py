@@ -49,10 +49,17 @@ def test_the_build_executed_no_notebook_itself():
 
 def test_the_build_took_what_it_read_from_the_cache():
     """Every notebook the build read came from jupyter-cache (after `make test`, all of them;
-    after a plain `make book` that re-read one edited chapter, that one)."""
+    after a plain `make book` that re-read one edited chapter, that one; with nothing
+    changed, none was read)."""
     log = _log()
-    cached = len(re.findall(r"Using cached notebook", log))
-    assert 1 <= cached <= len(execute_chapters.toc_notebooks()), cached
+    notebooks = {p.relative_to(ROOT).with_suffix("").as_posix()
+                 for p in execute_chapters.toc_notebooks()}
+    read = {m for m in re.findall(r"reading sources\.\.\. \[\s*\d+%\] (\S+)", log)
+            if m in notebooks}
+    cached = {pathlib.Path(m).resolve().relative_to(ROOT).with_suffix("").as_posix()
+              for m in re.findall(r"^(\S+\.md): Using cached notebook", log, flags=re.M)}
+    assert read == cached, (f"read but not from the cache: {sorted(read - cached)}; "
+                            f"cached but not read: {sorted(cached - read)}")
 
 
 def test_the_executed_notebooks_hold_the_outputs():
@@ -74,3 +81,29 @@ def test_the_executed_notebooks_hold_the_outputs():
         if not any(c.outputs for c in code) or any(c.execution_count is None for c in code):
             empty.append(rel.as_posix())
     assert not empty, f"executed notebooks without outputs or counts: {empty}"
+
+
+def test_an_export_is_reused_only_if_it_is_of_the_current_source(tmp_path):
+    """`make book` with nothing changed writes no executed notebook again (issue 26: about
+    10 s); a stale export -- another source, a newer execution, myst-nb's copy without the
+    mark, no cache -- is written again."""
+    import json
+    import os
+
+    cache = tmp_path / "cache"
+    (cache / "executed").mkdir(parents=True)
+    target = tmp_path / "page.ipynb"
+    mark = execute_chapters.EXPORT_KEY
+    target.write_text(json.dumps({"metadata": {mark: "abc"}, "cells": []}))
+    old = target.stat().st_mtime - 100
+    os.utime(cache / "executed", (old, old))
+    assert execute_chapters._exported_already(target, "abc", cache)
+    assert not execute_chapters._exported_already(target, "abd", cache)  # source changed
+    target.write_text(json.dumps({"metadata": {}, "cells": []}))  # myst-nb's own copy
+    assert not execute_chapters._exported_already(target, "abc", cache)
+    target.write_text(json.dumps({"metadata": {mark: "abc"}, "cells": []}))
+    new = target.stat().st_mtime + 100
+    os.utime(cache / "executed", (new, new))  # executed since the export
+    assert not execute_chapters._exported_already(target, "abc", cache)
+    assert not execute_chapters._exported_already(target, "abc", tmp_path / "none")
+    assert not execute_chapters._exported_already(tmp_path / "missing.ipynb", "abc", cache)

@@ -278,7 +278,7 @@ def test_point_estimate_stays_inside_the_constraint_and_is_accurate_on_exact_dat
     world = simulator.World(SPL_2010)
     rng = np.random.default_rng(16)
     path = simulator.circle_path((-1200.0, 300.0), 800.0, 120, pan_amplitude=0.6)
-    log = simulator.simulate(world, path, simulator.Perception.exact(),
+    log = simulator.simulate(world, path, simulator.SensorModel.exact(),
                              simulator.OdometryNoise.exact(), rng)
     lc = loc.ConstraintLocator(SPL_2010, estimator="point")
     inside, centre_err = [], []
@@ -320,7 +320,7 @@ def test_exact_logs_with_zero_margin_keep_the_truth_eq_4_31():
         rng = np.random.default_rng(seed)
         path = simulator.circle_path(rng.uniform([-1500, -800], [1500, 800]), 700.0, 60,
                                      pan_amplitude=0.8)
-        log = simulator.simulate(world, path, simulator.Perception.exact(),
+        log = simulator.simulate(world, path, simulator.SensorModel.exact(),
                                  simulator.OdometryNoise.exact(), rng)
         start = log.frames[0].truth
         lc = loc.ConstraintLocator(SPL_2010, margin=0.0, initial=start)

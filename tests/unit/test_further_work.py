@@ -30,7 +30,7 @@ def _bounded_log(seed: int, n_frames: int = 50):
     rng = np.random.default_rng(seed)
     centre = rng.uniform([-1500, -800], [1500, 800])
     path = simulator.circle_path(centre, 700.0, n_frames, pan_amplitude=0.8)
-    per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"))
+    per = simulator.SensorModel(noise=simulator.SensorNoise(model="uniform"))
     return simulator.simulate(world, path, per, simulator.OdometryNoise.exact(), rng)
 
 

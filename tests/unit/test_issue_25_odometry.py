@@ -118,7 +118,7 @@ def test_odometry_beyond_the_bounds_is_reported_when_the_data_show_it():
     printed, the reference implementation, rejects them), the step reports a contradiction;
     within the bounds it never does and keeps the truth."""
     world = simulator.World(SPL_2010, simulator.NAO_V3)
-    per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"))
+    per = simulator.SensorModel(noise=simulator.SensorNoise(model="uniform"))
     for drift, beyond in ((0.0, False), (1e-3, True)):
         odo = simulator.OdometryNoise(model="uniform", drift_turn=drift)
         log = simulator.simulate(world, harness.speed_path(500.0, 0.2, 50), per, odo,

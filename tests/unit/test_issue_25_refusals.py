@@ -205,7 +205,7 @@ def test_issue_25_consistent_integration_caps_its_box_count():
 
 
 @pytest.mark.parametrize("make, message", [
-    (lambda: sim.Perception(sample_step=5e-324),
+    (lambda: sim.SensorModel(sample_step=5e-324),
      r"sample_step must lie in \[1, 1e\+06\] mm"),
     (lambda: sim.SensorNoise(model="uniform", line_d=1e308),
      r"line_d must lie in \[0, 1e\+06\] mm"),
@@ -219,7 +219,7 @@ def test_issue_25_consistent_integration_caps_its_box_count():
      r"percepts must be a sequence of LinePercept and LandmarkPercept, got NoneType"),
 ])
 def test_issue_25_records_refuse_bad_fields_at_construction(make, message):
-    """Issue 25: simulate(..., Perception(sample_step=5e-324)) raised OverflowError inside the
+    """Issue 25: simulate(..., SensorModel(sample_step=5e-324)) raised OverflowError inside the
     simulator; SensorNoise(line_d=1e308) was accepted and simulate then blamed d;
     LandmarkPercept("bogus", ...) was refused only when used; Frame(index=10**400) later
     printed all 401 digits; Frame(percepts=None) raised a TypeError naming nothing. Each is
@@ -233,7 +233,7 @@ def test_issue_25_valid_records_are_kept():
     """The bounds refuse only garbage: the package's colours, a colour pair, a 1 mm sample
     step and the simulator's defaults are accepted unchanged."""
     assert pp.LandmarkPercept("pink-blue", 2000.0, 0.3).colour == "pink-blue"
-    assert sim.Perception(sample_step=1.0).sample_step == 1.0
+    assert sim.SensorModel(sample_step=1.0).sample_step == 1.0
     assert sim.SensorNoise() == sim.SensorNoise(line_d=30.0)
     f = logs.Frame(2 ** 53, 0.0, Pose2D(0, 0, 0), (), Pose2D(0, 0, 0))
     assert f.index == 2 ** 53 and f.percepts == ()

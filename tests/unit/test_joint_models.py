@@ -292,7 +292,7 @@ def test_ball_in_view_agrees_with_the_view_model():
 
 def _small_log(n=5, seed=0):
     path = simulator.circle_path((-1500.0, 0.0), 1000.0, n, pan_amplitude=1.5, pan_period=20)
-    return simulator.simulate(simulator.World(SPL_2010), path, simulator.Perception(),
+    return simulator.simulate(simulator.World(SPL_2010), path, simulator.SensorModel(),
                               simulator.OdometryNoise(), np.random.default_rng(seed))
 
 
@@ -304,7 +304,7 @@ def _bounded_log(rng, n, dark):
                                  start_angle=float(rng.uniform(-math.pi, math.pi)))
     log = simulator.simulate(
         simulator.World(SPL_2010), path,
-        simulator.Perception(noise=simulator.SensorNoise(model="uniform")),
+        simulator.SensorModel(noise=simulator.SensorNoise(model="uniform")),
         simulator.OdometryNoise(slip_translation=0.01, slip_rotation=0.01, slip_turn=0.0), rng)
     return logs.Log(log.metadata, tuple(
         f if f.index < dark else dataclasses.replace(f, percepts=()) for f in log.frames))

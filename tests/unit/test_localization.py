@@ -257,7 +257,7 @@ def _exact_log(seed: int, n_frames: int = 60, perception=None):
     rng = np.random.default_rng(seed)
     centre = rng.uniform([-1500, -800], [1500, 800])
     path = simulator.circle_path(centre, 700.0, n_frames, pan_amplitude=0.8)
-    return simulator.simulate(world, path, perception or simulator.Perception.exact(),
+    return simulator.simulate(world, path, perception or simulator.SensorModel.exact(),
                               simulator.OdometryNoise.exact(), rng)
 
 
@@ -277,7 +277,7 @@ def test_noise_free_logs_keep_the_truth_alg_4_alg_5(integration, seed):
 def test_bounded_noise_keeps_the_truth_maximal_subset():
     """alg-5: with percept noise bounded by the tolerances (uniform within epsilon) the
     truth stays inside the constraint in every frame."""
-    per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"))
+    per = simulator.SensorModel(noise=simulator.SensorNoise(model="uniform"))
     for seed in (4, 5):
         lg = _exact_log(seed, perception=per)
         lc = ConstraintLocator(SPL_2010, Tolerances())

@@ -547,7 +547,7 @@ def test_replay_dead_reckoning_errors_computed_independently(kidnap_log):
 def test_exact_odometry_dead_reckoning_has_no_error():
     """eq-A-4: with exact odometry, dead reckoning from the true start follows the truth."""
     path = sim.circle_path((-1500.0, 0.0), 1000.0, 50)
-    log = sim.simulate(sim.World(), path, sim.Perception.exact(), sim.OdometryNoise.exact(),
+    log = sim.simulate(sim.World(), path, sim.SensorModel.exact(), sim.OdometryNoise.exact(),
                        np.random.default_rng(0))
     res = harness.replay(log, harness.DeadReckoning(path[0].pose))
     assert res.position_errors.max() < 1e-8

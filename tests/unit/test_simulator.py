@@ -41,7 +41,7 @@ AIBO = dict(fov_h=math.radians(55.0), fov_v=math.radians(44.0), height=150.0, ti
 NAO_WORLD = sim.World(SPL_2010, NAO_V3)
 AIBO_WORLD = sim.World(AIBO_2005, AIBO_ERS7)
 WORLDS = {"nao": (NAO_WORLD, NAO), "aibo": (AIBO_WORLD, AIBO)}
-EXACT = sim.Perception.exact()
+EXACT = sim.SensorModel.exact()
 
 
 def ref_near_far(ref: dict) -> tuple[float, float]:
@@ -389,7 +389,7 @@ def test_circle_chords_can_be_excluded():
     """§4.3.1: the centre circle's chords are reported only with include_circle."""
     pose = Pose2D(-1200.0, 0.0, 0.0)              # looking at the centre circle
     with_c = sim.perceive(NAO_WORLD, pose, 0.0, EXACT, np.random.default_rng(0))
-    without = sim.perceive(NAO_WORLD, pose, 0.0, sim.Perception.exact(include_circle=False),
+    without = sim.perceive(NAO_WORLD, pose, 0.0, sim.SensorModel.exact(include_circle=False),
                            np.random.default_rng(0))
     circle = [ln for ln in SPL_2010.lines if ln.kind == "circle"]
     n_circle = sum(1 for p in with_c if isinstance(p, LinePercept)
@@ -409,7 +409,7 @@ def test_uniform_noise_stays_within_its_bounds(pose, pan, key, seed):
     world, _ = WORLDS[key]
     noise = sim.SensorNoise(model="uniform")
     exact = sim.perceive(world, pose, pan, EXACT, np.random.default_rng(seed))
-    noisy = sim.perceive(world, pose, pan, sim.Perception(noise=noise),
+    noisy = sim.perceive(world, pose, pan, sim.SensorModel(noise=noise),
                          np.random.default_rng(seed))
     assert len(exact) == len(noisy)
     for e, n in zip(exact, noisy):
@@ -473,7 +473,7 @@ def _errors(pose, pan, perception, n_frames, seed):
 
 def test_gaussian_noise_has_the_documented_sigmas():
     """§4.3.1: gaussian noise: sample standard deviations match the sigmas (0.05, 0.03, scaled 1)."""
-    errs = _errors(Pose2D(1000.0, 0.0, 0.0), 0.0, sim.Perception(), 600, 11)
+    errs = _errors(Pose2D(1000.0, 0.0, 0.0), 0.0, sim.SensorModel(), 600, 11)
     assert len(errs["beta"]) > 1000
     assert np.std(errs["beta"]) == pytest.approx(0.05, rel=0.1)
     assert abs(np.mean(errs["beta"])) < 0.01
@@ -486,7 +486,7 @@ def test_misses_and_false_positives():
     flagged, inside the view and at least the minimum length."""
     pose, pan = Pose2D(1000.0, 0.0, 0.0), 0.0
     n_true = len(sim.perceive(NAO_WORLD, pose, pan, EXACT, np.random.default_rng(0)))
-    per = sim.Perception.exact(line_detection=0.5, landmark_detection=0.5, false_line_rate=2.0)
+    per = sim.SensorModel.exact(line_detection=0.5, landmark_detection=0.5, false_line_rate=2.0)
     rng = np.random.default_rng(3)
     kept, false, frames = 0, 0, 400
     view = NAO_WORLD.view(pan)
@@ -505,7 +505,7 @@ def test_misses_and_false_positives():
 
 
 def test_false_landmarks_are_flagged():
-    per = sim.Perception.exact(false_landmark_rate=1.0)
+    per = sim.SensorModel.exact(false_landmark_rate=1.0)
     out = [p for _ in range(50) for p in sim.perceive(NAO_WORLD, Pose2D(0.0, 0.0, 0.0), 0.0, per,
                                                        np.random.default_rng(_))]
     fake = [p for p in out if p.false_positive]
@@ -519,9 +519,9 @@ def test_noise_bad_input():
     with pytest.raises(ValueError, match="line_beta"):
         sim.SensorNoise(line_beta=-0.1)
     with pytest.raises(ValueError, match="line_detection"):
-        sim.Perception(line_detection=1.5)
+        sim.SensorModel(line_detection=1.5)
     with pytest.raises(ValueError, match="false_line_rate"):
-        sim.Perception(false_line_rate=float("nan"))
+        sim.SensorModel(false_line_rate=float("nan"))
     with pytest.raises(ValueError, match="rng"):
         sim.perceive(NAO_WORLD, Pose2D(0, 0, 0), 0.0, EXACT, 42)
 
@@ -742,9 +742,9 @@ def test_same_seed_same_log_different_seeds_differ():
 def test_odometry_noise_does_not_change_the_percepts():
     """Separate random streams: the same seed gives the same percepts whatever the odometry noise."""
     path = sim.circle_path((-1500.0, 0.0), 1000.0, 30)
-    a = sim.simulate(NAO_WORLD, path, sim.Perception(), sim.OdometryNoise.exact(),
+    a = sim.simulate(NAO_WORLD, path, sim.SensorModel(), sim.OdometryNoise.exact(),
                      np.random.default_rng(1))
-    b = sim.simulate(NAO_WORLD, path, sim.Perception(), sim.OdometryNoise(slip_translation=0.3),
+    b = sim.simulate(NAO_WORLD, path, sim.SensorModel(), sim.OdometryNoise(slip_translation=0.3),
                      np.random.default_rng(1))
     assert [f.percepts for f in a.frames] == [f.percepts for f in b.frames]
     assert [f.odometry for f in a.frames] != [f.odometry for f in b.frames]

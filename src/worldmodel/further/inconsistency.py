@@ -342,7 +342,7 @@ def inconsistency_log(rng: np.random.Generator, n_frames: int = 160, *,
     rate = v.positive_scalar("false_line_rate", false_line_rate, allow_zero=True)
     noise = v.choice("noise", noise, ("uniform", "gaussian"))  # type: ignore[assignment]
     target = v.choice("target", target, ("mirror", "random"))  # type: ignore[assignment]
-    per = simulator.Perception(noise=simulator.SensorNoise(model=noise), false_line_rate=rate)
+    per = simulator.SensorModel(noise=simulator.SensorNoise(model=noise), false_line_rate=rate)
     tgt = Pose2D(1500.0, 1000.0, math.pi) if target == "mirror" else None
     return simulator.kidnap_scenario(rng, n, kidnap_frame=kf, target=tgt, perception=per)
 

@@ -168,7 +168,7 @@ def parameter_log(rng: np.random.Generator, n_frames: int = 100, *,
     rng = v.generator("rng", rng)
     n = v.integer("n_frames", n_frames, minimum=2, maximum=MAX_STUDY_FRAMES)
     rate = v.positive_scalar("false_line_rate", false_line_rate, allow_zero=True)
-    return simulator.circle_scenario(rng, n, perception=simulator.Perception(
+    return simulator.circle_scenario(rng, n, perception=simulator.SensorModel(
         false_line_rate=rate))
 
 

@@ -639,7 +639,7 @@ def step_cost_scaling(rng: np.random.Generator, *, percepts: Sequence[int] = (1,
     reps = v.integer("reps", reps, minimum=1, maximum=10_000)
     warm_up()
     world = simulator.World(SPL_2010)
-    per = simulator.Perception(noise=simulator.SensorNoise(model="uniform"))
+    per = simulator.SensorModel(noise=simulator.SensorNoise(model="uniform"))
     out: dict[str, dict[int, dict[str, float]]] = {"percepts": {}, "boxes": {}}
 
     def run(key: str, x: int, n_percepts: int, start_belief: Callable[[Array], BoxUnion]) -> None:
@@ -823,7 +823,7 @@ def speed_coverage(rng: np.random.Generator, *,
     v.choice("noise", noise, ("gaussian", "uniform"))
     odometry_k = v.positive_scalar("odometry_k", odometry_k, allow_zero=True)
     world = simulator.World(SPL_2010, simulator.NAO_V3)
-    per = simulator.Perception(noise=simulator.SensorNoise(model=noise))
+    per = simulator.SensorModel(noise=simulator.SensorNoise(model=noise))
     odo = simulator.OdometryNoise(model=noise)
     kept = np.zeros((len(sp), len(tn)))
     silent = np.zeros_like(kept)

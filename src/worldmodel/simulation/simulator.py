@@ -19,7 +19,7 @@ paths
     returns a tuple of :class:`PathFrame` -- a true pose and a head pan per frame.
 :class:`ViewModel`
     The ground footprint of the image, derived from the robot's camera.
-:class:`Perception`, :class:`SensorNoise`
+:class:`SensorModel`, :class:`SensorNoise`
     What is reported of the visible lines and landmarks, and how it is disturbed.
 :class:`OdometryNoise`
     Drift and slip of the measured odometry increments.
@@ -84,7 +84,7 @@ from worldmodel.vision.robots import AIBO_ERS7, NAO_V3, RobotSpec
 
 __all__ = [
     "DEFAULT_TILT", "DEFAULT_MAX_RANGE", "World", "PathFrame", "head_scan", "circle_path",
-    "waypoint_path", "scan_on_the_spot", "ViewModel", "SensorNoise", "Perception",
+    "waypoint_path", "scan_on_the_spot", "ViewModel", "SensorNoise", "SensorModel",
     "OdometryNoise", "Kidnap", "perceive", "measure_odometry", "simulate", "circle_scenario",
     "aibo_pylon_line_scenario", "nao_goal_scan_scenario", "kidnap_scenario",
     "AIBO_PYLON_LINE_POSE", "NAO_GOAL_SCAN_POSE",
@@ -106,14 +106,14 @@ DEFAULT_MAX_RANGE: dict[str, float] = {"nao": 4500.0, "aibo": 2500.0}
 #: The most frames (and samples) a path or a simulation may have: 10**6 (9 hours at 30 fps).
 MAX_FRAMES = 1_000_000
 
-#: The most false percepts a frame may expect (:class:`Perception`'s rates).
+#: The most false percepts a frame may expect (:class:`SensorModel`'s rates).
 MAX_RATE = 1000.0
 
 #: The largest relative noise of :class:`SensorNoise` (``line_d_relative``,
 #: ``landmark_d_relative``): 10, a sigma ten times the distance.
 MAX_RELATIVE_NOISE = 10.0
 
-#: The finest sampling of the field lines (:class:`Perception`'s ``sample_step``), mm.
+#: The finest sampling of the field lines (:class:`SensorModel`'s ``sample_step``), mm.
 MIN_SAMPLE_STEP = 1.0
 
 #: The highest camera of a simulated robot, mm (10 m; a Nao's is 460 mm).
@@ -994,8 +994,9 @@ class SensorNoise:
 
 
 @dataclass(frozen=True)
-class Perception:
-    """What the robot reports of what it sees.
+class SensorModel:
+    """The robot's sensor model: what it reports of what it sees, as the percepts of
+    :mod:`worldmodel.localization.percepts` (with noise, misses and false lines).
 
     Parameters
     ----------
@@ -1069,17 +1070,17 @@ class Perception:
         object.__setattr__(self, "false_line_length", (float(lo_hi[0]), float(lo_hi[1])))
 
     @classmethod
-    def exact(cls, **changes: Any) -> "Perception":
+    def exact(cls, **changes: Any) -> "SensorModel":
         """Noise-free perception: no noise, no misses, no false positives (§4.3.1, fig. 4.6 a).
 
         Parameters
         ----------
         **changes : Any
-            Other fields of :class:`Perception` to set (not ``noise``).
+            Other fields of :class:`SensorModel` to set (not ``noise``).
 
         Returns
         -------
-        Perception
+        SensorModel
             The perception with ``SensorNoise(model="none")`` and ``changes``.
 
         Raises
@@ -1141,7 +1142,7 @@ def _to_local(pose: Pose2D, pts: Array) -> Array:
     return (pts - np.array([pose.x, pose.y])) @ rot_2d(pose.alpha)
 
 
-def _exact_percepts(world: World, pose: Pose2D, view: ViewModel, perception: Perception
+def _exact_percepts(world: World, pose: Pose2D, view: ViewModel, perception: SensorModel
                     ) -> tuple[list[LinePercept], list[LandmarkPercept]]:
     smp = _samples(world.field, perception.sample_step, perception.include_circle)
     local = _to_local(pose, smp.points)
@@ -1175,7 +1176,7 @@ def _exact_percepts(world: World, pose: Pose2D, view: ViewModel, perception: Per
     return lines, marks
 
 
-def _false_line(view: ViewModel, perception: Perception, rng: np.random.Generator
+def _false_line(view: ViewModel, perception: SensorModel, rng: np.random.Generator
                 ) -> LinePercept | None:
     lo, hi = perception.false_line_length
     for _ in range(10):
@@ -1195,7 +1196,7 @@ def _false_line(view: ViewModel, perception: Perception, rng: np.random.Generato
     return None
 
 
-def perceive(world: World, pose: Pose2D, pan: float, perception: Perception,
+def perceive(world: World, pose: Pose2D, pan: float, perception: SensorModel,
              rng: np.random.Generator) -> tuple[Percept, ...]:
     """What the robot at ``pose`` with head pan ``pan`` reports: lines, landmarks, false ones.
 
@@ -1215,7 +1216,7 @@ def perceive(world: World, pose: Pose2D, pan: float, perception: Perception,
         The robot's true pose, mm and rad.
     pan : float
         Head pan, rad, in [-pi, pi].
-    perception : Perception
+    perception : SensorModel
         What is reported and how it is disturbed.
     rng : numpy.random.Generator
         Source of the misses, the noise and the false percepts.
@@ -1235,8 +1236,8 @@ def perceive(world: World, pose: Pose2D, pan: float, perception: Perception,
         raise ValueError(f"world must be a World, got {type(world).__name__}")
     if not isinstance(pose, Pose2D):
         raise ValueError(f"pose must be a Pose2D, got {type(pose).__name__}")
-    if not isinstance(perception, Perception):
-        raise ValueError(f"perception must be a Perception, got {type(perception).__name__}")
+    if not isinstance(perception, SensorModel):
+        raise ValueError(f"perception must be a SensorModel, got {type(perception).__name__}")
     g = _rng(rng)
     view = world.view(pan)
     lines, marks = _exact_percepts(world, pose, view, perception)
@@ -1502,7 +1503,7 @@ def _kidnaps_unchecked(kidnap: Any, n: int) -> dict[int, Kidnap]:
 # =========================================================================== simulate
 
 
-def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
+def simulate(world: World, path: Sequence[PathFrame], perception: SensorModel,
              odometry_noise: OdometryNoise, rng: np.random.Generator,
              kidnap: Kidnap | Sequence[Kidnap | int] | Mapping[int, Pose2D | None] | None = None,
              *, frame_time: float | None = None, description: str = "",
@@ -1515,7 +1516,7 @@ def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
         The world.
     path : sequence of PathFrame
         The true poses and head pans, at least one frame.
-    perception : Perception
+    perception : SensorModel
         The sensor model.
     odometry_noise : OdometryNoise
         The odometry model.
@@ -1555,8 +1556,8 @@ def simulate(world: World, path: Sequence[PathFrame], perception: Perception,
     for i, f in enumerate(frames_in):
         if not isinstance(f, PathFrame):
             raise ValueError(f"path[{i}] must be a PathFrame, got {type(f).__name__}")
-    if not isinstance(perception, Perception):
-        raise ValueError(f"perception must be a Perception, got {type(perception).__name__}")
+    if not isinstance(perception, SensorModel):
+        raise ValueError(f"perception must be a SensorModel, got {type(perception).__name__}")
     if not isinstance(odometry_noise, OdometryNoise):
         raise ValueError(f"odometry_noise must be an OdometryNoise, got "
                          f"{type(odometry_noise).__name__}")
@@ -1628,10 +1629,10 @@ AIBO_PYLON_LINE_POSE = Pose2D(1000.0, 1200.0, math.atan2(800.0, 350.0))
 NAO_GOAL_SCAN_POSE = Pose2D(1800.0, -1300.0, math.atan2(1300.0, 1200.0))
 
 
-def _perception(perception: Any) -> Perception:
+def _perception(perception: Any) -> SensorModel:
     if perception is None:
-        return Perception()
-    return v.instance("perception", perception, Perception, "a Perception or None")
+        return SensorModel()
+    return v.instance("perception", perception, SensorModel, "a SensorModel or None")
 
 
 def _odometry_noise(odometry_noise: Any) -> OdometryNoise:
@@ -1643,7 +1644,7 @@ def _odometry_noise(odometry_noise: Any) -> OdometryNoise:
 def circle_scenario(rng: np.random.Generator, n_frames: int = 300, *,
                     centre: ArrayLike = (-1500.0, 0.0), radius: float = 1000.0,
                     pan_amplitude: float = 0.5, pan_period: float = 60.0,
-                    perception: Perception | None = None,
+                    perception: SensorModel | None = None,
                     odometry_noise: OdometryNoise | None = None) -> Log:
     """Figure 4.9: a Nao walks one lap of a 1 m circle on the SPL field (§4.3.2).
 
@@ -1663,8 +1664,8 @@ def circle_scenario(rng: np.random.Generator, n_frames: int = 300, *,
     pan_amplitude, pan_period : float, optional
         Head scanning as in :func:`head_scan`: amplitude in rad, in [0, pi] (default 0.5),
         period in frames, > 0 (default 60).
-    perception : Perception or None, optional
-        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    perception : SensorModel or None, optional
+        The sensor model; ``None`` (default): ``SensorModel()``, gaussian noise.
     odometry_noise : OdometryNoise or None, optional
         The odometry model; ``None`` (default): ``OdometryNoise()``.
 
@@ -1695,7 +1696,7 @@ def circle_scenario(rng: np.random.Generator, n_frames: int = 300, *,
 
 def aibo_pylon_line_scenario(rng: np.random.Generator, n_frames: int = 1, *,
                              pose: Pose2D = AIBO_PYLON_LINE_POSE,
-                             perception: Perception | None = None,
+                             perception: SensorModel | None = None,
                              odometry_noise: OdometryNoise | None = None) -> Log:
     """Figure 4.10: an Aibo that sees exactly one pylon and one line (§4.3.3).
 
@@ -1711,8 +1712,8 @@ def aibo_pylon_line_scenario(rng: np.random.Generator, n_frames: int = 1, *,
         Number of frames, 1 to ``MAX_FRAMES`` (default 1).
     pose : Pose2D, optional
         Where the Aibo stands (mm, rad); default :data:`AIBO_PYLON_LINE_POSE`.
-    perception : Perception or None, optional
-        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    perception : SensorModel or None, optional
+        The sensor model; ``None`` (default): ``SensorModel()``, gaussian noise.
     odometry_noise : OdometryNoise or None, optional
         The odometry model; ``None`` (default): ``OdometryNoise()``.
 
@@ -1736,7 +1737,7 @@ def aibo_pylon_line_scenario(rng: np.random.Generator, n_frames: int = 1, *,
 def nao_goal_scan_scenario(rng: np.random.Generator, n_frames: int = 200, *,
                            pose: Pose2D = NAO_GOAL_SCAN_POSE, pan_amplitude: float = 1.0,
                            period: float = 80.0, false_line_rate: float = 0.15,
-                           perception: Perception | None = None,
+                           perception: SensorModel | None = None,
                            odometry_noise: OdometryNoise | None = None) -> Log:
     """Figure 4.11: a Nao beside a goal walks on the spot and scans with its head (§4.3.4).
 
@@ -1758,8 +1759,8 @@ def nao_goal_scan_scenario(rng: np.random.Generator, n_frames: int = 200, *,
         Period of the head scan, frames (> 0, default 80).
     false_line_rate : float, optional
         Expected spurious lines per frame, in [0, 1000] (default 0.15).
-    perception : Perception or None, optional
-        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    perception : SensorModel or None, optional
+        The sensor model; ``None`` (default): ``SensorModel()``, gaussian noise.
     odometry_noise : OdometryNoise or None, optional
         The odometry model; ``None`` (default): ``OdometryNoise()``.
 
@@ -1784,7 +1785,7 @@ def nao_goal_scan_scenario(rng: np.random.Generator, n_frames: int = 200, *,
 
 def kidnap_scenario(rng: np.random.Generator, n_frames: int = 300, *, kidnap_frame: int = 150,
                     target: Pose2D | None = Pose2D(1500.0, 1000.0, math.pi),
-                    perception: Perception | None = None,
+                    perception: SensorModel | None = None,
                     odometry_noise: OdometryNoise | None = None) -> Log:
     """§4.2.3: the circle of :func:`circle_scenario` with the robot kidnapped on the way.
 
@@ -1805,8 +1806,8 @@ def kidnap_scenario(rng: np.random.Generator, n_frames: int = 300, *, kidnap_fra
     target : Pose2D or None, optional
         Where the robot is carried (mm, rad); default ``Pose2D(1500, 1000, pi)``; ``None``: a
         random pose.
-    perception : Perception or None, optional
-        The sensor model; ``None`` (default): ``Perception()``, gaussian noise.
+    perception : SensorModel or None, optional
+        The sensor model; ``None`` (default): ``SensorModel()``, gaussian noise.
     odometry_noise : OdometryNoise or None, optional
         The odometry model; ``None`` (default): ``OdometryNoise()``.
 
