@@ -145,8 +145,10 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.export:
         n = export(pathlib.Path(args.cache), pathlib.Path(args.out))
-        print(f"execute_chapters: {n} executed notebooks written, with their outputs, to "
-              f"{args.out} (the others were there already)")
+        total = len(toc_notebooks())
+        kept = f"; the other {total - n} were there already" if n < total else ""
+        print(f"execute_chapters: {n} of {total} executed notebooks written, with their "
+              f"outputs, to {args.out}{kept}")
         return 0
 
     if not not_exported(pathlib.Path(args.cache), pathlib.Path(args.out)):
